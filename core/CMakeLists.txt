@@ -1,0 +1,13 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# core: pure algorithms. No file I/O, no threads, no globals.
+set(core_sources)
+include(common/sources.cmake)
+include(geometry/sources.cmake)
+include(graph/sources.cmake)
+
+add_library(topomorph_core STATIC ${core_sources})
+add_library(topomorph::core ALIAS topomorph_core)
+target_include_directories(topomorph_core PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(topomorph_core
+  PUBLIC Eigen3::Eigen topomorph::warnings
+  PRIVATE CGAL::CGAL)

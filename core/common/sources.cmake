@@ -1,0 +1,1 @@
+list(APPEND core_sources common/errors.cpp common/rng.cpp)

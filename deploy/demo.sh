@@ -1,0 +1,12 @@
+#!/usr/bin/env bash
+# SPDX-License-Identifier: GPL-3.0-or-later
+# One command: install what is missing, build, and run the main job on the bundled sample data.
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+"$root/deploy/install-deps.sh"
+"$root/deploy/build.sh" >&2
+build="${TOPOMORPH_BUILD_DIR:-$root/build}"
+topomorph="$build/engine/topomorph"
+
+echo "== the shipped sample shape (deploy/samples/bar_stool.json)"
+"$topomorph" info "$root/deploy/samples/bar_stool.json"

@@ -1,0 +1,28 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// topomorph: what every CLI subcommand shares.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <functional>
+#include <string>
+
+namespace topomorph::engine {
+
+/// Flags that apply to every subcommand.
+struct GlobalOptions {
+  bool json = false;             ///< machine-readable data on stdout
+  std::string log_level = "info";
+};
+
+/// The action a parsed subcommand runs; returns the process exit code.
+using CommandAction = std::function<int()>;
+
+/// Each subcommand registers itself on the app and, when chosen, stores its action in `action`.
+void add_info_command(CLI::App& app, const GlobalOptions& global, CommandAction& action);
+void add_validate_command(CLI::App& app, const GlobalOptions& global, CommandAction& action);
+void add_convert_command(CLI::App& app, const GlobalOptions& global, CommandAction& action);
+
+/// The footer of a subcommand's --help: its examples, one per line.
+[[nodiscard]] std::string examples(std::initializer_list<const char*> lines);
+
+}  // namespace topomorph::engine

@@ -1,0 +1,62 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// topomorph: the command-line entry point — parse, run one subcommand, map the outcome to an exit code.
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include <iostream>
+
+#include "engine/cli/command.h"
+#include "engine/cli/exit_codes.h"
+#include "engine/cli/version.h"
+
+namespace {
+
+void configure_logging(const std::string& level) {
+  // Data goes to stdout; every log line goes to stderr, so `--json` output stays parseable.
+  auto logger = spdlog::stderr_color_mt("topomorph");
+  logger->set_pattern("[%H:%M:%S.%e] [%^%l%$] %v");
+  logger->set_level(spdlog::level::from_str(level));
+  spdlog::set_default_logger(logger);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace topomorph::engine;
+  CLI::App app{"topomorph: topology-varying correspondence and blending of man-made 3D shapes"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", version_text());
+  GlobalOptions global;
+  app.add_flag("--json", global.json, "Machine-readable output on stdout (logs stay on stderr)");
+  app.add_option("--log-level", global.log_level, "trace, debug, info, warn, error, critical or off")
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}));
+  app.footer(examples({"topomorph info ../shared/data/topoblend-CB1_CB2/Source/SimpleChair1.xml",
+                       "topomorph SUBCOMMAND --help"}));
+
+  CommandAction action;
+  add_info_command(app, global, action);
+  add_validate_command(app, global, action);
+  add_convert_command(app, global, action);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? kExitOk : kExitUsage;
+  }
+  configure_logging(global.log_level);
+  try {
+    return action ? action() : kExitUsage;
+  } catch (...) {
+    const char* kind = "error";
+    const int code = exit_code_for_current_exception(&kind);
+    try {
+      throw;
+    } catch (const std::exception& e) {
+      spdlog::error("{}: {}", kind, e.what());
+    } catch (...) {
+      spdlog::error("{}: unknown exception", kind);
+    }
+    return code;
+  }
+}

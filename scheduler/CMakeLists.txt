@@ -1,0 +1,7 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# scheduler: sharding, oneTBB inside a rank, MPI across ranks, checkpoints and progress.
+add_library(topomorph_scheduler STATIC local_executor.cpp runtime_versions.cpp)
+add_library(topomorph::scheduler ALIAS topomorph_scheduler)
+target_link_libraries(topomorph_scheduler
+  PUBLIC topomorph::workers topomorph::storage
+  PRIVATE TBB::tbb MPI::MPI_CXX)

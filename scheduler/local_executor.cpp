@@ -1,0 +1,26 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// topomorph: the oneTBB executor inside one process.
+#include "scheduler/local_executor.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/info.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+namespace topomorph::scheduler {
+
+std::size_t available_cores() { return static_cast<std::size_t>(tbb::info::default_concurrency()); }
+
+LocalExecutor::LocalExecutor(std::size_t threads) : threads_(threads == 0 ? available_cores() : threads) {}
+
+void LocalExecutor::for_each_index(std::size_t count, const std::function<void(std::size_t)>& body) const {
+  tbb::task_arena arena(static_cast<int>(threads_));
+  arena.execute([&] {
+    // Grain 1: task costs differ by 100x, so let TBB steal single tasks.
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, count, 1), [&](const tbb::blocked_range<std::size_t>& r) {
+      for (std::size_t i = r.begin(); i != r.end(); ++i) body(i);
+    });
+  });
+}
+
+}  // namespace topomorph::scheduler

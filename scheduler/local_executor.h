@@ -1,0 +1,45 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// topomorph: the oneTBB executor inside one process (Taskflow: *what* runs is a task list, *how*
+// it runs is this executor).
+#pragma once
+
+#include <concepts>
+#include <cstddef>
+#include <functional>
+#include <vector>
+
+namespace topomorph::scheduler {
+
+/// Any callable that turns one task into one record.
+template <typename Runner, typename Task>
+concept TaskRunner = std::invocable<const Runner&, const Task&>;
+
+/// Runs tasks on a fixed number of oneTBB workers.
+/// Thread-safety: one executor may be used from one thread at a time; runners are called
+/// concurrently and must only read shared inputs.
+class LocalExecutor {
+ public:
+  /// threads == 0 means every core this process may run on (the affinity mask, as TBB sees it).
+  explicit LocalExecutor(std::size_t threads = 0);
+  [[nodiscard]] std::size_t threads() const { return threads_; }
+
+  /// Runs `body(i)` for i in [0, count) on the workers and waits for all of them.
+  void for_each_index(std::size_t count, const std::function<void(std::size_t)>& body) const;
+
+  /// Records of every task, in task order whatever the thread count (so results are identical).
+  template <typename Task, TaskRunner<Task> Runner>
+  [[nodiscard]] auto map(const std::vector<Task>& tasks, const Runner& runner) const {
+    using Record = std::invoke_result_t<const Runner&, const Task&>;
+    std::vector<Record> records(tasks.size());
+    for_each_index(tasks.size(), [&](std::size_t i) { records[i] = runner(tasks[i]); });
+    return records;
+  }
+
+ private:
+  std::size_t threads_;
+};
+
+/// Cores available to this process (respects the affinity mask, e.g. mpirun binding).
+[[nodiscard]] std::size_t available_cores();
+
+}  // namespace topomorph::scheduler

@@ -1,0 +1,15 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# storage: every byte on disk — shape formats and (later) the HDF5 result store.
+add_library(topomorph_storage STATIC
+  correspondence_txt.cpp
+  file_util.cpp
+  native_graph.cpp
+  obj_io.cpp
+  shape_io.cpp
+  text_parse.cpp
+  topoblender_xml.cpp
+  hdf5_library.cpp)
+add_library(topomorph::storage ALIAS topomorph_storage)
+target_link_libraries(topomorph_storage
+  PUBLIC topomorph::core
+  PRIVATE pugixml::pugixml nlohmann_json::nlohmann_json HDF5::HDF5)

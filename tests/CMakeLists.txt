@@ -1,0 +1,45 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# One GoogleTest binary per layer; labels: fast, slow, mpi, grpc.
+include(GoogleTest)
+
+# Tests read the authors' chair pair from ../shared/data (never copied into the repo); the
+# TOPOMORPH_SHARED_DATA environment variable overrides the folder at run time.
+get_filename_component(default_shared_data "${PROJECT_SOURCE_DIR}/../shared/data" ABSOLUTE)
+
+add_library(topomorph_test_support STATIC support/shared_data.cpp support/graph_builders.cpp support/temp_dir.cpp)
+target_link_libraries(topomorph_test_support PUBLIC topomorph::core GTest::gtest)
+target_compile_definitions(topomorph_test_support PUBLIC
+  TOPOMORPH_DEFAULT_SHARED_DATA="${default_shared_data}"
+  TOPOMORPH_BINARY="$<TARGET_FILE:topomorph>"
+  TOPOMORPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# topomorph_add_test_binary(name LABEL label SOURCES ... LIBS ...)
+function(topomorph_add_test_binary name)
+  cmake_parse_arguments(arg "" "LABEL" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${arg_SOURCES})
+  target_link_libraries(${name} PRIVATE topomorph_test_support ${arg_LIBS} GTest::gtest_main GTest::gmock topomorph::warnings)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${arg_LABEL})
+endfunction()
+
+set(core_test_sources)
+include(core/common/sources.cmake)
+include(core/geometry/sources.cmake)
+include(core/graph/sources.cmake)
+topomorph_add_test_binary(topomorph_core_tests LABEL fast SOURCES ${core_test_sources} LIBS topomorph::core)
+
+set(storage_test_sources)
+include(storage/sources.cmake)
+topomorph_add_test_binary(topomorph_storage_tests LABEL fast SOURCES ${storage_test_sources} LIBS topomorph::storage)
+
+set(scheduler_test_sources)
+include(scheduler/sources.cmake)
+topomorph_add_test_binary(topomorph_scheduler_tests LABEL fast SOURCES ${scheduler_test_sources} LIBS topomorph::scheduler topomorph::workers)
+
+set(engine_test_sources)
+include(engine/sources.cmake)
+topomorph_add_test_binary(topomorph_engine_tests LABEL fast SOURCES ${engine_test_sources} LIBS topomorph_engine)
+add_dependencies(topomorph_engine_tests topomorph)
+
+if(TOPOMORPH_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

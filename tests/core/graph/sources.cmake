@@ -1,0 +1,1 @@
+list(APPEND core_test_sources core/graph/structure_graph_test.cpp)

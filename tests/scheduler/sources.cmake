@@ -1,0 +1,1 @@
+list(APPEND scheduler_test_sources scheduler/local_executor_test.cpp)

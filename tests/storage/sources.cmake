@@ -1,0 +1,1 @@
+list(APPEND storage_test_sources storage/topoblender_xml_test.cpp)
