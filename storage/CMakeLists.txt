@@ -3,6 +3,7 @@
 add_library(topomorph_storage STATIC
   correspondence_txt.cpp
   file_util.cpp
+  labels_io.cpp
   native_graph.cpp
   obj_io.cpp
   shape_io.cpp
