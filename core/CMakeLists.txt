@@ -4,6 +4,12 @@ set(core_sources)
 include(common/sources.cmake)
 include(geometry/sources.cmake)
 include(graph/sources.cmake)
+# Domains that arrive with later issues; each folder owns its sources.cmake.
+include(synthetic/sources.cmake OPTIONAL)
+include(evaluation/sources.cmake OPTIONAL)
+include(baseline/sources.cmake OPTIONAL)
+include(geotopo/sources.cmake OPTIONAL)
+include(collection/sources.cmake OPTIONAL)
 
 add_library(topomorph_core STATIC ${core_sources})
 add_library(topomorph::core ALIAS topomorph_core)

@@ -40,6 +40,12 @@ include(engine/sources.cmake)
 topomorph_add_test_binary(topomorph_engine_tests LABEL fast SOURCES ${engine_test_sources} LIBS topomorph_engine)
 add_dependencies(topomorph_engine_tests topomorph)
 
+# Further test binaries, one per domain, each defined in its own folder's tests.cmake.
+include(core/synthetic/tests.cmake OPTIONAL)
+include(core/evaluation/tests.cmake OPTIONAL)
+include(core/geotopo/tests.cmake OPTIONAL)
+include(integration/tests.cmake OPTIONAL)
+
 if(TOPOMORPH_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
