@@ -20,7 +20,7 @@ PartLabels parse_labels(std::string_view text, std::string_view name, const Stru
   nlohmann::json doc;
   try {
     doc = nlohmann::json::parse(text.begin(), text.end());
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {  // parse_error, and out_of_range for overflowing numbers
     throw FormatError(where + ": not valid JSON (" + e.what() + ")");
   }
   if (!doc.is_object() || doc.value("format", "") != "topomorph-labels") throw FormatError(where + ": not a topomorph-labels document");

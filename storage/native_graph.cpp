@@ -73,7 +73,7 @@ StructureGraph parse_native_graph(std::string_view text, std::string_view name) 
   json doc;
   try {
     doc = json::parse(text.begin(), text.end());
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error, and out_of_range for overflowing numbers
     throw FormatError(std::string(name) + ": not valid JSON (" + e.what() + ")");
   }
   if (!doc.is_object()) throw r.error("$", "expected a JSON object");

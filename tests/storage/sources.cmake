@@ -1,1 +1,3 @@
-list(APPEND storage_test_sources storage/topoblender_xml_test.cpp)
+list(APPEND storage_test_sources
+  storage/malformed_input_test.cpp
+  storage/topoblender_xml_test.cpp)
