@@ -14,3 +14,5 @@ add_library(topomorph::storage ALIAS topomorph_storage)
 target_link_libraries(topomorph_storage
   PUBLIC topomorph::core
   PRIVATE pugixml::pugixml nlohmann_json::nlohmann_json HDF5::HDF5)
+target_sources(topomorph_storage PRIVATE hdf5_file.cpp result_store.cpp)  # the HDF5 result store (issue 5)
+target_link_libraries(topomorph_storage PRIVATE fmt::fmt)

@@ -1,0 +1,311 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// topomorph: the RAII layer over the HDF5 C API.
+#include "storage/hdf5_file.h"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstddef>
+#include <cstring>
+#include <limits>
+
+#include "core/common/errors.h"
+#include "storage/result_schema.h"
+
+namespace topomorph::storage::detail {
+namespace {
+
+// HDF5 prints its own error stack to stderr by default; topomorph reports errors itself.
+void silence_hdf5() {
+  static const bool done = [] {
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+    return true;
+  }();
+  (void)done;
+}
+
+H5Id plist(hid_t cls) { return H5Id(H5Pcreate(cls), H5Pclose); }
+
+// Object creation properties shared by every group and dataset: no access/modification times,
+// so two runs writing the same content produce the same bytes.
+void no_times(hid_t pl) { H5Pset_obj_track_times(pl, 0); }
+
+H5Id fixed_string_type(std::size_t length) {
+  H5Id t(H5Tcopy(H5T_C_S1), H5Tclose);
+  H5Tset_size(t.get(), std::max<std::size_t>(length, 1));
+  H5Tset_strpad(t.get(), H5T_STR_NULLPAD);
+  return t;
+}
+
+}  // namespace
+
+void H5File::fail(const std::string& what) const { throw StoreError(path_.string() + ": " + what); }
+
+H5File H5File::create(const std::filesystem::path& path) {
+  silence_hdf5();
+  H5Id fcpl = plist(H5P_FILE_CREATE);
+  no_times(fcpl.get());
+  H5Id fapl = plist(H5P_FILE_ACCESS);
+  // Earliest format: readable by every HDF5 ≥ 1.8 tool (h5dump, h5py) and stable in bytes.
+  H5Pset_libver_bounds(fapl.get(), H5F_LIBVER_EARLIEST, H5F_LIBVER_V18);
+  const hid_t id = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl.get(), fapl.get());
+  if (id < 0) throw CannotCreate(path.string() + ": cannot create HDF5 file (" + std::strerror(errno) + ")");
+  return H5File(H5Id(id, H5Fclose), path);
+}
+
+H5File H5File::open_read(const std::filesystem::path& path) {
+  silence_hdf5();
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw MissingInput(path.string() + ": does not exist");
+  if (H5Fis_hdf5(path.c_str()) <= 0) throw StoreError(path.string() + ": not an HDF5 file (truncated or foreign)");
+  const hid_t id = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (id < 0) throw StoreError(path.string() + ": cannot open HDF5 file");
+  return H5File(H5Id(id, H5Fclose), path);
+}
+
+void H5File::close() {
+  if (file_.get() < 0) return;
+  if (H5Fflush(file_.get(), H5F_SCOPE_GLOBAL) < 0) fail("flush failed (disk full?)");
+  const hid_t id = file_.release();  // close explicitly to see the result
+  if (H5Fclose(id) < 0) fail("close failed (disk full?)");
+}
+
+void H5File::create_group(const std::string& name) {
+  H5Id gcpl = plist(H5P_GROUP_CREATE);
+  no_times(gcpl.get());
+  H5Id g(H5Gcreate2(id(), name.c_str(), H5P_DEFAULT, gcpl.get(), H5P_DEFAULT), H5Gclose);
+  if (g.get() < 0) fail("cannot create group " + name);
+}
+
+namespace {
+H5Id open_object(hid_t file, const std::string& object) { return H5Id(H5Oopen(file, object.c_str(), H5P_DEFAULT), H5Oclose); }
+}  // namespace
+
+void H5File::attr_string(const std::string& object, const std::string& name, const std::string& value) {
+  H5Id obj = open_object(id(), object);
+  H5Id type = fixed_string_type(value.size());
+  H5Id space(H5Screate(H5S_SCALAR), H5Sclose);
+  H5Id attr(H5Acreate2(obj.get(), name.c_str(), type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
+  std::string buf = value;
+  if (buf.empty()) buf.push_back('\0');
+  if (attr.get() < 0 || H5Awrite(attr.get(), type.get(), buf.data()) < 0) fail("cannot write attribute " + object + "@" + name);
+}
+
+void H5File::attr_u64(const std::string& object, const std::string& name, std::uint64_t value) {
+  H5Id obj = open_object(id(), object);
+  H5Id space(H5Screate(H5S_SCALAR), H5Sclose);
+  H5Id attr(H5Acreate2(obj.get(), name.c_str(), H5T_STD_U64LE, space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
+  if (attr.get() < 0 || H5Awrite(attr.get(), H5T_NATIVE_UINT64, &value) < 0) fail("cannot write attribute " + object + "@" + name);
+}
+
+void H5File::attr_f64(const std::string& object, const std::string& name, double value) {
+  H5Id obj = open_object(id(), object);
+  H5Id space(H5Screate(H5S_SCALAR), H5Sclose);
+  H5Id attr(H5Acreate2(obj.get(), name.c_str(), H5T_IEEE_F64LE, space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
+  if (attr.get() < 0 || H5Awrite(attr.get(), H5T_NATIVE_DOUBLE, &value) < 0) fail("cannot write attribute " + object + "@" + name);
+}
+
+void H5File::write_array(const std::string& name, hid_t type, const void* data, std::size_t count, std::size_t element_size) {
+  const hsize_t dims[1] = {count};
+  H5Id space(H5Screate_simple(1, dims, nullptr), H5Sclose);
+  H5Id dcpl = plist(H5P_DATASET_CREATE);
+  no_times(dcpl.get());
+  if (count > 0) {
+    // Chunk rows sized so one chunk is at most ~kTableChunkRows elements; shuffle helps deflate
+    // on the packed integer and double columns.
+    const hsize_t chunk[1] = {std::min<hsize_t>(count, schema::kTableChunkRows)};
+    H5Pset_chunk(dcpl.get(), 1, chunk);
+    if (element_size > 1) H5Pset_shuffle(dcpl.get());
+    H5Pset_deflate(dcpl.get(), schema::kDeflateLevel);
+  }
+  H5Id ds(H5Dcreate2(id(), name.c_str(), type, space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT), H5Dclose);
+  if (ds.get() < 0) fail("cannot create dataset " + name);
+  if (count > 0 && H5Dwrite(ds.get(), type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0) fail("cannot write dataset " + name + " (disk full?)");
+}
+
+void H5File::write_strings(const std::string& name, const std::vector<std::string>& values) {
+  std::size_t length = 1;
+  for (const auto& v : values) length = std::max(length, v.size());
+  std::vector<char> buf(values.size() * length, '\0');
+  for (std::size_t i = 0; i < values.size(); ++i) std::memcpy(buf.data() + i * length, values[i].data(), values[i].size());
+  H5Id type = fixed_string_type(length);
+  write_array(name, type.get(), buf.data(), values.size(), 1);
+}
+
+void H5File::write_matrix(const std::string& name, const double* data, std::size_t rows, std::size_t cols) {
+  const hsize_t dims[2] = {rows, cols};
+  H5Id space(H5Screate_simple(2, dims, nullptr), H5Sclose);
+  H5Id dcpl = plist(H5P_DATASET_CREATE);
+  no_times(dcpl.get());
+  if (rows > 0 && cols > 0) {
+    const hsize_t chunk[2] = {std::min<hsize_t>(rows, schema::kMatrixChunk), std::min<hsize_t>(cols, schema::kMatrixChunk)};
+    H5Pset_chunk(dcpl.get(), 2, chunk);
+    H5Pset_shuffle(dcpl.get());
+    H5Pset_deflate(dcpl.get(), schema::kDeflateLevel);
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    H5Pset_fill_value(dcpl.get(), H5T_NATIVE_DOUBLE, &nan);
+  }
+  H5Id ds(H5Dcreate2(id(), name.c_str(), H5T_IEEE_F64LE, space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT), H5Dclose);
+  if (ds.get() < 0) fail("cannot create dataset " + name);
+  if (rows > 0 && cols > 0 && H5Dwrite(ds.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0)
+    fail("cannot write dataset " + name + " (disk full?)");
+}
+
+bool H5File::exists(const std::string& name) const {
+  // Walk the path so that a missing intermediate group is "absent", not an error.
+  std::string partial;
+  std::size_t pos = 1;
+  while (pos <= name.size()) {
+    const std::size_t next = name.find('/', pos);
+    partial = name.substr(0, next == std::string::npos ? name.size() : next);
+    if (H5Lexists(id(), partial.c_str(), H5P_DEFAULT) <= 0) return false;
+    if (next == std::string::npos) break;
+    pos = next + 1;
+  }
+  return true;
+}
+
+bool H5File::has_attr(const std::string& object, const std::string& name) const {
+  return H5Aexists_by_name(id(), object.c_str(), name.c_str(), H5P_DEFAULT) > 0;
+}
+
+std::string H5File::read_attr_string(const std::string& object, const std::string& name) const {
+  H5Id attr(H5Aopen_by_name(id(), object.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
+  if (attr.get() < 0) fail("missing attribute " + object + "@" + name);
+  H5Id ftype(H5Aget_type(attr.get()), H5Tclose);
+  if (H5Tget_class(ftype.get()) != H5T_STRING || H5Tis_variable_str(ftype.get()) > 0) fail("attribute " + object + "@" + name + " is not a fixed string");
+  const std::size_t size = H5Tget_size(ftype.get());
+  H5Id mtype = fixed_string_type(size);
+  std::string buf(size, '\0');
+  if (H5Aread(attr.get(), mtype.get(), buf.data()) < 0) fail("cannot read attribute " + object + "@" + name);
+  buf.resize(std::strlen(buf.c_str()));
+  return buf;
+}
+
+std::uint64_t H5File::read_attr_u64(const std::string& object, const std::string& name) const {
+  H5Id attr(H5Aopen_by_name(id(), object.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
+  std::uint64_t v = 0;
+  if (attr.get() < 0 || H5Aread(attr.get(), H5T_NATIVE_UINT64, &v) < 0) fail("missing attribute " + object + "@" + name);
+  return v;
+}
+
+double H5File::read_attr_f64(const std::string& object, const std::string& name) const {
+  H5Id attr(H5Aopen_by_name(id(), object.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
+  double v = 0;
+  if (attr.get() < 0 || H5Aread(attr.get(), H5T_NATIVE_DOUBLE, &v) < 0) fail("missing attribute " + object + "@" + name);
+  return v;
+}
+
+std::vector<hsize_t> H5File::dims(const std::string& name) const {
+  H5Id ds(H5Dopen2(id(), name.c_str(), H5P_DEFAULT), H5Dclose);
+  if (ds.get() < 0) fail("missing dataset " + name);
+  H5Id space(H5Dget_space(ds.get()), H5Sclose);
+  const int rank = H5Sget_simple_extent_ndims(space.get());
+  if (rank < 0) fail("bad dataspace of " + name);
+  std::vector<hsize_t> d(static_cast<std::size_t>(rank));
+  H5Sget_simple_extent_dims(space.get(), d.data(), nullptr);
+  return d;
+}
+
+void H5File::read_array(const std::string& name, hid_t type, void* data, std::size_t count, std::size_t /*element_size*/) const {
+  H5Id ds(H5Dopen2(id(), name.c_str(), H5P_DEFAULT), H5Dclose);
+  if (ds.get() < 0) fail("missing dataset " + name);
+  if (count == 0) return;
+  if (H5Dread(ds.get(), type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0) fail("cannot read dataset " + name + " (corrupt?)");
+}
+
+void H5File::read_rows(const std::string& name, hid_t type, void* data, std::size_t first, std::size_t count) const {
+  H5Id ds(H5Dopen2(id(), name.c_str(), H5P_DEFAULT), H5Dclose);
+  if (ds.get() < 0) fail("missing dataset " + name);
+  if (count == 0) return;
+  H5Id fspace(H5Dget_space(ds.get()), H5Sclose);
+  const hsize_t start[1] = {first}, n[1] = {count};
+  H5Sselect_hyperslab(fspace.get(), H5S_SELECT_SET, start, nullptr, n, nullptr);
+  H5Id mspace(H5Screate_simple(1, n, nullptr), H5Sclose);
+  if (H5Dread(ds.get(), type, mspace.get(), fspace.get(), H5P_DEFAULT, data) < 0) fail("cannot read rows of " + name);
+}
+
+std::vector<std::string> H5File::read_strings(const std::string& name) const {
+  H5Id ds(H5Dopen2(id(), name.c_str(), H5P_DEFAULT), H5Dclose);
+  if (ds.get() < 0) fail("missing dataset " + name);
+  H5Id ftype(H5Dget_type(ds.get()), H5Tclose);
+  const std::size_t length = H5Tget_size(ftype.get());
+  const auto d = dims(name);
+  const std::size_t n = d.empty() ? 0 : static_cast<std::size_t>(d[0]);
+  std::vector<char> buf(n * length + 1, '\0');
+  H5Id mtype = fixed_string_type(length);
+  if (n > 0 && H5Dread(ds.get(), mtype.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data()) < 0) fail("cannot read " + name);
+  std::vector<std::string> out(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const char* s = buf.data() + i * length;
+    out[i].assign(s, strnlen(s, length));
+  }
+  return out;
+}
+
+H5Id pair_row_type() {
+  using schema::PairRow;
+  H5Id t(H5Tcreate(H5T_COMPOUND, sizeof(PairRow)), H5Tclose);
+  H5Tinsert(t.get(), "source", offsetof(PairRow, source), H5T_NATIVE_UINT32);
+  H5Tinsert(t.get(), "target", offsetof(PairRow, target), H5T_NATIVE_UINT32);
+  H5Tinsert(t.get(), "status", offsetof(PairRow, status), H5T_NATIVE_UINT8);
+  H5Tinsert(t.get(), "reversed", offsetof(PairRow, reversed), H5T_NATIVE_UINT8);
+  H5Tinsert(t.get(), "energy", offsetof(PairRow, energy), H5T_NATIVE_DOUBLE);
+  H5Tinsert(t.get(), "energy_forward", offsetof(PairRow, energy_forward), H5T_NATIVE_DOUBLE);
+  H5Tinsert(t.get(), "energy_backward", offsetof(PairRow, energy_backward), H5T_NATIVE_DOUBLE);
+  H5Tinsert(t.get(), "deformation", offsetof(PairRow, deformation), H5T_NATIVE_DOUBLE);
+  H5Tinsert(t.get(), "connectivity", offsetof(PairRow, connectivity), H5T_NATIVE_DOUBLE);
+  H5Tinsert(t.get(), "split", offsetof(PairRow, split), H5T_NATIVE_DOUBLE);
+  H5Tinsert(t.get(), "part_pair_begin", offsetof(PairRow, part_pair_begin), H5T_NATIVE_UINT64);
+  H5Tinsert(t.get(), "part_pair_count", offsetof(PairRow, part_pair_count), H5T_NATIVE_UINT32);
+  H5Tinsert(t.get(), "unmatched_begin", offsetof(PairRow, unmatched_begin), H5T_NATIVE_UINT64);
+  H5Tinsert(t.get(), "unmatched_count", offsetof(PairRow, unmatched_count), H5T_NATIVE_UINT32);
+  return t;
+}
+
+H5Id part_pair_row_type() {
+  using schema::PartPairRow;
+  H5Id t(H5Tcreate(H5T_COMPOUND, sizeof(PartPairRow)), H5Tclose);
+  H5Tinsert(t.get(), "match", offsetof(PartPairRow, match), H5T_NATIVE_UINT32);
+  H5Tinsert(t.get(), "source_part", offsetof(PartPairRow, source_part), H5T_NATIVE_UINT32);
+  H5Tinsert(t.get(), "target_part", offsetof(PartPairRow, target_part), H5T_NATIVE_UINT32);
+  H5Tinsert(t.get(), "kind", offsetof(PartPairRow, kind), H5T_NATIVE_UINT8);
+  return t;
+}
+
+H5Id unmatched_row_type() {
+  using schema::UnmatchedRow;
+  H5Id t(H5Tcreate(H5T_COMPOUND, sizeof(UnmatchedRow)), H5Tclose);
+  H5Tinsert(t.get(), "side", offsetof(UnmatchedRow, side), H5T_NATIVE_UINT8);
+  H5Tinsert(t.get(), "part", offsetof(UnmatchedRow, part), H5T_NATIVE_UINT32);
+  return t;
+}
+
+H5Id error_row_type() {
+  using schema::ErrorRow;
+  H5Id t(H5Tcreate(H5T_COMPOUND, sizeof(ErrorRow)), H5Tclose);
+  H5Tinsert(t.get(), "pair_row", offsetof(ErrorRow, pair_row), H5T_NATIVE_UINT64);
+  H5Id s = fixed_string_type(schema::kErrorLength);
+  H5Tinsert(t.get(), "message", offsetof(ErrorRow, message), s.get());
+  return t;
+}
+
+void sync_file(const std::filesystem::path& path) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) throw IoError(path.string() + ": cannot reopen for fsync (" + std::strerror(errno) + ")");
+  const int rc = ::fsync(fd);
+  const int err = errno;
+  ::close(fd);
+  if (rc != 0) throw IoError(path.string() + ": fsync failed (" + std::strerror(err) + ")");
+}
+
+void sync_dir(const std::filesystem::path& dir) {
+  const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd < 0) return;  // best effort: some filesystems refuse directory fds
+  (void)::fsync(fd);
+  ::close(fd);
+}
+
+}  // namespace topomorph::storage::detail

@@ -1,0 +1,118 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// topomorph: a thin RAII layer over the HDF5 C API for the result store (internal to storage).
+// Every write is deterministic: object time tracking is off, strings are fixed-length and
+// null-padded, compound rows are packed, so equal content gives equal bytes.
+#pragma once
+
+#include <hdf5.h>
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace topomorph::storage::detail {
+
+/// Owns one hid_t and closes it with the matching H5*close.
+class H5Id {
+ public:
+  using Closer = herr_t (*)(hid_t);
+  H5Id() = default;
+  H5Id(hid_t id, Closer closer) : id_(id), closer_(closer) {}
+  ~H5Id() { reset(); }
+  H5Id(H5Id&& other) noexcept : id_(other.id_), closer_(other.closer_) { other.id_ = H5I_INVALID_HID; }
+  H5Id& operator=(H5Id&& other) noexcept {
+    if (this != &other) {
+      reset();
+      id_ = other.id_;
+      closer_ = other.closer_;
+      other.id_ = H5I_INVALID_HID;
+    }
+    return *this;
+  }
+  H5Id(const H5Id&) = delete;
+  H5Id& operator=(const H5Id&) = delete;
+  [[nodiscard]] hid_t get() const { return id_; }
+  /// Gives up ownership without closing.
+  hid_t release() {
+    const hid_t id = id_;
+    id_ = H5I_INVALID_HID;
+    return id;
+  }
+  void reset() {
+    if (id_ >= 0 && closer_ != nullptr) closer_(id_);
+    id_ = H5I_INVALID_HID;
+  }
+
+ private:
+  hid_t id_ = H5I_INVALID_HID;
+  Closer closer_ = nullptr;
+};
+
+/// An HDF5 file being written or read; errors are StoreError/IoError naming the file and object.
+class H5File {
+ public:
+  /// Creates (truncating) a file for writing. \throw CannotCreate
+  static H5File create(const std::filesystem::path& path);
+  /// Opens a file read-only. \throw MissingInput when absent, StoreError when not HDF5
+  static H5File open_read(const std::filesystem::path& path);
+
+  /// Closes the file (flushing everything); later calls are errors. \throw IoError
+  void close();
+  [[nodiscard]] hid_t id() const { return file_.get(); }
+  [[nodiscard]] const std::filesystem::path& path() const { return path_; }
+
+  // -- writing ---------------------------------------------------------------------------------
+  void create_group(const std::string& name);
+  void attr_string(const std::string& object, const std::string& name, const std::string& value);
+  void attr_u64(const std::string& object, const std::string& name, std::uint64_t value);
+  void attr_f64(const std::string& object, const std::string& name, double value);
+  /// 1-D dataset of `count` elements of memory/file type `type` (chunked, compressed when count > 0).
+  void write_array(const std::string& name, hid_t type, const void* data, std::size_t count, std::size_t element_size);
+  /// Fixed-length, null-padded strings (length of the longest, at least 1).
+  void write_strings(const std::string& name, const std::vector<std::string>& values);
+  /// rows × cols doubles, chunked and compressed.
+  void write_matrix(const std::string& name, const double* data, std::size_t rows, std::size_t cols);
+
+  // -- reading ---------------------------------------------------------------------------------
+  [[nodiscard]] bool exists(const std::string& name) const;
+  [[nodiscard]] bool has_attr(const std::string& object, const std::string& name) const;
+  [[nodiscard]] std::string read_attr_string(const std::string& object, const std::string& name) const;
+  [[nodiscard]] std::uint64_t read_attr_u64(const std::string& object, const std::string& name) const;
+  [[nodiscard]] double read_attr_f64(const std::string& object, const std::string& name) const;
+  /// Number of elements of a 1-D dataset (or rows × cols of a 2-D one).
+  [[nodiscard]] std::vector<hsize_t> dims(const std::string& name) const;
+  /// Reads a whole dataset into `data` (count elements of `element_size`, converted to `type`).
+  void read_array(const std::string& name, hid_t type, void* data, std::size_t count, std::size_t element_size) const;
+  /// Reads rows [first, first + count) of a 1-D dataset.
+  void read_rows(const std::string& name, hid_t type, void* data, std::size_t first, std::size_t count) const;
+  [[nodiscard]] std::vector<std::string> read_strings(const std::string& name) const;
+
+  template <typename T>
+  [[nodiscard]] std::vector<T> read_vector(const std::string& name, hid_t type) const {
+    const auto d = dims(name);
+    std::size_t n = 1;
+    for (hsize_t x : d) n *= static_cast<std::size_t>(x);
+    std::vector<T> out(n);
+    read_array(name, type, out.data(), n, sizeof(T));
+    return out;
+  }
+
+ private:
+  H5File(H5Id file, std::filesystem::path path) : file_(std::move(file)), path_(std::move(path)) {}
+  [[noreturn]] void fail(const std::string& what) const;
+  H5Id file_;
+  std::filesystem::path path_;
+};
+
+/// Compound types of the schema rows (memory layout == file layout, packed).
+[[nodiscard]] H5Id pair_row_type();
+[[nodiscard]] H5Id part_pair_row_type();
+[[nodiscard]] H5Id unmatched_row_type();
+[[nodiscard]] H5Id error_row_type();
+
+/// fsync of a closed file and of its folder, so a following rename is durable. \throw IoError
+void sync_file(const std::filesystem::path& path);
+void sync_dir(const std::filesystem::path& dir);
+
+}  // namespace topomorph::storage::detail
