@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "core/baseline/correspond_baseline.h"
 #include "core/common/ids.h"
 #include "core/graph/correspondence.h"
 #include "core/graph/structure_graph.h"
@@ -25,6 +26,7 @@ enum class MatchMethod { GeoTopo, Baseline };
 struct CorrespondenceParameters {
   MatchMethod method = MatchMethod::GeoTopo;
   std::uint64_t seed = 0;  ///< run seed; a task's randomness derives from task_seed(seed, task id)
+  BaselineOptions baseline{};  ///< used when method == Baseline (thesis §4.4.2 defaults)
 };
 
 /// Match `source` onto `target` (both indices into the caller's shape list).

@@ -1,0 +1,76 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// topomorph: the correspondence task.
+#include "workers/correspondence_task.h"
+
+#include <chrono>
+#include <exception>
+
+#include "core/common/errors.h"
+
+namespace topomorph::workers {
+namespace {
+
+std::string pair_text(const CorrespondenceTask& task, const StructureGraph& source, const StructureGraph& target) {
+  return "correspondence task " + std::to_string(task.id.value) + " ('" + source.name + "' → '" + target.name + "')";
+}
+
+/// The baseline is symmetric up to ties (Hausdorff costs, a rigid front/back turn), so it runs
+/// once and reports the same energy for both directions.
+void run_baseline(CorrespondenceRecord& record, const StructureGraph& source, const StructureGraph& target,
+                  const BaselineOptions& options) {
+  BaselineResult result = correspond_baseline(source, target, options);
+  record.energy = record.energy_forward = record.energy_backward = result.energy;
+  record.reversed = false;
+  record.correspondence = std::move(result.correspondence);
+  record.unmatched_source = unmatched_source(record.correspondence, source);
+  record.unmatched_target = unmatched_target(record.correspondence, target);
+  record.ok = true;
+}
+
+}  // namespace
+
+const char* to_string(MatchMethod method) {
+  switch (method) {
+    case MatchMethod::GeoTopo: return "geotopo";
+    case MatchMethod::Baseline: return "baseline";
+  }
+  return "unknown";
+}
+
+MatchMethod parse_match_method(const std::string& text) {
+  if (text == "geotopo") return MatchMethod::GeoTopo;
+  if (text == "baseline") return MatchMethod::Baseline;
+  throw InvalidInput("unknown correspondence method '" + text + "' (expected geotopo or baseline)");
+}
+
+CorrespondenceRecord run_correspondence_task(const CorrespondenceTask& task, const StructureGraph& source,
+                                             const StructureGraph& target, const CorrespondenceParameters& parameters) noexcept {
+  const auto start = std::chrono::steady_clock::now();
+  const auto fresh = [&] {
+    CorrespondenceRecord r;
+    r.id = task.id;
+    r.source = task.source;
+    r.target = task.target;
+    r.method = parameters.method;
+    return r;
+  };
+  CorrespondenceRecord record = fresh();
+  try {
+    switch (parameters.method) {
+      case MatchMethod::Baseline: run_baseline(record, source, target, parameters.baseline); break;
+      case MatchMethod::GeoTopo:
+        record.error = pair_text(task, source, target) + ": method geotopo: GeoTopo is not built yet (core/geotopo has not landed)";
+        break;
+    }
+  } catch (const std::exception& e) {
+    record = fresh();  // nothing half-filled survives a failure
+    record.error = pair_text(task, source, target) + ": " + e.what();
+  } catch (...) {
+    record = fresh();  // nothing half-filled survives a failure
+    record.error = pair_text(task, source, target) + ": unknown error";
+  }
+  record.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return record;
+}
+
+}  // namespace topomorph::workers
