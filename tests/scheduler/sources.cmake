@@ -1,1 +1,2 @@
 list(APPEND scheduler_test_sources scheduler/local_executor_test.cpp)
+list(APPEND scheduler_test_sources scheduler/all_pairs_test.cpp)
