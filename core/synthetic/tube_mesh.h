@@ -1,0 +1,24 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// topomorph: a closed tube swept around a curve — the surface mesh of a curve part.
+#pragma once
+
+#include <cstddef>
+
+#include "core/geometry/bspline_curve.h"
+#include "core/geometry/triangle_mesh.h"
+
+namespace topomorph {
+
+struct TubeMeshOptions {
+  double radius = 0.01;      ///< tube radius, metres (> 0)
+  std::size_t sides = 12;    ///< vertices around each ring (≥ 3)
+  std::size_t rings = 0;     ///< rings along the curve (≥ 2); 0 picks 8–48 from the curve's length / radius
+};
+
+/// A closed, consistently oriented tube around `curve`: `rings` circles of `sides` vertices on
+/// rotation-minimising (parallel-transport) frames at uniform parameters, each end closed by a fan
+/// around a centre vertex. Vertices: rings·sides + 2, metres; faces outward (signed_volume() > 0).
+/// \pre options.radius > 0, sides ≥ 3, rings == 0 or ≥ 2 (throws InvalidInput).
+[[nodiscard]] TriangleMesh tube_mesh(const BSplineCurve& curve, const TubeMeshOptions& options = {});
+
+}  // namespace topomorph
