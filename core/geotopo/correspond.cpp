@@ -1,0 +1,184 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// topomorph: the GeoTopo correspondence.
+#include "core/geotopo/correspond.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <numbers>
+#include <limits>
+#include <optional>
+#include <tuple>
+
+#include "core/common/errors.h"
+
+namespace topomorph {
+namespace {
+
+Affine3 turn_about_z(double angle) {
+  Affine3 a = Affine3::Identity();
+  a.rotate(Eigen::AngleAxisd(angle, Vec3::UnitZ()));
+  return a;
+}
+
+ShapeSamplesOptions with_placement(const GeoTopoOptions& options, double angle) {
+  ShapeSamplesOptions o = shape_samples_options(options);
+  o.placement = turn_about_z(angle);
+  return o;
+}
+
+// Coarse mode (thesis §3.6.1, Fig. 3.12): the groups holding the n largest-volume parts.
+std::vector<SearchGroupId> coarse_groups(const ShapeSamples& s, std::size_t n) {
+  std::vector<PartId> parts = s.graph().parts.ids();
+  std::stable_sort(parts.begin(), parts.end(), [&](PartId a, PartId b) { return s.part_volume(a) > s.part_volume(b); });
+  if (parts.size() > n) parts.resize(n);
+  std::vector<SearchGroupId> out;
+  for (PartId p : parts) out.push_back(s.group_of(p));
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
+
+// Matches of the searched direction, expressed input source → input target, merged so that a
+// split reads 1 → m and a merge k → 1.
+Correspondence build_correspondence(const ShapeSamples& searched_source, const DeformedShape& state, bool reversed) {
+  std::vector<PartMatch> raw;
+  for (PartId p : searched_source.graph().parts.ids()) {
+    std::vector<PartId> targets;
+    for (std::uint32_t i = static_cast<std::uint32_t>(p.index()); i != PartInstance::kNone; i = state.instance(i).next)
+      if (state.instance(i).target.is_valid()) targets.push_back(state.instance(i).target);
+    if (targets.empty()) continue;
+    std::sort(targets.begin(), targets.end());
+    targets.erase(std::unique(targets.begin(), targets.end()), targets.end());
+    PartMatch m{{p}, targets};
+    if (reversed) std::swap(m.source, m.target);
+    raw.push_back(std::move(m));
+  }
+  auto merge_by = [](std::vector<PartMatch>& in, bool by_source) {
+    std::map<std::vector<PartId>, std::vector<PartId>> grouped;
+    for (const PartMatch& m : in) {
+      auto& other = grouped[by_source ? m.source : m.target];
+      const auto& add = by_source ? m.target : m.source;
+      other.insert(other.end(), add.begin(), add.end());
+    }
+    in.clear();
+    for (auto& [key, other] : grouped) {
+      std::sort(other.begin(), other.end());
+      other.erase(std::unique(other.begin(), other.end()), other.end());
+      in.push_back(by_source ? PartMatch{key, other} : PartMatch{other, key});
+    }
+  };
+  merge_by(raw, true);
+  merge_by(raw, false);
+  std::sort(raw.begin(), raw.end(), [](const PartMatch& a, const PartMatch& b) { return std::tie(a.source, a.target) < std::tie(b.source, b.target); });
+  return Correspondence{raw};
+}
+
+StructureGraph build_deformed(const ShapeSamples& source, const ShapeSamples& target, const DeformedShape& state) {
+  StructureGraph g = source.graph();
+  for (PartId p : g.parts.ids()) {
+    Part& part = g.parts[p];
+    const auto c = state.controls(static_cast<std::uint32_t>(p.index()), part.control_count());
+    std::copy(c.begin(), c.end(), part.controls().begin());
+    part.mesh.reset();
+    part.surface_samples.clear();
+    part.mesh_path.clear();
+  }
+  for (PartId p : source.graph().parts.ids()) {
+    std::size_t k = 1;
+    for (std::uint32_t i = state.instance(static_cast<std::uint32_t>(p.index())).next; i != PartInstance::kNone; i = state.instance(i).next) {
+      Part clone = g.parts[p];
+      const auto c = state.controls(i, clone.control_count());
+      std::copy(c.begin(), c.end(), clone.controls().begin());
+      clone.name = source.graph().parts[p].name + "[" + std::to_string(k++) + "]";
+      g.parts.push_back(std::move(clone));
+    }
+  }
+  g.transform(target.to_prepared().inverse());
+  return g;
+}
+
+struct Trial {
+  const ShapeSamples* source;
+  const ShapeSamples* target;
+  bool reversed;
+  bool turned;
+  bool quarter;
+};
+
+}  // namespace
+
+PreparedShape::PreparedShape(const StructureGraph& graph, const GeoTopoOptions& options)
+    : input_(graph), upright_(graph, with_placement(options, 0.0)), turned_(graph, with_placement(options, std::numbers::pi)) {}
+
+GeoTopoResult correspond(const StructureGraph& source, const StructureGraph& target, const GeoTopoOptions& options) {
+  const PreparedShape s(source, options), t(target, options);
+  return correspond(s, t, options);
+}
+
+GeoTopoResult correspond(const PreparedShape& source, const PreparedShape& target, const GeoTopoOptions& options) {
+  TOPOMORPH_CHECK(options.samples_per_direction == source.upright().samples_per_direction() &&
+                      options.samples_per_direction == target.upright().samples_per_direction(),
+                  "GeoTopo: shapes were prepared with other sampling options");
+  // Mirror-plane alignment (thesis §3.5 "Initial alignment"): when the two global mirror planes are
+  // clear and perpendicular, the searched target is turned a quarter first.
+  const int ax = source.upright().mirror_axis(), bx = target.upright().mirror_axis();
+  const bool quarter = options.align_reflection_planes && ax >= 0 && bx >= 0 && ax != bx;
+  std::optional<ShapeSamples> q_target, q_target_turned, q_source, q_source_turned;
+  if (quarter) {
+    q_target.emplace(target.input(), with_placement(options, 0.5 * std::numbers::pi));
+    q_target_turned.emplace(target.input(), with_placement(options, 1.5 * std::numbers::pi));
+    if (options.both_directions) {
+      q_source.emplace(source.input(), with_placement(options, 0.5 * std::numbers::pi));
+      q_source_turned.emplace(source.input(), with_placement(options, 1.5 * std::numbers::pi));
+    }
+  }
+  std::vector<Trial> trials;
+  trials.push_back({&source.upright(), quarter ? &*q_target : &target.upright(), false, false, quarter});
+  if (options.try_turn) trials.push_back({&source.upright(), quarter ? &*q_target_turned : &target.turned(), false, true, quarter});
+  if (options.both_directions) {
+    trials.push_back({&target.upright(), quarter ? &*q_source : &source.upright(), true, false, quarter});
+    if (options.try_turn) trials.push_back({&target.upright(), quarter ? &*q_source_turned : &source.turned(), true, true, quarter});
+  }
+
+  GeoTopoResult result;
+  std::optional<DirectedSearchResult> best;
+  std::size_t best_index = 0;
+  double forward = std::numeric_limits<double>::infinity(), backward = forward;
+  for (std::size_t i = 0; i < trials.size(); ++i) {
+    const Trial& tr = trials[i];
+    std::vector<SearchGroupId> only;
+    if (options.coarse_part_count > 0) only = coarse_groups(*tr.source, options.coarse_part_count);
+    DirectedSearchResult r = search_beam(*tr.source, *tr.target, options, only);
+    r.run.reversed = tr.reversed;
+    r.run.turned = tr.turned;
+    r.run.quarter_turn = tr.quarter;
+    TOPOMORPH_CHECK(std::isfinite(r.run.energy), "GeoTopo: non-finite energy for shapes '" + source.input().name + "' and '" +
+                                                     target.input().name + "'");
+    (tr.reversed ? backward : forward) = std::min(tr.reversed ? backward : forward, r.run.energy);
+    result.trace.runs.push_back(r.run);
+    result.trace.energy_evaluations += r.run.energy_evaluations;
+    result.trace.fallback_levels += r.run.fallback_levels;
+    // Clearly lower wins: near-ties (rounding noise of symmetric shapes) keep the earlier run
+    // (forward before backward, upright before turned), so identity stays the identity.
+    if (!best || r.run.energy < best->run.energy - 1e-12) {
+      best = std::move(r);
+      best_index = i;
+    }
+  }
+  const Trial& win = trials[best_index];
+  result.trace.winner = best_index;
+  result.energy = best->run.energy;
+  result.energy_forward = forward;
+  result.energy_backward = options.both_directions ? backward : forward;
+  result.reversed = win.reversed;
+  result.turned = win.turned;
+  result.terms = best->run.terms;
+  result.correspondence = build_correspondence(*win.source, best->state, win.reversed);
+  result.unmatched_source = unmatched_source(result.correspondence, source.input());
+  result.unmatched_target = unmatched_target(result.correspondence, target.input());
+  if (options.keep_deformed) result.deformed = build_deformed(*win.source, *win.target, best->state);
+  return result;
+}
+
+}  // namespace topomorph

@@ -1,0 +1,73 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// topomorph: the GeoTopo correspondence (thesis chapter 3): both directions × alignment trials of the
+// beam search, the lower energy kept.
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "core/geotopo/beam_search.h"
+#include "core/geotopo/energy.h"
+#include "core/geotopo/geotopo_options.h"
+#include "core/geotopo/shape_samples.h"
+#include "core/graph/correspondence.h"
+#include "core/graph/structure_graph.h"
+
+namespace topomorph {
+
+/// A shape prepared once for every pair it takes part in: upright and turned 180° about +z
+/// (the turned copy is only read as a search target). Immutable; share it across threads.
+class PreparedShape {
+ public:
+  /// \throw InvalidInput naming the shape (see ShapeSamples).
+  PreparedShape(const StructureGraph& graph, const GeoTopoOptions& options = {});
+  [[nodiscard]] const ShapeSamples& upright() const { return upright_; }
+  [[nodiscard]] const ShapeSamples& turned() const { return turned_; }
+  [[nodiscard]] const StructureGraph& input() const { return input_; }
+
+ private:
+  StructureGraph input_;
+  ShapeSamples upright_;
+  ShapeSamples turned_;
+};
+
+/// Search statistics of one correspond() call.
+struct SearchTrace {
+  std::vector<SearchRun> runs;        ///< every directed search, in the order they ran
+  std::size_t winner = 0;             ///< index into runs of the kept result
+  std::size_t energy_evaluations = 0; ///< Σ over runs
+  std::size_t fallback_levels = 0;    ///< Σ over runs (levels where every candidate failed a gate)
+};
+
+/// The correspondence and its energy. Pairs are (source part, target part) whatever direction won.
+struct GeoTopoResult {
+  Correspondence correspondence;  ///< every source part matched (coarse mode: the selected ones)
+  std::vector<PartId> unmatched_source;
+  std::vector<PartId> unmatched_target;
+  double energy = 0.0;           ///< min(energy_forward, energy_backward): the correspondence distance
+  double energy_forward = 0.0;   ///< best source → target search
+  double energy_backward = 0.0;  ///< best target → source search (= forward when not searched)
+  bool reversed = false;         ///< the backward search won
+  bool turned = false;           ///< the winning search turned its target 180° about +z
+  CorrespondenceEnergy terms;    ///< terms of the winning search
+  /// The winning search's deformed source (the input target when reversed), in the input frame of
+  /// the shape it was fitted to; split copies are extra parts named "<part>[k]"; meshes dropped.
+  StructureGraph deformed;
+  SearchTrace trace;
+};
+
+/// GeoTopo correspondence of two shapes (thesis §3.3-3.5, ALGORITHM-NOTES "Correspondence"): both
+/// shapes scaled to unit height; beam searches source → target and (both_directions) target →
+/// source, each with the target upright and (try_turn) turned 180° about +z, and a 90° turn when the
+/// global mirror planes differ (align_reflection_planes); the lowest energy wins.
+/// Typical cost: a few milliseconds per pair of ~10-part shapes on one core.
+/// Thread-safe: many threads may call it at once on the same shapes.
+/// \pre both graphs pass validate() and have ≥ 1 part.
+/// \throw InvalidInput naming the shape and the problem (empty graph, NaN, dangling ids, …)
+[[nodiscard]] GeoTopoResult correspond(const StructureGraph& source, const StructureGraph& target, const GeoTopoOptions& options = {});
+
+/// The same on shapes prepared once (all-pairs use); `options` must match those of the preparation
+/// for the sampling fields.
+[[nodiscard]] GeoTopoResult correspond(const PreparedShape& source, const PreparedShape& target, const GeoTopoOptions& options = {});
+
+}  // namespace topomorph

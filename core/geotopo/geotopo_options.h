@@ -1,0 +1,71 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// topomorph: every parameter of the GeoTopo correspondence (thesis §3.4-3.5), with the defaults of
+// ../shared/design/ALGORITHM-NOTES.md ("Correspondence (GeoTopo)").
+#pragma once
+
+#include <cstddef>
+
+namespace topomorph {
+
+/// How the three energy terms combine (ALGORITHM-NOTES "Default energy").
+enum class EnergyForm {
+  /// The authors' code: one global norm per term over the whole graph, weights normalised by their
+  /// sum, E = (w_d Ed + w_c Ec + w_s Es) / (w_d + w_c + w_s) ∈ [0, 1]. Default.
+  Code,
+  /// Thesis Eq. 3.1: E = Σ_edges Ed + w_c Σ_edges Ec + w_s Es (Ed carries weight 1; unbounded above).
+  Thesis,
+};
+
+/// How a group's solidity s (input of the split term Es) is measured.
+enum class SolidityForm {
+  /// The code (ALGORITHM-NOTES "Solidity"): 1 for single parts, 1/n for rotational groups, else the
+  /// PCA-line fill ratio of the members clamped to 0.9. Default.
+  PcaFill,
+  /// Thesis §3.4 ("shape solidity"): Σ member hull volumes / hull volume of the group (CGAL hulls).
+  ConvexHull,
+};
+
+/// Term weights. Code form: w_d = 1.1, w_c = 0.6, w_s = 0.4 normalised by 2.1 (E = 0.524 Ed +
+/// 0.286 Ec + 0.190 Es). Thesis form uses only w_c and w_s (thesis §3.4.3: w_c = 0.6, w_s = 0.4).
+struct EnergyWeights {
+  double deformation = 1.1;
+  double connectivity = 0.6;
+  double split = 0.4;
+};
+
+/// The beam search (thesis §3.5, Fig. 3.7; gates of the code, ORIGINAL-CODE-FACTS §2.5).
+struct BeamSearchOptions {
+  std::size_t local_width = 4;    ///< k: children kept per expanded node
+  std::size_t global_width = 20;  ///< K: partial solutions kept per level (raised to the target group count)
+  bool use_gates = true;
+  double centre_gate = 0.5;     ///< max distance of normalised group-box centres of a candidate pair
+  double increment_gate = 0.3;  ///< max energy increment E_child − E_parent of a kept candidate
+};
+
+/// All options of correspond(); aggregates with defaults, set with designated initializers.
+struct GeoTopoOptions {
+  BeamSearchOptions search{};
+  EnergyWeights weights{};
+  EnergyForm energy_form = EnergyForm::Code;
+  SolidityForm solidity = SolidityForm::PcaFill;
+  /// Sample parameters per direction (u = 0, 1/(e-1), …, 1): e per curve, e² per sheet (thesis §3.4.3).
+  std::size_t samples_per_direction = 6;
+  /// Search over symmetry-group nodes (thesis §3.3); off = every part is its own node ("no symmetry").
+  bool use_symmetry = true;
+  bool both_directions = true;         ///< also search target → source, keep the lower energy
+  bool try_turn = true;                ///< also search with the target turned 180° about +z
+  bool align_reflection_planes = true; ///< quarter-turn the target when the global mirror planes differ
+  /// One source curve → several target curves may also split into equal-length pieces (thesis §3.5).
+  bool allow_equal_length_cuts = true;
+  std::size_t max_cut_pieces = 6;  ///< equal-length cuts into at most this many pieces
+  /// Coarse mode (thesis §3.6.1): when > 0, only the groups holding the N largest-volume source parts
+  /// are searched and matched; the other source parts stay unmatched (the one exception to "every
+  /// source part ends matched").
+  std::size_t coarse_part_count = 0;
+  /// Evaluate candidates with the incremental energy (default) or the full-recompute oracle.
+  bool incremental_energy = true;
+  /// Keep the deformed source graph of the winning search in the result.
+  bool keep_deformed = true;
+};
+
+}  // namespace topomorph

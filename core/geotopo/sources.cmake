@@ -1,0 +1,12 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# GeoTopo correspondence (issue 4); paths relative to core/.
+list(APPEND core_sources
+  geotopo/beam_search.cpp
+  geotopo/correspond.cpp
+  geotopo/deform_to_fit.cpp
+  geotopo/deformed_shape.cpp
+  geotopo/energy.cpp
+  geotopo/fit_geometry.cpp
+  geotopo/propagate_proximity.cpp
+  geotopo/propagate_symmetry.cpp
+  geotopo/shape_samples.cpp)

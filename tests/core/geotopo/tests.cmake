@@ -1,0 +1,8 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# GeoTopo correspondence tests (issue 4); paths relative to tests/.
+topomorph_add_test_binary(topomorph_geotopo_tests LABEL fast
+  SOURCES
+    core/geotopo/energy_test.cpp
+    core/geotopo/deform_to_fit_test.cpp
+    core/geotopo/correspond_test.cpp
+  LIBS topomorph::core topomorph::storage)
