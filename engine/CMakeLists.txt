@@ -4,6 +4,7 @@ add_library(topomorph_engine STATIC
   cli/command.cpp
   cli/convert_command.cpp
   cli/exit_codes.cpp
+  cli/generate_command.cpp
   cli/info_command.cpp
   cli/validate_command.cpp
   cli/version.cpp)
