@@ -1,0 +1,87 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// GeoTopo quality and speed on the procedural benchmark (issue 4 "Quality"): every ordered pair within
+// each category, fine / coarse precision and recall of the baseline, GeoTopo without symmetry and
+// GeoTopo, in the layout of thesis Table 3.3, then per-pair time percentiles of GeoTopo.
+// Usage: topomorph_geotopo_quality [shapes per category = 15] [seed = 2026] [--exact]
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "core/baseline/correspond_baseline.h"
+#include "core/evaluation/evaluation_table.h"
+#include "core/evaluation/precision_recall.h"
+#include "core/geotopo/correspond.h"
+#include "core/synthetic/collection.h"
+
+int main(int argc, char** argv) {
+  using namespace topomorph;
+  CollectionSpec spec;
+  std::vector<std::string> positional;
+  for (int i = 1; i < argc; ++i) {
+    if (std::strcmp(argv[i], "--exact") == 0) {
+      spec.shape.exact = true;
+    } else {
+      positional.emplace_back(argv[i]);
+    }
+  }
+  if (!positional.empty()) spec.count = static_cast<std::size_t>(std::atoi(positional[0].c_str()));
+  if (positional.size() > 1) spec.seed = static_cast<std::uint64_t>(std::atoll(positional[1].c_str()));
+  const std::vector<CollectionShape> shapes = generate_collection(spec);
+
+  const GeoTopoOptions with_sym{};
+  const GeoTopoOptions no_sym{.use_symmetry = false};
+  std::vector<PreparedShape> prepared, prepared_nosym;
+  std::vector<BaselineShape> baseline;
+  for (const CollectionShape& s : shapes) {
+    prepared.emplace_back(s.shape.graph, with_sym);
+    prepared_nosym.emplace_back(s.shape.graph, no_sym);
+    baseline.push_back(prepare_baseline_shape(s.shape.graph));
+  }
+  std::vector<ScoredPair> base_scores, geo_scores, nosym_scores;
+  std::vector<double> millis;
+  std::size_t evaluations = 0, fallbacks = 0, reversed = 0;
+  double total_seconds = 0.0;
+  for (std::size_t i = 0; i < shapes.size(); ++i)
+    for (std::size_t j = 0; j < shapes.size(); ++j) {
+      if (i == j || shapes[i].category != shapes[j].category) continue;
+      const std::string cat = to_string(shapes[i].category);
+      const auto& li = shapes[i].shape.labels;
+      const auto& lj = shapes[j].shape.labels;
+      const BaselineResult b = correspond_baseline(baseline[i], baseline[j]);
+      base_scores.push_back({cat, evaluate_pair(b.correspondence.pairs(), li, lj), false});
+      const auto t0 = std::chrono::steady_clock::now();
+      const GeoTopoResult g = correspond(prepared[i], prepared[j], with_sym);
+      const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      millis.push_back(1e3 * s);
+      total_seconds += s;
+      evaluations += g.trace.energy_evaluations;
+      fallbacks += g.trace.fallback_levels;
+      reversed += g.reversed ? 1 : 0;
+      geo_scores.push_back({cat, evaluate_pair(g.correspondence.pairs(), li, lj), false});
+      const GeoTopoResult n = correspond(prepared_nosym[i], prepared_nosym[j], no_sym);
+      nosym_scores.push_back({cat, evaluate_pair(n.correspondence.pairs(), li, lj), false});
+    }
+  const EvaluationTable tb = tabulate(base_scores), tg = tabulate(geo_scores), tn = tabulate(nosym_scores);
+  std::printf("fine level (coarse in brackets), %zu shapes per category, seed %llu%s\n", spec.count,
+              static_cast<unsigned long long>(spec.seed), spec.shape.exact ? ", exact" : "");
+  std::printf("%-11s %5s | %-21s | %-21s | %-21s\n", "category", "pairs", "baseline P R", "GeoTopo no-sym P R", "GeoTopo P R");
+  auto row = [](const CategoryScore& b, const CategoryScore& n, const CategoryScore& g) {
+    std::printf("%-11s %5zu | %.2f %.2f (%.2f %.2f) | %.2f %.2f (%.2f %.2f) | %.2f %.2f (%.2f %.2f)%s\n", g.category.c_str(), g.pairs,
+                b.fine.precision, b.fine.recall, b.coarse.precision, b.coarse.recall, n.fine.precision, n.fine.recall,
+                n.coarse.precision, n.coarse.recall, g.fine.precision, g.fine.recall, g.coarse.precision, g.coarse.recall,
+                (g.fine.precision > b.fine.precision && g.fine.recall > b.fine.recall) ? "" : "  <-- not above baseline");
+  };
+  for (std::size_t k = 0; k < tg.categories.size(); ++k) row(tb.categories[k], tn.categories[k], tg.categories[k]);
+  row(tb.mean, tn.mean, tg.mean);
+  std::sort(millis.begin(), millis.end());
+  auto pct = [&](double q) { return millis.empty() ? 0.0 : millis[std::min(millis.size() - 1, static_cast<std::size_t>(q * static_cast<double>(millis.size())))]; };
+  std::printf("GeoTopo per pair (4 searches, 1 thread): p50 %.2f ms, p90 %.2f ms, p99 %.2f ms, max %.2f ms; %.0f energy evaluations/s; "
+              "%zu fallback levels; %zu of %zu pairs won by the reverse direction\n",
+              pct(0.5), pct(0.9), pct(0.99), millis.empty() ? 0.0 : millis.back(),
+              total_seconds > 0 ? static_cast<double>(evaluations) / total_seconds : 0.0, fallbacks, reversed, millis.size());
+  return 0;
+}
