@@ -3,6 +3,7 @@
 add_library(topomorph_engine STATIC
   cli/command.cpp
   cli/convert_command.cpp
+  cli/correspond_command.cpp cli/correspondence_runs.cpp cli/evaluate_command.cpp
   cli/exit_codes.cpp
   cli/generate_command.cpp
   cli/info_command.cpp

@@ -2,6 +2,7 @@
 # storage: every byte on disk — shape formats and (later) the HDF5 result store.
 add_library(topomorph_storage STATIC
   correspondence_txt.cpp
+  correspondence_json.cpp labelled_collection.cpp
   file_util.cpp
   labels_io.cpp
   native_graph.cpp
