@@ -91,16 +91,17 @@ void print_tables(const std::vector<MethodTable>& tables, const std::string& col
   std::cout << fmt::format("fine: labels as deep as both shapes share; coarse: first label component only\n\n");
   std::string head1 = fmt::format("{:<12} {:>6}", "", ""), head2 = fmt::format("{:<12} {:>6}", "category", "pairs");
   for (const auto& m : tables) {
-    head1 += fmt::format("  {:^31}", m.method);
-    head2 += fmt::format("  {:>7} {:>7} {:>7} {:>7}", "fine P", "fine R", "coars P", "coars R");
+    head1 += fmt::format("  {:^35}", m.method);
+    head2 += fmt::format("  {:>8} {:>8} {:>8} {:>8}", "fine P", "fine R", "coarse P", "coarse R");
   }
+  head1.erase(head1.find_last_not_of(' ') + 1);
   std::cout << head1 << "\n" << head2 << "\n";
   const auto line = [&](std::size_t r) {
     const CategoryScore& first = r < tables.front().table.categories.size() ? tables.front().table.categories[r] : tables.front().table.mean;
     std::string text = fmt::format("{:<12} {:>6}", first.category, first.pairs);
     for (const auto& m : tables) {
       const CategoryScore& row = r < m.table.categories.size() ? m.table.categories[r] : m.table.mean;
-      text += fmt::format("  {:>7.3f} {:>7.3f} {:>7.3f} {:>7.3f}", row.fine.precision, row.fine.recall, row.coarse.precision,
+      text += fmt::format("  {:>8.3f} {:>8.3f} {:>8.3f} {:>8.3f}", row.fine.precision, row.fine.recall, row.coarse.precision,
                           row.coarse.recall);
     }
     std::cout << text << "\n";
