@@ -13,6 +13,7 @@
 #include "core/baseline/vertical_reflection.h"
 #include "core/common/errors.h"
 #include "core/evaluation/precision_recall.h"
+#include "core/synthetic/generators.h"
 #include "storage/correspondence_txt.h"
 #include "storage/shape_io.h"
 #include "tests/support/graph_builders.h"
@@ -168,6 +169,22 @@ TEST(Baseline, RequireSameKindNeverPairsCurvesWithSheets) {
   const BaselineResult r = correspond_baseline(simple_chair(), simple_table(), {.require_same_kind = true});
   const StructureGraph a = simple_chair(), b = simple_table();
   for (const auto& [s, t] : r.correspondence.pairs()) EXPECT_EQ(a.parts[s].kind(), b.parts[t].kind());
+}
+
+TEST(Baseline, GeneratedShapesAgainstThemselves) {
+  // Every category, noisy and exact: a shape matched with itself keeps every part on itself and
+  // claims nothing the labels contradict (parts may also join same-label neighbours, e.g. spokes).
+  using Generator = GeneratedShape (*)(const ShapeOptions&, std::uint64_t);
+  for (Generator generate : {&generate_chair, &generate_table, &generate_bed, &generate_velocipede, &generate_airplane})
+    for (bool exact : {false, true}) {
+      const GeneratedShape g = generate({.exact = exact}, 11);
+      const BaselineResult r = correspond_baseline(g.graph, g.graph);
+      const auto pairs = r.correspondence.pairs();
+      for (PartId p : g.graph.parts.ids())
+        EXPECT_TRUE(std::binary_search(pairs.begin(), pairs.end(), PartPair{p, p})) << g.graph.name << " part " << p.value;
+      EXPECT_DOUBLE_EQ(evaluate_pair(pairs, g.labels, g.labels).fine.precision, 1.0) << g.graph.name << (exact ? " exact" : "");
+      EXPECT_FALSE(r.flipped) << g.graph.name;
+    }
 }
 
 TEST(Baseline, RealChairPairAgainstItsCorrespondenceTxt) {
