@@ -1,6 +1,8 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 # engine: the CLI (and later the gRPC server); glue only, no algorithms.
 add_library(topomorph_engine STATIC
+  cli/allpairs_command.cpp cli/bench_allpairs_command.cpp cli/store_command.cpp
+  cli/bench_correspond_command.cpp
   cli/command.cpp
   cli/convert_command.cpp
   cli/correspond_command.cpp cli/correspondence_runs.cpp cli/evaluate_command.cpp

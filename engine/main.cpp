@@ -38,11 +38,15 @@ int main(int argc, char** argv) {
   add_validate_command(app, global, action);
   add_convert_command(app, global, action);
   add_generate_command(app, global, action);
+  add_allpairs_command(app, global, action);
+  add_store_command(app, global, action);
   add_correspond_command(app, global, action);
   add_evaluate_command(app, global, action);
   // Benchmarks print figures (percentiles, rates, peak memory); each adds itself under `bench`.
   CLI::App* bench = app.add_subcommand("bench", "Measure speed and memory on a collection; prints figures");
   bench->require_subcommand(1);
+  add_bench_correspond_command(*bench, global, action);
+  add_bench_allpairs_command(*bench, global, action);
   (void)bench;
 
   try {

@@ -22,8 +22,12 @@ void add_info_command(CLI::App& app, const GlobalOptions& global, CommandAction&
 void add_validate_command(CLI::App& app, const GlobalOptions& global, CommandAction& action);
 void add_convert_command(CLI::App& app, const GlobalOptions& global, CommandAction& action);
 void add_generate_command(CLI::App& app, const GlobalOptions& global, CommandAction& action);
+void add_allpairs_command(CLI::App& app, const GlobalOptions& global, CommandAction& action);
+void add_store_command(CLI::App& app, const GlobalOptions& global, CommandAction& action);
+void add_bench_allpairs_command(CLI::App& bench, const GlobalOptions& global, CommandAction& action);
 void add_correspond_command(CLI::App& app, const GlobalOptions& global, CommandAction& action);
 void add_evaluate_command(CLI::App& app, const GlobalOptions& global, CommandAction& action);
+void add_bench_correspond_command(CLI::App& bench, const GlobalOptions& global, CommandAction& action);
 
 /// The footer of a subcommand's --help: its examples, one per line.
 [[nodiscard]] std::string examples(std::initializer_list<const char*> lines);

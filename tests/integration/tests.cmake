@@ -3,3 +3,9 @@
 topomorph_add_test_binary(topomorph_store_tests LABEL fast
   SOURCES integration/result_store_test.cpp
   LIBS topomorph::storage)
+
+# Real processes on real files: plain and mpirun runs of the topomorph binary, kill -9, resume.
+topomorph_add_test_binary(topomorph_integration_tests LABEL mpi
+  SOURCES integration/allpairs_process_test.cpp
+  LIBS topomorph::storage nlohmann_json::nlohmann_json)
+add_dependencies(topomorph_integration_tests topomorph)

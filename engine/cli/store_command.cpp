@@ -1,0 +1,142 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// topomorph: `topomorph store info|check|nearest RESULTS` — what a result store holds, whether it is
+// consistent, and each shape's nearest neighbours.
+#include <fmt/format.h>
+
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <cmath>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <numeric>
+
+#include "core/common/errors.h"
+#include "engine/cli/command.h"
+#include "storage/result_store.h"
+
+namespace topomorph::engine {
+namespace {
+
+struct StoreOptions {
+  std::string dir;
+  std::size_t k = 3;
+  std::vector<std::string> shapes;
+};
+
+int run_info(const StoreOptions& o, const GlobalOptions& global) {
+  const storage::StoreInfo info = storage::read_store_info(o.dir);
+  const auto& m = info.manifest;
+  if (global.json) {
+    nlohmann::json j{{"store", o.dir},
+                     {"schema_version", storage::schema::kVersion},
+                     {"collection_fingerprint", info.fingerprint},
+                     {"method", m.method},
+                     {"seed", m.seed},
+                     {"shapes", m.shapes.size()},
+                     {"skipped", m.skipped.size()},
+                     {"pairs_total", info.pair_total},
+                     {"pairs_committed", info.pairs_committed},
+                     {"pairs_failed", info.pairs_failed},
+                     {"batches", info.batches},
+                     {"has_results", info.has_results},
+                     {"results_pairs", info.results_pairs},
+                     {"complete", info.has_results && info.results_pairs == info.pair_total}};
+    if (info.timing)
+      j["timing"] = {{"wall_seconds", info.timing->wall_seconds}, {"ranks", info.timing->ranks}, {"threads_per_rank", info.timing->threads_per_rank}};
+    for (const auto& s : m.skipped) j["skipped_files"].push_back({{"path", s.path}, {"reason", s.reason}});
+    std::cout << j.dump(2) << "\n";
+    return 0;
+  }
+  const double pct = info.pair_total > 0 ? 100.0 * static_cast<double>(info.pairs_committed) / static_cast<double>(info.pair_total) : 100.0;
+  std::cout << fmt::format("store {} (schema v{}, topomorph {})\n", o.dir, storage::schema::kVersion, m.tool_version);
+  std::cout << fmt::format("  collection: {} shapes, fingerprint {}; method {}, seed {}\n", m.shapes.size(), info.fingerprint, m.method, m.seed);
+  std::cout << fmt::format("  committed: {} of {} pairs ({:.1f}%) in {} batches; {} failed\n", info.pairs_committed, info.pair_total, pct,
+                           info.batches, info.pairs_failed);
+  if (info.has_results)
+    std::cout << fmt::format("  results.h5: {} pairs{}\n", info.results_pairs,
+                             info.results_pairs == info.pair_total ? " (complete)"
+                             : info.results_pairs == info.pairs_committed ? " (partial)"
+                                                                           : " (stale: run allpairs --resume to consolidate)");
+  else
+    std::cout << "  results.h5: not written yet (run allpairs --resume to finish)\n";
+  if (info.timing)
+    std::cout << fmt::format("  last run: {:.2f} s wall on {} rank(s) × {} thread(s)\n", info.timing->wall_seconds, info.timing->ranks,
+                             info.timing->threads_per_rank);
+  for (const auto& s : m.skipped) std::cout << fmt::format("  skipped: {} ({})\n", s.path, s.reason);
+  return 0;
+}
+
+int run_check(const StoreOptions& o, const GlobalOptions& global) {
+  const storage::StoreCheck check = storage::check_store(o.dir);
+  if (global.json) {
+    std::cout << nlohmann::json{{"store", o.dir}, {"ok", check.problems.empty()}, {"problems", check.problems}, {"notes", check.notes},
+                                {"pairs_checked", check.pairs_checked}, {"batches_checked", check.batches_checked}}
+                     .dump(2)
+              << "\n";
+  } else {
+    for (const auto& p : check.problems) std::cout << "problem: " << p << "\n";
+    for (const auto& n : check.notes) std::cout << "note: " << n << "\n";
+    std::cout << fmt::format("{}: {} ({} pairs in {} batches checked)\n", o.dir, check.problems.empty() ? "consistent" : "INCONSISTENT",
+                             check.pairs_checked, check.batches_checked);
+  }
+  return check.problems.empty() ? 0 : 1;
+}
+
+int run_nearest(const StoreOptions& o, const GlobalOptions& global) {
+  const storage::DistanceTable t = storage::read_distances(o.dir);
+  const std::size_t n = t.names.size();
+  std::vector<std::size_t> which;
+  for (const std::string& name : o.shapes) {
+    const auto it = std::find(t.names.begin(), t.names.end(), name);
+    if (it == t.names.end()) throw NotFound(o.dir + ": no shape named '" + name + "'");
+    which.push_back(static_cast<std::size_t>(it - t.names.begin()));
+  }
+  if (which.empty())
+    for (std::size_t i = 0; i < n; ++i) which.push_back(i);
+  nlohmann::json out = nlohmann::json::array();
+  for (std::size_t i : which) {
+    std::vector<std::size_t> others;
+    for (std::size_t j = 0; j < n; ++j)
+      if (j != i && std::isfinite(t.distance[i * n + j])) others.push_back(j);
+    std::stable_sort(others.begin(), others.end(), [&](std::size_t a, std::size_t b) { return t.distance[i * n + a] < t.distance[i * n + b]; });
+    others.resize(std::min(others.size(), o.k));
+    if (global.json) {
+      nlohmann::json row{{"shape", t.names[i]}, {"nearest", nlohmann::json::array()}};
+      for (std::size_t j : others) row["nearest"].push_back({{"shape", t.names[j]}, {"distance", t.distance[i * n + j]}});
+      out.push_back(row);
+    } else {
+      std::string line = fmt::format("{:<24}", t.names[i]);
+      for (std::size_t j : others) line += fmt::format("  {} ({:.4f})", t.names[j], t.distance[i * n + j]);
+      std::cout << line << "\n";
+    }
+  }
+  if (global.json) std::cout << out.dump(2) << "\n";
+  return 0;
+}
+
+}  // namespace
+
+void add_store_command(CLI::App& app, const GlobalOptions& global, CommandAction& action) {
+  CLI::App* store = app.add_subcommand("store", "Inspect an all-pairs result store");
+  store->require_subcommand(1);
+  auto o = std::make_shared<StoreOptions>();
+
+  CLI::App* info = store->add_subcommand("info", "What a store holds and how complete it is");
+  info->add_option("results", o->dir, "Result store folder (allpairs --out)")->required();
+  info->footer(examples({"topomorph store info chairs.results", "topomorph --json store info chairs.results"}));
+  info->callback([o, &global, &action] { action = [o, &global] { return run_info(*o, global); }; });
+
+  CLI::App* check = store->add_subcommand("check", "Verify a store: exit 0 consistent, 1 problems found (each printed)");
+  check->add_option("results", o->dir, "Result store folder")->required();
+  check->footer(examples({"topomorph store check chairs.results"}));
+  check->callback([o, &global, &action] { action = [o, &global] { return run_check(*o, global); }; });
+
+  CLI::App* nearest = store->add_subcommand("nearest", "Each shape's nearest neighbours by correspondence distance");
+  nearest->add_option("results", o->dir, "Result store folder")->required();
+  nearest->add_option("shapes", o->shapes, "Shape names (default: every shape)");
+  nearest->add_option("-k", o->k, "Neighbours per shape")->check(CLI::PositiveNumber);
+  nearest->footer(examples({"topomorph store nearest chairs.results chair_01 -k 5"}));
+  nearest->callback([o, &global, &action] { action = [o, &global] { return run_nearest(*o, global); }; });
+}
+
+}  // namespace topomorph::engine
