@@ -14,8 +14,8 @@ namespace {
 
 using nlohmann::ordered_json;
 
-constexpr const char* kContract[] = {"source", "target", "method", "energy", "pairs", "unmatched_source", "unmatched_target",
-                                     "seconds", "error"};
+constexpr const char* kContract[] = {"source",           "target",           "method",  "energy", "pairs",
+                                     "unmatched_source", "unmatched_target", "seconds", "error"};
 
 bool is_contract_member(std::string_view key) {
   return std::find(std::begin(kContract), std::end(kContract), key) != std::end(kContract);
@@ -78,7 +78,8 @@ std::string format_correspondence_json(const CorrespondenceDocument& d) {
   }
   doc["seconds"] = d.seconds;
   for (const auto& [key, text] : d.extra) {
-    TOPOMORPH_CHECK(!is_contract_member(key) && !doc.contains(key), "correspondence document: extra member '" + key + "' repeats a member");
+    TOPOMORPH_CHECK(!is_contract_member(key) && !doc.contains(key),
+                    "correspondence document: extra member '" + key + "' repeats a member");
     try {
       doc[key] = ordered_json::parse(text);
     } catch (const ordered_json::exception&) {
@@ -94,10 +95,10 @@ std::string format_correspondence_json(const CorrespondenceDocument& d) {
     out += ordered_json(key).dump() + ": ";
     if (key == "pairs" && !value.empty()) {
       out += "[";
-      for (std::size_t i = 0; i < value.size(); ++i)
-        out += (i == 0 ? "\n    " : ",\n    ") + inline_array(value[i]);
+      for (std::size_t i = 0; i < value.size(); ++i) out += (i == 0 ? "\n    " : ",\n    ") + inline_array(value[i]);
       out += "\n  ]";
-    } else if (value.is_array() && std::none_of(value.begin(), value.end(), [](const ordered_json& v) { return v.is_structured(); })) {
+    } else if (value.is_array() &&
+               std::none_of(value.begin(), value.end(), [](const ordered_json& v) { return v.is_structured(); })) {
       out += inline_array(value);
     } else {
       std::string text = value.dump(2);
@@ -167,7 +168,8 @@ std::vector<PartPair> resolve_pairs(const CorrespondenceDocument& d, const Struc
   const auto check = [&](const std::vector<std::string>& names, const StructureGraph& g, const char* member) {
     for (std::size_t i = 0; i < names.size(); ++i)
       if (!g.find_part(names[i]))
-        throw r.error(std::string(member) + "[" + std::to_string(i) + "]", "names unknown part '" + names[i] + "' of shape '" + g.name + "'");
+        throw r.error(std::string(member) + "[" + std::to_string(i) + "]",
+                      "names unknown part '" + names[i] + "' of shape '" + g.name + "'");
   };
   check(d.unmatched_source, source, "unmatched_source");
   check(d.unmatched_target, target, "unmatched_target");

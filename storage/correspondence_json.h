@@ -24,9 +24,9 @@
 namespace topomorph::storage {
 
 struct CorrespondenceDocument {
-  std::string source;  ///< source shape name
-  std::string target;  ///< target shape name
-  std::string method;  ///< "baseline", "geotopo", ...
+  std::string source;                                        ///< source shape name
+  std::string target;                                        ///< target shape name
+  std::string method;                                        ///< "baseline", "geotopo", ...
   double energy = std::numeric_limits<double>::quiet_NaN();  ///< finite unless failed
   std::vector<std::pair<std::string, std::string>> pairs;    ///< (source part, target part) names
   std::vector<std::string> unmatched_source;

@@ -47,7 +47,8 @@ std::vector<LabelledShape> read_labelled_collection(const std::filesystem::path&
       shapes.push_back(std::move(shape));
     }
   }
-  if (shapes.empty()) throw FormatError(dir.string() + ": no shapes (expected " + dir.string() + "/<category>/<name>.xml with .labels beside)");
+  if (shapes.empty())
+    throw FormatError(dir.string() + ": no shapes (expected " + dir.string() + "/<category>/<name>.xml with .labels beside)");
   return shapes;
 }
 

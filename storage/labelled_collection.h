@@ -15,10 +15,10 @@ namespace topomorph::storage {
 
 /// One shape of a collection with its ground-truth labels.
 struct LabelledShape {
-  std::string category;         ///< the folder the shape is in
-  std::filesystem::path file;   ///< the shape file
-  StructureGraph graph;         ///< name = file stem
-  PartLabels labels;            ///< one label per part
+  std::string category;        ///< the folder the shape is in
+  std::filesystem::path file;  ///< the shape file
+  StructureGraph graph;        ///< name = file stem
+  PartLabels labels;           ///< one label per part
 };
 
 /// Reads every shape file directly inside each sub-folder of `dir` (a category; hidden folders

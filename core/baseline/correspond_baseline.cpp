@@ -66,7 +66,8 @@ BaselineShape prepare_baseline_shape(const StructureGraph& graph, const Baseline
   TOPOMORPH_CHECK(options.shape_samples >= 2, "baseline: shape_samples must be at least 2");
   for (const Part& part : graph.parts)
     for (const Vec3& p : part.controls())
-      TOPOMORPH_CHECK(is_finite(p), "baseline: shape '" + graph.name + "', part '" + part.name + "' has a non-finite control point");
+      TOPOMORPH_CHECK(is_finite(p),
+                      "baseline: shape '" + graph.name + "', part '" + part.name + "' has a non-finite control point");
 
   BaselineShape shape;
   const Affine3 unit = normalization_transform(graph);
@@ -161,7 +162,9 @@ BaselineResult correspond_baseline(const BaselineShape& source, const BaselineSh
     used_s[s.index()] = true;
     used_t[t.index()] = true;
   }
-  const auto unmatched = [](const std::vector<bool>& used) { return static_cast<std::size_t>(std::count(used.begin(), used.end(), false)); };
+  const auto unmatched = [](const std::vector<bool>& used) {
+    return static_cast<std::size_t>(std::count(used.begin(), used.end(), false));
+  };
   const std::size_t unmatched_parts = unmatched(used_s) + unmatched(used_t);
   sum += static_cast<double>(unmatched_parts);
   terms += unmatched_parts;

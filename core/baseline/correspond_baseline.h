@@ -43,8 +43,8 @@ struct BaselineOptions {
 struct BaselineShape {
   IdVector<PartId, std::vector<Vec3>> part_points;  ///< each part's control points in the frame (unit height)
   IdVector<PartId, PartKind> part_kinds;
-  std::vector<Vec3> shape_points;  ///< samples of all parts in the frame
-  VerticalReflection symmetry;     ///< the mirror plane found, in the unit-height frame before turning
+  std::vector<Vec3> shape_points;          ///< samples of all parts in the frame
+  VerticalReflection symmetry;             ///< the mirror plane found, in the unit-height frame before turning
   Affine3 to_frame = Affine3::Identity();  ///< input coordinates → frame
 };
 
@@ -54,13 +54,13 @@ struct BaselineShape {
 [[nodiscard]] BaselineShape prepare_baseline_shape(const StructureGraph& graph, const BaselineOptions& options = {});
 
 struct BaselineResult {
-  Correspondence correspondence;   ///< 1→1, 1→many and many→1 matches; parts named nowhere are unmatched
-  std::vector<double> match_costs; ///< per match, the normalized cost [0, 1] that selected it
+  Correspondence correspondence;    ///< 1→1, 1→many and many→1 matches; parts named nowhere are unmatched
+  std::vector<double> match_costs;  ///< per match, the normalized cost [0, 1] that selected it
   /// Mean normalized cost of the implied pairs, each unmatched part of either shape counting 1:
   /// in [0, 1], 0 for a shape matched with itself.
   double energy = 0.0;
-  bool flipped = false;            ///< the source was turned 180° about z to face the target
-  double alignment_distance = 0.0; ///< Hausdorff distance between the aligned shapes (unit height)
+  bool flipped = false;             ///< the source was turned 180° about z to face the target
+  double alignment_distance = 0.0;  ///< Hausdorff distance between the aligned shapes (unit height)
 };
 
 /// Matches the parts of `source` to those of `target` (thesis §4.4.2): normalize by global scale,

@@ -72,7 +72,8 @@ VerticalReflection detect_vertical_reflection(std::span<const Vec3> points, cons
     const double prev = coarse[(i + n - 1) % n], next = coarse[(i + 1) % n];
     if (coarse[i] <= prev && coarse[i] <= next) minima.push_back({step * static_cast<double>(i), coarse[i]});
   }
-  std::stable_sort(minima.begin(), minima.end(), [](const Candidate& a, const Candidate& b) { return a.deviation < b.deviation; });
+  std::stable_sort(minima.begin(), minima.end(),
+                   [](const Candidate& a, const Candidate& b) { return a.deviation < b.deviation; });
   if (minima.size() > 8) minima.resize(8);
 
   // Golden-section refinement within one coarse step either side; the coarse value stays when the

@@ -24,12 +24,12 @@ struct VerticalReflectionOptions {
 
 /// The chosen mirror plane and how well the set matches its mirror image.
 struct VerticalReflection {
-  Vec3 point = Vec3::Zero();       ///< on the plane: the centroid of the points (metres)
-  Vec3 normal = Vec3::UnitX();     ///< unit and horizontal: (cos angle, sin angle, 0)
-  double angle = 0.0;              ///< of the normal from +x about z, radians in [0, π)
-  double deviation = 0.0;          ///< Hausdorff distance between the points and their mirror image (metres)
-  double relative_deviation = 0.0; ///< deviation / bounding-box diagonal (0 for a point-like set)
-  bool is_symmetric = true;        ///< relative_deviation < options.symmetric_deviation
+  Vec3 point = Vec3::Zero();        ///< on the plane: the centroid of the points (metres)
+  Vec3 normal = Vec3::UnitX();      ///< unit and horizontal: (cos angle, sin angle, 0)
+  double angle = 0.0;               ///< of the normal from +x about z, radians in [0, π)
+  double deviation = 0.0;           ///< Hausdorff distance between the points and their mirror image (metres)
+  double relative_deviation = 0.0;  ///< deviation / bounding-box diagonal (0 for a point-like set)
+  bool is_symmetric = true;         ///< relative_deviation < options.symmetric_deviation
 };
 
 /// Finds the vertical plane that best mirrors `points` onto themselves.

@@ -23,7 +23,8 @@ PairScore score_pairs(std::vector<PartPair> predicted, std::vector<PartPair> tru
   sort_unique(truth);
   std::vector<PartPair> common;
   std::set_intersection(predicted.begin(), predicted.end(), truth.begin(), truth.end(), std::back_inserter(common));
-  PairScore score{.predicted = predicted.size(), .truth = truth.size(), .correct = common.size(), .precision = 0.0, .recall = 0.0};
+  PairScore score{
+      .predicted = predicted.size(), .truth = truth.size(), .correct = common.size(), .precision = 0.0, .recall = 0.0};
   if (score.predicted == 0 && score.truth == 0) {
     score.precision = score.recall = 1.0;
   } else if (score.predicted > 0 && score.truth > 0) {

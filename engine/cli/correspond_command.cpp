@@ -11,6 +11,7 @@
 #include <optional>
 #include <stdexcept>
 
+#include "core/geotopo/correspond.h"
 #include "engine/cli/command.h"
 #include "engine/cli/correspondence_runs.h"
 #include "engine/cli/exit_codes.h"
@@ -28,7 +29,22 @@ struct CorrespondOptions {
   std::optional<double> threshold;
   std::optional<double> tolerance;
   bool same_kind = false;
+  std::string deformed;  ///< GeoTopo pair mode: write the winning search's deformed source here
 };
+
+/// GeoTopo's members after the contract ones: both directed energies, the winning direction, the
+/// winner's terms (thesis Eq. 3.1: Ed, Ec, Es).
+storage::CorrespondenceDocument with_method_fields(storage::CorrespondenceDocument d, const workers::CorrespondenceRecord& r) {
+  if (r.method != workers::MatchMethod::GeoTopo || !r.ok) return d;
+  d.extra.emplace_back("energy_forward", nlohmann::json(r.energy_forward).dump());
+  d.extra.emplace_back("energy_backward", nlohmann::json(r.energy_backward).dump());
+  d.extra.emplace_back("direction", nlohmann::json(r.reversed ? "backward" : "forward").dump());
+  d.extra.emplace_back("energy_terms", nlohmann::ordered_json{{"deformation", r.terms.deformation},
+                                                              {"connectivity", r.terms.connectivity},
+                                                              {"split", r.terms.split}}
+                                           .dump());
+  return d;
+}
 
 workers::CorrespondenceParameters parameters_from(const CorrespondOptions& o) {
   workers::CorrespondenceParameters p;
@@ -45,9 +61,9 @@ storage::ReadShapeOptions read_options(const workers::CorrespondenceParameters& 
 }
 
 void print_pair(const storage::CorrespondenceDocument& d) {
-  std::cout << fmt::format("{}: {} → {}\nenergy {:.4f}, {} pairs, {} unmatched source parts, {} unmatched target parts, {:.3f} s\n\n",
-                           d.method, d.source, d.target, d.energy, d.pairs.size(), d.unmatched_source.size(),
-                           d.unmatched_target.size(), d.seconds);
+  std::cout << fmt::format(
+      "{}: {} → {}\nenergy {:.4f}, {} pairs, {} unmatched source parts, {} unmatched target parts, {:.3f} s\n\n", d.method,
+      d.source, d.target, d.energy, d.pairs.size(), d.unmatched_source.size(), d.unmatched_target.size(), d.seconds);
   std::cout << fmt::format("{:<24} {}\n", "source part", "target part");
   for (const auto& [s, t] : d.pairs) std::cout << fmt::format("{:<24} {}\n", s, t);
   const auto list = [](const std::vector<std::string>& names) {
@@ -64,11 +80,20 @@ int run_pair(const CorrespondOptions& o, const GlobalOptions& global) {
   const StructureGraph target = storage::read_shape(o.shapes[1], read_options(parameters));
   const auto record = workers::run_correspondence_task({TaskId(0), ShapeId(0), ShapeId(1)}, source, target, parameters);
   if (!record.ok) throw std::runtime_error(record.error);
-  const auto document = to_document(record, source, target);
+  const auto document = with_method_fields(to_document(record, source, target), record);
+  if (!o.deformed.empty()) {
+    // The record carries no geometry: run the (deterministic) search once more for the deformed graph.
+    if (parameters.method != workers::MatchMethod::GeoTopo) throw std::runtime_error("--deformed needs --method geotopo");
+    storage::write_shape(correspond(source, target, parameters.geotopo).deformed, o.deformed);
+  }
   if (global.json)
     std::cout << storage::format_correspondence_json(document);
   else
     print_pair(document);
+  if (!global.json && record.method == workers::MatchMethod::GeoTopo)
+    std::cout << fmt::format("energy forward {:.4f}, backward {:.4f}, direction {}; terms Ed {:.4f}, Ec {:.4f}, Es {:.4f}\n",
+                             record.energy_forward, record.energy_backward, record.reversed ? "backward" : "forward",
+                             record.terms.deformation, record.terms.connectivity, record.terms.split);
   return kExitOk;
 }
 
@@ -88,17 +113,19 @@ int run_collection(const CorrespondOptions& o, const GlobalOptions& global) {
       ++failed;
       if (first_error == nullptr) first_error = &records[k].error;
     }
-    storage::write_correspondence_json(to_document(records[k], s.graph, t.graph), prediction_path(o.out, s, t));
+    storage::write_correspondence_json(with_method_fields(to_document(records[k], s.graph, t.graph), records[k]),
+                                       prediction_path(o.out, s, t));
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (global.json)
-    std::cout << nlohmann::ordered_json{{"method", o.method}, {"collection", o.collection}, {"out", o.out}, {"shapes", shapes.size()},
-                                        {"pairs", tasks.size()}, {"failed", failed}, {"seconds", seconds}}
+    std::cout << nlohmann::ordered_json{{"method", o.method},      {"collection", o.collection}, {"out", o.out},
+                                        {"shapes", shapes.size()}, {"pairs", tasks.size()},      {"failed", failed},
+                                        {"seconds", seconds}}
                      .dump(2)
               << "\n";
   else
-    std::cout << fmt::format("{}: wrote {} predictions ({} failed) for {} shapes to {} in {:.1f} s\n", o.method, tasks.size(), failed,
-                             shapes.size(), o.out, seconds);
+    std::cout << fmt::format("{}: wrote {} predictions ({} failed) for {} shapes to {} in {:.1f} s\n", o.method, tasks.size(),
+                             failed, shapes.size(), o.out, seconds);
   if (failed > 0) {
     spdlog::error("{} of {} pairs failed (stored with their error); first: {}", failed, tasks.size(), *first_error);
     return kExitSoftware;
@@ -110,26 +137,31 @@ int run_collection(const CorrespondOptions& o, const GlobalOptions& global) {
 
 void add_correspond_command(CLI::App& app, const GlobalOptions& global, CommandAction& action) {
   auto o = std::make_shared<CorrespondOptions>();
-  CLI::App* cmd = app.add_subcommand("correspond", "Part correspondence of a shape pair, or of every ordered pair within each category of a collection");
+  CLI::App* cmd = app.add_subcommand(
+      "correspond", "Part correspondence of a shape pair, or of every ordered pair within each category of a collection");
   cmd->add_option("shapes", o->shapes, "SRC TGT shape files (.xml or .json)")->expected(0, 2);
   cmd->add_option("--method", o->method, "Matcher: geotopo or baseline (thesis §4.4.2)")
       ->check(CLI::IsMember({"geotopo", "baseline"}))
       ->capture_default_str();
-  cmd->add_option("--collection", o->collection, "Labelled collection DIR/<category>/<name>.xml: match all ordered pairs within each category");
+  cmd->add_option("--collection", o->collection,
+                  "Labelled collection DIR/<category>/<name>.xml: match all ordered pairs within each category");
   cmd->add_option("--out", o->out, "Collection mode: folder for the predictions, PREDDIR/<category>/<source>__<target>.json");
   cmd->add_option("--threads", o->threads, "Collection mode: worker threads (0 = all cores)")->capture_default_str();
   cmd->add_option("--threshold", o->threshold, "Baseline: similarity threshold on max-normalized Hausdorff costs (default 0.5)");
   cmd->add_option("--tolerance", o->tolerance, "Baseline: 1→many tolerance around the chosen cost (default 0.04)");
   cmd->add_flag("--same-kind", o->same_kind, "Baseline: pair curves only with curves and sheets only with sheets");
-  cmd->footer(examples({"topomorph --json correspond --method baseline ../shared/data/topoblend-CB1_CB2/Source/SimpleChair1.xml "
-                        "../shared/data/topoblend-CB1_CB2/Target/shortChair01.xml",
-                        "topomorph correspond --method baseline --collection bench --out bench-pred",
-                        "topomorph evaluate bench-pred --collection bench"}));
+  cmd->add_option("--deformed", o->deformed, "GeoTopo pair mode: write the deformed source graph (.xml or .json) to OUT");
+  cmd->footer(
+      examples({"topomorph --json correspond --method baseline ../shared/data/topoblend-CB1_CB2/Source/SimpleChair1.xml "
+                "../shared/data/topoblend-CB1_CB2/Target/shortChair01.xml",
+                "topomorph correspond --method baseline --collection bench --out bench-pred",
+                "topomorph evaluate bench-pred --collection bench"}));
   cmd->callback([o, &global, &action] {
     const bool collection = !o->collection.empty();
     if (collection && (!o->shapes.empty() || o->out.empty()))
       throw CLI::ValidationError("correspond", "--collection DIR takes --out PREDDIR and no SRC TGT");
-    if (!collection && o->shapes.size() != 2) throw CLI::ValidationError("correspond", "expected SRC TGT (or --collection DIR --out PREDDIR)");
+    if (!collection && o->shapes.size() != 2)
+      throw CLI::ValidationError("correspond", "expected SRC TGT (or --collection DIR --out PREDDIR)");
     if (!collection && !o->out.empty()) throw CLI::ValidationError("correspond", "--out only applies with --collection");
     action = [o, &global, collection] { return collection ? run_collection(*o, global) : run_pair(*o, global); };
   });

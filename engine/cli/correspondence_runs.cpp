@@ -37,7 +37,8 @@ std::vector<workers::CorrespondenceRecord> run_tasks(const std::vector<storage::
                                                      const workers::CorrespondenceParameters& parameters, std::size_t threads) {
   const scheduler::LocalExecutor executor(threads);
   return executor.map(tasks, [&](const workers::CorrespondenceTask& task) {
-    return workers::run_correspondence_task(task, shapes[task.source.index()].graph, shapes[task.target.index()].graph, parameters);
+    return workers::run_correspondence_task(task, shapes[task.source.index()].graph, shapes[task.target.index()].graph,
+                                            parameters);
   });
 }
 
@@ -46,8 +47,8 @@ std::filesystem::path prediction_path(const std::filesystem::path& prediction_di
   return prediction_dir / source.category / (source.graph.name + "__" + target.graph.name + ".json");
 }
 
-ScoredPair score(const storage::LabelledShape& source, const storage::LabelledShape& target, const std::vector<PartPair>& predicted,
-                 bool failed) {
+ScoredPair score(const storage::LabelledShape& source, const storage::LabelledShape& target,
+                 const std::vector<PartPair>& predicted, bool failed) {
   return {.category = source.category, .evaluation = evaluate_pair(predicted, source.labels, target.labels), .failed = failed};
 }
 

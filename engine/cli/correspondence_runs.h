@@ -31,8 +31,8 @@ namespace topomorph::engine {
 
 /// Where a collection run stores the prediction of one ordered pair:
 /// PREDDIR/<category>/<source>__<target>.json.
-[[nodiscard]] std::filesystem::path prediction_path(const std::filesystem::path& prediction_dir, const storage::LabelledShape& source,
-                                                    const storage::LabelledShape& target);
+[[nodiscard]] std::filesystem::path prediction_path(const std::filesystem::path& prediction_dir,
+                                                    const storage::LabelledShape& source, const storage::LabelledShape& target);
 
 /// One pair's score from its predicted pairs (a failed pair scores as an empty prediction).
 [[nodiscard]] ScoredPair score(const storage::LabelledShape& source, const storage::LabelledShape& target,

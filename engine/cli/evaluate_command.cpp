@@ -54,7 +54,8 @@ MethodTable score_folder(const std::filesystem::path& dir, const std::vector<sto
     const auto doc = storage::read_correspondence_json(path);
     if (out.method.empty()) out.method = doc.method;
     if (doc.method != out.method)
-      throw FormatError(path.string() + ": method: is '" + doc.method + "', other predictions in " + dir.string() + " are '" + out.method + "'");
+      throw FormatError(path.string() + ": method: is '" + doc.method + "', other predictions in " + dir.string() + " are '" +
+                        out.method + "'");
     const auto predicted = storage::resolve_pairs(doc, s.graph, t.graph, path.string());
     scored.push_back(score(s, t, doc.error ? std::vector<PartPair>{} : predicted, doc.error.has_value()));
   }
@@ -91,13 +92,16 @@ void print_tables(const std::vector<MethodTable>& tables, const std::string& col
   std::cout << fmt::format("fine: labels as deep as both shapes share; coarse: first label component only\n\n");
   std::string head1 = fmt::format("{:<12} {:>6}", "", ""), head2 = fmt::format("{:<12} {:>6}", "category", "pairs");
   for (const auto& m : tables) {
-    head1 += fmt::format("  {:^35}", m.method);
+    const std::string title =
+        m.from == "computed" ? m.method : m.method + " (" + std::filesystem::path(m.from).filename().string() + ")";
+    head1 += fmt::format("  {:^35}", title);
     head2 += fmt::format("  {:>8} {:>8} {:>8} {:>8}", "fine P", "fine R", "coarse P", "coarse R");
   }
   head1.erase(head1.find_last_not_of(' ') + 1);
   std::cout << head1 << "\n" << head2 << "\n";
   const auto line = [&](std::size_t r) {
-    const CategoryScore& first = r < tables.front().table.categories.size() ? tables.front().table.categories[r] : tables.front().table.mean;
+    const CategoryScore& first =
+        r < tables.front().table.categories.size() ? tables.front().table.categories[r] : tables.front().table.mean;
     std::string text = fmt::format("{:<12} {:>6}", first.category, first.pairs);
     for (const auto& m : tables) {
       const CategoryScore& row = r < m.table.categories.size() ? m.table.categories[r] : m.table.mean;
@@ -110,8 +114,8 @@ void print_tables(const std::vector<MethodTable>& tables, const std::string& col
   line(tables.front().table.categories.size());
   for (const auto& m : tables)
     if (m.table.mean.failed > 0)
-      std::cout << fmt::format("\n{} ({}): {} of {} pairs failed and score as empty predictions\n", m.method, m.from, m.table.mean.failed,
-                               m.table.mean.pairs);
+      std::cout << fmt::format("\n{} ({}): {} of {} pairs failed and score as empty predictions\n", m.method, m.from,
+                               m.table.mean.failed, m.table.mean.pairs);
 }
 
 int run_collection(const EvaluateOptions& o, const GlobalOptions& global) {
@@ -121,7 +125,8 @@ int run_collection(const EvaluateOptions& o, const GlobalOptions& global) {
   for (const auto& dir : o.inputs) tables.push_back(score_folder(dir, shapes, tasks));
   for (const auto& method : o.methods) tables.push_back(score_method(method, shapes, tasks, o.threads));
   if (global.json) {
-    ordered_json doc{{"collection", o.collection}, {"shapes", shapes.size()}, {"pairs", tasks.size()}, {"methods", ordered_json::array()}};
+    ordered_json doc{
+        {"collection", o.collection}, {"shapes", shapes.size()}, {"pairs", tasks.size()}, {"methods", ordered_json::array()}};
     for (const auto& m : tables) {
       ordered_json jm{{"method", m.method}, {"from", m.from}, {"categories", ordered_json::array()}};
       for (const auto& row : m.table.categories) jm["categories"].push_back(row_json(row));
@@ -162,18 +167,27 @@ int run_pair(const EvaluateOptions& o, const GlobalOptions& global) {
     rows.push_back({method, "computed", score_pairs(record.ok ? record.correspondence.pairs() : std::vector<PartPair>{}, truth)});
   }
   if (global.json) {
-    ordered_json doc{{"source", source.name}, {"target", target.name}, {"truth", o.truth}, {"truth_pairs", truth.size()}, {"methods", ordered_json::array()}};
+    ordered_json doc{{"source", source.name},
+                     {"target", target.name},
+                     {"truth", o.truth},
+                     {"truth_pairs", truth.size()},
+                     {"methods", ordered_json::array()}};
     for (const auto& r : rows)
-      doc["methods"].push_back({{"method", r.method}, {"from", r.from}, {"predicted", r.score.predicted}, {"correct", r.score.correct},
-                                {"precision", r.score.precision}, {"recall", r.score.recall}});
+      doc["methods"].push_back({{"method", r.method},
+                                {"from", r.from},
+                                {"predicted", r.score.predicted},
+                                {"correct", r.score.correct},
+                                {"precision", r.score.precision},
+                                {"recall", r.score.recall}});
     std::cout << doc.dump(2) << "\n";
     return kExitOk;
   }
   std::cout << fmt::format("{} → {} against {} ({} pairs)\n\n", source.name, target.name, o.truth, truth.size());
-  std::cout << fmt::format("{:<10} {:>9} {:>8} {:>9} {:>7}  {}\n", "method", "predicted", "correct", "precision", "recall", "from");
+  std::cout << fmt::format("{:<10} {:>9} {:>8} {:>9} {:>7}  {}\n", "method", "predicted", "correct", "precision", "recall",
+                           "from");
   for (const auto& r : rows)
-    std::cout << fmt::format("{:<10} {:>9} {:>8} {:>9.3f} {:>7.3f}  {}\n", r.method, r.score.predicted, r.score.correct, r.score.precision,
-                             r.score.recall, r.from);
+    std::cout << fmt::format("{:<10} {:>9} {:>8} {:>9.3f} {:>7.3f}  {}\n", r.method, r.score.predicted, r.score.correct,
+                             r.score.precision, r.score.recall, r.from);
   return kExitOk;
 }
 
@@ -181,12 +195,15 @@ int run_pair(const EvaluateOptions& o, const GlobalOptions& global) {
 
 void add_evaluate_command(CLI::App& app, const GlobalOptions& global, CommandAction& action) {
   auto o = std::make_shared<EvaluateOptions>();
-  CLI::App* cmd = app.add_subcommand("evaluate", "Precision/recall of part correspondences against ground truth (thesis Table 3.3)");
-  cmd->add_option("predictions", o->inputs,
-                  "Prediction folders written by `correspond --collection` (one method each); with --truth, prediction JSON files");
+  CLI::App* cmd =
+      app.add_subcommand("evaluate", "Precision/recall of part correspondences against ground truth (thesis Table 3.3)");
+  cmd->add_option(
+      "predictions", o->inputs,
+      "Prediction folders written by `correspond --collection` (one method each); with --truth, prediction JSON files");
   cmd->add_option("--method", o->methods, "Also run this matcher in memory and score it (repeatable): geotopo, baseline")
       ->check(CLI::IsMember({"geotopo", "baseline"}));
-  cmd->add_option("--collection", o->collection, "Labelled collection DIR/<category>/<name>.xml (+ .labels): score every ordered pair within each category");
+  cmd->add_option("--collection", o->collection,
+                  "Labelled collection DIR/<category>/<name>.xml (+ .labels): score every ordered pair within each category");
   cmd->add_option("--truth", o->truth, "Pair mode: a reference correspondence.txt as ground truth for --source → --target");
   cmd->add_option("--source", o->source, "Pair mode: the source shape file");
   cmd->add_option("--target", o->target, "Pair mode: the target shape file");

@@ -1,14 +1,13 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // The baseline matcher (core/baseline): identity, invariance to pose and scale, degenerate inputs,
 // the real chair pair against the authors' correspondence.txt.
-#include "core/baseline/correspond_baseline.h"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <iostream>
 #include <numbers>
 
+#include "core/baseline/correspond_baseline.h"
 #include "core/baseline/hausdorff.h"
 #include "core/baseline/vertical_reflection.h"
 #include "core/common/errors.h"
@@ -191,7 +190,8 @@ TEST(Baseline, RealChairPairAgainstItsCorrespondenceTxt) {
   TOPOMORPH_REQUIRE_CHAIR_PAIR(dir);
   const StructureGraph source = storage::read_shape(dir / "Source" / "SimpleChair1.xml", {.load_meshes = false});
   const StructureGraph target = storage::read_shape(dir / "Target" / "shortChair01.xml", {.load_meshes = false});
-  const auto truth = ground_truth_pairs(resolve_names(storage::read_correspondence_txt(dir / "correspondence.txt"), source, target));
+  const auto truth =
+      ground_truth_pairs(resolve_names(storage::read_correspondence_txt(dir / "correspondence.txt"), source, target));
   ASSERT_EQ(truth.size(), 10u);  // 7 one-to-one records and Back → {BarTop, BarMiddle, BarBottom}
   const BaselineResult r = correspond_baseline(source, target);
   const PairScore score = score_pairs(r.correspondence.pairs(), truth);

@@ -31,8 +31,8 @@ void add_shape(const std::filesystem::path& dir, const std::string& category, St
 
 /// Two categories built from the test builders: chairs (three poses / variants) and tables (two).
 void write_collection(const std::filesystem::path& dir) {
-  const std::vector<std::string> chair{"seat", "back.panel", "leg.front.left", "leg.front.right", "leg.back.right",
-                                       "leg.back.left", "back.post.left", "back.post.right"};
+  const std::vector<std::string> chair{"seat",           "back.panel",    "leg.front.left", "leg.front.right",
+                                       "leg.back.right", "leg.back.left", "back.post.left", "back.post.right"};
   add_shape(dir, "chair", simple_chair(), "chair_a", chair);
   StructureGraph turned = simple_chair();
   Affine3 map = Affine3::Identity();
@@ -61,7 +61,8 @@ TEST(CorrespondCli, JsonContractOnTheShippedSample) {
   const auto doc = nlohmann::ordered_json::parse(r.out);
   std::vector<std::string> keys;
   for (const auto& [k, v] : doc.items()) keys.push_back(k);
-  EXPECT_EQ(keys, (std::vector<std::string>{"source", "target", "method", "energy", "pairs", "unmatched_source", "unmatched_target", "seconds"}));
+  EXPECT_EQ(keys, (std::vector<std::string>{"source", "target", "method", "energy", "pairs", "unmatched_source",
+                                            "unmatched_target", "seconds"}));
   EXPECT_EQ(doc["source"], "bar_stool");
   EXPECT_EQ(doc["method"], "baseline");
   EXPECT_DOUBLE_EQ(doc["energy"].get<double>(), 0.0);
@@ -86,8 +87,9 @@ TEST(CorrespondCli, RealChairPairJsonAndTable) {
   const auto table = topomorph("correspond --method baseline " + pair);
   ASSERT_EQ(table.exit_code, 0);
   EXPECT_NE(table.out.find("LegFrontLeft"), std::string::npos);
-  const auto scored = topomorph("--json evaluate --method baseline --truth " + quoted(dir / "correspondence.txt") + " --source " +
-                                quoted(dir / "Source" / "SimpleChair1.xml") + " --target " + quoted(dir / "Target" / "shortChair01.xml"));
+  const auto scored =
+      topomorph("--json evaluate --method baseline --truth " + quoted(dir / "correspondence.txt") + " --source " +
+                quoted(dir / "Source" / "SimpleChair1.xml") + " --target " + quoted(dir / "Target" / "shortChair01.xml"));
   ASSERT_EQ(scored.exit_code, 0) << scored.err;
   const auto s = nlohmann::json::parse(scored.out);
   EXPECT_EQ(s["truth_pairs"], 10);
@@ -102,8 +104,8 @@ TEST(CorrespondCli, RealChairPairJsonAndTable) {
 TEST(EvaluateCli, CollectionOnDiskScoresLikeInMemory) {
   const TempDir tmp;
   write_collection(tmp / "bench");
-  const auto run = topomorph("correspond --method baseline --collection " + quoted(tmp / "bench") + " --out " + quoted(tmp / "pred") +
-                             " --threads 2");
+  const auto run = topomorph("correspond --method baseline --collection " + quoted(tmp / "bench") + " --out " +
+                             quoted(tmp / "pred") + " --threads 2");
   ASSERT_EQ(run.exit_code, 0) << run.err;
   for (const char* f : {"chair/chair_a__chair_b.json", "chair/chair_c__chair_a.json", "table/table_b__table_a.json"})
     EXPECT_TRUE(std::filesystem::exists(tmp / "pred" / f)) << f;
@@ -129,13 +131,16 @@ TEST(EvaluateCli, CollectionOnDiskScoresLikeInMemory) {
 
   const auto text = topomorph("evaluate " + quoted(tmp / "pred") + " --method baseline --collection " + quoted(tmp / "bench"));
   ASSERT_EQ(text.exit_code, 0) << text.err;
-  for (const char* word : {"chair", "table", "mean", "fine P", "baseline"}) EXPECT_NE(text.out.find(word), std::string::npos) << word;
+  for (const char* word : {"chair", "table", "mean", "fine P", "baseline"})
+    EXPECT_NE(text.out.find(word), std::string::npos) << word;
 }
 
 TEST(EvaluateCli, BadInputsFollowSysexits) {
   const TempDir tmp;
   write_collection(tmp / "bench");
-  ASSERT_EQ(topomorph("correspond --method baseline --collection " + quoted(tmp / "bench") + " --out " + quoted(tmp / "pred")).exit_code, 0);
+  ASSERT_EQ(topomorph("correspond --method baseline --collection " + quoted(tmp / "bench") + " --out " + quoted(tmp / "pred"))
+                .exit_code,
+            0);
   const std::string evaluate = "evaluate " + quoted(tmp / "pred") + " --collection " + quoted(tmp / "bench");
   const auto file = tmp / "pred" / "chair" / "chair_a__chair_b.json";
 
@@ -168,7 +173,8 @@ TEST(EvaluateCli, BadInputsFollowSysexits) {
   EXPECT_EQ(topomorph("correspond --method baseline " + sample() + " " + quoted(tmp / "absent.xml")).exit_code, 66);
 
   // A labels file naming an unknown part → 65; a missing labels file → 66.
-  write_text(tmp / "bench" / "table" / "table_a.labels", R"({"format": "topomorph-labels", "version": 1, "labels": {"zz": "top"}})");
+  write_text(tmp / "bench" / "table" / "table_a.labels",
+             R"({"format": "topomorph-labels", "version": 1, "labels": {"zz": "top"}})");
   EXPECT_EQ(topomorph("evaluate --method baseline --collection " + quoted(tmp / "bench")).exit_code, 65);
   std::filesystem::remove(tmp / "bench" / "table" / "table_a.labels");
   EXPECT_EQ(topomorph("evaluate --method baseline --collection " + quoted(tmp / "bench")).exit_code, 66);
