@@ -6,6 +6,7 @@
 #include <exception>
 
 #include "core/common/errors.h"
+#include "core/geotopo/correspond.h"
 
 namespace topomorph::workers {
 namespace {
@@ -24,6 +25,24 @@ void run_baseline(CorrespondenceRecord& record, const StructureGraph& source, co
   record.correspondence = std::move(result.correspondence);
   record.unmatched_source = unmatched_source(record.correspondence, source);
   record.unmatched_target = unmatched_target(record.correspondence, target);
+  record.ok = true;
+}
+
+/// GeoTopo searches both directions; the record keeps both directed energies and the winner's
+/// correspondence as (source part, target part) pairs.
+void run_geotopo(CorrespondenceRecord& record, const StructureGraph& source, const StructureGraph& target,
+                 const GeoTopoOptions& options) {
+  GeoTopoOptions o = options;
+  o.keep_deformed = false;
+  GeoTopoResult result = correspond(source, target, o);
+  record.energy = result.energy;
+  record.energy_forward = result.energy_forward;
+  record.energy_backward = result.energy_backward;
+  record.reversed = result.reversed;
+  record.terms = {result.terms.deformation, result.terms.connectivity, result.terms.split};
+  record.correspondence = std::move(result.correspondence);
+  record.unmatched_source = std::move(result.unmatched_source);
+  record.unmatched_target = std::move(result.unmatched_target);
   record.ok = true;
 }
 
@@ -58,9 +77,7 @@ CorrespondenceRecord run_correspondence_task(const CorrespondenceTask& task, con
   try {
     switch (parameters.method) {
       case MatchMethod::Baseline: run_baseline(record, source, target, parameters.baseline); break;
-      case MatchMethod::GeoTopo:
-        record.error = pair_text(task, source, target) + ": method geotopo: GeoTopo is not built yet (core/geotopo has not landed)";
-        break;
+      case MatchMethod::GeoTopo: run_geotopo(record, source, target, parameters.geotopo); break;
     }
   } catch (const std::exception& e) {
     record = fresh();  // nothing half-filled survives a failure

@@ -9,6 +9,7 @@
 
 #include "core/baseline/correspond_baseline.h"
 #include "core/common/ids.h"
+#include "core/geotopo/geotopo_options.h"
 #include "core/graph/correspondence.h"
 #include "core/graph/structure_graph.h"
 
@@ -27,6 +28,7 @@ struct CorrespondenceParameters {
   MatchMethod method = MatchMethod::GeoTopo;
   std::uint64_t seed = 0;  ///< run seed; a task's randomness derives from task_seed(seed, task id)
   BaselineOptions baseline{};  ///< used when method == Baseline (thesis §4.4.2 defaults)
+  GeoTopoOptions geotopo{};     ///< used when method == GeoTopo (ALGORITHM-NOTES defaults)
 };
 
 /// Match `source` onto `target` (both indices into the caller's shape list).

@@ -98,6 +98,61 @@ StructureGraph build_deformed(const ShapeSamples& source, const ShapeSamples& ta
   return g;
 }
 
+// Mean nearest distance between the sample clouds of two prepared shapes, both ways (a chamfer
+// distance in unit-height units); a subsample keeps it cheap.
+double chamfer(const ShapeSamples& a, const ShapeSamples& b) {
+  auto cloud = [](const ShapeSamples& s) {
+    std::vector<Vec3> out;
+    for (PartId p : s.graph().parts.ids()) {
+      const auto samples = s.original_samples(p);
+      const std::size_t stride = samples.size() > 6 ? 5 : 1;
+      for (std::size_t i = 0; i < samples.size(); i += stride) out.push_back(samples[i]);
+    }
+    return out;
+  };
+  const std::vector<Vec3> pa = cloud(a), pb = cloud(b);
+  auto one_way = [](const std::vector<Vec3>& from, const std::vector<Vec3>& to) {
+    double sum = 0.0;
+    for (const Vec3& p : from) {
+      double best = std::numeric_limits<double>::infinity();
+      for (const Vec3& q : to) best = std::min(best, (p - q).squaredNorm());
+      sum += std::sqrt(best);
+    }
+    return from.empty() ? 0.0 : sum / static_cast<double>(from.size());
+  };
+  return 0.5 * (one_way(pa, pb) + one_way(pb, pa));
+}
+
+// Matched repeated groups pair as a whole (GeoTopoOptions::expand_repeated_groups).
+bool is_repeated(const SearchGroup& g) {
+  return g.kind == SymmetryKind::Translation || (g.kind == SymmetryKind::Rotation && g.members.size() >= 5);
+}
+
+void expand_repeated(const ShapeSamples& source, const ShapeSamples& target, const DeformedShape& state, Correspondence& c,
+                     bool reversed) {
+  for (SearchGroupId g : source.groups().ids()) {
+    const SearchGroupId t = state.group_target(g);
+    if (!t.is_valid()) continue;
+    const SearchGroup& sg = source.groups()[g];
+    const SearchGroup& tg = target.groups()[t];
+    if (sg.is_single() || tg.is_single() || !is_repeated(sg) || !is_repeated(tg)) continue;
+    PartMatch m{sg.members, tg.members};
+    std::sort(m.source.begin(), m.source.end());
+    std::sort(m.target.begin(), m.target.end());
+    if (reversed) std::swap(m.source, m.target);
+    // Replace the member-level matches of these parts by the group match.
+    auto touches = [&](const PartMatch& x) {
+      for (PartId p : reversed ? x.target : x.source)
+        if (std::find(sg.members.begin(), sg.members.end(), p) != sg.members.end()) return true;
+      return false;
+    };
+    std::erase_if(c.matches, touches);
+    c.matches.push_back(std::move(m));
+  }
+  std::sort(c.matches.begin(), c.matches.end(),
+            [](const PartMatch& a, const PartMatch& b) { return std::tie(a.source, a.target) < std::tie(b.source, b.target); });
+}
+
 struct Trial {
   const ShapeSamples* source;
   const ShapeSamples* target;
@@ -133,12 +188,21 @@ GeoTopoResult correspond(const PreparedShape& source, const PreparedShape& targe
       q_source_turned.emplace(source.input(), with_placement(options, 1.5 * std::numbers::pi));
     }
   }
+  // Which alignments to search: both turns, or only the clearly better one (turn_by_alignment).
+  bool search_upright = true, search_turned = options.try_turn;
+  if (options.try_turn && options.turn_by_alignment) {
+    const double up = chamfer(source.upright(), quarter ? *q_target : target.upright());
+    const double down = chamfer(source.upright(), quarter ? *q_target_turned : target.turned());
+    // An absolute margin (1 mm at unit height) keeps coincident shapes ambiguous (both searched).
+    if (down < options.turn_ambiguity * up - 1e-3) search_upright = false;
+    if (up < options.turn_ambiguity * down - 1e-3) search_turned = false;
+  }
   std::vector<Trial> trials;
-  trials.push_back({&source.upright(), quarter ? &*q_target : &target.upright(), false, false, quarter});
-  if (options.try_turn) trials.push_back({&source.upright(), quarter ? &*q_target_turned : &target.turned(), false, true, quarter});
+  if (search_upright) trials.push_back({&source.upright(), quarter ? &*q_target : &target.upright(), false, false, quarter});
+  if (search_turned) trials.push_back({&source.upright(), quarter ? &*q_target_turned : &target.turned(), false, true, quarter});
   if (options.both_directions) {
-    trials.push_back({&target.upright(), quarter ? &*q_source : &source.upright(), true, false, quarter});
-    if (options.try_turn) trials.push_back({&target.upright(), quarter ? &*q_source_turned : &source.turned(), true, true, quarter});
+    if (search_upright) trials.push_back({&target.upright(), quarter ? &*q_source : &source.upright(), true, false, quarter});
+    if (search_turned) trials.push_back({&target.upright(), quarter ? &*q_source_turned : &source.turned(), true, true, quarter});
   }
 
   GeoTopoResult result;
@@ -155,7 +219,8 @@ GeoTopoResult correspond(const PreparedShape& source, const PreparedShape& targe
     r.run.quarter_turn = tr.quarter;
     TOPOMORPH_CHECK(std::isfinite(r.run.energy), "GeoTopo: non-finite energy for shapes '" + source.input().name + "' and '" +
                                                      target.input().name + "'");
-    (tr.reversed ? backward : forward) = std::min(tr.reversed ? backward : forward, r.run.energy);
+    double& directed = tr.reversed ? backward : forward;
+    directed = std::min(directed, r.run.energy);
     result.trace.runs.push_back(r.run);
     result.trace.energy_evaluations += r.run.energy_evaluations;
     result.trace.fallback_levels += r.run.fallback_levels;
@@ -175,6 +240,7 @@ GeoTopoResult correspond(const PreparedShape& source, const PreparedShape& targe
   result.turned = win.turned;
   result.terms = best->run.terms;
   result.correspondence = build_correspondence(*win.source, best->state, win.reversed);
+  if (options.expand_repeated_groups) expand_repeated(*win.source, *win.target, best->state, result.correspondence, win.reversed);
   result.unmatched_source = unmatched_source(result.correspondence, source.input());
   result.unmatched_target = unmatched_target(result.correspondence, target.input());
   if (options.keep_deformed) result.deformed = build_deformed(*win.source, *win.target, best->state);

@@ -55,6 +55,16 @@ struct GeoTopoOptions {
   bool both_directions = true;         ///< also search target → source, keep the lower energy
   bool try_turn = true;                ///< also search with the target turned 180° about +z
   bool align_reflection_planes = true; ///< quarter-turn the target when the global mirror planes differ
+  /// Search the turned alignment only when it is plausible: when the mean nearest-sample distance
+  /// of the shapes in one alignment is below `turn_ambiguity` times that of the other, only the
+  /// better alignment is searched (the baseline's front/back test); otherwise both are searched and
+  /// the energy decides (the code's rule, which alone is chosen with this off).
+  bool turn_by_alignment = true;
+  double turn_ambiguity = 0.8;
+  /// Report matched repeated groups as a whole: when a source and a target group that are both
+  /// translational arrays (or rotational arrays of ≥ 5) are matched, every member pairs with every
+  /// member (their order is arbitrary; the original's .match output expands to target groups too).
+  bool expand_repeated_groups = true;
   /// One source curve → several target curves may also split into equal-length pieces (thesis §3.5).
   bool allow_equal_length_cuts = true;
   std::size_t max_cut_pieces = 6;  ///< equal-length cuts into at most this many pieces

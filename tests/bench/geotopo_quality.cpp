@@ -2,7 +2,8 @@
 // GeoTopo quality and speed on the procedural benchmark (issue 4 "Quality"): every ordered pair within
 // each category, fine / coarse precision and recall of the baseline, GeoTopo without symmetry and
 // GeoTopo, in the layout of thesis Table 3.3, then per-pair time percentiles of GeoTopo.
-// Usage: topomorph_geotopo_quality [shapes per category = 15] [seed = 2026] [--exact]
+// Usage: topomorph_geotopo_quality [shapes per category = 15] [seed = 2026] [--exact] [--no-turn-alignment]
+//        [--no-expand] [--thesis-energy] [--hull-solidity]
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -20,10 +21,19 @@
 int main(int argc, char** argv) {
   using namespace topomorph;
   CollectionSpec spec;
+  GeoTopoOptions with_sym{};
   std::vector<std::string> positional;
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--exact") == 0) {
       spec.shape.exact = true;
+    } else if (std::strcmp(argv[i], "--no-turn-alignment") == 0) {
+      with_sym.turn_by_alignment = false;
+    } else if (std::strcmp(argv[i], "--no-expand") == 0) {
+      with_sym.expand_repeated_groups = false;
+    } else if (std::strcmp(argv[i], "--thesis-energy") == 0) {
+      with_sym.energy_form = EnergyForm::Thesis;
+    } else if (std::strcmp(argv[i], "--hull-solidity") == 0) {
+      with_sym.solidity = SolidityForm::ConvexHull;
     } else {
       positional.emplace_back(argv[i]);
     }
@@ -32,8 +42,8 @@ int main(int argc, char** argv) {
   if (positional.size() > 1) spec.seed = static_cast<std::uint64_t>(std::atoll(positional[1].c_str()));
   const std::vector<CollectionShape> shapes = generate_collection(spec);
 
-  const GeoTopoOptions with_sym{};
-  const GeoTopoOptions no_sym{.use_symmetry = false};
+  GeoTopoOptions no_sym = with_sym;
+  no_sym.use_symmetry = false;
   std::vector<PreparedShape> prepared, prepared_nosym;
   std::vector<BaselineShape> baseline;
   for (const CollectionShape& s : shapes) {
@@ -45,6 +55,7 @@ int main(int argc, char** argv) {
   std::vector<double> millis;
   std::size_t evaluations = 0, fallbacks = 0, reversed = 0;
   double total_seconds = 0.0;
+  int debug_printed = 0;
   for (std::size_t i = 0; i < shapes.size(); ++i)
     for (std::size_t j = 0; j < shapes.size(); ++j) {
       if (i == j || shapes[i].category != shapes[j].category) continue;
@@ -62,6 +73,16 @@ int main(int argc, char** argv) {
       fallbacks += g.trace.fallback_levels;
       reversed += g.reversed ? 1 : 0;
       geo_scores.push_back({cat, evaluate_pair(g.correspondence.pairs(), li, lj), false});
+      if (const char* dbg = std::getenv("GEOTOPO_QUALITY_DEBUG"); dbg != nullptr && cat == dbg && debug_printed++ < 6) {
+        const PairEvaluation e = geo_scores.back().evaluation;
+        std::printf("%s -> %s: E %.4f (fwd %.4f bwd %.4f) %s%s P %.2f R %.2f (baseline P %.2f R %.2f)\n", shapes[i].name.c_str(),
+                    shapes[j].name.c_str(), g.energy, g.energy_forward, g.energy_backward, g.reversed ? "reversed" : "forward",
+                    g.turned ? " turned" : "", e.fine.precision, e.fine.recall, base_scores.back().evaluation.fine.precision,
+                    base_scores.back().evaluation.fine.recall);
+        for (const auto& [a, b] : g.correspondence.pairs()) std::printf("   %s -> %s\n", li[a].c_str(), lj[b].c_str());
+        for (const PartId u : g.unmatched_source) std::printf("   %s -> (none)\n", li[u].c_str());
+        for (const PartId u : g.unmatched_target) std::printf("   (none) -> %s\n", lj[u].c_str());
+      }
       const GeoTopoResult n = correspond(prepared_nosym[i], prepared_nosym[j], no_sym);
       nosym_scores.push_back({cat, evaluate_pair(n.correspondence.pairs(), li, lj), false});
     }

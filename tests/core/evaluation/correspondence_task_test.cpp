@@ -51,13 +51,14 @@ TEST(CorrespondenceTask, BaselineRecord) {
   EXPECT_TRUE(self.unmatched_target.empty());
 }
 
-TEST(CorrespondenceTask, GeoTopoIsNotBuiltYet) {
+TEST(CorrespondenceTask, GeoTopoRunsThroughTheTask) {
   const StructureGraph chair = simple_chair();
   const CorrespondenceRecord r = workers::run_correspondence_task({TaskId(3), ShapeId(0), ShapeId(1)}, chair, chair,
                                                                   {.method = MatchMethod::GeoTopo});
-  EXPECT_FALSE(r.ok);
-  EXPECT_NE(r.error.find("GeoTopo is not built yet"), std::string::npos) << r.error;
-  EXPECT_NE(r.error.find("simple_chair"), std::string::npos) << r.error;
+  ASSERT_TRUE(r.ok) << r.error;
+  EXPECT_NEAR(r.energy, 0.0, 1e-9);
+  EXPECT_EQ(r.correspondence.pairs().size(), chair.part_count());
+  EXPECT_TRUE(r.unmatched_source.empty());
 }
 
 TEST(CorrespondenceTask, FailuresComeBackInTheRecord) {
