@@ -3,7 +3,6 @@
 add_library(topomorph_engine STATIC
   cli/allpairs_command.cpp cli/bench_allpairs_command.cpp cli/store_command.cpp
   cli/bench_correspond_command.cpp
-  cli/bench_correspond_command.cpp
   cli/command.cpp
   cli/convert_command.cpp
   cli/correspond_command.cpp cli/correspondence_runs.cpp cli/evaluate_command.cpp

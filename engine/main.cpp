@@ -46,7 +46,6 @@ int main(int argc, char** argv) {
   CLI::App* bench = app.add_subcommand("bench", "Measure speed and memory on a collection; prints figures");
   bench->require_subcommand(1);
   add_bench_correspond_command(*bench, global, action);
-  add_bench_correspond_command(*bench, global, action);
   add_bench_allpairs_command(*bench, global, action);
   (void)bench;
 
