@@ -12,7 +12,7 @@
 namespace topomorph {
 namespace {
 
-// Mean of the midpoints and of the unit separations of 10 corresponding sample pairs at (t, t).
+// Mean of the midpoints and of the separations of 10 corresponding sample pairs at (t, t).
 SymmetryGroup reflection_of(const Part& a, const Part& b) {
   SymmetryGroup g;
   g.kind = SymmetryKind::Reflection;
@@ -21,7 +21,9 @@ SymmetryGroup reflection_of(const Part& a, const Part& b) {
     const double t = i / 9.0;
     const Vec3 p = a.point(t, t), q = b.point(t, t);
     point += 0.5 * (p + q);
-    if ((p - q).norm() > 1e-12) normal += (p - q).normalized();
+    // Weighted by the separation: where the members meet on the plane (fork blades, stays from one
+    // joint) the direction of p - q is noise and must not count as much as a clear separation.
+    normal += p - q;
   }
   point /= 10.0;
   if (normal.norm() < 1e-9) normal = a.centre() - b.centre();  // parametrisations run opposite ways

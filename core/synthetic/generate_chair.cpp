@@ -76,7 +76,7 @@ GeneratedShape generate_chair(const ShapeOptions& options, std::uint64_t seed) {
     const double hub = 0.12, reach = 0.32;
     const PartId post = b.curve("leg.post", line_curve({0, 0, hub}, {0, 0, h}, 4), 0.025);
     b.attach(seat, post, {1, 0});
-    const BSplineCurve foot0 = polyline_curve({{0, 0, hub}, {0.6 * reach, 0, hub - 0.03}, {reach, 0, 0.05}}, 5);
+    const BSplineCurve foot0 = polyline_curve({{0, 0, hub}, {0.6 * reach, 0, hub - 0.03}, {reach, 0, 0.03}}, 5);
     std::vector<PartId> star;
     for (int k = 0; k < feet; ++k) {
       const double angle = feet_phase + 2.0 * std::numbers::pi * k / feet;

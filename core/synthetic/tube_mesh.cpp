@@ -71,8 +71,9 @@ TriangleMesh tube_mesh(const BSplineCurve& curve, const TubeMeshOptions& options
   const auto end = static_cast<std::uint32_t>(mesh.vertices.size());
   mesh.vertices.push_back(centres.back());
   for (std::size_t s = 0; s < sides; ++s) {
-    mesh.faces.push_back({start, ring(0, s + 1), ring(0, s)});
-    mesh.faces.push_back({end, ring(rings - 1, s), ring(rings - 1, s + 1)});
+    // Each cap reverses the side faces' boundary half-edges on its ring.
+    mesh.faces.push_back({start, ring(0, s), ring(0, s + 1)});
+    mesh.faces.push_back({end, ring(rings - 1, s + 1), ring(rings - 1, s)});
   }
   flip_if_inward(mesh);
   return mesh;
