@@ -1,11 +1,12 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // topomorph: dynamic master/worker all-pairs execution.
 //
-// Protocol (tags below). A worker sends kTagResults (its previous shard's encoded results, empty
-// at first) which doubles as the request for more work; rank 0 answers kTagShard (pair indices)
-// or kTagStop. Only the main thread of each rank calls MPI (MPI_THREAD_FUNNELED). Rank 0's own
-// compute runs on a helper thread that hands results back through a mutex-guarded slot, so the
-// main thread keeps answering workers and committing batches while it computes.
+// Protocol (tags below). A worker sends kTagResults — its thread count (uint32), then its previous
+// job's encoded results (none at first) — which doubles as the request for more work; rank 0
+// answers kTagShard (the pair indices of one or more shards) or kTagStop. Only the main thread of
+// each rank calls MPI (MPI_THREAD_FUNNELED). Rank 0's own compute runs on a helper thread that
+// hands results back through a mutex-guarded slot, so the main thread keeps answering workers and
+// committing batches while it computes.
 #include "scheduler/mpi_dispatcher.h"
 
 #include <mpi.h>
@@ -14,6 +15,7 @@
 
 #include <chrono>
 #include <condition_variable>
+#include <cstring>
 #include <deque>
 #include <fmt/format.h>
 #include <mutex>
@@ -146,7 +148,7 @@ class MpiMaster {
         }
         const bool more = !s.interrupted && next < plan_.shards.size();
         // Rank 0 computes whenever it is idle.
-        if (!local.busy() && more) local.submit(plan_.shards[next++].pairs);
+        if (!local.busy() && more) local.submit(take_job(next, executor.threads()));
         bool progressed = false;
         if (workers > stopped) progressed = serve_workers(next, s.interrupted, stopped);
         if (auto results = local.take(std::chrono::milliseconds(progressed ? 0 : 2))) accept(std::move(*results), s);
@@ -182,15 +184,28 @@ class MpiMaster {
       MPI_Get_count(&status, MPI_BYTE, &bytes);
       std::string buffer(static_cast<std::size_t>(bytes), '\0');
       MPI_Recv(buffer.data(), bytes, MPI_BYTE, status.MPI_SOURCE, kTagResults, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
-      if (bytes > 0) incoming_.push_back(decode_results(buffer));
+      std::uint32_t threads = 1;  // message = worker's thread count, then its encoded results
+      if (buffer.size() >= sizeof threads) std::memcpy(&threads, buffer.data(), sizeof threads);
+      if (buffer.size() > sizeof threads) incoming_.push_back(decode_results(buffer.substr(sizeof threads)));
       if (!interrupted && next < plan_.shards.size()) {
-        const auto& pairs = plan_.shards[next++].pairs;
+        const auto pairs = take_job(next, threads);
         MPI_Send(pairs.data(), static_cast<int>(pairs.size()), MPI_UINT64_T, status.MPI_SOURCE, kTagShard, MPI_COMM_WORLD);
       } else {
         MPI_Send(nullptr, 0, MPI_BYTE, status.MPI_SOURCE, kTagStop, MPI_COMM_WORLD);
         ++stopped;
       }
     }
+  }
+
+  /// The next shards in plan order, at least one, until the job has 4 pairs per thread: a job
+  /// ends with a barrier (the slowest pair), so a rank with many threads gets several shards.
+  std::vector<std::uint64_t> take_job(std::size_t& next, std::size_t threads) const {
+    std::vector<std::uint64_t> job;
+    do {
+      const auto& pairs = plan_.shards[next++].pairs;
+      job.insert(job.end(), pairs.begin(), pairs.end());
+    } while (next < plan_.shards.size() && job.size() < 4 * std::max<std::size_t>(threads, 1));
+    return job;
   }
 
   void accept(std::vector<storage::PairResult> results, RunSummary& s) {
@@ -240,7 +255,9 @@ class MpiWorker {
 
   void run() {
     const LocalExecutor executor(options_.threads);
-    std::string results;  // empty first request
+    const auto threads = static_cast<std::uint32_t>(executor.threads());
+    const std::string header(reinterpret_cast<const char*>(&threads), sizeof threads);
+    std::string results = header;  // the first request carries no results
     while (true) {
       MPI_Send(results.data(), static_cast<int>(results.size()), MPI_BYTE, 0, kTagResults, MPI_COMM_WORLD);
       MPI_Status status;
@@ -253,7 +270,7 @@ class MpiWorker {
       MPI_Get_count(&status, MPI_UINT64_T, &count);
       std::vector<std::uint64_t> pairs(static_cast<std::size_t>(count));
       MPI_Recv(pairs.data(), count, MPI_UINT64_T, 0, kTagShard, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
-      results = encode_results(compute_shard(pairs, n_, runner_, executor));
+      results = header + encode_results(compute_shard(pairs, n_, runner_, executor));
     }
   }
 

@@ -7,6 +7,7 @@
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
@@ -84,10 +85,17 @@ Measure measure_mpi(const BenchOptions& o, const fs::path& out, int ranks) {
           j.at("store_seconds").get<double>(), j.at("pairs_done").get<std::uint64_t>(), j.at("peak_rss_mb").get<std::vector<double>>()};
 }
 
-int run_bench(const BenchOptions& o, const GlobalOptions& global) {
+int run_bench(const BenchOptions& options, const GlobalOptions& global) {
   char pattern[] = "/tmp/topomorph-bench-XXXXXX";
-  const fs::path work = o.work.empty() ? fs::path(::mkdtemp(pattern)) : fs::path(o.work);
+  const fs::path work = options.work.empty() ? fs::path(::mkdtemp(pattern)) : fs::path(options.work);
   fs::create_directories(work);
+  BenchOptions o = options;
+  if (o.collection.empty()) {
+    // The default benchmark collection: `topomorph generate` with its defaults (75 shapes).
+    o.collection = (work / "collection").string();
+    const std::string cmd = quote(self_binary()) + " --log-level warn generate --out " + quote(o.collection) + " >/dev/null";
+    if (std::system(cmd.c_str()) != 0) throw Error("bench: `topomorph generate` failed: " + cmd);
+  }
   std::vector<Measure> m;
   spdlog::info("bench allpairs: {} (method {}), scratch stores in {}", o.collection, o.method, work.string());
   m.push_back(measure_local(o, work / "t1", 1));
@@ -120,7 +128,7 @@ int run_bench(const BenchOptions& o, const GlobalOptions& global) {
     if (!o.skip_mpi) std::cout << fmt::format("speed-up 2 vs 1 MPI ranks: {:.2f}x (goal >= 1.8x)\n", rank_speedup);
     std::cout << fmt::format("store overhead: {:.2f}% of compute (goal <= 5%)\n", 100.0 * store_share);
   }
-  if (o.work.empty()) fs::remove_all(work);
+  if (options.work.empty()) fs::remove_all(work);
   return 0;
 }
 
@@ -129,13 +137,13 @@ int run_bench(const BenchOptions& o, const GlobalOptions& global) {
 void add_bench_allpairs_command(CLI::App& bench, const GlobalOptions& global, CommandAction& action) {
   auto o = std::make_shared<BenchOptions>();
   CLI::App* cmd = bench.add_subcommand("allpairs", "All-pairs throughput: 1 vs 2 threads, 1 vs 2 MPI ranks, store overhead, peak memory");
-  cmd->add_option("collection", o->collection, "Shape collection folder (e.g. one written by `topomorph generate`)")->required();
+  cmd->add_option("collection", o->collection, "Shape collection folder (default: `topomorph generate`'s default collection, written to the scratch folder)");
   cmd->add_option("--method", o->method, "Matcher")->check(CLI::IsMember({"geotopo", "baseline"}));
   cmd->add_option("--limit-pairs", o->limit_pairs, "Only the first N pairs (0 = all)");
   cmd->add_option("--shard-size", o->shard_size, "Pairs per shard")->check(CLI::PositiveNumber);
   cmd->add_option("--work", o->work, "Keep the scratch stores in this folder (default: a removed temporary folder)");
   cmd->add_flag("--no-mpi", o->skip_mpi, "Skip the mpirun runs");
-  cmd->footer(examples({"topomorph bench allpairs bench-collection/", "topomorph --json bench allpairs bench-collection/ --limit-pairs 500"}));
+  cmd->footer(examples({"topomorph bench allpairs", "topomorph bench allpairs bench-collection/ --method baseline", "topomorph --json bench allpairs bench-collection/ --limit-pairs 500"}));
   cmd->callback([o, &global, &action] { action = [o, &global] { return run_bench(*o, global); }; });
 }
 
