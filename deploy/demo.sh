@@ -10,3 +10,9 @@ topomorph="$build/engine/topomorph"
 
 echo "== the shipped sample shape (deploy/samples/bar_stool.json)"
 "$topomorph" info "$root/deploy/samples/bar_stool.json"
+
+# The default benchmark collection (issue 3): 5 categories x 15 shapes, fixed seed, written as
+# TopoBlender XML + OBJ meshes + ground-truth labels. Rerunning rewrites the same files.
+echo
+echo "== the default benchmark collection (topomorph generate, seed 2026) in $build/demo/benchmark"
+"$topomorph" generate --category all --count 15 --seed 2026 --out "$build/demo/benchmark"
