@@ -16,3 +16,9 @@ echo "== the shipped sample shape (deploy/samples/bar_stool.json)"
 echo
 echo "== the default benchmark collection (topomorph generate, seed 2026) in $build/demo/benchmark"
 "$topomorph" generate --category all --count 15 --seed 2026 --out "$build/demo/benchmark"
+
+# The baseline matcher's precision/recall over all ordered pairs within each category (thesis
+# Table 3.3 layout; README "Benchmark"): the reference row every better matcher must beat.
+echo
+echo "== baseline precision/recall on the default collection (topomorph evaluate --method baseline)"
+"$topomorph" evaluate --method baseline --collection "$build/demo/benchmark"
