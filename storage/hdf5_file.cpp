@@ -108,6 +108,11 @@ void H5File::attr_f64(const std::string& object, const std::string& name, double
 }
 
 void H5File::write_array(const std::string& name, hid_t type, const void* data, std::size_t count, std::size_t element_size) {
+  H5Id ds = create_array(name, type, count, element_size);
+  if (count > 0 && H5Dwrite(ds.get(), type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0) fail("cannot write dataset " + name + " (disk full?)");
+}
+
+H5Id H5File::create_array(const std::string& name, hid_t type, std::size_t count, std::size_t element_size) {
   const hsize_t dims[1] = {count};
   H5Id space(H5Screate_simple(1, dims, nullptr), H5Sclose);
   H5Id dcpl = plist(H5P_DATASET_CREATE);
@@ -122,7 +127,44 @@ void H5File::write_array(const std::string& name, hid_t type, const void* data, 
   }
   H5Id ds(H5Dcreate2(id(), name.c_str(), type, space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT), H5Dclose);
   if (ds.get() < 0) fail("cannot create dataset " + name);
-  if (count > 0 && H5Dwrite(ds.get(), type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0) fail("cannot write dataset " + name + " (disk full?)");
+  return ds;
+}
+
+RowWriter::RowWriter(H5File& file, const std::string& name, hid_t type, std::size_t total, std::size_t element_size)
+    : file_(file),
+      name_(name),
+      dataset_(file.create_array(name, type, total, element_size)),
+      type_(type),
+      total_(total),
+      element_size_(element_size),
+      chunk_rows_(schema::kTableChunkRows) {
+  buffer_.reserve(chunk_rows_ * element_size_);
+}
+
+void RowWriter::push(const void* row) {
+  const char* bytes = static_cast<const char*>(row);
+  buffer_.insert(buffer_.end(), bytes, bytes + element_size_);
+  if (buffer_.size() == chunk_rows_ * element_size_) flush();
+}
+
+void RowWriter::flush() {
+  const std::size_t rows = buffer_.size() / element_size_;
+  if (rows == 0) return;
+  if (written_ + rows > total_) file_.fail(name_ + ": more rows than planned");
+  H5Id fspace(H5Dget_space(dataset_.get()), H5Sclose);
+  const hsize_t start[1] = {written_}, n[1] = {rows};
+  H5Sselect_hyperslab(fspace.get(), H5S_SELECT_SET, start, nullptr, n, nullptr);
+  H5Id mspace(H5Screate_simple(1, n, nullptr), H5Sclose);
+  if (H5Dwrite(dataset_.get(), type_, mspace.get(), fspace.get(), H5P_DEFAULT, buffer_.data()) < 0)
+    file_.fail("cannot write dataset " + name_ + " (disk full?)");
+  written_ += rows;
+  buffer_.clear();
+}
+
+void RowWriter::finish() {
+  flush();
+  if (written_ != total_) file_.fail(name_ + ": " + std::to_string(written_) + " rows written of " + std::to_string(total_));
+  dataset_.reset();
 }
 
 void H5File::write_strings(const std::string& name, const std::vector<std::string>& values) {

@@ -100,9 +100,33 @@ class H5File {
 
  private:
   H5File(H5Id file, std::filesystem::path path) : file_(std::move(file)), path_(std::move(path)) {}
+  friend class RowWriter;
   [[noreturn]] void fail(const std::string& what) const;
+  /// Creates a 1-D dataset of `count` elements with the store's chunking and filters.
+  H5Id create_array(const std::string& name, hid_t type, std::size_t count, std::size_t element_size);
   H5Id file_;
   std::filesystem::path path_;
+};
+
+/// A 1-D dataset of known final length written front to back, one whole chunk at a time (so each
+/// compressed chunk is written once and the bytes do not depend on how rows arrive).
+class RowWriter {
+ public:
+  RowWriter(H5File& file, const std::string& name, hid_t type, std::size_t total, std::size_t element_size);
+  RowWriter(const RowWriter&) = delete;
+  RowWriter& operator=(const RowWriter&) = delete;
+  void push(const void* row);
+  /// Writes the last partial chunk. \throw StoreError when fewer or more rows than `total` arrived
+  void finish();
+
+ private:
+  void flush();
+  H5File& file_;
+  std::string name_;
+  H5Id dataset_;
+  hid_t type_;
+  std::size_t total_, element_size_, chunk_rows_, written_ = 0;
+  std::vector<char> buffer_;
 };
 
 /// Compound types of the schema rows (memory layout == file layout, packed).

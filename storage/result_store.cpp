@@ -11,6 +11,7 @@
 #include <cstring>
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -362,74 +363,57 @@ void ResultStore::commit(std::vector<PairResult> batch) {
 
 namespace {
 
-struct Consolidated {
-  BatchData tables;  ///< in canonical pair order, offsets global
-  std::vector<std::uint64_t> row_offsets;
+/// Where a committed pair's rows are: batch file and row within it.
+struct PairRef {
+  std::uint64_t pair;
+  std::uint32_t batch;
+  std::uint32_t row;
 };
 
-Consolidated consolidate_batches(const fs::path& dir, const std::vector<std::string>& batches, std::uint64_t n) {
-  std::vector<BatchData> loaded;
-  loaded.reserve(batches.size());
-  struct Ref {
-    std::uint64_t pair;
-    std::uint32_t batch;
-    std::uint32_t row;
-  };
-  std::vector<Ref> refs;
-  for (std::size_t b = 0; b < batches.size(); ++b) {
-    const H5File f = H5File::open_read(batch_path(dir, batches[b]));
-    loaded.push_back(read_tables(f, true));
-    for (std::size_t r = 0; r < loaded.back().pairs.size(); ++r)
-      refs.push_back({pair_index(loaded.back().pairs[r].source, loaded.back().pairs[r].target, n), static_cast<std::uint32_t>(b),
-                      static_cast<std::uint32_t>(r)});
-  }
-  std::sort(refs.begin(), refs.end(), [](const Ref& a, const Ref& b) { return a.pair < b.pair; });
-  Consolidated c;
-  c.row_offsets.assign(n + 1, 0);
-  for (const Ref& ref : refs) {
-    const BatchData& src = loaded[ref.batch];
-    schema::PairRow row = src.pairs[ref.row];
-    const std::uint64_t pb = row.part_pair_begin, ub = row.unmatched_begin;
-    row.part_pair_begin = c.tables.part_pairs.size();
-    row.unmatched_begin = c.tables.unmatched.size();
-    c.tables.part_pairs.insert(c.tables.part_pairs.end(), src.part_pairs.begin() + static_cast<std::ptrdiff_t>(pb),
-                               src.part_pairs.begin() + static_cast<std::ptrdiff_t>(pb + row.part_pair_count));
-    c.tables.unmatched.insert(c.tables.unmatched.end(), src.unmatched.begin() + static_cast<std::ptrdiff_t>(ub),
-                              src.unmatched.begin() + static_cast<std::ptrdiff_t>(ub + row.unmatched_count));
-    if (row.status != static_cast<std::uint8_t>(schema::PairStatus::Ok)) {
-      for (const schema::ErrorRow& e : src.errors)
-        if (e.pair_row == ref.row) {
-          schema::ErrorRow copy = e;
-          copy.pair_row = c.tables.pairs.size();
-          c.tables.errors.push_back(copy);
-        }
-    }
-    c.tables.seconds.push_back(ref.row < src.seconds.size() ? src.seconds[ref.row] : 0.0);
-    c.row_offsets[row.source + 1]++;
-    c.tables.pairs.push_back(row);
-  }
-  for (std::uint64_t i = 0; i < n; ++i) c.row_offsets[i + 1] += c.row_offsets[i];
-  return c;
-}
+/// Canonical pairs merged per window: the batches are read once per window, so rank 0 holds the
+/// pair index (16 bytes per pair) and one window's rows, never every correspondence at once.
+constexpr std::size_t kConsolidateWindowPairs = std::size_t{1} << 20;
 
 }  // namespace
 
 void ResultStore::consolidate(const RunTiming& timing) const {
   const std::uint64_t n = manifest_.shapes.size();
-  const Consolidated c = consolidate_batches(dir_, batches_, n);
 
+  // Pass 1: the pair rows of every batch → the pair index, matrices, table sizes, row offsets.
+  std::vector<PairRef> refs;
   std::vector<double> distance(n * n, std::numeric_limits<double>::quiet_NaN());
   std::vector<double> directed(n * n, std::numeric_limits<double>::quiet_NaN());
   for (std::uint64_t i = 0; i < n; ++i) distance[i * n + i] = directed[i * n + i] = 0.0;
-  for (const schema::PairRow& r : c.tables.pairs) {
-    if (r.status != static_cast<std::uint8_t>(schema::PairStatus::Ok)) continue;
-    distance[r.source * n + r.target] = distance[r.target * n + r.source] = r.energy;
-    directed[r.source * n + r.target] = r.energy_forward;
-    directed[r.target * n + r.source] = r.energy_backward;
+  std::vector<std::uint64_t> row_offsets(n + 1, 0);
+  std::uint64_t part_pair_total = 0, unmatched_total = 0, error_total = 0;
+  {
+    const auto pt = detail::pair_row_type();
+    for (std::size_t b = 0; b < batches_.size(); ++b) {
+      const H5File f = H5File::open_read(batch_path(dir_, batches_[b]));
+      const auto rows = f.read_vector<schema::PairRow>(schema::kCorrPairs, pt.get());
+      for (std::size_t r = 0; r < rows.size(); ++r) {
+        const schema::PairRow& row = rows[r];
+        refs.push_back({pair_index(row.source, row.target, n), static_cast<std::uint32_t>(b), static_cast<std::uint32_t>(r)});
+        row_offsets[row.source + 1]++;
+        part_pair_total += row.part_pair_count;
+        unmatched_total += row.unmatched_count;
+        if (row.status != static_cast<std::uint8_t>(schema::PairStatus::Ok)) {
+          ++error_total;
+          continue;
+        }
+        distance[row.source * n + row.target] = distance[row.target * n + row.source] = row.energy;
+        directed[row.source * n + row.target] = row.energy_forward;
+        directed[row.target * n + row.source] = row.energy_backward;
+      }
+    }
   }
+  std::sort(refs.begin(), refs.end(), [](const PairRef& a, const PairRef& b) { return a.pair < b.pair; });
+  for (std::uint64_t i = 0; i < n; ++i) row_offsets[i + 1] += row_offsets[i];
 
   const fs::path final_path = dir_ / schema::kResultsFile;
   const fs::path tmp = dir_ / (std::string(".") + schema::kResultsFile + ".tmp");
+  const fs::path timing_path = dir_ / schema::kTimingFile;
+  const fs::path timing_tmp = dir_ / (std::string(".") + schema::kTimingFile + ".tmp");
   try {
     H5File f = H5File::create(tmp);
     f.attr_string("/", schema::kAttrFormat, schema::kFormatName);
@@ -439,10 +423,9 @@ void ResultStore::consolidate(const RunTiming& timing) const {
     f.attr_u64("/", schema::kAttrSeed, manifest_.seed);
     f.attr_u64("/", schema::kAttrShapeCount, n);
     f.attr_u64("/", schema::kAttrPairCount, pair_count(n));
-    f.attr_u64("/", schema::kAttrPairsCommitted, c.tables.pairs.size());
-    f.attr_u64("/", schema::kAttrComplete, c.tables.pairs.size() == pair_count(n) ? 1 : 0);
-    f.attr_string("/", schema::kAttrParameters,
-                  json({{"method", manifest_.method}, {"seed", manifest_.seed}}).dump());
+    f.attr_u64("/", schema::kAttrPairsCommitted, refs.size());
+    f.attr_u64("/", schema::kAttrComplete, refs.size() == pair_count(n) ? 1 : 0);
+    f.attr_string("/", schema::kAttrParameters, json({{"method", manifest_.method}, {"seed", manifest_.seed}}).dump());
     f.attr_string("/", schema::kAttrToolVersion, manifest_.tool_version);
     f.attr_string("/", schema::kAttrHdf5Version, hdf5_version());
 
@@ -476,25 +459,73 @@ void ResultStore::consolidate(const RunTiming& timing) const {
     f.create_group(schema::kMatricesGroup);
     f.write_matrix(schema::kDirectedEnergy, directed.data(), n, n);
     f.write_matrix(schema::kDistance, distance.data(), n, n);
+    distance = {};
+    directed = {};
 
-    write_tables(f, c.tables);
-    f.write_array(schema::kCorrRowOffsets, H5T_NATIVE_UINT64, c.row_offsets.data(), c.row_offsets.size(), sizeof(std::uint64_t));
+    // Pass 2: the tables in canonical pair order, window by window.
+    f.create_group(schema::kCorrGroup);
+    const auto pt = detail::pair_row_type(), ppt = detail::part_pair_row_type(), ut = detail::unmatched_row_type(),
+               et = detail::error_row_type();
+    H5File t = H5File::create(timing_tmp);
+    {
+      detail::RowWriter pairs(f, schema::kCorrPairs, pt.get(), refs.size(), sizeof(schema::PairRow));
+      detail::RowWriter part_pairs(f, schema::kCorrPartPairs, ppt.get(), part_pair_total, sizeof(schema::PartPairRow));
+      detail::RowWriter unmatched(f, schema::kCorrUnmatched, ut.get(), unmatched_total, sizeof(schema::UnmatchedRow));
+      detail::RowWriter errors(f, schema::kCorrErrors, et.get(), error_total, sizeof(schema::ErrorRow));
+      detail::RowWriter seconds(t, schema::kTimingSeconds, H5T_NATIVE_DOUBLE, refs.size(), sizeof(double));
+      std::uint64_t pp = 0, um = 0, out_row = 0;
+      for (std::size_t w = 0; w < refs.size(); w += kConsolidateWindowPairs) {
+        const std::size_t w_end = std::min(refs.size(), w + kConsolidateWindowPairs);
+        std::vector<std::uint32_t> needed;
+        for (std::size_t k = w; k < w_end; ++k) needed.push_back(refs[k].batch);
+        std::sort(needed.begin(), needed.end());
+        needed.erase(std::unique(needed.begin(), needed.end()), needed.end());
+        std::map<std::uint32_t, BatchData> loaded;
+        for (std::uint32_t b : needed) loaded.emplace(b, read_tables(H5File::open_read(batch_path(dir_, batches_[b])), true));
+        for (std::size_t k = w; k < w_end; ++k) {
+          const BatchData& src = loaded.at(refs[k].batch);
+          const std::uint32_t r = refs[k].row;
+          schema::PairRow row = src.pairs[r];
+          for (std::uint64_t q = row.part_pair_begin; q < row.part_pair_begin + row.part_pair_count; ++q) part_pairs.push(&src.part_pairs[q]);
+          for (std::uint64_t q = row.unmatched_begin; q < row.unmatched_begin + row.unmatched_count; ++q) unmatched.push(&src.unmatched[q]);
+          if (row.status != static_cast<std::uint8_t>(schema::PairStatus::Ok)) {
+            schema::ErrorRow e = error_row(out_row, "(no message)");
+            for (const schema::ErrorRow& candidate : src.errors)
+              if (candidate.pair_row == r) {
+                e = candidate;
+                e.pair_row = out_row;
+              }
+            errors.push(&e);
+          }
+          row.part_pair_begin = pp;
+          row.unmatched_begin = um;
+          pp += row.part_pair_count;
+          um += row.unmatched_count;
+          pairs.push(&row);
+          const double sec = r < src.seconds.size() ? src.seconds[r] : 0.0;
+          seconds.push(&sec);
+          ++out_row;
+        }
+      }
+      pairs.finish();
+      part_pairs.finish();
+      unmatched.finish();
+      errors.finish();
+      seconds.finish();
+    }
+    f.write_array(schema::kCorrRowOffsets, H5T_NATIVE_UINT64, row_offsets.data(), row_offsets.size(), sizeof(std::uint64_t));
     f.close();
+    t.attr_f64("/", schema::kAttrWallSeconds, timing.wall_seconds);
+    t.attr_u64("/", schema::kAttrRanks, timing.ranks);
+    t.attr_u64("/", schema::kAttrThreads, timing.threads_per_rank);
+    t.close();
   } catch (const Error& e) {
     std::error_code ec;
     fs::remove(tmp, ec);
+    fs::remove(timing_tmp, ec);
     throw IoError(std::string("cannot write consolidated results: ") + e.what());
   }
   publish(tmp, final_path);
-
-  const fs::path timing_path = dir_ / schema::kTimingFile;
-  const fs::path timing_tmp = dir_ / (std::string(".") + schema::kTimingFile + ".tmp");
-  H5File t = H5File::create(timing_tmp);
-  t.attr_f64("/", schema::kAttrWallSeconds, timing.wall_seconds);
-  t.attr_u64("/", schema::kAttrRanks, timing.ranks);
-  t.attr_u64("/", schema::kAttrThreads, timing.threads_per_rank);
-  t.write_array(schema::kTimingSeconds, H5T_NATIVE_DOUBLE, c.tables.seconds.data(), c.tables.seconds.size(), sizeof(double));
-  t.close();
   publish(timing_tmp, timing_path);
 }
 
