@@ -21,7 +21,9 @@ GeneratedShape generate_table(const ShapeOptions& options, std::uint64_t seed) {
   double length = rng.uniform(0.9, 1.8), width = rng.uniform(0.6, 1.0);
   const double side = rng.uniform(0.7, 1.0), diameter = rng.uniform(0.7, 1.2);
   const double height = rng.uniform(0.72, 0.76), top_thickness = rng.uniform(0.025, 0.04);
-  const int base_draw = rng.uniform_int(0, 3);  // 0 four legs, 1 pedestal, 2 crossed, 3 trestle
+  // 0 four legs (35 %), 1 pedestal (25 %), 2 crossed legs (15 %, the rarest in real rooms), 3 trestle (25 %).
+  const double base_u = rng.uniform();
+  const int base_draw = base_u < 0.35 ? 0 : base_u < 0.6 ? 1 : base_u < 0.75 ? 2 : 3;
   const bool aprons = rng.chance(0.5), shelf = rng.chance(0.35), cross_stretcher = rng.chance(0.6);
   const double leg_radius = rng.uniform(0.02, 0.035), splay = rng.chance(0.3) ? rng.uniform(0.01, 0.03) : 0.0;
   const double leg_inset = rng.uniform(0.05, 0.08), apron_height = rng.uniform(0.07, 0.12);
@@ -31,7 +33,7 @@ GeneratedShape generate_table(const ShapeOptions& options, std::uint64_t seed) {
   if (top_shape == 1) length = width = side;
   if (top_shape == 2) length = width = diameter;
   // Round tops stand on four legs or a pedestal; crossed legs and trestles need long edges.
-  const int base = top_shape == 2 ? base_draw % 2 : base_draw;
+  const int base = top_shape == 2 ? (base_draw == 2 ? 0 : base_draw == 3 ? 1 : base_draw) : base_draw;
   const bool rectangular = top_shape != 2;
   const double h = height;
 

@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // topomorph: the five procedural benchmark categories (issue 3; thesis §3.6). Each generator is a
 // pure function of (options, seed): same seed → identical shape, on every platform. Shapes are
-// z-up, in metres, centred on the origin in x and y, standing on z = 0 (airplanes: wheels down at
-// z = 0 omitted, the fuselage axis at gear height). Front is −y for furniture, +x for vehicles
-// (before the optional random turn). Part ids are opaque (p00, p01, ...); the labels carry the
+// z-up, in metres, centred on the origin in x and y, standing on z = 0 (airplanes have no landing
+// gear: the fuselage axis is at gear height, 1.8 fuselage radii). Front is −y for furniture, +x for
+// vehicles (before the optional random turn). Part ids are opaque (p00, p01, ...); the labels carry the
 // semantics. Every generator throws InvalidInput only on a generator bug (checked by the tests).
 #pragma once
 
@@ -27,8 +27,9 @@ namespace topomorph {
 /// leg.foot.{left,right}, apron.{front,back}, apron.side.{left,right}, stretcher, shelf.
 [[nodiscard]] GeneratedShape generate_table(const ShapeOptions& options, std::uint64_t seed);
 
-/// Beds: 4 or 6 legs, headboard as a panel or as posts + bars + rail, optional footboard (same
-/// styles), optional side rails, optional mattress. Head is +y. Labels: base, mattress,
+/// Beds: a base block (frame and mattress as one thick plate), 4 or 6 legs, headboard as a panel or
+/// as posts + bars + rail, optional footboard (same styles), optional side rails. Head is +y.
+/// Labels: base,
 /// leg.{head,middle,foot}.{left,right}, headboard.panel, headboard.post.{left,right},
 /// headboard.bar, headboard.rail, footboard.* likewise, rail.side.{left,right}.
 [[nodiscard]] GeneratedShape generate_bed(const ShapeOptions& options, std::uint64_t seed);
