@@ -2,7 +2,7 @@
 // GeoTopo quality and speed on the procedural benchmark (issue 4 "Quality"): every ordered pair within
 // each category, fine / coarse precision and recall of the baseline, GeoTopo without symmetry and
 // GeoTopo, in the layout of thesis Table 3.3, then per-pair time percentiles of GeoTopo.
-// Usage: topomorph_geotopo_quality [shapes per category = 15] [seed = 2026] [--exact] [--no-turn-alignment]
+// Usage: topomorph_geotopo_quality [shapes per category = 15] [seed = 2026] [--exact] [--no-turn-alignment] [--turn-ambiguity X]
 //        [--no-expand] [--thesis-energy] [--hull-solidity]
 #include <algorithm>
 #include <chrono>
@@ -28,6 +28,8 @@ int main(int argc, char** argv) {
       spec.shape.exact = true;
     } else if (std::strcmp(argv[i], "--no-turn-alignment") == 0) {
       with_sym.turn_by_alignment = false;
+    } else if (std::strcmp(argv[i], "--turn-ambiguity") == 0 && i + 1 < argc) {
+      with_sym.turn_ambiguity = std::atof(argv[++i]);
     } else if (std::strcmp(argv[i], "--no-expand") == 0) {
       with_sym.expand_repeated_groups = false;
     } else if (std::strcmp(argv[i], "--thesis-energy") == 0) {
@@ -79,6 +81,9 @@ int main(int argc, char** argv) {
                     shapes[j].name.c_str(), g.energy, g.energy_forward, g.energy_backward, g.reversed ? "reversed" : "forward",
                     g.turned ? " turned" : "", e.fine.precision, e.fine.recall, base_scores.back().evaluation.fine.precision,
                     base_scores.back().evaluation.fine.recall);
+        for (const SearchRun& run : g.trace.runs)
+          std::printf("   run %s%s: E %.4f (Ed %.4f Ec %.4f Es %.4f)\n", run.reversed ? "backward" : "forward", run.turned ? " turned" : "",
+                      run.energy, run.terms.deformation, run.terms.connectivity, run.terms.split);
         for (const auto& [a, b] : g.correspondence.pairs()) std::printf("   %s -> %s\n", li[a].c_str(), lj[b].c_str());
         for (const PartId u : g.unmatched_source) std::printf("   %s -> (none)\n", li[u].c_str());
         for (const PartId u : g.unmatched_target) std::printf("   (none) -> %s\n", lj[u].c_str());
