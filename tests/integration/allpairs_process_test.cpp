@@ -340,3 +340,31 @@ TEST(AllPairsBadInput, DuplicateNamesAndMissingCollection) {
 
 }  // namespace
 }  // namespace topomorph
+
+namespace topomorph {
+namespace {
+
+TEST(AllPairsGeoTopo, IdenticalBytesAcrossThreadsShardsAndRanks) {
+  const TempDir tmp("topomorph-geotopo");
+  write_collection(tmp / "c", 6);
+  auto run = [&](const std::string& name, const std::string& flags, const std::string& prefix = "") {
+    return run_command(prefix + bin() + " allpairs " + q(tmp / "c") + " --out " + q(tmp / name) + " --method geotopo --seed 11 " + flags);
+  };
+  const auto serial = run("serial", "--threads 1 --shard-size 1");
+  ASSERT_EQ(serial.exit_code, 0) << serial.err;
+  const auto threads = run("threads", "--threads 2 --shard-size 4");
+  ASSERT_EQ(threads.exit_code, 0) << threads.err;
+  const auto ranks = run("ranks", "--threads 1 --shard-size 2", mpirun(2));
+  ASSERT_EQ(ranks.exit_code, 0) << ranks.err;
+  const std::string expected = results_bytes(tmp / "serial");
+  EXPECT_EQ(results_bytes(tmp / "threads"), expected);
+  EXPECT_EQ(results_bytes(tmp / "ranks"), expected);
+  const auto pair = storage::read_pair(tmp / "serial", 0, 1);
+  ASSERT_TRUE(pair);
+  EXPECT_TRUE(pair->ok) << pair->error;
+  EXPECT_FALSE(pair->part_pairs.empty());
+  EXPECT_EQ(run_command(bin() + " store check " + q(tmp / "serial")).exit_code, 0);
+}
+
+}  // namespace
+}  // namespace topomorph
