@@ -17,7 +17,7 @@ struct ShapeOptions {
   /// symmetry holds to about a millimetre. On: no noise — sheets exactly planar and straight parts
   /// exactly straight (a robustness variant: degenerate boxes with zero extent occur).
   bool exact = false;
-  double noise = 0.001;  ///< RMS length of the per-control displacement, metres (ignored when exact)
+  double noise = 0.001;  ///< RMS length of the per-control displacement, metres, >= 0 (ignored when exact)
   /// With probability 0.5 (seeded) the whole shape is turned 180° about the z axis through the
   /// origin, so "front" is +y instead of −y (GeoTopo's benchmark, issue 4: "random 180° turns").
   /// Labels keep the shape's own front/back/left/right.

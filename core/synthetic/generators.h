@@ -4,7 +4,8 @@
 // z-up, in metres, centred on the origin in x and y, standing on z = 0 (airplanes have no landing
 // gear: the fuselage axis is at gear height, 1.8 fuselage radii). Front is −y for furniture, +x for
 // vehicles (before the optional random turn). Part ids are opaque (p00, p01, ...); the labels carry the
-// semantics. Every generator throws InvalidInput only on a generator bug (checked by the tests).
+// semantics. \throw InvalidInput for a negative or non-finite options.noise, and otherwise only on a
+// generator bug (the tests run hundreds of seeds per category).
 #pragma once
 
 #include <cstdint>

@@ -98,6 +98,7 @@ void ShapeBuilder::attach(PartId fixed, PartId moving, PartCoord on_moving, bool
 void ShapeBuilder::group(std::vector<PartId> members, SymmetryKind expected) { groups_.push_back({std::move(members), expected}); }
 
 GeneratedShape ShapeBuilder::finish(const ShapeOptions& options, Rng& rng) {
+  TOPOMORPH_CHECK(std::isfinite(options.noise) && options.noise >= 0.0, graph_.name + ": ShapeOptions::noise must be a finite length >= 0");
   GeneratedShape out;
   // The turn is drawn before the noise, so the exact and the noisy variant of a seed agree on it.
   out.turned = options.random_turns && rng.chance(0.5);

@@ -36,9 +36,10 @@ class ShapeBuilder {
   /// A symmetry group; finish() detects its generator and checks the detected kind is `expected`.
   void group(std::vector<PartId> members, SymmetryKind expected);
 
-  /// Noise (unless exact), snapping, turn, groups, meshes; checks the result validates, is
-  /// connected and every group has its expected kind (throws InvalidInput naming the shape if not,
-  /// which is a generator bug).
+  /// Noise (unless exact), snapping, turn, groups, meshes.
+  /// \throw InvalidInput for a negative or non-finite options.noise; and, naming the shape, when a
+  /// contact gap survives the snapping, a group is detected as another kind than built, the graph
+  /// does not validate or is disconnected (all generator bugs).
   [[nodiscard]] GeneratedShape finish(const ShapeOptions& options, Rng& rng);
 
  private:

@@ -346,6 +346,7 @@ TEST(SyntheticCollection, SummaryCountsAndRejectsRepeats) {
   EXPECT_LE(summary[0].parts_min, summary[0].parts_median);
   EXPECT_LE(summary[0].parts_median, summary[0].parts_max);
   EXPECT_THROW((void)generate_collection({.categories = {Category::Bed, Category::Bed}, .count = 1, .seed = 1, .shape = {}}), InvalidInput);
+  EXPECT_THROW((void)generate_shape(Category::Chair, {.exact = false, .noise = -1.0, .random_turns = true}, 1), InvalidInput);
   EXPECT_EQ(parse_category("velocipede"), Category::Velocipede);
   EXPECT_FALSE(parse_category("sofa"));
 }
