@@ -70,7 +70,7 @@ struct GeoTopoOptions {
   std::size_t max_cut_pieces = 6;  ///< equal-length cuts into at most this many pieces
   /// Coarse mode (thesis §3.6.1): when > 0, only the groups holding the N largest-volume source parts
   /// are searched and matched; the other source parts stay unmatched (the one exception to "every
-  /// source part ends matched").
+  /// source part ends matched"). In the backward search the searched source is the input target.
   std::size_t coarse_part_count = 0;
   /// Evaluate candidates with the incremental energy (default) or the full-recompute oracle.
   bool incremental_energy = true;

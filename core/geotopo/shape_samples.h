@@ -44,7 +44,7 @@ struct ContactRods {
   std::uint32_t unit_offset = 0;  ///< first of n_a·n_b unit rod vectors (a_i − b_j)/|a_i − b_j| (0 if coincident)
   double shortest = 0.0;          ///< d: shortest original rod (unit-height units)
   double longest = 0.0;           ///< f: longest original rod
-  bool is_line = false;           ///< a LINE contact (seam): proximity uses its first and last coordinates
+  bool is_line = false;           ///< a LINE contact (seam); proximity still uses the middle coordinate
   SampleBasis mid_a, mid_b;       ///< contact point on each side (the middle coordinate)
   SampleBasis first_a, last_a, first_b, last_b;
   PartCoord coord_a, coord_b, first_coord_a, last_coord_a, first_coord_b, last_coord_b;
