@@ -13,11 +13,16 @@ namespace topomorph {
 
 const char* to_string(Category category) {
   switch (category) {
-    case Category::Chair: return "chair";
-    case Category::Table: return "table";
-    case Category::Bed: return "bed";
-    case Category::Velocipede: return "velocipede";
-    case Category::Airplane: return "airplane";
+    case Category::Chair:
+      return "chair";
+    case Category::Table:
+      return "table";
+    case Category::Bed:
+      return "bed";
+    case Category::Velocipede:
+      return "velocipede";
+    case Category::Airplane:
+      return "airplane";
   }
   return "unknown";
 }
@@ -30,11 +35,16 @@ std::optional<Category> parse_category(std::string_view name) {
 
 GeneratedShape generate_shape(Category category, const ShapeOptions& options, std::uint64_t seed) {
   switch (category) {
-    case Category::Chair: return generate_chair(options, seed);
-    case Category::Table: return generate_table(options, seed);
-    case Category::Bed: return generate_bed(options, seed);
-    case Category::Velocipede: return generate_velocipede(options, seed);
-    case Category::Airplane: return generate_airplane(options, seed);
+    case Category::Chair:
+      return generate_chair(options, seed);
+    case Category::Table:
+      return generate_table(options, seed);
+    case Category::Bed:
+      return generate_bed(options, seed);
+    case Category::Velocipede:
+      return generate_velocipede(options, seed);
+    case Category::Airplane:
+      return generate_airplane(options, seed);
   }
   throw InvalidInput("generate_shape: unknown category");
 }
@@ -59,7 +69,10 @@ std::vector<CollectionShape> generate_collection(const CollectionSpec& spec) {
   out.reserve(spec.categories.size() * spec.count);
   for (Category c : spec.categories)
     for (std::size_t i = 0; i < spec.count; ++i) {
-      CollectionShape s{.category = c, .index = i, .name = shape_name(c, i), .shape = generate_shape(c, spec.shape, shape_seed(spec.seed, c, i))};
+      CollectionShape s{.category = c,
+                        .index = i,
+                        .name = shape_name(c, i),
+                        .shape = generate_shape(c, spec.shape, shape_seed(spec.seed, c, i))};
       s.shape.graph.name = s.name;
       out.push_back(std::move(s));
     }

@@ -31,9 +31,9 @@ inline constexpr std::array<Category, 5> kAllCategories{Category::Chair, Categor
 /// more shapes or other categories never changes it.
 struct CollectionSpec {
   std::vector<Category> categories{kAllCategories.begin(), kAllCategories.end()};
-  std::size_t count = 15;   ///< shapes per category
+  std::size_t count = 15;  ///< shapes per category
   std::uint64_t seed = 2026;
-  ShapeOptions shape;       ///< exact, noise, random_turns
+  ShapeOptions shape;  ///< exact, noise, random_turns
 };
 
 /// The seed of shape `index` of `category`: task_seed(task_seed(seed, stable_hash(name)), index).
@@ -45,7 +45,7 @@ struct CollectionSpec {
 struct CollectionShape {
   Category category = Category::Chair;
   std::size_t index = 0;
-  std::string name;       ///< also graph.name
+  std::string name;  ///< also graph.name
   GeneratedShape shape;
 };
 
@@ -58,9 +58,9 @@ struct CategorySummary {
   Category category = Category::Chair;
   std::size_t shapes = 0;
   std::size_t parts_min = 0, parts_median = 0, parts_max = 0;
-  std::size_t contacts = 0;                       ///< total over the category's shapes
+  std::size_t contacts = 0;                                                        ///< total over the category's shapes
   std::size_t reflection_groups = 0, rotation_groups = 0, translation_groups = 0;  ///< totals
-  std::size_t turned = 0;                          ///< shapes given the random 180° turn
+  std::size_t turned = 0;                                                          ///< shapes given the random 180° turn
 };
 
 /// One summary per category present, in order of first appearance. The median of an even count is

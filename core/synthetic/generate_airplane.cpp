@@ -19,11 +19,11 @@ namespace {
 constexpr double kDeg = std::numbers::pi / 180.0;
 
 struct Surface {
-  double span = 10;    // root → tip, metres (one side)
-  double root = 3;     // root chord
-  double taper = 0.5;  // tip chord / root chord
-  double sweep = 0;    // leading-edge sweep, radians
-  double dihedral = 0; // radians from the x-y plane (for a fin: from vertical is 90° − this)
+  double span = 10;     // root → tip, metres (one side)
+  double root = 3;      // root chord
+  double taper = 0.5;   // tip chord / root chord
+  double sweep = 0;     // leading-edge sweep, radians
+  double dihedral = 0;  // radians from the x-y plane (for a fin: from vertical is 90° − this)
 };
 
 // A flat trapezoid (u root → tip, v leading → trailing edge) whose root leading edge is at `root_le`,
@@ -35,7 +35,8 @@ BSplineSheet surface(const Vec3& root_le, const Surface& s) {
 }
 
 // A left / right pair of surfaces whose roots snap onto `body`; returns (left, right).
-std::pair<PartId, PartId> add_pair(ShapeBuilder& b, PartId body, const std::string& label, const BSplineSheet& left, double thickness) {
+std::pair<PartId, PartId> add_pair(ShapeBuilder& b, PartId body, const std::string& label, const BSplineSheet& left,
+                                   double thickness) {
   const PartId l = b.sheet(label + ".left", left, thickness);
   const PartId r = b.sheet(label + ".right", mapped_sheet(left, reflection(Vec3::Zero(), Vec3::UnitY())), thickness);
   b.attach(body, l, {0, 0.5});
@@ -60,8 +61,11 @@ GeneratedShape generate_airplane(const ShapeOptions& options, std::uint64_t seed
   const bool canards = rng.chance(0.25);
   const bool t_tail = fins == 3 && rng.chance(0.3);
   const bool swept = fins == 1 || rng.chance(0.6);
-  Surface wing{.span = 0.5 * length * rng.uniform(0.85, 1.15), .root = length * rng.uniform(0.12, 0.18), .taper = rng.uniform(0.25, 0.6),
-               .sweep = rng.uniform(swept ? 20.0 : 0.0, swept ? 35.0 : 4.0) * kDeg, .dihedral = rng.uniform(0.0, 6.0) * kDeg};
+  Surface wing{.span = 0.5 * length * rng.uniform(0.85, 1.15),
+               .root = length * rng.uniform(0.12, 0.18),
+               .taper = rng.uniform(0.25, 0.6),
+               .sweep = rng.uniform(swept ? 20.0 : 0.0, swept ? 35.0 : 4.0) * kDeg,
+               .dihedral = rng.uniform(0.0, 6.0) * kDeg};
   if (fins == 1) {  // a tailless delta
     wing.span *= 0.75;
     wing.root = length * rng.uniform(0.4, 0.5);
@@ -76,11 +80,14 @@ GeneratedShape generate_airplane(const ShapeOptions& options, std::uint64_t seed
 
   // Fuselage axis at gear height, rising towards the tail and dropping slightly to the nose.
   const double z = 1.8 * radius, hl = length / 2;
-  const PartId body = b.curve("fuselage", polyline_curve({{-hl, 0, z + 0.5 * radius}, {-0.3 * length, 0, z}, {0.4 * length, 0, z}, {hl, 0, z - 0.15 * radius}}, 8), radius);
+  const PartId body = b.curve(
+      "fuselage",
+      polyline_curve({{-hl, 0, z + 0.5 * radius}, {-0.3 * length, 0, z}, {0.4 * length, 0, z}, {hl, 0, z - 0.15 * radius}}, 8),
+      radius);
   const auto on_body = [&](double x) -> Vec3 { return b.point(body, b.part(body).curve().closest_parameter({x, 0, z})); };
 
   // Main wings: the root leading edge on the axis, the quarter chord at wing_x.
-  const Vec3 root_le = on_body(wing_x + wing.root / 4) ;
+  const Vec3 root_le = on_body(wing_x + wing.root / 4);
   const BSplineSheet wing_left = surface({wing_x + wing.root / 4, 0, root_le.z()}, wing);
   const auto [wl, wr] = add_pair(b, body, "wing.main", wing_left, 0.1 * wing.root);
   if (canards) {
@@ -95,7 +102,8 @@ GeneratedShape generate_airplane(const ShapeOptions& options, std::uint64_t seed
   const Vec3 fin_root(tail_le, 0, tail_root.z());
   const Surface fin{.span = fin_height, .root = fin_chord, .taper = 0.45, .sweep = fin_sweep, .dihedral = 90 * kDeg};
   if (fins == 2) {
-    add_pair(b, body, "tail.fin", surface(fin_root, {.span = fin_height, .root = fin_chord, .taper = 0.45, .sweep = fin_sweep, .dihedral = vee}),
+    add_pair(b, body, "tail.fin",
+             surface(fin_root, {.span = fin_height, .root = fin_chord, .taper = 0.45, .sweep = fin_sweep, .dihedral = vee}),
              0.08 * fin_chord);
   } else {
     const PartId f = b.sheet("tail.fin", surface(fin_root, fin), 0.08 * fin_chord);
@@ -114,8 +122,10 @@ GeneratedShape generate_airplane(const ShapeOptions& options, std::uint64_t seed
   }
 
   // Engines: nacelles (fixed) hung on pylons from the wing or the rear fuselage.
-  const auto add_engine_pair = [&](const std::string& suffix, const Vec3& nacelle_centre, PartId mount_left, const Vec3& mount_point) {
-    const BSplineCurve nacelle = line_curve(nacelle_centre - Vec3(nacelle_length / 2, 0, 0), nacelle_centre + Vec3(nacelle_length / 2, 0, 0), 4);
+  const auto add_engine_pair = [&](const std::string& suffix, const Vec3& nacelle_centre, PartId mount_left,
+                                   const Vec3& mount_point) {
+    const BSplineCurve nacelle =
+        line_curve(nacelle_centre - Vec3(nacelle_length / 2, 0, 0), nacelle_centre + Vec3(nacelle_length / 2, 0, 0), 4);
     const PartId nl = b.curve("engine.left" + suffix, nacelle, nacelle_radius);
     const PartId nr = b.curve("engine.right" + suffix, BSplineCurve(mirror_y(nacelle.controls())), nacelle_radius);
     const BSplineCurve pylon = line_curve(mount_point, b.point(nl, 0.6), 4);

@@ -23,10 +23,11 @@ struct BoardDesign {
 void add_board(ShapeBuilder& b, PartId base, const std::string& name, const BoardDesign& design, double half_width, double y_end,
                double z_base) {
   if (design.panel) {
-    const PartId panel = b.sheet(name + ".panel",
-                                 quad_sheet({-half_width, y_end, z_base}, {half_width, y_end, z_base}, {-half_width, y_end, z_base + design.height},
-                                            {half_width, y_end, z_base + design.height}, 5, 4),
-                                 0.03);
+    const PartId panel =
+        b.sheet(name + ".panel",
+                quad_sheet({-half_width, y_end, z_base}, {half_width, y_end, z_base},
+                           {-half_width, y_end, z_base + design.height}, {half_width, y_end, z_base + design.height}, 5, 4),
+                0.03);
     b.attach(base, panel, {0.5, 0}, true);
     return;
   }

@@ -38,7 +38,8 @@ GeneratedShape generate_chair(const ShapeOptions& options, std::uint64_t seed) {
 
   const double inset = 0.03;
   const double xp = w / 2 - inset, yp = d / 2 - inset;  // leg / post positions
-  const PartId seat = b.sheet("seat", flat_sheet({-w / 2, -d / 2, h}, {w, 0, 0}, {0, d, 0}, seat_controls, seat_controls), seat_thickness);
+  const PartId seat =
+      b.sheet("seat", flat_sheet({-w / 2, -d / 2, h}, {w, 0, 0}, {0, d, 0}, seat_controls, seat_controls), seat_thickness);
 
   // Base.
   if (base == 0) {
@@ -112,7 +113,8 @@ GeneratedShape generate_chair(const ShapeOptions& options, std::uint64_t seed) {
   const auto on_post = [&](double side, double a) -> Vec3 { return Vec3(side * xp, yp, h) + a * rise; };
   if (back_style == 0) {
     if (posts) {
-      panel = b.sheet("back.panel", quad_sheet(on_post(-1, panel_from), on_post(1, panel_from), on_post(-1, 1), on_post(1, 1), 4, 4), 0.02);
+      panel = b.sheet("back.panel",
+                      quad_sheet(on_post(-1, panel_from), on_post(1, panel_from), on_post(-1, 1), on_post(1, 1), 4, 4), 0.02);
       b.attach(post_r, panel, {0, 0.5});
       b.attach(post_l, panel, {1, 0.5});
     } else {
@@ -143,8 +145,9 @@ GeneratedShape generate_chair(const ShapeOptions& options, std::uint64_t seed) {
     std::vector<PartId> slats;
     for (int i = 0; i < bar_count; ++i) {
       const double a = lo + spacing * i;
-      const PartId slat =
-          b.sheet("back.slat", quad_sheet(on_post(-1, a - half), on_post(1, a - half), on_post(-1, a + half), on_post(1, a + half), 4, 4), 0.015);
+      const PartId slat = b.sheet(
+          "back.slat", quad_sheet(on_post(-1, a - half), on_post(1, a - half), on_post(-1, a + half), on_post(1, a + half), 4, 4),
+          0.015);
       b.attach(post_r, slat, {0, 0.5});
       b.attach(post_l, slat, {1, 0.5});
       slats.push_back(slat);

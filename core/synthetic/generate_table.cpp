@@ -64,22 +64,26 @@ GeneratedShape generate_table(const ShapeOptions& options, std::uint64_t seed) {
       const char* labels[4] = {"leg.front.left", "leg.back.left", "leg.back.right", "leg.front.right"};
       PartId ids[4];
       for (int k = 0; k < 4; ++k) {
-        ids[k] = b.curve(labels[k], mapped_curve(fl, rotation(Vec3::Zero(), Vec3::UnitZ(), k * std::numbers::pi / 2)), leg_radius);
+        ids[k] =
+            b.curve(labels[k], mapped_curve(fl, rotation(Vec3::Zero(), Vec3::UnitZ(), k * std::numbers::pi / 2)), leg_radius);
         b.attach(top, ids[k], {1, 0});
       }
       legs = {ids[0], ids[3], ids[1], ids[2]};
       b.group({ids[0], ids[1], ids[2], ids[3]}, SymmetryKind::Rotation);
     } else {
       const BSplineCurve bl(mirror_y(fl.controls()));
-      legs = {b.curve("leg.front.left", fl, leg_radius), b.curve("leg.front.right", BSplineCurve(mirror_x(fl.controls())), leg_radius),
-              b.curve("leg.back.left", bl, leg_radius), b.curve("leg.back.right", BSplineCurve(mirror_x(bl.controls())), leg_radius)};
+      legs = {b.curve("leg.front.left", fl, leg_radius),
+              b.curve("leg.front.right", BSplineCurve(mirror_x(fl.controls())), leg_radius),
+              b.curve("leg.back.left", bl, leg_radius),
+              b.curve("leg.back.right", BSplineCurve(mirror_x(bl.controls())), leg_radius)};
       for (PartId leg : legs) b.attach(top, leg, {1, 0});
       b.group({legs[0], legs[1]}, SymmetryKind::Reflection);
       b.group({legs[2], legs[3]}, SymmetryKind::Reflection);
     }
     if (shelf && rectangular) {
       const double t = shelf_z / h;  // legs are linear in u
-      const PartId s = b.sheet("shelf", quad_sheet(b.point(legs[1], t), b.point(legs[0], t), b.point(legs[3], t), b.point(legs[2], t), 4, 4), 0.02);
+      const PartId s = b.sheet(
+          "shelf", quad_sheet(b.point(legs[1], t), b.point(legs[0], t), b.point(legs[3], t), b.point(legs[2], t), 4, 4), 0.02);
       b.attach(legs[1], s, {0, 0});
       b.attach(legs[0], s, {1, 0});
       b.attach(legs[3], s, {0, 1});
@@ -120,9 +124,11 @@ GeneratedShape generate_table(const ShapeOptions& options, std::uint64_t seed) {
     }
   } else {
     const double xe = length / 2 - 0.15, yb = width / 2 - 0.1, z0 = 0.04;
-    const PartId foot_l = b.curve("leg.foot.left", line_curve({xe, -(width / 2 - 0.04), z0}, {xe, width / 2 - 0.04, z0}, 4), 0.04);
+    const PartId foot_l =
+        b.curve("leg.foot.left", line_curve({xe, -(width / 2 - 0.04), z0}, {xe, width / 2 - 0.04, z0}, 4), 0.04);
     const PartId foot_r = b.curve("leg.foot.right", BSplineCurve(mirror_x(b.part(foot_l).controls())), 0.04);
-    const BSplineSheet panel = quad_sheet({xe, -yb, z0}, {xe, yb, z0}, {xe, -yb * panel_taper, h}, {xe, yb * panel_taper, h}, 4, 4);
+    const BSplineSheet panel =
+        quad_sheet({xe, -yb, z0}, {xe, yb, z0}, {xe, -yb * panel_taper, h}, {xe, yb * panel_taper, h}, 4, 4);
     const PartId panel_l = b.sheet("leg.panel.left", panel, 0.04);
     const PartId panel_r = b.sheet("leg.panel.right", detail::mapped_sheet(panel, reflection(Vec3::Zero(), Vec3::UnitX())), 0.04);
     b.attach(foot_l, panel_l, {0.5, 0}, true);

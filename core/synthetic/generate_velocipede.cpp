@@ -35,16 +35,21 @@ Wheel add_wheel(ShapeBuilder& b, const std::string& label, const Vec3& centre, d
   Wheel w;
   // The rim starts at the bottom; 24 controls interpolate the circle to well under a millimetre.
   w.rim = b.curve(label + ".rim",
-                  curve_through([&](double u) -> Vec3 {
-                    const double a = -kPi / 2 + 2 * kPi * u;
-                    return centre + r * Vec3(std::cos(a), 0, std::sin(a));
-                  }, 24),
+                  curve_through(
+                      [&](double u) -> Vec3 {
+                        const double a = -kPi / 2 + 2 * kPi * u;
+                        return centre + r * Vec3(std::cos(a), 0, std::sin(a));
+                      },
+                      24),
                   design.tyre);
   w.hub = b.curve(label + ".hub", line_curve(centre - Vec3(0, half, 0), centre + Vec3(0, half, 0), 6), 0.022);
   if (design.spokes) {
-    const BSplineCurve spoke0 = line_curve(centre, centre + (r - 0.002) * Vec3(std::cos(design.spoke_phase), 0, std::sin(design.spoke_phase)), 4);
+    const BSplineCurve spoke0 =
+        line_curve(centre, centre + (r - 0.002) * Vec3(std::cos(design.spoke_phase), 0, std::sin(design.spoke_phase)), 4);
     for (int k = 0; k < design.spoke_count; ++k) {
-      const PartId s = b.curve(label + ".spoke", detail::mapped_curve(spoke0, rotation(centre, Vec3::UnitY(), 2 * kPi * k / design.spoke_count)), 0.0015);
+      const PartId s =
+          b.curve(label + ".spoke",
+                  detail::mapped_curve(spoke0, rotation(centre, Vec3::UnitY(), 2 * kPi * k / design.spoke_count)), 0.0015);
       b.attach(w.hub, s, {0, 0});
       b.attach(w.rim, s, {1, 0});
       w.spokes.push_back(s);
@@ -74,7 +79,9 @@ GeneratedShape generate_velocipede(const ShapeOptions& options, std::uint64_t se
   const bool tricycle = rng.chance(0.4);
   const int frame_style = rng.uniform_int(0, 2);  // bicycle: 0 diamond, 1 step-through, 2 single beam
   const bool kids_drive = rng.chance(0.6);        // tricycle: pedals on the front hub
-  WheelDesign wheel{.spokes = rng.chance(0.6), .spoke_count = 2 * rng.uniform_int(4, 8), .spoke_phase = rng.uniform(0.0, kPi / 4),
+  WheelDesign wheel{.spokes = rng.chance(0.6),
+                    .spoke_count = 2 * rng.uniform_int(4, 8),
+                    .spoke_phase = rng.uniform(0.0, kPi / 4),
                     .tyre = rng.uniform(0.015, 0.025)};
   const bool drop_bar = rng.chance(0.4);
   const double crank_angle = rng.uniform(0.0, 2 * kPi);
@@ -117,7 +124,8 @@ GeneratedShape generate_velocipede(const ShapeOptions& options, std::uint64_t se
   const double fork_length = r_front + 0.06;
   const Vec3 head_bottom = front_centre - fork_length * down_axis, head_top = head_bottom - head_length * down_axis;
   const PartId head = b.curve("frame.tube.head", line_curve(head_top, head_bottom, 4), 0.02);
-  const BSplineCurve blade = polyline_curve({head_bottom, head_bottom + 0.08 * down_axis + Vec3(0, hub_half, 0), front_centre + Vec3(0, hub_half, 0)}, 5);
+  const BSplineCurve blade = polyline_curve(
+      {head_bottom, head_bottom + 0.08 * down_axis + Vec3(0, hub_half, 0), front_centre + Vec3(0, hub_half, 0)}, 5);
   const PartId fork_l = b.curve("fork.left", blade, 0.012);
   const PartId fork_r = b.curve("fork.right", BSplineCurve(mirror_y(blade.controls())), 0.012);
   for (PartId f : {fork_l, fork_r}) b.attach(head, f, {0, 0});
@@ -129,8 +137,14 @@ GeneratedShape generate_velocipede(const ShapeOptions& options, std::uint64_t se
   const Vec3 stem_end = head_top - 0.06 * down_axis.z() * Vec3::UnitZ() + Vec3(0.07, 0, 0.05);
   const double sx = stem_end.x(), sz = stem_end.z();
   const BSplineCurve bar =
-      drop_bar ? polyline_curve({{sx - 0.08, -0.21, sz - 0.13}, {sx + 0.05, -0.21, sz - 0.11}, {sx + 0.06, -0.2, sz - 0.01}, {sx, -0.12, sz},
-                                 {sx, 0.12, sz}, {sx + 0.06, 0.2, sz - 0.01}, {sx + 0.05, 0.21, sz - 0.11}, {sx - 0.08, 0.21, sz - 0.13}},
+      drop_bar ? polyline_curve({{sx - 0.08, -0.21, sz - 0.13},
+                                 {sx + 0.05, -0.21, sz - 0.11},
+                                 {sx + 0.06, -0.2, sz - 0.01},
+                                 {sx, -0.12, sz},
+                                 {sx, 0.12, sz},
+                                 {sx + 0.06, 0.2, sz - 0.01},
+                                 {sx + 0.05, 0.21, sz - 0.11},
+                                 {sx - 0.08, 0.21, sz - 0.13}},
                                 14)
                : polyline_curve({{sx - 0.06, -0.3, sz + 0.04}, {sx, -0.14, sz}, {sx, 0.14, sz}, {sx - 0.06, 0.3, sz + 0.04}}, 9);
   const PartId handlebar = b.curve("handlebar.bar", bar, 0.012);
@@ -157,8 +171,9 @@ GeneratedShape generate_velocipede(const ShapeOptions& options, std::uint64_t se
       b.attach(seat_tube, main, {1, 0});
     } else {
       const Vec3 from = b.point(head, u_low);
-      const BSplineCurve down = frame_style == 1 ? polyline_curve({from, Vec3(0.5 * (from.x() + bb.x()), 0, bb.z() + 0.08), b.point(seat_tube, 0.1)}, 6)
-                                                 : line_curve(from, bb, 4);
+      const BSplineCurve down =
+          frame_style == 1 ? polyline_curve({from, Vec3(0.5 * (from.x() + bb.x()), 0, bb.z() + 0.08), b.point(seat_tube, 0.1)}, 6)
+                           : line_curve(from, bb, 4);
       const PartId dt = b.curve("frame.tube.down", down, 1.2 * tube);
       b.attach(head, dt, {0, 0});
       b.attach(seat_tube, dt, {1, 0});
@@ -166,8 +181,10 @@ GeneratedShape generate_velocipede(const ShapeOptions& options, std::uint64_t se
     // Stays: from the seat tube (top and bottom bracket) out to the rear hub's ends.
     const BSplineCurve chain = polyline_curve({bb, bb + Vec3(-0.08, 0.035, 0), rear_point + Vec3(0, rear_half, 0)}, 5);
     const BSplineCurve seat_stay = polyline_curve({b.point(seat_tube, 0.93), rear_point + Vec3(0, rear_half, 0)}, 4);
-    const PartId cl = b.curve("frame.stay.chain.left", chain, 0.65 * tube), cr = b.curve("frame.stay.chain.right", BSplineCurve(mirror_y(chain.controls())), 0.65 * tube);
-    const PartId sl = b.curve("frame.stay.seat.left", seat_stay, 0.6 * tube), sr = b.curve("frame.stay.seat.right", BSplineCurve(mirror_y(seat_stay.controls())), 0.6 * tube);
+    const PartId cl = b.curve("frame.stay.chain.left", chain, 0.65 * tube),
+                 cr = b.curve("frame.stay.chain.right", BSplineCurve(mirror_y(chain.controls())), 0.65 * tube);
+    const PartId sl = b.curve("frame.stay.seat.left", seat_stay, 0.6 * tube),
+                 sr = b.curve("frame.stay.seat.right", BSplineCurve(mirror_y(seat_stay.controls())), 0.6 * tube);
     b.attach(seat_tube, cl, {0, 0});
     b.attach(seat_tube, cr, {0, 0});
     b.attach(seat_tube, sl, {0, 0});
@@ -178,7 +195,9 @@ GeneratedShape generate_velocipede(const ShapeOptions& options, std::uint64_t se
   } else {
     // One low beam from the head tube to the middle of the rear axle; a seat tube rises from it.
     const Vec3 from = b.point(head, 0.6);
-    const PartId main = b.curve("frame.tube.main", polyline_curve({from, Vec3(0.2 * xr, 0, std::min(from.z(), r_rear + 0.12)), rear_point}, 6), 1.4 * tube);
+    const PartId main =
+        b.curve("frame.tube.main", polyline_curve({from, Vec3(0.2 * xr, 0, std::min(from.z(), r_rear + 0.12)), rear_point}, 6),
+                1.4 * tube);
     b.attach(head, main, {0, 0});
     b.attach(axle, main, {1, 0});
     const Vec3 foot = b.point(main, 0.7);
@@ -190,7 +209,9 @@ GeneratedShape generate_velocipede(const ShapeOptions& options, std::uint64_t se
   // Saddle (fixed) on its post.
   const Vec3 post_top = b.point(seat_tube, 1.0) + post_length * seat_dir;
   const double px = post_top.x(), pz = post_top.z();
-  const PartId saddle = b.sheet("seat.saddle", quad_sheet({px - 0.1, -0.08, pz}, {px + 0.16, -0.025, pz}, {px - 0.1, 0.08, pz}, {px + 0.16, 0.025, pz}, 4, 3), 0.04);
+  const PartId saddle = b.sheet(
+      "seat.saddle",
+      quad_sheet({px - 0.1, -0.08, pz}, {px + 0.16, -0.025, pz}, {px - 0.1, 0.08, pz}, {px + 0.16, 0.025, pz}, 4, 3), 0.04);
   const PartId post = b.curve("seat.post", line_curve(b.point(seat_tube, 1.0), post_top, 4), 0.8 * tube);
   b.attach(seat_tube, post, {0, 0});
   b.attach(saddle, post, {1, 0});

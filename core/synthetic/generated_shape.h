@@ -28,8 +28,8 @@ struct ShapeOptions {
 /// part, contacts with coinciding coordinates, detected symmetry groups) and its ground truth.
 struct GeneratedShape {
   StructureGraph graph;
-  PartLabels labels;  ///< dot path per part, coarse → fine ("leg.front.left"); same size as parts
-  bool turned = false; ///< whether the random 180° turn was applied
+  PartLabels labels;    ///< dot path per part, coarse → fine ("leg.front.left"); same size as parts
+  bool turned = false;  ///< whether the random 180° turn was applied
 };
 
 }  // namespace topomorph

@@ -21,10 +21,10 @@ TriangleMesh plate_mesh(const BSplineSheet& sheet, const PlateMeshOptions& optio
   TOPOMORPH_CHECK(options.samples_u == 0 || options.samples_u >= 2, "plate_mesh: needs at least 2 samples along u");
   TOPOMORPH_CHECK(options.samples_v == 0 || options.samples_v >= 2, "plate_mesh: needs at least 2 samples along v");
   TOPOMORPH_CHECK(sheet.control_count() >= 1, "plate_mesh: empty sheet");
-  const std::size_t su = options.samples_u ? options.samples_u
-                                           : auto_samples((sheet.point(1, 0.5) - sheet.point(0, 0.5)).norm(), options.thickness);
-  const std::size_t sv = options.samples_v ? options.samples_v
-                                           : auto_samples((sheet.point(0.5, 1) - sheet.point(0.5, 0)).norm(), options.thickness);
+  const std::size_t su =
+      options.samples_u ? options.samples_u : auto_samples((sheet.point(1, 0.5) - sheet.point(0, 0.5)).norm(), options.thickness);
+  const std::size_t sv =
+      options.samples_v ? options.samples_v : auto_samples((sheet.point(0.5, 1) - sheet.point(0.5, 0)).norm(), options.thickness);
   // The mean normal stands in where a sample's tangents are degenerate (collapsed corners).
   Vec3 mean = Vec3::Zero();
   for (int i = 0; i < 3; ++i)
@@ -39,13 +39,14 @@ TriangleMesh plate_mesh(const BSplineSheet& sheet, const PlateMeshOptions& optio
   const double half = 0.5 * options.thickness;
   for (std::size_t i = 0; i < su; ++i)
     for (std::size_t j = 0; j < sv; ++j) {
-      const double u = static_cast<double>(i) / static_cast<double>(su - 1), v = static_cast<double>(j) / static_cast<double>(sv - 1);
+      const double u = static_cast<double>(i) / static_cast<double>(su - 1),
+                   v = static_cast<double>(j) / static_cast<double>(sv - 1);
       const SheetFrame f = sheet.frame(u, v);
       Vec3 n = f.du.cross(f.dv);
       n = n.norm() > 1e-12 * std::max(1.0, f.du.norm() * f.dv.norm()) ? Vec3(n.normalized()) : mean;
       const Vec3 p = sheet.point(u, v);
-      mesh.vertices[i * sv + j] = p + half * n;                // top (along du × dv)
-      mesh.vertices[su * sv + i * sv + j] = p - half * n;      // bottom
+      mesh.vertices[i * sv + j] = p + half * n;            // top (along du × dv)
+      mesh.vertices[su * sv + i * sv + j] = p - half * n;  // bottom
     }
   const auto top = [&](std::size_t i, std::size_t j) { return static_cast<std::uint32_t>(i * sv + j); };
   const auto bottom = [&](std::size_t i, std::size_t j) { return static_cast<std::uint32_t>(su * sv + i * sv + j); };

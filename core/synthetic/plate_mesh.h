@@ -10,9 +10,9 @@
 namespace topomorph {
 
 struct PlateMeshOptions {
-  double thickness = 0.02;   ///< total thickness, metres (> 0), half on each side of the sheet
-  std::size_t samples_u = 0; ///< grid samples along u (≥ 2); 0 picks 4–24 from the sheet's size
-  std::size_t samples_v = 0; ///< grid samples along v (≥ 2); 0 picks likewise
+  double thickness = 0.02;    ///< total thickness, metres (> 0), half on each side of the sheet
+  std::size_t samples_u = 0;  ///< grid samples along u (≥ 2); 0 picks 4–24 from the sheet's size
+  std::size_t samples_v = 0;  ///< grid samples along v (≥ 2); 0 picks likewise
 };
 
 /// A closed, consistently oriented plate: the sheet sampled on a grid, offset by ±thickness/2 along

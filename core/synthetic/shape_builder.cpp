@@ -63,8 +63,7 @@ void displace(Part& part, PartCoord at, const Vec3& d) {
   for (std::size_t a = 0; a < bu.count; ++a)
     for (std::size_t b = 0; b < bv.count; ++b) s += std::pow(bu.weight[a] * bv.weight[b], 2);
   for (std::size_t a = 0; a < bu.count; ++a)
-    for (std::size_t b = 0; b < bv.count; ++b)
-      c[(bu.first + a) * nv + bv.first + b] += d * (bu.weight[a] * bv.weight[b] / s);
+    for (std::size_t b = 0; b < bv.count; ++b) c[(bu.first + a) * nv + bv.first + b] += d * (bu.weight[a] * bv.weight[b] / s);
 }
 
 PartCoord closest_coord(const Part& part, const Vec3& p) {
@@ -79,14 +78,16 @@ PartId ShapeBuilder::curve(std::string label, BSplineCurve curve, double radius)
   const std::size_t index = graph_.parts.size();
   size_.push_back(radius);
   labels_.push_back(std::move(label));
-  return graph_.parts.push_back(Part{.name = part_name(index), .geometry = std::move(curve), .mesh_path = {}, .mesh = {}, .surface_samples = {}});
+  return graph_.parts.push_back(
+      Part{.name = part_name(index), .geometry = std::move(curve), .mesh_path = {}, .mesh = {}, .surface_samples = {}});
 }
 
 PartId ShapeBuilder::sheet(std::string label, BSplineSheet sheet, double thickness) {
   const std::size_t index = graph_.parts.size();
   size_.push_back(thickness);
   labels_.push_back(std::move(label));
-  return graph_.parts.push_back(Part{.name = part_name(index), .geometry = std::move(sheet), .mesh_path = {}, .mesh = {}, .surface_samples = {}});
+  return graph_.parts.push_back(
+      Part{.name = part_name(index), .geometry = std::move(sheet), .mesh_path = {}, .mesh = {}, .surface_samples = {}});
 }
 
 void ShapeBuilder::attach(PartId fixed, PartId moving, PartCoord on_moving, bool line) {
@@ -95,10 +96,13 @@ void ShapeBuilder::attach(PartId fixed, PartId moving, PartCoord on_moving, bool
   attachments_.push_back({fixed, moving, on_moving, line});
 }
 
-void ShapeBuilder::group(std::vector<PartId> members, SymmetryKind expected) { groups_.push_back({std::move(members), expected}); }
+void ShapeBuilder::group(std::vector<PartId> members, SymmetryKind expected) {
+  groups_.push_back({std::move(members), expected});
+}
 
 GeneratedShape ShapeBuilder::finish(const ShapeOptions& options, Rng& rng) {
-  TOPOMORPH_CHECK(std::isfinite(options.noise) && options.noise >= 0.0, graph_.name + ": ShapeOptions::noise must be a finite length >= 0");
+  TOPOMORPH_CHECK(std::isfinite(options.noise) && options.noise >= 0.0,
+                  graph_.name + ": ShapeOptions::noise must be a finite length >= 0");
   GeneratedShape out;
   // The turn is drawn before the noise, so the exact and the noisy variant of a seed agree on it.
   out.turned = options.random_turns && rng.chance(0.5);
@@ -144,7 +148,8 @@ GeneratedShape ShapeBuilder::finish(const ShapeOptions& options, Rng& rng) {
   // Every snap must still hold after the later ones (a generator that declared them out of order
   // would break an earlier contact).
   for (const Contact& c : g.contacts) {
-    const double gap = (g.parts[c.a].point(c.middle_a().u, c.middle_a().v) - g.parts[c.b].point(c.middle_b().u, c.middle_b().v)).norm();
+    const double gap =
+        (g.parts[c.a].point(c.middle_a().u, c.middle_a().v) - g.parts[c.b].point(c.middle_b().u, c.middle_b().v)).norm();
     TOPOMORPH_CHECK(gap < 1e-5, g.name + ": contact '" + c.name + "' has a gap of " + std::to_string(gap) + " m (generator bug)");
   }
 
@@ -155,8 +160,8 @@ GeneratedShape ShapeBuilder::finish(const ShapeOptions& options, Rng& rng) {
   }
   for (const PlannedGroup& planned : groups_) {
     SymmetryGroup group = detect_symmetry(g, planned.members);
-    TOPOMORPH_CHECK(group.kind == planned.expected, g.name + ": a group of " + std::to_string(planned.members.size()) + " parts (" +
-                                                        labels_[planned.members.front()] + ", ...) is detected as " +
+    TOPOMORPH_CHECK(group.kind == planned.expected, g.name + ": a group of " + std::to_string(planned.members.size()) +
+                                                        " parts (" + labels_[planned.members.front()] + ", ...) is detected as " +
                                                         to_string(group.kind) + ", built as " + to_string(planned.expected));
     g.groups.push_back(std::move(group));
   }
@@ -165,7 +170,8 @@ GeneratedShape ShapeBuilder::finish(const ShapeOptions& options, Rng& rng) {
     part.mesh = part.is_curve() ? tube_mesh(part.curve(), {.radius = size_[p.index()]})
                                 : plate_mesh(part.sheet(), {.thickness = size_[p.index()]});
   }
-  if (const auto issues = validate(g); !issues.empty()) throw InvalidInput(g.name + ": generated an invalid graph: " + issues.front().text());
+  if (const auto issues = validate(g); !issues.empty())
+    throw InvalidInput(g.name + ": generated an invalid graph: " + issues.front().text());
   TOPOMORPH_CHECK(g.connected_components().size() == 1, g.name + ": generated a disconnected graph (generator bug)");
   out.graph = std::move(g);
   out.labels = std::move(labels_);

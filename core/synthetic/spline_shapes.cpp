@@ -69,12 +69,13 @@ BSplineCurve polyline_curve(const std::vector<Vec3>& waypoints, std::size_t n) {
   // Controls on the polyline itself (no collocation): the spline cuts the corners smoothly
   // instead of overshooting them.
   const auto along = [&](double u) -> Vec3 {
-        const double s = u * total;
-        const auto it = std::upper_bound(length.begin(), length.end(), s);
-        std::size_t k = static_cast<std::size_t>(std::clamp<std::ptrdiff_t>(it - length.begin(), 1, static_cast<std::ptrdiff_t>(length.size()) - 1));
-        const double span = length[k] - length[k - 1];
-        const double t = span > 0.0 ? (s - length[k - 1]) / span : 0.0;
-        return waypoints[k - 1] + std::clamp(t, 0.0, 1.0) * (waypoints[k] - waypoints[k - 1]);
+    const double s = u * total;
+    const auto it = std::upper_bound(length.begin(), length.end(), s);
+    std::size_t k = static_cast<std::size_t>(
+        std::clamp<std::ptrdiff_t>(it - length.begin(), 1, static_cast<std::ptrdiff_t>(length.size()) - 1));
+    const double span = length[k] - length[k - 1];
+    const double t = span > 0.0 ? (s - length[k - 1]) / span : 0.0;
+    return waypoints[k - 1] + std::clamp(t, 0.0, 1.0) * (waypoints[k] - waypoints[k - 1]);
   };
   std::vector<Vec3> controls;
   for (double g : greville_abscissae(n)) controls.push_back(along(g));

@@ -10,9 +10,9 @@
 namespace topomorph {
 
 struct TubeMeshOptions {
-  double radius = 0.01;      ///< tube radius, metres (> 0)
-  std::size_t sides = 12;    ///< vertices around each ring (≥ 3)
-  std::size_t rings = 0;     ///< rings along the curve (≥ 2); 0 picks 8–48 from the curve's length / radius
+  double radius = 0.01;    ///< tube radius, metres (> 0)
+  std::size_t sides = 12;  ///< vertices around each ring (≥ 3)
+  std::size_t rings = 0;   ///< rings along the curve (≥ 2); 0 picks 8–48 from the curve's length / radius
 };
 
 /// A closed, consistently oriented tube around `curve`: `rings` circles of `sides` vertices on

@@ -78,7 +78,9 @@ void check_destination(const fs::path& dir, const nlohmann::ordered_json& wanted
   if (!fs::exists(dir, ec) || fs::is_empty(dir, ec) || force) return;
   const fs::path manifest = dir / "collection.json";
   if (!fs::exists(manifest, ec))
-    throw CannotCreate(dir.string() + ": folder is not empty and holds no collection.json; choose an empty or new --out, or pass --force to write into it");
+    throw CannotCreate(
+        dir.string() +
+        ": folder is not empty and holds no collection.json; choose an empty or new --out, or pass --force to write into it");
   nlohmann::json existing;
   try {
     existing = nlohmann::json::parse(storage::read_file(manifest));
@@ -86,13 +88,14 @@ void check_destination(const fs::path& dir, const nlohmann::ordered_json& wanted
     throw CannotCreate(manifest.string() + ": not a readable collection manifest; pass --force to overwrite the collection");
   }
   if (!existing.is_object() || !same_spec(existing, wanted))
-    throw CannotCreate(dir.string() + ": holds a different collection (" + existing.value("format", std::string("?")) + ", seed " +
-                       (existing.contains("seed") ? existing["seed"].dump() : std::string("?")) + ", count " +
+    throw CannotCreate(dir.string() + ": holds a different collection (" + existing.value("format", std::string("?")) +
+                       ", seed " + (existing.contains("seed") ? existing["seed"].dump() : std::string("?")) + ", count " +
                        (existing.contains("count") ? existing["count"].dump() : std::string("?")) +
                        "); choose another --out, or pass --force to overwrite it");
 }
 
-void write_manifest(const fs::path& dir, nlohmann::ordered_json manifest, const std::vector<CollectionShape>& shapes, bool complete) {
+void write_manifest(const fs::path& dir, nlohmann::ordered_json manifest, const std::vector<CollectionShape>& shapes,
+                    bool complete) {
   manifest["complete"] = complete;
   manifest["shapes"] = nlohmann::ordered_json::array();
   if (complete)
@@ -125,9 +128,10 @@ void print_table(const fs::path& dir, const CollectionSpec& spec, const std::vec
                  double seconds) {
   std::cout << fmt::format("collection {}: {} shapes ({} categor{} x {}, seed {}, {}, {}) in {:.2f} s\n\n", dir.string(), total,
                            spec.categories.size(), spec.categories.size() == 1 ? "y" : "ies", spec.count, spec.seed,
-                           spec.shape.exact ? "exact" : "1 mm noise", spec.shape.random_turns ? "random 180° turns" : "no turns", seconds);
-  std::cout << fmt::format("{:<11} {:>6} {:>16} {:>9} {:>11} {:>9} {:>12} {:>7}\n", "category", "shapes", "parts min/med/max", "contacts",
-                           "reflection", "rotation", "translation", "turned");
+                           spec.shape.exact ? "exact" : "1 mm noise", spec.shape.random_turns ? "random 180° turns" : "no turns",
+                           seconds);
+  std::cout << fmt::format("{:<11} {:>6} {:>16} {:>9} {:>11} {:>9} {:>12} {:>7}\n", "category", "shapes", "parts min/med/max",
+                           "contacts", "reflection", "rotation", "translation", "turned");
   for (const CategorySummary& c : summary)
     std::cout << fmt::format("{:<11} {:>6} {:>16} {:>9} {:>11} {:>9} {:>12} {:>7}\n", to_string(c.category), c.shapes,
                              fmt::format("{}/{}/{}", c.parts_min, c.parts_median, c.parts_max), c.contacts, c.reflection_groups,
@@ -159,12 +163,14 @@ int run_generate(const GenerateOptions& options, const GlobalOptions& global) {
     out["shapes"] = shapes.size();
     out["categories"] = nlohmann::ordered_json::array();
     for (const CategorySummary& c : summary)
-      out["categories"].push_back({{"category", to_string(c.category)},
-                                   {"shapes", c.shapes},
-                                   {"parts", {{"min", c.parts_min}, {"median", c.parts_median}, {"max", c.parts_max}}},
-                                   {"contacts", c.contacts},
-                                   {"groups", {{"reflection", c.reflection_groups}, {"rotation", c.rotation_groups}, {"translation", c.translation_groups}}},
-                                   {"turned", c.turned}});
+      out["categories"].push_back(
+          {{"category", to_string(c.category)},
+           {"shapes", c.shapes},
+           {"parts", {{"min", c.parts_min}, {"median", c.parts_median}, {"max", c.parts_max}}},
+           {"contacts", c.contacts},
+           {"groups",
+            {{"reflection", c.reflection_groups}, {"rotation", c.rotation_groups}, {"translation", c.translation_groups}}},
+           {"turned", c.turned}});
     out["seconds"] = seconds;
     std::cout << out.dump(2) << "\n";
   } else {
@@ -186,7 +192,8 @@ void add_generate_command(CLI::App& app, const GlobalOptions& global, CommandAct
   cmd->add_flag("--exact", options->exact, "No 1 mm realism noise: exactly planar sheets and straight curves");
   cmd->add_flag("--no-turns", options->no_turns, "No random 180° turns about z");
   cmd->add_flag("--force", options->force, "Write into a non-empty folder that holds something else");
-  cmd->add_option("--out", options->out, "Output folder (created; must be empty or hold a collection of the same spec)")->required();
+  cmd->add_option("--out", options->out, "Output folder (created; must be empty or hold a collection of the same spec)")
+      ->required();
   cmd->footer(examples({"topomorph generate --category all --count 15 --seed 2026 --out bench",
                         "topomorph --json generate --category chair --count 30 --exact --no-turns --out chairs"}));
   cmd->callback([options, &global, &action] { action = [options, &global] { return run_generate(*options, global); }; });

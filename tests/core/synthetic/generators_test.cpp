@@ -27,7 +27,8 @@ bool has_label(const GeneratedShape& s, const std::string& prefix) {
   return std::any_of(s.labels.begin(), s.labels.end(), [&](const std::string& l) { return l.rfind(prefix, 0) == 0; });
 }
 std::size_t count_label(const GeneratedShape& s, const std::string& prefix) {
-  return static_cast<std::size_t>(std::count_if(s.labels.begin(), s.labels.end(), [&](const std::string& l) { return l.rfind(prefix, 0) == 0; }));
+  return static_cast<std::size_t>(
+      std::count_if(s.labels.begin(), s.labels.end(), [&](const std::string& l) { return l.rfind(prefix, 0) == 0; }));
 }
 
 // Largest distance from a point of `a` to the nearest point of `b`, both ways.
@@ -59,7 +60,9 @@ double symmetry_error(const StructureGraph& g, const SymmetryGroup& group) {
     const auto& c = g.parts[p].controls();
     double e = 0.0;
     switch (group.kind) {
-      case SymmetryKind::Reflection: e = best_match(mapped(c, reflection(gen.point, gen.normal)), p); break;
+      case SymmetryKind::Reflection:
+        e = best_match(mapped(c, reflection(gen.point, gen.normal)), p);
+        break;
       case SymmetryKind::Rotation:
         e = best_match(mapped(c, rotation(gen.point, gen.axis, 2 * std::numbers::pi / gen.order)), p);
         break;
@@ -70,7 +73,8 @@ double symmetry_error(const StructureGraph& g, const SymmetryGroup& group) {
         e = std::min(best_match(mapped(c, forward), p), best_match(mapped(c, back), p));
         break;
       }
-      case SymmetryKind::Unknown: return std::numeric_limits<double>::infinity();
+      case SymmetryKind::Unknown:
+        return std::numeric_limits<double>::infinity();
     }
     worst = std::max(worst, e);
   }
@@ -90,7 +94,8 @@ TEST_P(EveryCategory, SameSeedSameShapeOtherSeedOtherShape) {
 TEST_P(EveryCategory, ShapeIDoesNotDependOnCountOrOtherCategories) {
   const Category c = GetParam();
   const auto few = generate_collection({.categories = {c}, .count = 3, .seed = 5, .shape = {}});
-  const auto many = generate_collection({.categories = {kAllCategories.begin(), kAllCategories.end()}, .count = 6, .seed = 5, .shape = {}});
+  const auto many =
+      generate_collection({.categories = {kAllCategories.begin(), kAllCategories.end()}, .count = 6, .seed = 5, .shape = {}});
   for (std::size_t i = 0; i < few.size(); ++i) {
     const auto it = std::find_if(many.begin(), many.end(), [&](const CollectionShape& s) { return s.name == few[i].name; });
     ASSERT_NE(it, many.end()) << few[i].name;
@@ -118,7 +123,8 @@ TEST_P(EveryCategory, ValidConnectedLabelledAndMeshed) {
         EXPECT_FALSE(label.empty());
         EXPECT_EQ(label.find(".."), std::string::npos);
         EXPECT_TRUE(label.front() != '.' && label.back() != '.') << label;
-        EXPECT_TRUE(std::all_of(label.begin(), label.end(), [](char ch) { return (ch >= 'a' && ch <= 'z') || ch == '.'; })) << label;
+        EXPECT_TRUE(std::all_of(label.begin(), label.end(), [](char ch) { return (ch >= 'a' && ch <= 'z') || ch == '.'; }))
+            << label;
         ASSERT_TRUE(g.parts[p].mesh.has_value());
         EXPECT_TRUE(testing::is_closed_and_oriented(*g.parts[p].mesh)) << label;
         EXPECT_GT(g.parts[p].mesh->signed_volume(), 0.0) << label;
@@ -141,7 +147,8 @@ TEST_P(EveryCategory, ContactPointsCoincide) {
         const Part &a = g.parts[k.a], &b = g.parts[k.b];
         EXPECT_LT((a.point(k.middle_a().u, k.middle_a().v) - b.point(k.middle_b().u, k.middle_b().v)).norm(), 1e-4) << k.name;
         for (std::size_t j = 0; j < k.coords_a.size(); ++j)  // the rest of a seam: within the noise
-          EXPECT_LT((a.point(k.coords_a[j].u, k.coords_a[j].v) - b.point(k.coords_b[j].u, k.coords_b[j].v)).norm(), 5e-3) << k.name;
+          EXPECT_LT((a.point(k.coords_a[j].u, k.coords_a[j].v) - b.point(k.coords_b[j].u, k.coords_b[j].v)).norm(), 5e-3)
+              << k.name;
       }
     }
 }
@@ -163,7 +170,7 @@ TEST_P(EveryCategory, GroupsAreSymmetricUnderTheirDetectedGenerator) {
         // two fork blades meeting at the head tube by ~0.5°): a few mm plus 2% of the member's size.
         const double size = g.parts[group.members.front()].bounding_box().diagonal().norm();
         EXPECT_LT(e, exact ? 1e-4 : 5e-3 + 0.02 * size) << to_string(c) << " " << i << " group of " << group.members.size() << " "
-                                         << s.labels[group.members.front()] << " " << to_string(group.kind);
+                                                        << s.labels[group.members.front()] << " " << to_string(group.kind);
       }
     }
   RecordProperty("worst_symmetry_error_m", std::to_string(worst));
@@ -193,7 +200,8 @@ TEST_P(EveryCategory, ExactIsPlanarAndStraightNoisyIsNot) {
         if (off > 1e-5) ++bent_noisy;
       }
       const bool straight_kind = exact.labels[p].rfind("leg.front", 0) == 0 || exact.labels[p].rfind("leg.back", 0) == 0 ||
-                                 exact.labels[p].find("spoke") != std::string::npos || exact.labels[p].find(".bar") != std::string::npos;
+                                 exact.labels[p].find("spoke") != std::string::npos ||
+                                 exact.labels[p].find(".bar") != std::string::npos;
       if (part.is_curve() && straight_kind && exact.labels[p] != "handlebar.bar") {
         const Vec3 d = (pts.back() - o).normalized();
         for (const Vec3& q : pts) EXPECT_LT(((q - o) - (q - o).dot(d) * d).norm(), 1e-9) << exact.labels[p];
@@ -238,13 +246,20 @@ TEST(SyntheticVariation, Chairs) {
   std::set<std::string> legs, backs, arms;
   for (std::size_t i = 0; i < 30; ++i) {
     const GeneratedShape s = make(Category::Chair, i);
-    legs.insert(has_label(s, "leg.front") ? "four" : has_label(s, "leg.post") ? "swivel" : has_label(s, "leg.runner") ? "sled" : "?");
-    backs.insert(has_label(s, "back.panel") ? "panel" : has_label(s, "back.bar") ? "bars" : has_label(s, "back.slat") ? "slats" : "?");
+    legs.insert(has_label(s, "leg.front")    ? "four"
+                : has_label(s, "leg.post")   ? "swivel"
+                : has_label(s, "leg.runner") ? "sled"
+                                             : "?");
+    backs.insert(has_label(s, "back.panel")  ? "panel"
+                 : has_label(s, "back.bar")  ? "bars"
+                 : has_label(s, "back.slat") ? "slats"
+                                             : "?");
     if (!has_label(s, "arm")) {
       arms.insert("none");
     } else {
       // On the seat only: both ends touch the seat; joining: one end touches the back.
-      const PartId arm = PartId(static_cast<std::size_t>(std::find(s.labels.begin(), s.labels.end(), "arm.left") - s.labels.begin()));
+      const PartId arm =
+          PartId(static_cast<std::size_t>(std::find(s.labels.begin(), s.labels.end(), "arm.left") - s.labels.begin()));
       std::set<std::string> touched;
       for (PartId n : s.graph.neighbours(arm)) touched.insert(s.labels[n]);
       arms.insert(touched == std::set<std::string>{"seat"} ? "seat" : "seat+back");
@@ -268,8 +283,12 @@ TEST(SyntheticVariation, Tables) {
     const auto fl = std::find(s.labels.begin(), s.labels.end(), "leg.front.left");
     bool crossed = false;
     if (fl != s.labels.end())
-      for (PartId n : s.graph.neighbours(PartId(static_cast<std::size_t>(fl - s.labels.begin())))) crossed |= s.labels[n] == "leg.back.left";
-    bases.insert(has_label(s, "leg.pedestal") ? "pedestal" : has_label(s, "leg.panel") ? "trestle" : crossed ? "crossed" : "legs");
+      for (PartId n : s.graph.neighbours(PartId(static_cast<std::size_t>(fl - s.labels.begin()))))
+        crossed |= s.labels[n] == "leg.back.left";
+    bases.insert(has_label(s, "leg.pedestal") ? "pedestal"
+                 : has_label(s, "leg.panel")  ? "trestle"
+                 : crossed                    ? "crossed"
+                                              : "legs");
     aprons |= has_label(s, "apron");
     shelf |= has_label(s, "shelf");
     round |= s.graph.parts[PartId(0)].sheet().count_u() == 5 && s.graph.parts[PartId(0)].sheet().count_v() == 5;
@@ -310,7 +329,8 @@ TEST(SyntheticVariation, Velocipedes) {
     discs |= has_label(s, "wheel.front.disc");
     diamond |= has_label(s, "frame.tube.top");
     step_through |= has_label(s, "frame.tube.down") && !has_label(s, "frame.tube.top");
-    for (const char* part : {"fork.left", "fork.right", "handlebar.bar", "handlebar.stem", "seat.saddle", "seat.post", "crank.left", "pedal.right"})
+    for (const char* part :
+         {"fork.left", "fork.right", "handlebar.bar", "handlebar.stem", "seat.saddle", "seat.post", "crank.left", "pedal.right"})
       EXPECT_TRUE(has_label(s, part)) << part;
   }
   EXPECT_EQ(wheels, (std::set<std::size_t>{2, 3})) << "bicycles and tricycles";
@@ -345,7 +365,8 @@ TEST(SyntheticCollection, SummaryCountsAndRejectsRepeats) {
   EXPECT_EQ(summary[0].shapes, 4u);
   EXPECT_LE(summary[0].parts_min, summary[0].parts_median);
   EXPECT_LE(summary[0].parts_median, summary[0].parts_max);
-  EXPECT_THROW((void)generate_collection({.categories = {Category::Bed, Category::Bed}, .count = 1, .seed = 1, .shape = {}}), InvalidInput);
+  EXPECT_THROW((void)generate_collection({.categories = {Category::Bed, Category::Bed}, .count = 1, .seed = 1, .shape = {}}),
+               InvalidInput);
   EXPECT_THROW((void)generate_shape(Category::Chair, {.exact = false, .noise = -1.0, .random_turns = true}, 1), InvalidInput);
   EXPECT_EQ(parse_category("velocipede"), Category::Velocipede);
   EXPECT_FALSE(parse_category("sofa"));

@@ -26,7 +26,8 @@ TEST(SplineShapes, GrevilleAbscissaeReproduceLines) {
     }
     const BSplineCurve line = line_curve({0, 0, 0}, {1, 2, 3}, n);
     if (n == 1) continue;
-    for (double u : {0.0, 0.13, 0.5, 0.77, 1.0}) EXPECT_LT((line.point(u) - Vec3(u, 2 * u, 3 * u)).norm(), 1e-12) << n << " " << u;
+    for (double u : {0.0, 0.13, 0.5, 0.77, 1.0})
+      EXPECT_LT((line.point(u) - Vec3(u, 2 * u, 3 * u)).norm(), 1e-12) << n << " " << u;
   }
 }
 
@@ -37,7 +38,11 @@ TEST(SplineShapes, FlatSheetIsExactlyItsParallelogram) {
 }
 
 TEST(SplineShapes, CurveThroughInterpolatesACircle) {
-  const BSplineCurve rim = curve_through([](double u) -> Vec3 { return {std::cos(2 * std::numbers::pi * u), std::sin(2 * std::numbers::pi * u), 0}; }, 24);
+  const BSplineCurve rim = curve_through(
+      [](double u) -> Vec3 {
+        return {std::cos(2 * std::numbers::pi * u), std::sin(2 * std::numbers::pi * u), 0};
+      },
+      24);
   for (int i = 0; i <= 100; ++i) EXPECT_NEAR(rim.point(i / 100.0).norm(), 1.0, 2e-3) << i;
 }
 

@@ -39,7 +39,8 @@ TEST(GenerateCommand, WritesACollectionThatReadsBackExactly) {
   EXPECT_EQ(manifest["complete"], true);
   ASSERT_EQ(manifest["shapes"].size(), 10u);
 
-  const auto expected = generate_collection({.categories = {kAllCategories.begin(), kAllCategories.end()}, .count = 2, .seed = 77, .shape = {}});
+  const auto expected =
+      generate_collection({.categories = {kAllCategories.begin(), kAllCategories.end()}, .count = 2, .seed = 77, .shape = {}});
   for (std::size_t i = 0; i < expected.size(); ++i) {
     const CollectionShape& want = expected[i];
     const auto& entry = manifest["shapes"][i];
@@ -86,7 +87,8 @@ TEST(GenerateCommand, RerunIsAllowedOtherSpecsAndForeignFoldersAreRefused) {
 
 TEST(GenerateCommand, ExactAndNoTurnsAreRecordedAndApplied) {
   const TempDir tmp;
-  const auto r = topomorph("generate --category table --count 3 --exact --no-turns --seed 5 --out '" + (tmp / "t").string() + "'");
+  const auto r =
+      topomorph("generate --category table --count 3 --exact --no-turns --seed 5 --out '" + (tmp / "t").string() + "'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto manifest = nlohmann::json::parse(storage::read_file(tmp / "t" / "collection.json"));
   EXPECT_EQ(manifest["exact"], true);
