@@ -4,6 +4,7 @@ topomorph_add_test_binary(topomorph_evaluation_tests LABEL fast
   SOURCES
     core/evaluation/baseline_test.cpp
     core/evaluation/cli_test.cpp
+    core/evaluation/correspondence_json_test.cpp
     core/evaluation/correspondence_task_test.cpp
     core/evaluation/ground_truth_test.cpp
     core/evaluation/precision_recall_test.cpp
