@@ -44,6 +44,13 @@ int MpiSession::broadcast(int value) const {
   return value;
 }
 
+bool MpiSession::all(bool ok) const {
+  if (!active_) return ok;
+  int mine = ok ? 1 : 0, every = 0;
+  MPI_Allreduce(&mine, &every, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
+  return every == 1;
+}
+
 std::vector<double> MpiSession::gather(double value) const {
   if (!active_) return {value};
   std::vector<double> all(rank_ == 0 ? static_cast<std::size_t>(size_) : 0);

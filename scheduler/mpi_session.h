@@ -25,6 +25,8 @@ class MpiSession {
 
   /// Rank 0 sends `value`, every rank returns it (collective; plain runs return it unchanged).
   [[nodiscard]] int broadcast(int value) const;
+  /// Logical AND of every rank's `ok` (collective; plain runs return `ok`).
+  [[nodiscard]] bool all(bool ok) const;
   /// Every rank's value, on rank 0 (others get an empty list). Collective.
   [[nodiscard]] std::vector<double> gather(double value) const;
   /// Ends the whole job with `code` (one failed rank ends an Open MPI 4.1 job anyway).

@@ -309,8 +309,9 @@ ResultStore ResultStore::open(const fs::path& dir, RunManifest manifest, bool re
     if (!resume)
       throw StoreError(dir.string() + ": already holds this run; pass --resume to continue it (committed pairs are skipped), "
                                       "or choose another --out folder");
-    manifest.tool_version = old.tool_version;
-    manifest.skipped = old.skipped;  // the store's record of skipped files stays as first written
+    // The store's record stays as first written (same names and graphs; paths and skipped files
+    // as the first run saw them), so a resume from a moved collection changes no byte.
+    manifest = old;
     fs::create_directories(dir / schema::kBatchDir, ec);
   }
   store.manifest_ = std::move(manifest);

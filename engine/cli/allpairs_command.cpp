@@ -155,7 +155,19 @@ scheduler::RunSummary run_allpairs(const AllPairsOptions& o, const scheduler::Mp
   parameters.seed = o.seed;
 
   // Every rank reads the shapes itself (shared read-only by its threads); only rank 0 logs.
-  const LoadedCollection collection = load_collection(o.collection, o.skip_bad, session.is_master());
+  // A rank that cannot read the collection (another node's view of a shared folder) must not leave
+  // the others waiting: every rank learns whether all of them succeeded.
+  LoadedCollection collection;
+  std::exception_ptr load_error;
+  try {
+    collection = load_collection(o.collection, o.skip_bad, session.is_master());
+  } catch (...) {
+    load_error = std::current_exception();
+  }
+  if (!session.all(load_error == nullptr)) {
+    if (load_error) std::rethrow_exception(load_error);
+    throw MissingInput(fmt::format("{}: another rank could not read the collection (see its message)", o.collection.string()));
+  }
   const std::uint64_t n = collection.graphs.size();
 
   std::optional<storage::ResultStore> store;
@@ -193,7 +205,23 @@ scheduler::RunSummary run_allpairs(const AllPairsOptions& o, const scheduler::Mp
   options.commit_pairs = o.batch_pairs;
   options.commit_seconds = o.batch_seconds;
   options.progress = {.is_tty = scheduler::ProgressReporter::stderr_is_tty(), .quiet = quiet};
-  return scheduler::run_all_pairs(session, store ? &*store : nullptr, plan, n, runner, options);
+  try {
+    return scheduler::run_all_pairs(session, store ? &*store : nullptr, plan, n, runner, options);
+  } catch (...) {
+    if (!session.is_active() || session.size() == 1) throw;
+    // Mid-run, the other ranks are waiting on this one: report here, then end the whole job
+    // (committed batches are safe; rerun with --resume).
+    const char* kind = "error";
+    const int code = exit_code_for_current_exception(&kind);
+    try {
+      throw;
+    } catch (const std::exception& e) {
+      spdlog::error("rank {}: {}: {}", session.rank(), kind, e.what());
+    } catch (...) {
+      spdlog::error("rank {}: {}", session.rank(), kind);
+    }
+    session.abort(code);
+  }
 }
 
 namespace {
@@ -202,21 +230,8 @@ int allpairs_action(const AllPairsOptions& o, const GlobalOptions& global) {
   const scheduler::MpiSession session;
   scheduler::install_interrupt_handlers();
   if (!session.is_master()) spdlog::set_level(spdlog::level::warn);  // rank 0 speaks for the job
-  scheduler::RunSummary summary;
-  try {
-    summary = run_allpairs(o, session, global.log_level == "off");
-  } catch (...) {
-    if (!session.is_active() || session.size() == 1) throw;
-    // A rank stuck waiting would hang the job: report here, then end every rank.
-    const char* kind = "error";
-    const int code = exit_code_for_current_exception(&kind);
-    try {
-      throw;
-    } catch (const std::exception& e) {
-      spdlog::error("rank {}: {}: {}", session.rank(), kind, e.what());
-    }
-    session.abort(code);
-  }
+  // Errors before the dispatch reach every rank alike (collective checks), so each exits normally.
+  const scheduler::RunSummary summary = run_allpairs(o, session, global.log_level == "off");
   if (!session.is_master()) return kExitOk;
   print_summary(summary, o.out, global.json);
   if (summary.interrupted) {

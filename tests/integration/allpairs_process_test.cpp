@@ -315,6 +315,9 @@ TEST(AllPairsBadInput, UnreadableShapeIsNamedAndSkipBadRecordsIt) {
   EXPECT_EQ(r.exit_code, 65) << r.err;
   EXPECT_NE(r.err.find("broken_chair.xml"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(tmp / "out" / "journal.log"));  // nothing computed
+  const auto ranks = allpairs(tmp / "c", tmp / "out-mpi", "", mpirun(2));  // every rank stops cleanly, none hangs
+  EXPECT_NE(ranks.exit_code, 0);
+  EXPECT_NE(ranks.err.find("broken_chair.xml"), std::string::npos) << ranks.err;
   const auto skipped = allpairs(tmp / "c", tmp / "out2", "--skip-bad");
   ASSERT_EQ(skipped.exit_code, 0) << skipped.err;
   const auto info = run_command(bin() + " --json store info " + q(tmp / "out2"));
