@@ -83,7 +83,7 @@ GeneratedShape generate_airplane(const ShapeOptions& options, std::uint64_t seed
   const PartId body = b.curve(
       "fuselage",
       polyline_curve({{-hl, 0, z + 0.5 * radius}, {-0.3 * length, 0, z}, {0.4 * length, 0, z}, {hl, 0, z - 0.15 * radius}}, 8),
-      radius);
+      radius, 0.12);  // rounded nose and tail cone
   const auto on_body = [&](double x) -> Vec3 { return b.point(body, b.part(body).curve().closest_parameter({x, 0, z})); };
 
   // Main wings: the root leading edge on the axis, the quarter chord at wing_x.
@@ -126,8 +126,8 @@ GeneratedShape generate_airplane(const ShapeOptions& options, std::uint64_t seed
                                    const Vec3& mount_point) {
     const BSplineCurve nacelle =
         line_curve(nacelle_centre - Vec3(nacelle_length / 2, 0, 0), nacelle_centre + Vec3(nacelle_length / 2, 0, 0), 4);
-    const PartId nl = b.curve("engine.left" + suffix, nacelle, nacelle_radius);
-    const PartId nr = b.curve("engine.right" + suffix, BSplineCurve(mirror_y(nacelle.controls())), nacelle_radius);
+    const PartId nl = b.curve("engine.left" + suffix, nacelle, nacelle_radius, 0.2);
+    const PartId nr = b.curve("engine.right" + suffix, BSplineCurve(mirror_y(nacelle.controls())), nacelle_radius, 0.2);
     const BSplineCurve pylon = line_curve(mount_point, b.point(nl, 0.6), 4);
     const PartId pl = b.curve("pylon.left" + suffix, pylon, 0.15 * nacelle_radius);
     const PartId pr = b.curve("pylon.right" + suffix, BSplineCurve(mirror_y(pylon.controls())), 0.15 * nacelle_radius);

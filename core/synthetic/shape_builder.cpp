@@ -74,9 +74,10 @@ PartCoord closest_coord(const Part& part, const Vec3& p) {
 
 }  // namespace
 
-PartId ShapeBuilder::curve(std::string label, BSplineCurve curve, double radius) {
+PartId ShapeBuilder::curve(std::string label, BSplineCurve curve, double radius, double end_taper) {
   const std::size_t index = graph_.parts.size();
   size_.push_back(radius);
+  taper_.push_back(end_taper);
   labels_.push_back(std::move(label));
   return graph_.parts.push_back(
       Part{.name = part_name(index), .geometry = std::move(curve), .mesh_path = {}, .mesh = {}, .surface_samples = {}});
@@ -85,6 +86,7 @@ PartId ShapeBuilder::curve(std::string label, BSplineCurve curve, double radius)
 PartId ShapeBuilder::sheet(std::string label, BSplineSheet sheet, double thickness) {
   const std::size_t index = graph_.parts.size();
   size_.push_back(thickness);
+  taper_.push_back(0.0);
   labels_.push_back(std::move(label));
   return graph_.parts.push_back(
       Part{.name = part_name(index), .geometry = std::move(sheet), .mesh_path = {}, .mesh = {}, .surface_samples = {}});
@@ -167,7 +169,7 @@ GeneratedShape ShapeBuilder::finish(const ShapeOptions& options, Rng& rng) {
   }
   for (PartId p : g.parts.ids()) {
     Part& part = g.parts[p];
-    part.mesh = part.is_curve() ? tube_mesh(part.curve(), {.radius = size_[p.index()]})
+    part.mesh = part.is_curve() ? tube_mesh(part.curve(), {.radius = size_[p.index()], .end_taper = taper_[p.index()]})
                                 : plate_mesh(part.sheet(), {.thickness = size_[p.index()]});
   }
   if (const auto issues = validate(g); !issues.empty())

@@ -18,7 +18,8 @@ class ShapeBuilder {
   explicit ShapeBuilder(std::string name) { graph_.name = std::move(name); }
 
   /// A curve part meshed as a tube of `radius` metres; returns its id (named p00, p01, ...).
-  PartId curve(std::string label, BSplineCurve curve, double radius);
+  /// `end_taper` rounds the tube's ends (TubeMeshOptions::end_taper), for fuselages and nacelles.
+  PartId curve(std::string label, BSplineCurve curve, double radius, double end_taper = 0.0);
   /// A sheet part meshed as a plate of `thickness` metres.
   PartId sheet(std::string label, BSplineSheet sheet, double thickness);
   /// The exact geometry of a part added so far (to place the next parts on it).
@@ -54,7 +55,8 @@ class ShapeBuilder {
   };
   StructureGraph graph_;
   PartLabels labels_;
-  std::vector<double> size_;  // tube radius or plate thickness per part
+  std::vector<double> size_;   // tube radius or plate thickness per part
+  std::vector<double> taper_;  // tube end taper per part (0 for sheets)
   std::vector<Attachment> attachments_;
   std::vector<PlannedGroup> groups_;
 };

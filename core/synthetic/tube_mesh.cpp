@@ -33,6 +33,8 @@ TriangleMesh tube_mesh(const BSplineCurve& curve, const TubeMeshOptions& options
   TOPOMORPH_CHECK(options.radius > 0.0, "tube_mesh: radius must be positive");
   TOPOMORPH_CHECK(options.sides >= 3, "tube_mesh: needs at least 3 sides");
   TOPOMORPH_CHECK(options.rings == 0 || options.rings >= 2, "tube_mesh: needs at least 2 rings");
+  TOPOMORPH_CHECK(options.end_taper >= 0.0 && options.end_taper <= 0.5, "tube_mesh: end_taper must lie in [0, 0.5]");
+  TOPOMORPH_CHECK(options.end_ratio > 0.0 && options.end_ratio <= 1.0, "tube_mesh: end_ratio must lie in (0, 1]");
   TOPOMORPH_CHECK(curve.control_count() >= 1, "tube_mesh: empty curve");
   std::size_t rings = options.rings;
   if (rings == 0) {
@@ -55,9 +57,14 @@ TriangleMesh tube_mesh(const BSplineCurve& curve, const TubeMeshOptions& options
     normal = f.normal;
     const Vec3 c = curve.point(u);
     centres.push_back(c);
+    double radius = options.radius;
+    if (const double d = std::min(u, 1.0 - u); d < options.end_taper) {
+      const double s = 1.0 - d / options.end_taper;  // 1 at the end, 0 where the taper starts
+      radius *= options.end_ratio + (1.0 - options.end_ratio) * std::sqrt(std::max(0.0, 1.0 - s * s));
+    }
     for (std::size_t s = 0; s < sides; ++s) {
       const double a = 2.0 * std::numbers::pi * static_cast<double>(s) / static_cast<double>(sides);
-      mesh.vertices.push_back(c + options.radius * (std::cos(a) * f.normal + std::sin(a) * f.binormal));
+      mesh.vertices.push_back(c + radius * (std::cos(a) * f.normal + std::sin(a) * f.binormal));
     }
   }
   const auto ring = [&](std::size_t k, std::size_t s) { return static_cast<std::uint32_t>(k * sides + s % sides); };

@@ -64,6 +64,18 @@ TEST(TubeMesh, BentAndReversedCurvesStayPositive) {
   }
 }
 
+TEST(TubeMesh, TaperedEndsAreClosedAndNarrower) {
+  const BSplineCurve axis = line_curve({0, 0, 0}, {1, 0, 0});
+  const TriangleMesh plain = tube_mesh(axis, {.radius = 0.1, .rings = 40});
+  const TriangleMesh round = tube_mesh(axis, {.radius = 0.1, .rings = 40, .end_taper = 0.2, .end_ratio = 0.3});
+  EXPECT_TRUE(testing::is_closed_and_oriented(round));
+  EXPECT_GT(round.signed_volume(), 0.8 * plain.signed_volume());
+  EXPECT_LT(round.signed_volume(), plain.signed_volume());
+  // The first ring has the end radius.
+  EXPECT_NEAR(round.vertices[0].y() * round.vertices[0].y() + round.vertices[0].z() * round.vertices[0].z(), 0.03 * 0.03, 1e-12);
+  EXPECT_THROW((void)tube_mesh(axis, {.radius = 0.1, .end_taper = 0.7}), InvalidInput);
+}
+
 TEST(PlateMesh, ClosedOutwardAndOfTheSlabVolume) {
   const BSplineSheet s = flat_sheet({0, 0, 0}, {0.4, 0, 0}, {0, 0.3, 0});
   for (const BSplineSheet& sheet : {s, BSplineSheet(4, 4, mapped(s.controls(), reflection(Vec3::Zero(), Vec3::UnitX())))}) {
