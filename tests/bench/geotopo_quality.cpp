@@ -2,7 +2,7 @@
 // GeoTopo quality and speed on the procedural benchmark (issue 4 "Quality"): every ordered pair within
 // each category, fine / coarse precision and recall of the baseline, GeoTopo without symmetry and
 // GeoTopo, in the layout of thesis Table 3.3, then per-pair time percentiles of GeoTopo.
-// Usage: topomorph_geotopo_quality [shapes per category = 15] [seed = 2026] [--exact] [--no-turn-alignment] [--turn-ambiguity X]
+// Usage: topomorph_geotopo_quality [shapes per category = 15] [seed = 2026] [--exact] [--no-turn-alignment] [--turn-ambiguity X] [--centre-gate X]
 //        [--no-expand] [--thesis-energy] [--hull-solidity]
 #include <algorithm>
 #include <chrono>
@@ -30,6 +30,8 @@ int main(int argc, char** argv) {
       with_sym.turn_by_alignment = false;
     } else if (std::strcmp(argv[i], "--turn-ambiguity") == 0 && i + 1 < argc) {
       with_sym.turn_ambiguity = std::atof(argv[++i]);
+    } else if (std::strcmp(argv[i], "--centre-gate") == 0 && i + 1 < argc) {
+      with_sym.search.centre_gate = std::atof(argv[++i]);
     } else if (std::strcmp(argv[i], "--no-expand") == 0) {
       with_sym.expand_repeated_groups = false;
     } else if (std::strcmp(argv[i], "--thesis-energy") == 0) {
@@ -75,7 +77,10 @@ int main(int argc, char** argv) {
       fallbacks += g.trace.fallback_levels;
       reversed += g.reversed ? 1 : 0;
       geo_scores.push_back({cat, evaluate_pair(g.correspondence.pairs(), li, lj), false});
-      if (const char* dbg = std::getenv("GEOTOPO_QUALITY_DEBUG"); dbg != nullptr && cat == dbg && debug_printed++ < 6) {
+      if (const char* dbg = std::getenv("GEOTOPO_QUALITY_DEBUG"); dbg != nullptr && cat == dbg &&
+                                                                 geo_scores.back().evaluation.fine.precision <
+                                                                     std::atof(std::getenv("GEOTOPO_QUALITY_DEBUG_MAXP") ? std::getenv("GEOTOPO_QUALITY_DEBUG_MAXP") : "2") &&
+                                                                 debug_printed++ < 6) {
         const PairEvaluation e = geo_scores.back().evaluation;
         std::printf("%s -> %s: E %.4f (fwd %.4f bwd %.4f) %s%s P %.2f R %.2f (baseline P %.2f R %.2f)\n", shapes[i].name.c_str(),
                     shapes[j].name.c_str(), g.energy, g.energy_forward, g.energy_backward, g.reversed ? "reversed" : "forward",
