@@ -377,8 +377,9 @@ constexpr std::size_t kConsolidateWindowPairs = std::size_t{1} << 20;
 
 }  // namespace
 
-void ResultStore::consolidate(const RunTiming& timing) const {
+void ResultStore::consolidate(const RunTiming& timing, std::size_t window_pairs) const {
   const std::uint64_t n = manifest_.shapes.size();
+  const std::size_t window = window_pairs == 0 ? kConsolidateWindowPairs : window_pairs;
 
   // Pass 1: the pair rows of every batch → the pair index, matrices, table sizes, row offsets.
   std::vector<PairRef> refs;
@@ -475,8 +476,8 @@ void ResultStore::consolidate(const RunTiming& timing) const {
       detail::RowWriter errors(f, schema::kCorrErrors, et.get(), error_total, sizeof(schema::ErrorRow));
       detail::RowWriter seconds(t, schema::kTimingSeconds, H5T_NATIVE_DOUBLE, refs.size(), sizeof(double));
       std::uint64_t pp = 0, um = 0, out_row = 0;
-      for (std::size_t w = 0; w < refs.size(); w += kConsolidateWindowPairs) {
-        const std::size_t w_end = std::min(refs.size(), w + kConsolidateWindowPairs);
+      for (std::size_t w = 0; w < refs.size(); w += window) {
+        const std::size_t w_end = std::min(refs.size(), w + window);
         std::vector<std::uint32_t> needed;
         for (std::size_t k = w; k < w_end; ++k) needed.push_back(refs[k].batch);
         std::sort(needed.begin(), needed.end());

@@ -113,8 +113,9 @@ class ResultStore {
   void commit(std::vector<PairResult> batch);
 
   /// Writes results.h5 (and timing.h5) from every committed batch, each under a temporary name
-  /// then renamed. \throw IoError
-  void consolidate(const RunTiming& timing) const;
+  /// then renamed. The tables are merged `window_pairs` canonical pairs at a time (0 = 2^20); the
+  /// bytes written do not depend on it. \throw IoError
+  void consolidate(const RunTiming& timing, std::size_t window_pairs = 0) const;
 
  private:
   ResultStore() = default;

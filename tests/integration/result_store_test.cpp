@@ -142,6 +142,23 @@ TEST(ResultStore, ConsolidatedBytesDoNotDependOnBatchingOrTime) {
   EXPECT_NE(read_file(tmp / "a" / "timing.h5"), read_file(tmp / "b" / "timing.h5"));
 }
 
+TEST(ResultStore, MergeWindowDoesNotChangeBytesEvenAcrossChunks) {
+  // 60 shapes: 1770 pairs and 5310 part pair rows, more than one 4096-row chunk.
+  const TempDir tmp;
+  auto all = all_results(60);
+  auto store = ResultStore::open(tmp / "s", manifest(60), false);
+  for (std::size_t k = 0; k < all.size(); k += 97)
+    store.commit({all.begin() + static_cast<long>(k), all.begin() + static_cast<long>(std::min(k + 97, all.size()))});
+  store.consolidate({});
+  const std::string whole = read_file(tmp / "s" / "results.h5");
+  for (std::size_t window : {1u, 7u, 500u}) {
+    store.consolidate({}, window);
+    EXPECT_EQ(read_file(tmp / "s" / "results.h5"), whole) << window;
+  }
+  const auto check = check_store(tmp / "s");
+  EXPECT_TRUE(check.problems.empty()) << check.problems.front();
+}
+
 TEST(ResultStore, RefusesOtherRunsAndResumesItsOwn) {
   const TempDir tmp;
   const auto dir = tmp / "store";
