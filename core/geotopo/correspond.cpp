@@ -101,12 +101,17 @@ StructureGraph build_deformed(const ShapeSamples& source, const ShapeSamples& ta
 // Mean nearest distance between the sample clouds of two prepared shapes, both ways (a chamfer
 // distance in unit-height units); a subsample keeps it cheap.
 double chamfer(const ShapeSamples& a, const ShapeSamples& b) {
+  // Each shape is first stretched to the unit cube by its own box, so overall proportions (a longer
+  // bed, a wider chair) do not drown the arrangement that tells front from back.
   auto cloud = [](const ShapeSamples& s) {
     std::vector<Vec3> out;
+    const Box3 box = s.graph().bounding_box();
+    Vec3 size = box.sizes();
+    for (int k = 0; k < 3; ++k) size[k] = size[k] > 1e-9 ? size[k] : 1.0;
     for (PartId p : s.graph().parts.ids()) {
       const auto samples = s.original_samples(p);
       const std::size_t stride = samples.size() > 6 ? 5 : 1;
-      for (std::size_t i = 0; i < samples.size(); i += stride) out.push_back(samples[i]);
+      for (std::size_t i = 0; i < samples.size(); i += stride) out.push_back((samples[i] - box.min()).cwiseQuotient(size));
     }
     return out;
   };
@@ -190,9 +195,12 @@ GeoTopoResult correspond(const PreparedShape& source, const PreparedShape& targe
   }
   // Which alignments to search: both turns, or only the clearly better one (turn_by_alignment).
   bool search_upright = true, search_turned = options.try_turn;
+  GeoTopoResult result;
   if (options.try_turn && options.turn_by_alignment) {
     const double up = chamfer(source.upright(), quarter ? *q_target : target.upright());
     const double down = chamfer(source.upright(), quarter ? *q_target_turned : target.turned());
+    result.trace.alignment_upright = up;
+    result.trace.alignment_turned = down;
     // An absolute margin (1 mm at unit height) keeps coincident shapes ambiguous (both searched).
     if (down < options.turn_ambiguity * up - 1e-3) search_upright = false;
     if (up < options.turn_ambiguity * down - 1e-3) search_turned = false;
@@ -205,7 +213,6 @@ GeoTopoResult correspond(const PreparedShape& source, const PreparedShape& targe
     if (search_turned) trials.push_back({&target.upright(), quarter ? &*q_source_turned : &source.turned(), true, true, quarter});
   }
 
-  GeoTopoResult result;
   std::optional<DirectedSearchResult> best;
   std::size_t best_index = 0;
   double forward = std::numeric_limits<double>::infinity(), backward = forward;

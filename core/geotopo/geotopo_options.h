@@ -60,7 +60,7 @@ struct GeoTopoOptions {
   /// better alignment is searched (the baseline's front/back test); otherwise both are searched and
   /// the energy decides (the code's rule, which alone is chosen with this off).
   bool turn_by_alignment = true;
-  double turn_ambiguity = 0.8;
+  double turn_ambiguity = 0.9;
   /// Report matched repeated groups as a whole: when a source and a target group that are both
   /// translational arrays (or rotational arrays of ≥ 5) are matched, every member pairs with every
   /// member (their order is arbitrary; the original's .match output expands to target groups too).

@@ -86,6 +86,8 @@ int main(int argc, char** argv) {
                     shapes[j].name.c_str(), g.energy, g.energy_forward, g.energy_backward, g.reversed ? "reversed" : "forward",
                     g.turned ? " turned" : "", e.fine.precision, e.fine.recall, base_scores.back().evaluation.fine.precision,
                     base_scores.back().evaluation.fine.recall);
+        std::printf("   alignment upright %.4f turned %.4f (truth turned %d)\n", g.trace.alignment_upright, g.trace.alignment_turned,
+                    shapes[i].shape.turned != shapes[j].shape.turned ? 1 : 0);
         for (const SearchRun& run : g.trace.runs)
           std::printf("   run %s%s: E %.4f (Ed %.4f Ec %.4f Es %.4f)\n", run.reversed ? "backward" : "forward", run.turned ? " turned" : "",
                       run.energy, run.terms.deformation, run.terms.connectivity, run.terms.split);
