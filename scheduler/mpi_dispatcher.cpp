@@ -9,6 +9,7 @@
 // committing batches while it computes.
 #include "scheduler/mpi_dispatcher.h"
 
+#include <fmt/format.h>
 #include <mpi.h>
 #include <spdlog/spdlog.h>
 #include <sys/resource.h>
@@ -17,7 +18,6 @@
 #include <condition_variable>
 #include <cstring>
 #include <deque>
-#include <fmt/format.h>
 #include <mutex>
 #include <optional>
 #include <thread>
@@ -121,8 +121,8 @@ class LocalCompute {
 
 class MpiMaster {
  public:
-  MpiMaster(const MpiSession& session, storage::ResultStore& store, const ShardPlan& plan, std::uint64_t n, const PairRunner& runner,
-            const DispatchOptions& options)
+  MpiMaster(const MpiSession& session, storage::ResultStore& store, const ShardPlan& plan, std::uint64_t n,
+            const PairRunner& runner, const DispatchOptions& options)
       : session_(session), store_(store), plan_(plan), n_(n), runner_(runner), options_(options) {}
 
   RunSummary run() {
@@ -144,7 +144,8 @@ class MpiMaster {
       while (true) {
         if (interrupt_requested() && !s.interrupted) {
           s.interrupted = true;
-          spdlog::warn("signal {}: finishing the shards in flight, committing, then stopping (rerun with --resume)", interrupt_signal());
+          spdlog::warn("signal {}: finishing the shards in flight, committing, then stopping (rerun with --resume)",
+                       interrupt_signal());
         }
         const bool more = !s.interrupted && next < plan_.shards.size();
         // Rank 0 computes whenever it is idle.
@@ -251,7 +252,8 @@ class MpiMaster {
 
 class MpiWorker {
  public:
-  MpiWorker(std::uint64_t n, const PairRunner& runner, const DispatchOptions& options) : n_(n), runner_(runner), options_(options) {}
+  MpiWorker(std::uint64_t n, const PairRunner& runner, const DispatchOptions& options)
+      : n_(n), runner_(runner), options_(options) {}
 
   void run() {
     const LocalExecutor executor(options_.threads);

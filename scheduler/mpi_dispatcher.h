@@ -26,29 +26,29 @@ using PairRunner = std::function<storage::PairResult(std::uint64_t pair, std::ui
 struct DynamicDispatch {};
 
 struct DispatchOptions {
-  std::size_t threads = 0;            ///< oneTBB threads per rank; 0 = every core of the affinity mask
-  std::size_t commit_pairs = 256;     ///< pairs per batch file (at most; a batch also closes on time)
-  double commit_seconds = 10.0;       ///< a non-empty batch is committed at least this often
-  bool consolidate = true;            ///< write results.h5 at the end (not after an interrupt)
+  std::size_t threads = 0;         ///< oneTBB threads per rank; 0 = every core of the affinity mask
+  std::size_t commit_pairs = 256;  ///< pairs per batch file (at most; a batch also closes on time)
+  double commit_seconds = 10.0;    ///< a non-empty batch is committed at least this often
+  bool consolidate = true;         ///< write results.h5 at the end (not after an interrupt)
   ProgressReporter::Options progress;
 };
 
 /// What a run did, for the final summary and `bench allpairs`.
 struct RunSummary {
-  std::uint64_t pairs_total = 0;      ///< n(n-1)/2
-  std::uint64_t pairs_before = 0;     ///< already committed when the run started
+  std::uint64_t pairs_total = 0;   ///< n(n-1)/2
+  std::uint64_t pairs_before = 0;  ///< already committed when the run started
   std::uint64_t pairs_planned = 0;
-  std::uint64_t pairs_done = 0;       ///< computed and committed by this run
+  std::uint64_t pairs_done = 0;  ///< computed and committed by this run
   std::uint64_t pairs_failed = 0;
   std::vector<std::string> failures;  ///< first messages of failed pairs
   double wall_seconds = 0;            ///< plan to last commit (consolidation included)
   double store_seconds = 0;           ///< rank 0 main thread time in commits and consolidation
   double consolidate_seconds = 0;
-  std::vector<double> pair_seconds;   ///< per computed pair
+  std::vector<double> pair_seconds;  ///< per computed pair
   int ranks = 1;
   std::size_t threads_per_rank = 1;
   bool interrupted = false;
-  std::vector<double> peak_rss_mb;    ///< per rank (rank 0 first)
+  std::vector<double> peak_rss_mb;  ///< per rank (rank 0 first)
 };
 
 /// Runs `plan` to completion (or to an interrupt) and returns the summary on rank 0; other ranks

@@ -24,11 +24,11 @@ storage::PairResult to_pair_result(const workers::CorrespondenceRecord& record) 
   for (std::size_t m = 0; m < matches.size(); ++m) {
     const PartMatch& match = matches[m];
     const std::size_t k = match.source.size(), t = match.target.size();
-    const MatchKind kind = (k == 0 || t == 0) ? MatchKind::ToNothing
+    const MatchKind kind = (k == 0 || t == 0)   ? MatchKind::ToNothing
                            : (k == 1 && t == 1) ? MatchKind::OneToOne
-                           : k == 1           ? MatchKind::Split
-                           : t == 1           ? MatchKind::Merge
-                                              : MatchKind::ManyToMany;
+                           : k == 1             ? MatchKind::Split
+                           : t == 1             ? MatchKind::Merge
+                                                : MatchKind::ManyToMany;
     const std::vector<PartId> none{PartId()};  // PartId() is invalid: kNoPart on disk
     for (const PartId& s : k == 0 ? none : match.source)
       for (const PartId& p : t == 0 ? none : match.target)

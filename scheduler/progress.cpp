@@ -2,6 +2,7 @@
 // topomorph: progress and ETA of a long run.
 #include "scheduler/progress.h"
 
+#include <fmt/format.h>
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
@@ -10,7 +11,6 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <fmt/format.h>
 
 namespace topomorph::scheduler {
 

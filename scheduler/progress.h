@@ -14,8 +14,8 @@ namespace topomorph::scheduler {
 class ProgressReporter {
  public:
   struct Options {
-    bool is_tty = false;       ///< redraw a live line (stderr is a terminal and TERM is not dumb)
-    bool quiet = false;        ///< no progress at all
+    bool is_tty = false;  ///< redraw a live line (stderr is a terminal and TERM is not dumb)
+    bool quiet = false;   ///< no progress at all
     double min_interval_s = 0.5;
     double log_interval_s = 30.0;
   };

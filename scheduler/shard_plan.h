@@ -20,14 +20,14 @@ struct Shard {
 /// Every pair still to compute, cut into shards, most expensive first.
 struct ShardPlan {
   std::uint64_t shape_count = 0;
-  std::uint64_t pair_total = 0;     ///< n(n-1)/2
-  std::uint64_t pair_planned = 0;   ///< sum of shard sizes
+  std::uint64_t pair_total = 0;    ///< n(n-1)/2
+  std::uint64_t pair_planned = 0;  ///< sum of shard sizes
   std::vector<Shard> shards;
 };
 
 struct ShardPlanOptions {
-  std::size_t shard_size = 8;        ///< pairs per shard (≥ 1)
-  std::uint64_t limit_pairs = 0;     ///< 0 = all pairs; else only the first N pairs in canonical order
+  std::size_t shard_size = 8;     ///< pairs per shard (≥ 1)
+  std::uint64_t limit_pairs = 0;  ///< 0 = all pairs; else only the first N pairs in canonical order
 };
 
 /// Plans all pairs i < j of shapes with `part_counts` (n entries) that `is_done` does not report.

@@ -97,19 +97,22 @@ void H5File::attr_u64(const std::string& object, const std::string& name, std::u
   H5Id obj = open_object(id(), object);
   H5Id space(H5Screate(H5S_SCALAR), H5Sclose);
   H5Id attr(H5Acreate2(obj.get(), name.c_str(), H5T_STD_U64LE, space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
-  if (attr.get() < 0 || H5Awrite(attr.get(), H5T_NATIVE_UINT64, &value) < 0) fail("cannot write attribute " + object + "@" + name);
+  if (attr.get() < 0 || H5Awrite(attr.get(), H5T_NATIVE_UINT64, &value) < 0)
+    fail("cannot write attribute " + object + "@" + name);
 }
 
 void H5File::attr_f64(const std::string& object, const std::string& name, double value) {
   H5Id obj = open_object(id(), object);
   H5Id space(H5Screate(H5S_SCALAR), H5Sclose);
   H5Id attr(H5Acreate2(obj.get(), name.c_str(), H5T_IEEE_F64LE, space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
-  if (attr.get() < 0 || H5Awrite(attr.get(), H5T_NATIVE_DOUBLE, &value) < 0) fail("cannot write attribute " + object + "@" + name);
+  if (attr.get() < 0 || H5Awrite(attr.get(), H5T_NATIVE_DOUBLE, &value) < 0)
+    fail("cannot write attribute " + object + "@" + name);
 }
 
 void H5File::write_array(const std::string& name, hid_t type, const void* data, std::size_t count, std::size_t element_size) {
   H5Id ds = create_array(name, type, count, element_size);
-  if (count > 0 && H5Dwrite(ds.get(), type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0) fail("cannot write dataset " + name + " (disk full?)");
+  if (count > 0 && H5Dwrite(ds.get(), type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0)
+    fail("cannot write dataset " + name + " (disk full?)");
 }
 
 H5Id H5File::create_array(const std::string& name, hid_t type, std::size_t count, std::size_t element_size) {
@@ -217,7 +220,8 @@ std::string H5File::read_attr_string(const std::string& object, const std::strin
   H5Id attr(H5Aopen_by_name(id(), object.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
   if (attr.get() < 0) fail("missing attribute " + object + "@" + name);
   H5Id ftype(H5Aget_type(attr.get()), H5Tclose);
-  if (H5Tget_class(ftype.get()) != H5T_STRING || H5Tis_variable_str(ftype.get()) > 0) fail("attribute " + object + "@" + name + " is not a fixed string");
+  if (H5Tget_class(ftype.get()) != H5T_STRING || H5Tis_variable_str(ftype.get()) > 0)
+    fail("attribute " + object + "@" + name + " is not a fixed string");
   const std::size_t size = H5Tget_size(ftype.get());
   H5Id mtype = fixed_string_type(size);
   std::string buf(size, '\0');

@@ -3,15 +3,15 @@
 #include "storage/result_store.h"
 
 #include <fcntl.h>
+#include <fmt/format.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
-#include <fmt/format.h>
-#include <nlohmann/json.hpp>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
 
@@ -23,15 +23,18 @@
 
 namespace topomorph::storage {
 namespace fs = std::filesystem;
-using nlohmann::json;
 using detail::H5File;
+using nlohmann::json;
 
 std::pair<std::uint32_t, std::uint32_t> pair_at(std::uint64_t index, std::uint64_t n) {
   // Largest i with pair_index(i, i + 1) <= index.
   std::uint64_t lo = 0, hi = n - 1;
   while (hi - lo > 1) {
     const std::uint64_t mid = (lo + hi) / 2;
-    if (pair_index(mid, mid + 1, n) <= index) lo = mid; else hi = mid;
+    if (pair_index(mid, mid + 1, n) <= index)
+      lo = mid;
+    else
+      hi = mid;
   }
   const std::uint64_t j = index - pair_index(lo, lo + 1, n) + lo + 1;
   return {static_cast<std::uint32_t>(lo), static_cast<std::uint32_t>(j)};
@@ -78,7 +81,8 @@ json manifest_json(const RunManifest& m) {
 RunManifest read_manifest(const fs::path& dir) {
   const fs::path path = dir / schema::kManifestFile;
   std::error_code ec;
-  if (!fs::exists(path, ec)) throw MissingInput(dir.string() + ": not a topomorph result store (no " + schema::kManifestFile + ")");
+  if (!fs::exists(path, ec))
+    throw MissingInput(dir.string() + ": not a topomorph result store (no " + schema::kManifestFile + ")");
   json j;
   try {
     j = json::parse(read_file(path));
@@ -87,8 +91,8 @@ RunManifest read_manifest(const fs::path& dir) {
   }
   if (j.value("format", "") != schema::kFormatName) throw StoreError(path.string() + ": not a topomorph result store manifest");
   if (j.value("schema_version", 0) != schema::kVersion)
-    throw StoreError(fmt::format("{}: schema version {} but this topomorph reads version {}", path.string(), j.value("schema_version", 0),
-                                 schema::kVersion));
+    throw StoreError(fmt::format("{}: schema version {} but this topomorph reads version {}", path.string(),
+                                 j.value("schema_version", 0), schema::kVersion));
   RunManifest m;
   try {
     m.method = j.at("method").get<std::string>();
@@ -97,7 +101,8 @@ RunManifest read_manifest(const fs::path& dir) {
     for (const json& s : j.at("shapes"))
       m.shapes.push_back({s.at("name").get<std::string>(), s.at("path").get<std::string>(), s.at("graph").get<std::string>(),
                           s.at("parts").get<std::uint32_t>()});
-    for (const json& s : j.at("skipped")) m.skipped.push_back({s.at("path").get<std::string>(), s.at("reason").get<std::string>()});
+    for (const json& s : j.at("skipped"))
+      m.skipped.push_back({s.at("path").get<std::string>(), s.at("reason").get<std::string>()});
   } catch (const json::exception& e) {
     throw StoreError(path.string() + ": malformed manifest (" + e.what() + ")");
   }
@@ -186,8 +191,9 @@ schema::ErrorRow error_row(std::uint64_t row, const std::string& message) {
 }
 
 BatchData to_batch(std::vector<PairResult> results) {
-  std::sort(results.begin(), results.end(),
-            [](const PairResult& a, const PairResult& b) { return std::pair(a.source, a.target) < std::pair(b.source, b.target); });
+  std::sort(results.begin(), results.end(), [](const PairResult& a, const PairResult& b) {
+    return std::pair(a.source, a.target) < std::pair(b.source, b.target);
+  });
   BatchData b;
   for (const PairResult& r : results) {
     schema::PairRow row;
@@ -299,16 +305,19 @@ ResultStore ResultStore::open(const fs::path& dir, RunManifest manifest, bool re
   } else {
     const RunManifest old = read_manifest(dir);
     if (old.fingerprint() != manifest.fingerprint())
-      throw StoreError(fmt::format("{}: refusing to mix runs: the store holds another collection ({}) but this run has {}; "
-                                   "use a new --out folder",
-                                   dir.string(), store_description(old), store_description(manifest)));
+      throw StoreError(
+          fmt::format("{}: refusing to mix runs: the store holds another collection ({}) but this run has {}; "
+                      "use a new --out folder",
+                      dir.string(), store_description(old), store_description(manifest)));
     if (old.method != manifest.method || old.seed != manifest.seed)
-      throw StoreError(fmt::format("{}: refusing to mix runs: the store was computed with method {} and seed {}, this run asks for "
-                                   "method {} and seed {}; use a new --out folder",
-                                   dir.string(), old.method, old.seed, manifest.method, manifest.seed));
+      throw StoreError(
+          fmt::format("{}: refusing to mix runs: the store was computed with method {} and seed {}, this run asks for "
+                      "method {} and seed {}; use a new --out folder",
+                      dir.string(), old.method, old.seed, manifest.method, manifest.seed));
     if (!resume)
-      throw StoreError(dir.string() + ": already holds this run; pass --resume to continue it (committed pairs are skipped), "
-                                      "or choose another --out folder");
+      throw StoreError(dir.string() +
+                       ": already holds this run; pass --resume to continue it (committed pairs are skipped), "
+                       "or choose another --out folder");
     // The store's record stays as first written (same names and graphs; paths and skipped files
     // as the first run saw them), so a resume from a moved collection changes no byte.
     manifest = old;
@@ -349,13 +358,15 @@ void ResultStore::commit(std::vector<PairResult> batch) {
   const std::uint64_t n = manifest_.shapes.size();
   for (const PairResult& r : batch) {
     TOPOMORPH_CHECK(r.source < r.target && r.target < n, fmt::format("pair ({}, {}) out of range", r.source, r.target));
-    TOPOMORPH_CHECK(!committed_[pair_index(r.source, r.target, n)], fmt::format("pair ({}, {}) already committed", r.source, r.target));
+    TOPOMORPH_CHECK(!committed_[pair_index(r.source, r.target, n)],
+                    fmt::format("pair ({}, {}) already committed", r.source, r.target));
   }
   const BatchData data = to_batch(std::move(batch));
   const std::string name = batch_name(next_seq_);
   const fs::path path = batch_path(dir_, name);
   write_batch_file(path, data, manifest_, next_seq_);
-  append_journal(dir_, fmt::format("{} {} {} {} {}\n", schema::kJournalCommit, next_seq_, name, data.pairs.size(), file_hash(path)));
+  append_journal(dir_,
+                 fmt::format("{} {} {} {} {}\n", schema::kJournalCommit, next_seq_, name, data.pairs.size(), file_hash(path)));
   for (const schema::PairRow& r : data.pairs) committed_[pair_index(r.source, r.target, n)] = true;
   committed_count_ += data.pairs.size();
   batches_.push_back(name);
@@ -447,7 +458,8 @@ void ResultStore::consolidate(const RunTiming& timing, std::size_t window_pairs)
     f.write_strings(schema::kShapePaths, paths);
     f.write_array(schema::kShapePartCounts, H5T_NATIVE_UINT32, parts.data(), parts.size(), sizeof(std::uint32_t));
     f.write_array(schema::kShapeGraphBytes, H5T_NATIVE_UINT8, graphs.data(), graphs.size(), 1);
-    f.write_array(schema::kShapeGraphOffsets, H5T_NATIVE_UINT64, graph_offsets.data(), graph_offsets.size(), sizeof(std::uint64_t));
+    f.write_array(schema::kShapeGraphOffsets, H5T_NATIVE_UINT64, graph_offsets.data(), graph_offsets.size(),
+                  sizeof(std::uint64_t));
 
     f.create_group(schema::kSkippedGroup);
     std::vector<std::string> skipped_paths, skipped_reasons;
@@ -488,8 +500,10 @@ void ResultStore::consolidate(const RunTiming& timing, std::size_t window_pairs)
           const BatchData& src = loaded.at(refs[k].batch);
           const std::uint32_t r = refs[k].row;
           schema::PairRow row = src.pairs[r];
-          for (std::uint64_t q = row.part_pair_begin; q < row.part_pair_begin + row.part_pair_count; ++q) part_pairs.push(&src.part_pairs[q]);
-          for (std::uint64_t q = row.unmatched_begin; q < row.unmatched_begin + row.unmatched_count; ++q) unmatched.push(&src.unmatched[q]);
+          for (std::uint64_t q = row.part_pair_begin; q < row.part_pair_begin + row.part_pair_count; ++q)
+            part_pairs.push(&src.part_pairs[q]);
+          for (std::uint64_t q = row.unmatched_begin; q < row.unmatched_begin + row.unmatched_count; ++q)
+            unmatched.push(&src.unmatched[q]);
           if (row.status != static_cast<std::uint8_t>(schema::PairStatus::Ok)) {
             schema::ErrorRow e = error_row(out_row, "(no message)");
             for (const schema::ErrorRow& candidate : src.errors)
@@ -555,7 +569,8 @@ StoreInfo read_store_info(const fs::path& dir) {
   }
   if (fs::exists(dir / schema::kTimingFile, ec)) {
     const H5File t = H5File::open_read(dir / schema::kTimingFile);
-    info.timing = RunTiming{t.read_attr_f64("/", schema::kAttrWallSeconds), static_cast<std::uint32_t>(t.read_attr_u64("/", schema::kAttrRanks)),
+    info.timing = RunTiming{t.read_attr_f64("/", schema::kAttrWallSeconds),
+                            static_cast<std::uint32_t>(t.read_attr_u64("/", schema::kAttrRanks)),
                             static_cast<std::uint32_t>(t.read_attr_u64("/", schema::kAttrThreads))};
   }
   return info;
@@ -601,7 +616,8 @@ void check_tables(const BatchData& b, std::uint64_t n, const std::vector<std::ui
       problems.push_back(pair + ": failed but has no error message");
     }
   }
-  if (pp != b.part_pairs.size() || um != b.unmatched.size()) problems.push_back(where + ": correspondence tables hold rows no pair owns");
+  if (pp != b.part_pairs.size() || um != b.unmatched.size())
+    problems.push_back(where + ": correspondence tables hold rows no pair owns");
 }
 
 }  // namespace
@@ -635,7 +651,8 @@ StoreCheck check_store(const fs::path& dir) {
       if (f.read_attr_string("/", schema::kAttrFingerprint) != m.fingerprint())
         check.problems.push_back(e.file + ": belongs to another collection");
       const BatchData b = read_tables(f, true);
-      if (b.pairs.size() != e.pairs) check.problems.push_back(fmt::format("{}: {} pairs but the journal says {}", e.file, b.pairs.size(), e.pairs));
+      if (b.pairs.size() != e.pairs)
+        check.problems.push_back(fmt::format("{}: {} pairs but the journal says {}", e.file, b.pairs.size(), e.pairs));
       check_tables(b, n, part_counts, e.file, check.problems);
       for (const schema::PairRow& r : b.pairs) {
         if (!(r.source < r.target && r.target < n)) continue;
@@ -651,25 +668,30 @@ StoreCheck check_store(const fs::path& dir) {
   std::error_code ec;
   for (const auto& entry : fs::directory_iterator(dir / schema::kBatchDir, ec)) {
     const std::string name = entry.path().filename().string();
-    if (!journaled.contains(name)) check.notes.push_back(name + ": not in the journal (a batch in flight when a run stopped); ignored");
+    if (!journaled.contains(name))
+      check.notes.push_back(name + ": not in the journal (a batch in flight when a run stopped); ignored");
   }
 
   const fs::path results = dir / schema::kResultsFile;
   if (!fs::exists(results, ec)) {
-    check.notes.push_back(std::string(schema::kResultsFile) + " not written yet (run allpairs --resume to finish and consolidate)");
+    check.notes.push_back(std::string(schema::kResultsFile) +
+                          " not written yet (run allpairs --resume to finish and consolidate)");
     return check;
   }
   try {
     const H5File f = H5File::open_read(results);
-    if (f.read_attr_string("/", schema::kAttrFingerprint) != m.fingerprint()) check.problems.push_back("results.h5: belongs to another collection");
+    if (f.read_attr_string("/", schema::kAttrFingerprint) != m.fingerprint())
+      check.problems.push_back("results.h5: belongs to another collection");
     const BatchData b = read_tables(f, false);
     const std::uint64_t committed = check.pairs_checked;
     if (b.pairs.size() != committed) {
-      check.notes.push_back(fmt::format("results.h5 holds {} pairs, the journal {}: consolidate with allpairs --resume", b.pairs.size(), committed));
+      check.notes.push_back(fmt::format("results.h5 holds {} pairs, the journal {}: consolidate with allpairs --resume",
+                                        b.pairs.size(), committed));
     }
     check_tables(b, n, part_counts, "results.h5", check.problems);
     const auto offsets = f.read_vector<std::uint64_t>(schema::kCorrRowOffsets, H5T_NATIVE_UINT64);
-    if (offsets.size() != n + 1 || offsets.back() != b.pairs.size()) check.problems.push_back("results.h5: row_offsets do not cover the pairs");
+    if (offsets.size() != n + 1 || offsets.back() != b.pairs.size())
+      check.problems.push_back("results.h5: row_offsets do not cover the pairs");
     const auto dist = f.read_vector<double>(schema::kDistance, H5T_NATIVE_DOUBLE);
     const auto directed = f.read_vector<double>(schema::kDirectedEnergy, H5T_NATIVE_DOUBLE);
     if (dist.size() != n * n || directed.size() != n * n) {
@@ -682,17 +704,20 @@ StoreCheck check_store(const fs::path& dir) {
       const schema::PairRow& r = b.pairs[k];
       if (!(r.source < r.target && r.target < n)) continue;
       const std::uint64_t idx = pair_index(r.source, r.target, n);
-      if (k > 0 && idx <= prev) check.problems.push_back(fmt::format("results.h5: pair ({}, {}) out of canonical order", r.source, r.target));
+      if (k > 0 && idx <= prev)
+        check.problems.push_back(fmt::format("results.h5: pair ({}, {}) out of canonical order", r.source, r.target));
       prev = idx;
       in_results[idx] = true;
       if (!(offsets[r.source] <= k && k < offsets[r.source + 1]))
         check.problems.push_back(fmt::format("results.h5: row_offsets miss pair ({}, {})", r.source, r.target));
       const bool ok = r.status == static_cast<std::uint8_t>(schema::PairStatus::Ok);
       const double nan = std::numeric_limits<double>::quiet_NaN();
-      if (!same_double(dist[r.source * n + r.target], ok ? r.energy : nan) || !same_double(dist[r.target * n + r.source], ok ? r.energy : nan) ||
+      if (!same_double(dist[r.source * n + r.target], ok ? r.energy : nan) ||
+          !same_double(dist[r.target * n + r.source], ok ? r.energy : nan) ||
           !same_double(directed[r.source * n + r.target], ok ? r.energy_forward : nan) ||
           !same_double(directed[r.target * n + r.source], ok ? r.energy_backward : nan))
-        check.problems.push_back(fmt::format("results.h5: matrices disagree with the record of pair ({}, {})", r.source, r.target));
+        check.problems.push_back(
+            fmt::format("results.h5: matrices disagree with the record of pair ({}, {})", r.source, r.target));
     }
     for (std::uint64_t i = 0; i < n; ++i)
       for (std::uint64_t j = i + 1; j < n; ++j) {
@@ -727,7 +752,8 @@ std::optional<PairResult> read_pair(const fs::path& dir, std::uint32_t i, std::u
   const auto pt = detail::pair_row_type();
   std::vector<schema::PairRow> rows(count);
   f.read_rows(schema::kCorrPairs, pt.get(), rows.data(), begin, count);
-  const auto it = std::lower_bound(rows.begin(), rows.end(), j, [](const schema::PairRow& r, std::uint32_t t) { return r.target < t; });
+  const auto it =
+      std::lower_bound(rows.begin(), rows.end(), j, [](const schema::PairRow& r, std::uint32_t t) { return r.target < t; });
   if (it == rows.end() || it->target != j) return std::nullopt;
   const schema::PairRow row = *it;
   PairResult out;

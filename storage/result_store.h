@@ -37,9 +37,9 @@ namespace topomorph::storage {
 
 /// One shape as the store records it.
 struct StoreShape {
-  std::string name;          ///< file stem, unique in the collection
-  std::string source_path;   ///< the file it was read from, as given on the command line
-  std::string graph_json;    ///< native graph text (storage::format_native_graph), so the store is self-contained
+  std::string name;         ///< file stem, unique in the collection
+  std::string source_path;  ///< the file it was read from, as given on the command line
+  std::string graph_json;   ///< native graph text (storage::format_native_graph), so the store is self-contained
   std::uint32_t part_count = 0;
   bool operator==(const StoreShape&) const = default;
 };
@@ -53,11 +53,11 @@ struct SkippedShape {
 
 /// Everything that identifies a run: a store only ever holds results of one manifest.
 struct RunManifest {
-  std::string method;           ///< "geotopo" or "baseline"
+  std::string method;  ///< "geotopo" or "baseline"
   std::uint64_t seed = 0;
   std::vector<StoreShape> shapes;  ///< index = shape id
   std::vector<SkippedShape> skipped;
-  std::string tool_version;     ///< topomorph version that created the store
+  std::string tool_version;  ///< topomorph version that created the store
 
   /// FNV-1a over every shape's name and graph text, 16 hex digits. Paths are not included, so a
   /// moved collection is still the same collection.
@@ -137,8 +137,8 @@ struct StoreInfo {
   std::uint64_t pairs_committed = 0;  ///< per the journal
   std::uint64_t pairs_failed = 0;
   std::uint64_t batches = 0;
-  bool has_results = false;           ///< results.h5 exists
-  std::uint64_t results_pairs = 0;    ///< pairs consolidated into results.h5
+  bool has_results = false;         ///< results.h5 exists
+  std::uint64_t results_pairs = 0;  ///< pairs consolidated into results.h5
   std::optional<RunTiming> timing;
 };
 

@@ -3,11 +3,10 @@
 // oneTBB threads and (under mpirun) MPI ranks, into the HDF5 result store.
 #include "engine/cli/allpairs_command.h"
 
-#include <CLI/CLI.hpp>
-
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <iostream>
 #include <map>
@@ -34,7 +33,8 @@ std::vector<fs::path> find_shape_files(const fs::path& collection) {
   if (!fs::is_directory(dir, ec)) throw MissingInput(collection.string() + ": no such collection folder");
   std::map<std::string, fs::path> by_name;
   std::vector<fs::path> files;
-  for (fs::recursive_directory_iterator it(dir, fs::directory_options::skip_permission_denied, ec), end; it != end; it.increment(ec)) {
+  for (fs::recursive_directory_iterator it(dir, fs::directory_options::skip_permission_denied, ec), end; it != end;
+       it.increment(ec)) {
     if (ec) throw MissingInput(dir.string() + ": cannot list (" + ec.message() + ")");
     const fs::path& p = it->path();
     if (p.filename().string().starts_with(".")) {
@@ -80,8 +80,8 @@ LoadedCollection load_collection(const fs::path& collection, bool skip_bad, bool
     }
   }
   if (!bad.empty() && !skip_bad) {
-    std::string text = fmt::format("{} of {} shape files cannot be read (nothing was computed; --skip-bad leaves them out):", bad.size(),
-                                   files.size());
+    std::string text = fmt::format(
+        "{} of {} shape files cannot be read (nothing was computed; --skip-bad leaves them out):", bad.size(), files.size());
     for (const auto& b : bad) text += "\n  " + b;
     throw FormatError(text);
   }
@@ -116,8 +116,10 @@ nlohmann::json summary_json(const scheduler::RunSummary& s, const fs::path& out)
   double compute = 0;
   for (double x : s.pair_seconds) compute += x;
   j["compute_seconds"] = compute;
-  j["pair_seconds"] = {{"p50", scheduler::percentile(s.pair_seconds, 50)}, {"p90", scheduler::percentile(s.pair_seconds, 90)},
-                       {"p99", scheduler::percentile(s.pair_seconds, 99)}, {"max", scheduler::percentile(s.pair_seconds, 100)}};
+  j["pair_seconds"] = {{"p50", scheduler::percentile(s.pair_seconds, 50)},
+                       {"p90", scheduler::percentile(s.pair_seconds, 90)},
+                       {"p99", scheduler::percentile(s.pair_seconds, 99)},
+                       {"max", scheduler::percentile(s.pair_seconds, 100)}};
   j["ranks"] = s.ranks;
   j["threads_per_rank"] = s.threads_per_rank;
   j["interrupted"] = s.interrupted;
@@ -132,19 +134,20 @@ void print_summary(const scheduler::RunSummary& s, const fs::path& out, bool jso
     return;
   }
   const double rate = s.wall_seconds > 0 ? static_cast<double>(s.pairs_done) / s.wall_seconds : 0.0;
-  std::cout << fmt::format("all-pairs {}: {} of {} pairs committed ({} this run, {} failed{})\n", s.interrupted ? "interrupted" : "done",
-                           s.pairs_before + s.pairs_done, s.pairs_total, s.pairs_done, s.pairs_failed,
-                           s.pairs_before > 0 ? fmt::format(", {} from before", s.pairs_before) : "");
+  std::cout << fmt::format("all-pairs {}: {} of {} pairs committed ({} this run, {} failed{})\n",
+                           s.interrupted ? "interrupted" : "done", s.pairs_before + s.pairs_done, s.pairs_total, s.pairs_done,
+                           s.pairs_failed, s.pairs_before > 0 ? fmt::format(", {} from before", s.pairs_before) : "");
   std::cout << fmt::format("  wall {:.2f} s, {:.2f} pairs/s on {} rank(s) × {} thread(s); store {:.3f} s ({:.1f}% of wall)\n",
                            s.wall_seconds, rate, s.ranks, s.threads_per_rank, s.store_seconds,
                            s.wall_seconds > 0 ? 100.0 * s.store_seconds / s.wall_seconds : 0.0);
-  std::cout << fmt::format("  per pair: p50 {:.4f} s, p90 {:.4f} s, p99 {:.4f} s, max {:.4f} s\n", scheduler::percentile(s.pair_seconds, 50),
-                           scheduler::percentile(s.pair_seconds, 90), scheduler::percentile(s.pair_seconds, 99),
-                           scheduler::percentile(s.pair_seconds, 100));
+  std::cout << fmt::format("  per pair: p50 {:.4f} s, p90 {:.4f} s, p99 {:.4f} s, max {:.4f} s\n",
+                           scheduler::percentile(s.pair_seconds, 50), scheduler::percentile(s.pair_seconds, 90),
+                           scheduler::percentile(s.pair_seconds, 99), scheduler::percentile(s.pair_seconds, 100));
   std::string rss;
   for (double mb : s.peak_rss_mb) rss += fmt::format("{}{:.0f}", rss.empty() ? "" : ", ", mb);
   std::cout << fmt::format("  peak memory per rank: {} MiB\n", rss);
-  for (std::size_t k = 0; k < std::min<std::size_t>(s.failures.size(), 3); ++k) std::cout << "  failed: " << s.failures[k] << "\n";
+  for (std::size_t k = 0; k < std::min<std::size_t>(s.failures.size(), 3); ++k)
+    std::cout << "  failed: " << s.failures[k] << "\n";
   std::cout << fmt::format("  store: {}\n", out.string());
 }
 
@@ -193,12 +196,14 @@ scheduler::RunSummary run_allpairs(const AllPairsOptions& o, const scheduler::Mp
   if (session.broadcast(status) != 0) throw StoreError("rank 0 could not open the result store (see its message)");
   if (session.is_master()) {
     spdlog::info("{} shapes, {} pairs: {} committed before, {} to compute in {} shards; {} rank(s), method {}, seed {}", n,
-                 plan.pair_total, store->committed_count(), plan.pair_planned, plan.shards.size(), session.size(), o.method, o.seed);
+                 plan.pair_total, store->committed_count(), plan.pair_planned, plan.shards.size(), session.size(), o.method,
+                 o.seed);
   }
 
   const scheduler::PairRunner runner = [&](std::uint64_t k, std::uint32_t i, std::uint32_t j) {
     const workers::CorrespondenceTask task{TaskId(static_cast<std::uint32_t>(k)), ShapeId(i), ShapeId(j)};
-    return scheduler::to_pair_result(workers::run_correspondence_task(task, collection.graphs[i], collection.graphs[j], parameters));
+    return scheduler::to_pair_result(
+        workers::run_correspondence_task(task, collection.graphs[i], collection.graphs[j], parameters));
   };
   scheduler::DispatchOptions options;
   options.threads = o.threads;
@@ -250,7 +255,9 @@ int allpairs_action(const AllPairsOptions& o, const GlobalOptions& global) {
 void add_allpairs_command(CLI::App& app, const GlobalOptions& global, CommandAction& action) {
   auto o = std::make_shared<AllPairsOptions>();
   CLI::App* cmd = app.add_subcommand("allpairs", "Correspond every pair of a shape collection into an HDF5 result store");
-  cmd->add_option("collection", o->collection, "Folder searched recursively for shape files (.xml, .json), or its collection.json")->required();
+  cmd->add_option("collection", o->collection,
+                  "Folder searched recursively for shape files (.xml, .json), or its collection.json")
+      ->required();
   cmd->add_option("--out", o->out, "Result store folder (created; see README, \"Result store\")")->required();
   cmd->add_option("--threads", o->threads, "oneTBB threads per process (0 = every core this process may use)");
   cmd->add_option("--shard-size", o->shard_size, "Pairs per unit of dispatch")->check(CLI::PositiveNumber);

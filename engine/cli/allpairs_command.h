@@ -49,6 +49,7 @@ struct LoadedCollection {
 [[nodiscard]] LoadedCollection load_collection(const std::filesystem::path& collection, bool skip_bad, bool log);
 
 /// One run on every rank of `session` (collective); the summary is meaningful on rank 0.
-[[nodiscard]] scheduler::RunSummary run_allpairs(const AllPairsOptions& options, const scheduler::MpiSession& session, bool quiet);
+[[nodiscard]] scheduler::RunSummary run_allpairs(const AllPairsOptions& options, const scheduler::MpiSession& session,
+                                                 bool quiet);
 
 }  // namespace topomorph::engine

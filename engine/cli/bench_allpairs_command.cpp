@@ -57,15 +57,20 @@ Measure measure_local(const BenchOptions& o, const fs::path& out, std::size_t th
   a.skip_bad = true;
   const scheduler::MpiSession none;  // not launched by mpirun: plain process
   const auto s = run_allpairs(a, none, true);
-  return {fmt::format("1 process × {} thread(s)", threads), s.wall_seconds > 0 ? static_cast<double>(s.pairs_done) / s.wall_seconds : 0,
-          s.wall_seconds, s.store_seconds, s.pairs_done, s.peak_rss_mb};
+  return {fmt::format("1 process × {} thread(s)", threads),
+          s.wall_seconds > 0 ? static_cast<double>(s.pairs_done) / s.wall_seconds : 0,
+          s.wall_seconds,
+          s.store_seconds,
+          s.pairs_done,
+          s.peak_rss_mb};
 }
 
 Measure measure_mpi(const BenchOptions& o, const fs::path& out, int ranks) {
   // --bind-to none: default binding pins each of ≤ 2 ranks to one core (ECOSYSTEM-NOTES 5).
-  std::string cmd = fmt::format("mpirun --allow-run-as-root --oversubscribe --bind-to none -np {} {} --json --log-level off allpairs {} --out {} "
-                                "--threads 1 --method {} --shard-size {} --skip-bad",
-                                ranks, quote(self_binary()), quote(o.collection), quote(out.string()), o.method, o.shard_size);
+  std::string cmd = fmt::format(
+      "mpirun --allow-run-as-root --oversubscribe --bind-to none -np {} {} --json --log-level off allpairs {} --out {} "
+      "--threads 1 --method {} --shard-size {} --skip-bad",
+      ranks, quote(self_binary()), quote(o.collection), quote(out.string()), o.method, o.shard_size);
   if (o.limit_pairs > 0) cmd += fmt::format(" --limit-pairs {}", o.limit_pairs);
   cmd += " 2>/dev/null";
   std::string text;
@@ -81,8 +86,12 @@ Measure measure_mpi(const BenchOptions& o, const fs::path& out, int ranks) {
   }
   const auto j = nlohmann::json::parse(text, nullptr, false);
   if (j.is_discarded()) throw Error("bench: mpirun run printed no summary: " + text);
-  return {fmt::format("{} MPI rank(s) × 1 thread", ranks), j.at("pairs_per_second").get<double>(), j.at("wall_seconds").get<double>(),
-          j.at("store_seconds").get<double>(), j.at("pairs_done").get<std::uint64_t>(), j.at("peak_rss_mb").get<std::vector<double>>()};
+  return {fmt::format("{} MPI rank(s) × 1 thread", ranks),
+          j.at("pairs_per_second").get<double>(),
+          j.at("wall_seconds").get<double>(),
+          j.at("store_seconds").get<double>(),
+          j.at("pairs_done").get<std::uint64_t>(),
+          j.at("peak_rss_mb").get<std::vector<double>>()};
 }
 
 int run_bench(const BenchOptions& options, const GlobalOptions& global) {
@@ -110,19 +119,28 @@ int run_bench(const BenchOptions& options, const GlobalOptions& global) {
   // run's wall time (compute happens on the oneTBB threads meanwhile).
   const double store_share = m[1].store_seconds / std::max(m[1].wall_seconds - m[1].store_seconds, 1e-12);
   if (global.json) {
-    nlohmann::json j{{"collection", o.collection}, {"method", o.method}, {"thread_speedup", thread_speedup},
-                     {"rank_speedup", rank_speedup}, {"store_share_of_compute", store_share}, {"runs", nlohmann::json::array()}};
+    nlohmann::json j{{"collection", o.collection},
+                     {"method", o.method},
+                     {"thread_speedup", thread_speedup},
+                     {"rank_speedup", rank_speedup},
+                     {"store_share_of_compute", store_share},
+                     {"runs", nlohmann::json::array()}};
     for (const auto& r : m)
-      j["runs"].push_back({{"run", r.label}, {"pairs", r.pairs}, {"pairs_per_second", r.pairs_per_second}, {"wall_seconds", r.wall_seconds},
-                           {"store_seconds", r.store_seconds}, {"peak_rss_mb", r.peak_rss_mb}});
+      j["runs"].push_back({{"run", r.label},
+                           {"pairs", r.pairs},
+                           {"pairs_per_second", r.pairs_per_second},
+                           {"wall_seconds", r.wall_seconds},
+                           {"store_seconds", r.store_seconds},
+                           {"peak_rss_mb", r.peak_rss_mb}});
     std::cout << j.dump(2) << "\n";
   } else {
-    std::cout << fmt::format("{:<28} {:>7} {:>10} {:>9} {:>9}  {}\n", "run", "pairs", "pairs/s", "wall s", "store s", "peak MiB per rank");
+    std::cout << fmt::format("{:<28} {:>7} {:>10} {:>9} {:>9}  {}\n", "run", "pairs", "pairs/s", "wall s", "store s",
+                             "peak MiB per rank");
     for (const auto& r : m) {
       std::string rss;
       for (double mb : r.peak_rss_mb) rss += fmt::format("{}{:.0f}", rss.empty() ? "" : " ", mb);
-      std::cout << fmt::format("{:<28} {:>7} {:>10.2f} {:>9.3f} {:>9.4f}  {}\n", r.label, r.pairs, r.pairs_per_second, r.wall_seconds,
-                               r.store_seconds, rss);
+      std::cout << fmt::format("{:<28} {:>7} {:>10.2f} {:>9.3f} {:>9.4f}  {}\n", r.label, r.pairs, r.pairs_per_second,
+                               r.wall_seconds, r.store_seconds, rss);
     }
     std::cout << fmt::format("speed-up 2 vs 1 threads: {:.2f}x (goal >= 1.8x)\n", thread_speedup);
     if (!o.skip_mpi) std::cout << fmt::format("speed-up 2 vs 1 MPI ranks: {:.2f}x (goal >= 1.8x)\n", rank_speedup);
@@ -136,14 +154,17 @@ int run_bench(const BenchOptions& options, const GlobalOptions& global) {
 
 void add_bench_allpairs_command(CLI::App& bench, const GlobalOptions& global, CommandAction& action) {
   auto o = std::make_shared<BenchOptions>();
-  CLI::App* cmd = bench.add_subcommand("allpairs", "All-pairs throughput: 1 vs 2 threads, 1 vs 2 MPI ranks, store overhead, peak memory");
-  cmd->add_option("collection", o->collection, "Shape collection folder (default: `topomorph generate`'s default collection, written to the scratch folder)");
+  CLI::App* cmd =
+      bench.add_subcommand("allpairs", "All-pairs throughput: 1 vs 2 threads, 1 vs 2 MPI ranks, store overhead, peak memory");
+  cmd->add_option("collection", o->collection,
+                  "Shape collection folder (default: `topomorph generate`'s default collection, written to the scratch folder)");
   cmd->add_option("--method", o->method, "Matcher")->check(CLI::IsMember({"geotopo", "baseline"}));
   cmd->add_option("--limit-pairs", o->limit_pairs, "Only the first N pairs (0 = all)");
   cmd->add_option("--shard-size", o->shard_size, "Pairs per shard")->check(CLI::PositiveNumber);
   cmd->add_option("--work", o->work, "Keep the scratch stores in this folder (default: a removed temporary folder)");
   cmd->add_flag("--no-mpi", o->skip_mpi, "Skip the mpirun runs");
-  cmd->footer(examples({"topomorph bench allpairs", "topomorph bench allpairs bench-collection/ --method baseline", "topomorph --json bench allpairs bench-collection/ --limit-pairs 500"}));
+  cmd->footer(examples({"topomorph bench allpairs", "topomorph bench allpairs bench-collection/ --method baseline",
+                        "topomorph --json bench allpairs bench-collection/ --limit-pairs 500"}));
   cmd->callback([o, &global, &action] { action = [o, &global] { return run_bench(*o, global); }; });
 }
 

@@ -42,26 +42,30 @@ int run_info(const StoreOptions& o, const GlobalOptions& global) {
                      {"results_pairs", info.results_pairs},
                      {"complete", info.has_results && info.results_pairs == info.pair_total}};
     if (info.timing)
-      j["timing"] = {{"wall_seconds", info.timing->wall_seconds}, {"ranks", info.timing->ranks}, {"threads_per_rank", info.timing->threads_per_rank}};
+      j["timing"] = {{"wall_seconds", info.timing->wall_seconds},
+                     {"ranks", info.timing->ranks},
+                     {"threads_per_rank", info.timing->threads_per_rank}};
     for (const auto& s : m.skipped) j["skipped_files"].push_back({{"path", s.path}, {"reason", s.reason}});
     std::cout << j.dump(2) << "\n";
     return 0;
   }
-  const double pct = info.pair_total > 0 ? 100.0 * static_cast<double>(info.pairs_committed) / static_cast<double>(info.pair_total) : 100.0;
+  const double pct =
+      info.pair_total > 0 ? 100.0 * static_cast<double>(info.pairs_committed) / static_cast<double>(info.pair_total) : 100.0;
   std::cout << fmt::format("store {} (schema v{}, topomorph {})\n", o.dir, storage::schema::kVersion, m.tool_version);
-  std::cout << fmt::format("  collection: {} shapes, fingerprint {}; method {}, seed {}\n", m.shapes.size(), info.fingerprint, m.method, m.seed);
-  std::cout << fmt::format("  committed: {} of {} pairs ({:.1f}%) in {} batches; {} failed\n", info.pairs_committed, info.pair_total, pct,
-                           info.batches, info.pairs_failed);
+  std::cout << fmt::format("  collection: {} shapes, fingerprint {}; method {}, seed {}\n", m.shapes.size(), info.fingerprint,
+                           m.method, m.seed);
+  std::cout << fmt::format("  committed: {} of {} pairs ({:.1f}%) in {} batches; {} failed\n", info.pairs_committed,
+                           info.pair_total, pct, info.batches, info.pairs_failed);
   if (info.has_results)
     std::cout << fmt::format("  results.h5: {} pairs{}\n", info.results_pairs,
-                             info.results_pairs == info.pair_total ? " (complete)"
+                             info.results_pairs == info.pair_total        ? " (complete)"
                              : info.results_pairs == info.pairs_committed ? " (partial)"
-                                                                           : " (stale: run allpairs --resume to consolidate)");
+                                                                          : " (stale: run allpairs --resume to consolidate)");
   else
     std::cout << "  results.h5: not written yet (run allpairs --resume to finish)\n";
   if (info.timing)
-    std::cout << fmt::format("  last run: {:.2f} s wall on {} rank(s) × {} thread(s)\n", info.timing->wall_seconds, info.timing->ranks,
-                             info.timing->threads_per_rank);
+    std::cout << fmt::format("  last run: {:.2f} s wall on {} rank(s) × {} thread(s)\n", info.timing->wall_seconds,
+                             info.timing->ranks, info.timing->threads_per_rank);
   for (const auto& s : m.skipped) std::cout << fmt::format("  skipped: {} ({})\n", s.path, s.reason);
   return 0;
 }
@@ -69,15 +73,19 @@ int run_info(const StoreOptions& o, const GlobalOptions& global) {
 int run_check(const StoreOptions& o, const GlobalOptions& global) {
   const storage::StoreCheck check = storage::check_store(o.dir);
   if (global.json) {
-    std::cout << nlohmann::json{{"store", o.dir}, {"ok", check.problems.empty()}, {"problems", check.problems}, {"notes", check.notes},
-                                {"pairs_checked", check.pairs_checked}, {"batches_checked", check.batches_checked}}
+    std::cout << nlohmann::json{{"store", o.dir},
+                                {"ok", check.problems.empty()},
+                                {"problems", check.problems},
+                                {"notes", check.notes},
+                                {"pairs_checked", check.pairs_checked},
+                                {"batches_checked", check.batches_checked}}
                      .dump(2)
               << "\n";
   } else {
     for (const auto& p : check.problems) std::cout << "problem: " << p << "\n";
     for (const auto& n : check.notes) std::cout << "note: " << n << "\n";
-    std::cout << fmt::format("{}: {} ({} pairs in {} batches checked)\n", o.dir, check.problems.empty() ? "consistent" : "INCONSISTENT",
-                             check.pairs_checked, check.batches_checked);
+    std::cout << fmt::format("{}: {} ({} pairs in {} batches checked)\n", o.dir,
+                             check.problems.empty() ? "consistent" : "INCONSISTENT", check.pairs_checked, check.batches_checked);
   }
   return check.problems.empty() ? 0 : 1;
 }
@@ -98,7 +106,8 @@ int run_nearest(const StoreOptions& o, const GlobalOptions& global) {
     std::vector<std::size_t> others;
     for (std::size_t j = 0; j < n; ++j)
       if (j != i && std::isfinite(t.distance[i * n + j])) others.push_back(j);
-    std::stable_sort(others.begin(), others.end(), [&](std::size_t a, std::size_t b) { return t.distance[i * n + a] < t.distance[i * n + b]; });
+    std::stable_sort(others.begin(), others.end(),
+                     [&](std::size_t a, std::size_t b) { return t.distance[i * n + a] < t.distance[i * n + b]; });
     others.resize(std::min(others.size(), o.k));
     if (global.json) {
       nlohmann::json row{{"shape", t.names[i]}, {"nearest", nlohmann::json::array()}};

@@ -10,8 +10,8 @@
 #include <chrono>
 #include <fstream>
 #include <map>
-#include <sstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <thread>
 
 #include "core/common/rng.h"
@@ -33,7 +33,8 @@ std::string bin() { return q(topomorph_binary()); }
 // ECOSYSTEM-NOTES 5 and 6: as root, oversubscribed, unbound so each rank's oneTBB sees the cores.
 std::string mpirun(int np) {
   return "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1 "
-         "mpirun --allow-run-as-root --oversubscribe --bind-to none -np " + std::to_string(np) + " ";
+         "mpirun --allow-run-as-root --oversubscribe --bind-to none -np " +
+         std::to_string(np) + " ";
 }
 
 /// n shapes: tables and chairs, each stretched differently (an affine map keeps contacts valid).
@@ -129,13 +130,22 @@ TEST_F(AllPairsProcess, MpiRanksGiveIdenticalBytes) {
 
 TEST_F(AllPairsProcess, H5lsShowsTheDocumentedLayout) {
   const auto layout = h5ls(reference() / "results.h5");
-  const std::map<std::string, std::string> expected{
-      {"/", "Group"}, {"/correspondences", "Group"}, {"/matrices", "Group"}, {"/shapes", "Group"}, {"/skipped", "Group"},
-      {"/correspondences/pairs", "Dataset {45}"}, {"/correspondences/row_offsets", "Dataset {11}"},
-      {"/correspondences/errors", "Dataset {0}"}, {"/matrices/distance", "Dataset {10, 10}"},
-      {"/matrices/directed_energy", "Dataset {10, 10}"}, {"/shapes/names", "Dataset {10}"}, {"/shapes/source_paths", "Dataset {10}"},
-      {"/shapes/part_counts", "Dataset {10}"}, {"/shapes/graph_offsets", "Dataset {11}"}, {"/skipped/paths", "Dataset {0}"},
-      {"/skipped/reasons", "Dataset {0}"}};
+  const std::map<std::string, std::string> expected{{"/", "Group"},
+                                                    {"/correspondences", "Group"},
+                                                    {"/matrices", "Group"},
+                                                    {"/shapes", "Group"},
+                                                    {"/skipped", "Group"},
+                                                    {"/correspondences/pairs", "Dataset {45}"},
+                                                    {"/correspondences/row_offsets", "Dataset {11}"},
+                                                    {"/correspondences/errors", "Dataset {0}"},
+                                                    {"/matrices/distance", "Dataset {10, 10}"},
+                                                    {"/matrices/directed_energy", "Dataset {10, 10}"},
+                                                    {"/shapes/names", "Dataset {10}"},
+                                                    {"/shapes/source_paths", "Dataset {10}"},
+                                                    {"/shapes/part_counts", "Dataset {10}"},
+                                                    {"/shapes/graph_offsets", "Dataset {11}"},
+                                                    {"/skipped/paths", "Dataset {0}"},
+                                                    {"/skipped/reasons", "Dataset {0}"}};
   for (const auto& [name, what] : expected) EXPECT_EQ(layout.count(name) ? layout.at(name) : "absent", what) << name;
   for (const char* name : {"/shapes/graph_json", "/correspondences/part_pairs", "/correspondences/unmatched"})
     EXPECT_TRUE(layout.count(name) && layout.at(name).starts_with("Dataset {")) << name;
@@ -215,7 +225,8 @@ std::vector<pid_t> rank_pids(int rank) {
     std::ifstream cmd(e.path() / "cmdline", std::ios::binary);
     std::string cmdline((std::istreambuf_iterator<char>(cmd)), std::istreambuf_iterator<char>());
     if (cmdline.find("allpairs") == std::string::npos || cmdline.find("mpirun") != std::string::npos) continue;
-    if (text.find(std::string("OMPI_COMM_WORLD_RANK=") + std::to_string(rank) + '\0') != std::string::npos) out.push_back(std::stoi(name));
+    if (text.find(std::string("OMPI_COMM_WORLD_RANK=") + std::to_string(rank) + '\0') != std::string::npos)
+      out.push_back(std::stoi(name));
   }
   return out;
 }
@@ -235,7 +246,8 @@ TEST(AllPairsMpi, KillNineOfOneWorkerRankThenResumeMatches) {
     workers = rank_pids(2);
     if (workers.empty()) std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
-  const bool killed = !workers.empty() && journal_lines(out) * 2 < static_cast<std::size_t>(pairs) && ::kill(workers.front(), SIGKILL) == 0;
+  const bool killed =
+      !workers.empty() && journal_lines(out) * 2 < static_cast<std::size_t>(pairs) && ::kill(workers.front(), SIGKILL) == 0;
   const int code = wait_exit(pid);
   if (!killed) GTEST_SKIP() << "the run finished before a worker could be killed";
   EXPECT_NE(code, 0);  // Open MPI 4.1 ends the whole job when one rank dies (ECOSYSTEM-NOTES 4)
@@ -314,7 +326,7 @@ TEST(AllPairsBadInput, UnreadableShapeIsNamedAndSkipBadRecordsIt) {
   const auto r = allpairs(tmp / "c", tmp / "out");
   EXPECT_EQ(r.exit_code, 65) << r.err;
   EXPECT_NE(r.err.find("broken_chair.xml"), std::string::npos) << r.err;
-  EXPECT_FALSE(fs::exists(tmp / "out" / "journal.log"));  // nothing computed
+  EXPECT_FALSE(fs::exists(tmp / "out" / "journal.log"));                   // nothing computed
   const auto ranks = allpairs(tmp / "c", tmp / "out-mpi", "", mpirun(2));  // every rank stops cleanly, none hangs
   EXPECT_NE(ranks.exit_code, 0);
   EXPECT_NE(ranks.err.find("broken_chair.xml"), std::string::npos) << ranks.err;
@@ -351,7 +363,8 @@ TEST(AllPairsGeoTopo, IdenticalBytesAcrossThreadsShardsAndRanks) {
   const TempDir tmp("topomorph-geotopo");
   write_collection(tmp / "c", 6);
   auto run = [&](const std::string& name, const std::string& flags, const std::string& prefix = "") {
-    return run_command(prefix + bin() + " allpairs " + q(tmp / "c") + " --out " + q(tmp / name) + " --method geotopo --seed 11 " + flags);
+    return run_command(prefix + bin() + " allpairs " + q(tmp / "c") + " --out " + q(tmp / name) + " --method geotopo --seed 11 " +
+                       flags);
   };
   const auto serial = run("serial", "--threads 1 --shard-size 1");
   ASSERT_EQ(serial.exit_code, 0) << serial.err;
