@@ -214,12 +214,26 @@ TEST_F(AllPairsProcess, KillNineMidRunThenResumeMatches) {
   EXPECT_EQ(run_command(bin() + " store check " + q(out)).exit_code, 0);
 }
 
-/// Pids of mpirun's children whose environment says they are rank `rank`.
-std::vector<pid_t> rank_pids(int rank) {
+/// The parent pid of a process (0 when it is gone).
+pid_t parent_of(const std::string& pid) {
+  std::ifstream stat("/proc/" + pid + "/stat");
+  std::string text((std::istreambuf_iterator<char>(stat)), std::istreambuf_iterator<char>());
+  const auto close = text.rfind(')');  // the command name may contain spaces
+  if (close == std::string::npos) return 0;
+  std::istringstream rest(text.substr(close + 2));
+  char state = 0;
+  pid_t ppid = 0;
+  rest >> state >> ppid;
+  return ppid;
+}
+
+/// Pids of the ranks `launcher` (our own mpirun) started whose environment says they are `rank`;
+/// never a process of another job running at the same time.
+std::vector<pid_t> rank_pids(pid_t launcher, int rank) {
   std::vector<pid_t> out;
   for (const auto& e : fs::directory_iterator("/proc")) {
     const std::string name = e.path().filename().string();
-    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    if (name.find_first_not_of("0123456789") != std::string::npos || parent_of(name) != launcher) continue;
     std::ifstream env(e.path() / "environ", std::ios::binary);
     std::string text((std::istreambuf_iterator<char>(env)), std::istreambuf_iterator<char>());
     std::ifstream cmd(e.path() / "cmdline", std::ios::binary);
@@ -243,7 +257,7 @@ TEST(AllPairsMpi, KillNineOfOneWorkerRankThenResumeMatches) {
   const bool mid = wait_for_commits(out, 2, pid);
   std::vector<pid_t> workers;
   for (int k = 0; k < 200 && workers.empty() && mid; ++k) {
-    workers = rank_pids(2);
+    workers = rank_pids(pid, 2);
     if (workers.empty()) std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   const bool killed =
