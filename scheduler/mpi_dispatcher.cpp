@@ -1,12 +1,12 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // topomorph: dynamic master/worker all-pairs execution.
 //
-// Protocol (tags below). A worker sends kTagResults — its thread count (uint32), then its previous
-// job's encoded results (none at first) — which doubles as the request for more work; rank 0
-// answers kTagShard (the pair indices of one or more shards) or kTagStop. Only the main thread of
-// each rank calls MPI (MPI_THREAD_FUNNELED). Rank 0's own compute runs on a helper thread that
-// hands results back through a mutex-guarded slot, so the main thread keeps answering workers and
-// committing batches while it computes.
+// Protocol (tags below). A worker whose queue runs low sends kTagResults — its thread count
+// (uint32), then the results finished since its last message — which doubles as the request for
+// more work; rank 0 answers kTagShard (the pair indices of one or more shards) or kTagStop. A
+// stopped worker finishes its queue and sends kTagFinal with the last results. Only the main thread
+// of each rank calls MPI (MPI_THREAD_FUNNELED); the oneTBB threads of its LocalPool compute, so
+// rank 0's main thread keeps answering workers and committing batches while its own pool computes.
 #include "scheduler/mpi_dispatcher.h"
 
 #include <fmt/format.h>
@@ -40,83 +40,102 @@ namespace {
 constexpr int kTagResults = 11;
 constexpr int kTagShard = 12;
 constexpr int kTagStop = 13;
+constexpr int kTagFinal = 14;  ///< a stopped worker's last results; it sends nothing after
 
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
-/// One shard on this rank's oneTBB arena, results in shard order.
-std::vector<storage::PairResult> compute_shard(const std::vector<std::uint64_t>& pairs, std::uint64_t n, const PairRunner& runner,
-                                               const LocalExecutor& executor) {
-  return executor.map(pairs, [&](const std::uint64_t& k) {
-    const auto [i, j] = storage::pair_at(k, n);
-    const auto t0 = Clock::now();
-    storage::PairResult r = runner(k, i, j);
-    r.seconds = since(t0);
-    r.source = i;
-    r.target = j;
-    return r;
-  });
+/// One pair, timed.
+storage::PairResult compute_pair(std::uint64_t k, std::uint64_t n, const PairRunner& runner) {
+  const auto [i, j] = storage::pair_at(k, n);
+  const auto t0 = Clock::now();
+  storage::PairResult r = runner(k, i, j);
+  r.seconds = since(t0);
+  r.source = i;
+  r.target = j;
+  return r;
 }
 
-/// Rank 0's own compute thread: takes one shard at a time.
-class LocalCompute {
+/// This rank's compute: one long-running loop per oneTBB thread of the LocalExecutor pulls pairs
+/// from a queue, so a slow pair never holds the other threads at a barrier. The main thread feeds
+/// pairs and collects results (and alone talks MPI). Counters without a lock are main-thread only.
+class LocalPool {
  public:
-  LocalCompute(std::uint64_t n, const PairRunner& runner, const LocalExecutor& executor)
-      : thread_([this, n, &runner, &executor] { loop(n, runner, executor); }) {}
-  ~LocalCompute() {
+  LocalPool(std::uint64_t n, const PairRunner& runner, const LocalExecutor& executor)
+      : driver_([this, n, &runner, &executor] {
+          executor.for_each_index(executor.threads(), [this, n, &runner](std::size_t) { loop(n, runner); });
+        }) {}
+  ~LocalPool() {
+    close();
+    driver_.join();
+  }
+  LocalPool(const LocalPool&) = delete;
+  LocalPool& operator=(const LocalPool&) = delete;
+
+  void push(const std::vector<std::uint64_t>& pairs) {
     {
       std::lock_guard lock(mutex_);
-      stop_ = true;
+      queue_.insert(queue_.end(), pairs.begin(), pairs.end());
     }
-    cv_.notify_all();
-    thread_.join();
-  }
-  [[nodiscard]] bool busy() const { return busy_; }
-  void submit(std::vector<std::uint64_t> pairs) {
-    {
-      std::lock_guard lock(mutex_);
-      job_ = std::move(pairs);
-      busy_ = true;
-    }
+    outstanding_ += pairs.size();
     cv_.notify_all();
   }
-  /// Waits up to `wait` for the current shard; returns its results when done.
-  std::optional<std::vector<storage::PairResult>> take(std::chrono::milliseconds wait) {
+  /// Pairs queued and not started yet.
+  [[nodiscard]] std::size_t backlog() {
+    std::lock_guard lock(mutex_);
+    return queue_.size();
+  }
+  /// Forgets the pairs not started yet (an interrupt: they stay uncommitted for --resume).
+  void drop_backlog() {
+    std::lock_guard lock(mutex_);
+    outstanding_ -= queue_.size();
+    queue_.clear();
+  }
+  /// True when every pushed pair has come back through take().
+  [[nodiscard]] bool idle() const { return outstanding_ == 0; }
+  /// Finished results, waiting up to `wait` for the first one.
+  std::vector<storage::PairResult> take(std::chrono::milliseconds wait) {
     std::unique_lock lock(mutex_);
-    done_cv_.wait_for(lock, wait, [this] { return result_.has_value(); });
-    if (!result_) return std::nullopt;
-    auto out = std::move(result_);
-    result_.reset();
-    busy_ = false;
+    if (outstanding_ > 0) done_cv_.wait_for(lock, wait, [this] { return !results_.empty(); });
+    std::vector<storage::PairResult> out = std::move(results_);
+    results_.clear();
+    outstanding_ -= out.size();
     return out;
   }
 
  private:
-  void loop(std::uint64_t n, const PairRunner& runner, const LocalExecutor& executor) {
+  void close() {
+    {
+      std::lock_guard lock(mutex_);
+      closed_ = true;
+    }
+    cv_.notify_all();
+  }
+  void loop(std::uint64_t n, const PairRunner& runner) {
     while (true) {
-      std::vector<std::uint64_t> job;
+      std::uint64_t k = 0;
       {
         std::unique_lock lock(mutex_);
-        cv_.wait(lock, [this] { return stop_ || job_.has_value(); });
-        if (stop_) return;
-        job = std::move(*job_);
-        job_.reset();
+        cv_.wait(lock, [this] { return closed_ || !queue_.empty(); });
+        if (queue_.empty()) return;  // closed
+        k = queue_.front();
+        queue_.pop_front();
       }
-      auto results = compute_shard(job, n, runner, executor);
+      storage::PairResult r = compute_pair(k, n, runner);
       {
         std::lock_guard lock(mutex_);
-        result_ = std::move(results);
+        results_.push_back(std::move(r));
       }
       done_cv_.notify_all();
     }
   }
   std::mutex mutex_;
   std::condition_variable cv_, done_cv_;
-  std::optional<std::vector<std::uint64_t>> job_;
-  std::optional<std::vector<storage::PairResult>> result_;
-  bool busy_ = false;  // main thread only
-  bool stop_ = false;
-  std::thread thread_;
+  std::deque<std::uint64_t> queue_;
+  std::vector<storage::PairResult> results_;
+  std::size_t outstanding_ = 0;
+  bool closed_ = false;
+  std::thread driver_;  // last: starts once the members above exist
 };
 
 class MpiMaster {
@@ -136,27 +155,29 @@ class MpiMaster {
     s.threads_per_rank = executor.threads();
     ProgressReporter progress(plan_.pair_total, s.pairs_before, options_.progress);
     const int workers = session_.is_active() ? session_.size() - 1 : 0;
-    int stopped = 0;
+    int finished = 0;  // workers whose final results arrived
     std::size_t next = 0;
+    // Keep a couple of pairs per thread queued so no thread waits for the main loop.
+    const std::size_t low = 2 * executor.threads();
     last_commit_ = Clock::now();
     {
-      LocalCompute local(n_, runner_, executor);
+      LocalPool local(n_, runner_, executor);
       while (true) {
         if (interrupt_requested() && !s.interrupted) {
           s.interrupted = true;
-          spdlog::warn("signal {}: finishing the shards in flight, committing, then stopping (rerun with --resume)",
+          local.drop_backlog();
+          spdlog::warn("signal {}: finishing the pairs in flight, committing, then stopping (rerun with --resume)",
                        interrupt_signal());
         }
-        const bool more = !s.interrupted && next < plan_.shards.size();
-        // Rank 0 computes whenever it is idle.
-        if (!local.busy() && more) local.submit(take_job(next, executor.threads()));
+        // Rank 0 computes too, whenever its own queue runs low.
+        while (!s.interrupted && next < plan_.shards.size() && local.backlog() < low) local.push(plan_.shards[next++].pairs);
         bool progressed = false;
-        if (workers > stopped) progressed = serve_workers(next, s.interrupted, stopped);
-        if (auto results = local.take(std::chrono::milliseconds(progressed ? 0 : 2))) accept(std::move(*results), s);
+        if (workers > finished) progressed = serve_workers(next, s.interrupted, finished);
+        for (auto& r : local.take(std::chrono::milliseconds(progressed ? 0 : 2))) pending_.push_back(std::move(r));
         maybe_commit(s, false);
         progress.update(s.pairs_done + pending_.size());
         const bool left = !s.interrupted && next < plan_.shards.size();
-        if (!left && !local.busy() && stopped == workers) break;
+        if (!left && local.idle() && finished == workers) break;
       }
     }
     maybe_commit(s, true);
@@ -173,45 +194,41 @@ class MpiMaster {
 
  private:
   /// Answers every waiting worker; true when any message was handled.
-  bool serve_workers(std::size_t& next, bool interrupted, int& stopped) {
+  bool serve_workers(std::size_t& next, bool interrupted, int& finished) {
     bool any = false;
     while (true) {
       int flag = 0;
       MPI_Status status;
-      MPI_Iprobe(MPI_ANY_SOURCE, kTagResults, MPI_COMM_WORLD, &flag, &status);
+      MPI_Iprobe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &status);
       if (flag == 0) return any;
       any = true;
       int bytes = 0;
       MPI_Get_count(&status, MPI_BYTE, &bytes);
       std::string buffer(static_cast<std::size_t>(bytes), '\0');
-      MPI_Recv(buffer.data(), bytes, MPI_BYTE, status.MPI_SOURCE, kTagResults, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+      MPI_Recv(buffer.data(), bytes, MPI_BYTE, status.MPI_SOURCE, status.MPI_TAG, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
       std::uint32_t threads = 1;  // message = worker's thread count, then its encoded results
       if (buffer.size() >= sizeof threads) std::memcpy(&threads, buffer.data(), sizeof threads);
       if (buffer.size() > sizeof threads) incoming_.push_back(decode_results(buffer.substr(sizeof threads)));
-      if (!interrupted && next < plan_.shards.size()) {
+      if (status.MPI_TAG == kTagFinal) {
+        ++finished;
+      } else if (!interrupted && next < plan_.shards.size()) {
         const auto pairs = take_job(next, threads);
         MPI_Send(pairs.data(), static_cast<int>(pairs.size()), MPI_UINT64_T, status.MPI_SOURCE, kTagShard, MPI_COMM_WORLD);
       } else {
         MPI_Send(nullptr, 0, MPI_BYTE, status.MPI_SOURCE, kTagStop, MPI_COMM_WORLD);
-        ++stopped;
       }
     }
   }
 
-  /// The next shards in plan order, at least one, until the job has 4 pairs per thread: a job
-  /// ends with a barrier (the slowest pair), so a rank with many threads gets several shards.
+  /// The next shards in plan order, at least one, until the job has 2 pairs per thread of the
+  /// asking rank (fewer round trips for ranks with many threads).
   std::vector<std::uint64_t> take_job(std::size_t& next, std::size_t threads) const {
     std::vector<std::uint64_t> job;
     do {
       const auto& pairs = plan_.shards[next++].pairs;
       job.insert(job.end(), pairs.begin(), pairs.end());
-    } while (next < plan_.shards.size() && job.size() < 4 * std::max<std::size_t>(threads, 1));
+    } while (next < plan_.shards.size() && job.size() < 2 * std::max<std::size_t>(threads, 1));
     return job;
-  }
-
-  void accept(std::vector<storage::PairResult> results, RunSummary& s) {
-    for (auto& r : results) pending_.push_back(std::move(r));
-    (void)s;
   }
 
   void maybe_commit(RunSummary& s, bool final) {
@@ -259,20 +276,38 @@ class MpiWorker {
     const LocalExecutor executor(options_.threads);
     const auto threads = static_cast<std::uint32_t>(executor.threads());
     const std::string header(reinterpret_cast<const char*>(&threads), sizeof threads);
-    std::string results = header;  // the first request carries no results
+    const std::size_t low = 3 * executor.threads();
+    LocalPool pool(n_, runner_, executor);
+    std::vector<storage::PairResult> done;
+    bool stopped = false;
     while (true) {
-      MPI_Send(results.data(), static_cast<int>(results.size()), MPI_BYTE, 0, kTagResults, MPI_COMM_WORLD);
-      MPI_Status status;
-      MPI_Probe(0, MPI_ANY_TAG, MPI_COMM_WORLD, &status);
-      int count = 0;
-      if (status.MPI_TAG == kTagStop) {
-        MPI_Recv(nullptr, 0, MPI_BYTE, 0, kTagStop, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+      const bool hungry = !stopped && pool.backlog() < low;
+      for (auto& r : pool.take(std::chrono::milliseconds(hungry ? 0 : 5))) done.push_back(std::move(r));
+      if (hungry) {
+        // Results so far travel with the request for more work.
+        const std::string message = header + (done.empty() ? std::string() : encode_results(done));
+        done.clear();
+        MPI_Send(message.data(), static_cast<int>(message.size()), MPI_BYTE, 0, kTagResults, MPI_COMM_WORLD);
+        // Open MPI's blocking probe spins a core; poll gently so the pool's threads keep theirs.
+        MPI_Status status;
+        for (int flag = 0; MPI_Iprobe(0, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &status), flag == 0;)
+          std::this_thread::sleep_for(std::chrono::microseconds(100));
+        if (status.MPI_TAG == kTagStop) {
+          MPI_Recv(nullptr, 0, MPI_BYTE, 0, kTagStop, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+          stopped = true;
+        } else {
+          int count = 0;
+          MPI_Get_count(&status, MPI_UINT64_T, &count);
+          std::vector<std::uint64_t> pairs(static_cast<std::size_t>(count));
+          MPI_Recv(pairs.data(), count, MPI_UINT64_T, 0, kTagShard, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+          pool.push(pairs);
+        }
+      }
+      if (stopped && pool.idle()) {
+        const std::string message = header + (done.empty() ? std::string() : encode_results(done));
+        MPI_Send(message.data(), static_cast<int>(message.size()), MPI_BYTE, 0, kTagFinal, MPI_COMM_WORLD);
         return;
       }
-      MPI_Get_count(&status, MPI_UINT64_T, &count);
-      std::vector<std::uint64_t> pairs(static_cast<std::size_t>(count));
-      MPI_Recv(pairs.data(), count, MPI_UINT64_T, 0, kTagShard, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
-      results = header + encode_results(compute_shard(pairs, n_, runner_, executor));
     }
   }
 
