@@ -17,23 +17,21 @@ echo
 echo "== the default benchmark collection (topomorph generate, seed 2026) in $build/demo/benchmark"
 "$topomorph" generate --category all --count 15 --seed 2026 --out "$build/demo/benchmark"
 
-# The baseline matcher's precision/recall over all ordered pairs within each category (thesis
-# Table 3.3 layout; README "Benchmark"): the reference row every better matcher must beat.
+# Precision/recall of the baseline and of GeoTopo over all ordered pairs within each category
+# (thesis Table 3.3 layout; README "Benchmark"): the baseline is the row GeoTopo must beat.
 echo
-echo "== baseline precision/recall on the default collection (topomorph evaluate --method baseline)"
-"$topomorph" evaluate --method baseline --collection "$build/demo/benchmark"
+echo "== precision/recall on the default collection (topomorph evaluate --method baseline --method geotopo)"
+"$topomorph" evaluate --method baseline --method geotopo --collection "$build/demo/benchmark"
 
-# All pairs of the default collection into an HDF5 result store (issue 5; README "Result store"):
-# the baseline matcher over all 2775 pairs, then GeoTopo over the chairs. Rerunning continues the
-# stores (--resume; nothing is recomputed). Under mpirun the same command shards across ranks.
+# The main job (issue 5; README "Result store"): GeoTopo correspondence of all 2775 pairs of the
+# default collection into an HDF5 result store, on every local core. Rerunning continues the store
+# (--resume: nothing committed is recomputed). Under mpirun the same command shards across ranks.
+store="$build/demo/allpairs-geotopo"
 echo
-echo "== all-pairs on the default collection (topomorph allpairs --method baseline) into $build/demo/allpairs-baseline"
-"$topomorph" allpairs "$build/demo/benchmark" --out "$build/demo/allpairs-baseline" --method baseline --resume
+echo "== all-pairs GeoTopo on the default collection (topomorph allpairs) into $store"
+"$topomorph" allpairs "$build/demo/benchmark" --out "$store" --method geotopo --resume
 echo
-echo "== nearest neighbours (baseline distance) of a few shapes"
-"$topomorph" store nearest "$build/demo/allpairs-baseline" chair_000 table_000 bed_000 velocipede_000 airplane_000 -k 3
+echo "== nearest neighbours by GeoTopo distance"
+"$topomorph" store nearest "$store" chair_000 table_000 bed_000 velocipede_000 airplane_000 -k 3
 echo
-echo "== GeoTopo all-pairs over the chairs into $build/demo/allpairs-geotopo-chairs"
-"$topomorph" allpairs "$build/demo/benchmark/chair" --out "$build/demo/allpairs-geotopo-chairs" --method geotopo --resume
-"$topomorph" store nearest "$build/demo/allpairs-geotopo-chairs" chair_000 chair_001 chair_002 -k 3
-"$topomorph" store info "$build/demo/allpairs-geotopo-chairs"
+"$topomorph" store info "$store"
