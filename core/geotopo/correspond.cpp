@@ -128,6 +128,51 @@ double chamfer(const ShapeSamples& a, const ShapeSamples& b) {
   return 0.5 * (one_way(pa, pb) + one_way(pb, pa));
 }
 
+// Silhouette-height profiles of a prepared shape (TurnTest::HeightProfile): the shape stretched to
+// the unit cube by its own box, `bins` bins along x then `bins` along y, each the highest sample in
+// it (0 when empty).
+std::vector<double> height_profile(const ShapeSamples& s, std::size_t bins) {
+  std::vector<double> out(2 * bins, 0.0);
+  const Box3 box = s.graph().bounding_box();
+  Vec3 size = box.sizes();
+  for (int k = 0; k < 3; ++k) size[k] = size[k] > 1e-9 ? size[k] : 1.0;
+  const double n = static_cast<double>(bins);
+  for (PartId p : s.graph().parts.ids())
+    for (const Vec3& x : s.original_samples(p)) {
+      const Vec3 u = (x - box.min()).cwiseQuotient(size);
+      for (int k = 0; k < 2; ++k) {
+        const auto b = static_cast<std::size_t>(std::clamp(u[k] * n, 0.0, n - 1.0));
+        double& h = out[static_cast<std::size_t>(k) * bins + b];
+        h = std::max(h, std::clamp(u.z(), 0.0, 1.0));
+      }
+    }
+  return out;
+}
+
+// Mean absolute difference of two profiles (0 = same silhouettes).
+double profile_distance(const std::vector<double>& a, const std::vector<double>& b) {
+  double sum = 0.0;
+  for (std::size_t i = 0; i < a.size(); ++i) sum += std::abs(a[i] - b[i]);
+  return a.empty() ? 0.0 : sum / static_cast<double>(a.size());
+}
+
+// Distances of the upright and the turned alignment under one test (not ProfileThenChamfer).
+std::pair<double, double> alignment_distances(const ShapeSamples& source, const ShapeSamples& up, const ShapeSamples& down,
+                                              TurnTest test, std::size_t bins) {
+  if (test == TurnTest::Chamfer) return {chamfer(source, up), chamfer(source, down)};
+  bins = std::max<std::size_t>(bins, 1);
+  const std::vector<double> s = height_profile(source, bins);
+  return {profile_distance(s, height_profile(up, bins)), profile_distance(s, height_profile(down, bins))};
+}
+
+// 0: both alignments plausible; +1: only the upright one; −1: only the turned one. An absolute
+// margin (1 mm at unit height) keeps coincident shapes ambiguous (both searched).
+int clear_alignment(double up, double down, double ambiguity) {
+  if (down < ambiguity * up - 1e-3) return -1;
+  if (up < ambiguity * down - 1e-3) return 1;
+  return 0;
+}
+
 // Matched repeated groups pair as a whole (GeoTopoOptions::expand_repeated_groups).
 bool is_repeated(const SearchGroup& g) {
   return g.kind == SymmetryKind::Translation || (g.kind == SymmetryKind::Rotation && g.members.size() >= 5);
@@ -197,13 +242,19 @@ GeoTopoResult correspond(const PreparedShape& source, const PreparedShape& targe
   bool search_upright = true, search_turned = options.try_turn;
   GeoTopoResult result;
   if (options.try_turn && options.turn_by_alignment) {
-    const double up = chamfer(source.upright(), quarter ? *q_target : target.upright());
-    const double down = chamfer(source.upright(), quarter ? *q_target_turned : target.turned());
+    const ShapeSamples& up_target = quarter ? *q_target : target.upright();
+    const ShapeSamples& down_target = quarter ? *q_target_turned : target.turned();
+    const TurnTest first = options.turn_test == TurnTest::ProfileThenChamfer ? TurnTest::HeightProfile : options.turn_test;
+    auto [up, down] = alignment_distances(source.upright(), up_target, down_target, first, options.profile_bins);
+    int verdict = clear_alignment(up, down, options.turn_ambiguity);
+    if (verdict == 0 && options.turn_test == TurnTest::ProfileThenChamfer) {
+      std::tie(up, down) = alignment_distances(source.upright(), up_target, down_target, TurnTest::Chamfer, options.profile_bins);
+      verdict = clear_alignment(up, down, options.turn_ambiguity);
+    }
     result.trace.alignment_upright = up;
     result.trace.alignment_turned = down;
-    // An absolute margin (1 mm at unit height) keeps coincident shapes ambiguous (both searched).
-    if (down < options.turn_ambiguity * up - 1e-3) search_upright = false;
-    if (up < options.turn_ambiguity * down - 1e-3) search_turned = false;
+    if (verdict < 0) search_upright = false;
+    if (verdict > 0) search_turned = false;
   }
   std::vector<Trial> trials;
   if (search_upright) trials.push_back({&source.upright(), quarter ? &*q_target : &target.upright(), false, false, quarter});

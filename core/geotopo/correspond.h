@@ -37,8 +37,9 @@ struct SearchTrace {
   std::size_t winner = 0;             ///< index into runs of the kept result
   std::size_t energy_evaluations = 0; ///< Σ over runs
   std::size_t fallback_levels = 0;    ///< Σ over runs (levels where every candidate failed a gate)
-  /// Mean nearest-sample distance of the prepared shapes upright and with the target turned 180°
-  /// (unit-height units; 0 when not computed), which decides the turn trials (turn_by_alignment).
+  /// Alignment distance of the prepared shapes upright and with the target turned 180° under the
+  /// test that decided (GeoTopoOptions::turn_test; 0 when not computed), which decides the turn
+  /// trials (turn_by_alignment).
   double alignment_upright = 0.0;
   double alignment_turned = 0.0;
 };

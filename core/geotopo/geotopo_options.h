@@ -25,6 +25,22 @@ enum class SolidityForm {
   ConvexHull,
 };
 
+/// How the turn trials are pre-decided when `GeoTopoOptions::turn_by_alignment` is on.
+enum class TurnTest {
+  /// Silhouette heights: each shape, stretched to the unit cube by its own box, is cut into bins
+  /// along each horizontal axis and the highest sample of each bin is kept (0 for an empty bin);
+  /// the L1 distance of these two profiles compares the alignments. Independent of how many parts
+  /// or samples a region holds (a footboard of eight bars weighs no more than a panel), so a tall
+  /// end (headboard, chair back, tail fin) lines up with the tall end.
+  HeightProfile,
+  /// HeightProfile when it tells the two alignments apart; when it does not (silhouettes the same
+  /// end to end, e.g. most tables), the Chamfer test decides. Default.
+  ProfileThenChamfer,
+  /// Mean nearest-sample distance of the box-normalised sample clouds (a chamfer distance): weighs
+  /// every sample, so densely sampled regions (bar boards) dominate whichever end they are at.
+  Chamfer,
+};
+
 /// Term weights. Code form: w_d = 1.1, w_c = 0.6, w_s = 0.4 normalised by 2.1 (E = 0.524 Ed +
 /// 0.286 Ec + 0.190 Es). Thesis form uses only w_c and w_s (thesis §3.4.3: w_c = 0.6, w_s = 0.4).
 struct EnergyWeights {
@@ -55,12 +71,14 @@ struct GeoTopoOptions {
   bool both_directions = true;         ///< also search target → source, keep the lower energy
   bool try_turn = true;                ///< also search with the target turned 180° about +z
   bool align_reflection_planes = true; ///< quarter-turn the target when the global mirror planes differ
-  /// Search the turned alignment only when it is plausible: when the mean nearest-sample distance
-  /// of the shapes in one alignment is below `turn_ambiguity` times that of the other, only the
-  /// better alignment is searched (the baseline's front/back test); otherwise both are searched and
-  /// the energy decides (the code's rule, which alone is chosen with this off).
+  /// Search the turned alignment only when it is plausible: when the `turn_test` distance of the
+  /// shapes in one alignment is below `turn_ambiguity` times that of the other, only the better
+  /// alignment is searched (the baseline's front/back test); otherwise both are searched and the
+  /// energy decides (the code's and thesis' rule, which alone is chosen with this off).
   bool turn_by_alignment = true;
+  TurnTest turn_test = TurnTest::ProfileThenChamfer;
   double turn_ambiguity = 0.9;
+  std::size_t profile_bins = 8;  ///< bins per horizontal axis of the HeightProfile test
   /// Report matched repeated groups as a whole: when a source and a target group that are both
   /// translational arrays (or rotational arrays of ≥ 5) are matched, every member pairs with every
   /// member (their order is arbitrary; the original's .match output expands to target groups too).

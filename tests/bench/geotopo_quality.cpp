@@ -2,13 +2,15 @@
 // GeoTopo quality and speed on the procedural benchmark (issue 4 "Quality"): every ordered pair within
 // each category, fine / coarse precision and recall of the baseline, GeoTopo without symmetry and
 // GeoTopo, in the layout of thesis Table 3.3, then per-pair time percentiles of GeoTopo.
-// Usage: topomorph_geotopo_quality [shapes per category = 15] [seed = 2026] [--exact] [--no-turn-alignment] [--turn-ambiguity X] [--centre-gate X]
+// Usage: topomorph_geotopo_quality [shapes per category = 15] [seed = 2026] [--exact] [--no-turn-alignment] [--chamfer-turn] [--turn-ambiguity X] [--centre-gate X]
 //        [--no-expand] [--thesis-energy] [--hull-solidity]
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <map>
+#include <utility>
 #include <string>
 #include <vector>
 
@@ -28,6 +30,8 @@ int main(int argc, char** argv) {
       spec.shape.exact = true;
     } else if (std::strcmp(argv[i], "--no-turn-alignment") == 0) {
       with_sym.turn_by_alignment = false;
+    } else if (std::strcmp(argv[i], "--chamfer-turn") == 0) {
+      with_sym.turn_test = TurnTest::Chamfer;
     } else if (std::strcmp(argv[i], "--turn-ambiguity") == 0 && i + 1 < argc) {
       with_sym.turn_ambiguity = std::atof(argv[++i]);
     } else if (std::strcmp(argv[i], "--centre-gate") == 0 && i + 1 < argc) {
@@ -60,6 +64,7 @@ int main(int argc, char** argv) {
   std::size_t evaluations = 0, fallbacks = 0, reversed = 0;
   double total_seconds = 0.0;
   int debug_printed = 0;
+  std::map<std::string, std::pair<std::size_t, std::size_t>> turn_stats;
   for (std::size_t i = 0; i < shapes.size(); ++i)
     for (std::size_t j = 0; j < shapes.size(); ++j) {
       if (i == j || shapes[i].category != shapes[j].category) continue;
@@ -77,10 +82,14 @@ int main(int argc, char** argv) {
       fallbacks += g.trace.fallback_levels;
       reversed += g.reversed ? 1 : 0;
       geo_scores.push_back({cat, evaluate_pair(g.correspondence.pairs(), li, lj), false});
+      // Diagnostics only (the matcher never sees it): did the winning run use the generator's turn?
+      auto& [right_turn, pairs_seen] = turn_stats[cat];
+      right_turn += (g.turned == (shapes[i].shape.turned != shapes[j].shape.turned)) ? 1 : 0;
+      ++pairs_seen;
       if (const char* dbg = std::getenv("GEOTOPO_QUALITY_DEBUG"); dbg != nullptr && cat == dbg &&
                                                                  geo_scores.back().evaluation.fine.precision <
                                                                      std::atof(std::getenv("GEOTOPO_QUALITY_DEBUG_MAXP") ? std::getenv("GEOTOPO_QUALITY_DEBUG_MAXP") : "2") &&
-                                                                 debug_printed++ < 6) {
+                                                                 debug_printed++ < std::atoi(std::getenv("GEOTOPO_QUALITY_DEBUG_COUNT") ? std::getenv("GEOTOPO_QUALITY_DEBUG_COUNT") : "6")) {
         const PairEvaluation e = geo_scores.back().evaluation;
         std::printf("%s -> %s: E %.4f (fwd %.4f bwd %.4f) %s%s P %.2f R %.2f (baseline P %.2f R %.2f)\n", shapes[i].name.c_str(),
                     shapes[j].name.c_str(), g.energy, g.energy_forward, g.energy_backward, g.reversed ? "reversed" : "forward",
@@ -110,6 +119,9 @@ int main(int argc, char** argv) {
   };
   for (std::size_t k = 0; k < tg.categories.size(); ++k) row(tb.categories[k], tn.categories[k], tg.categories[k]);
   row(tb.mean, tn.mean, tg.mean);
+  std::printf("winning run turned as the generator did:");
+  for (const auto& [cat, st] : turn_stats) std::printf(" %s %zu/%zu", cat.c_str(), st.first, st.second);
+  std::printf("\n");
   std::sort(millis.begin(), millis.end());
   auto pct = [&](double q) { return millis.empty() ? 0.0 : millis[std::min(millis.size() - 1, static_cast<std::size_t>(q * static_cast<double>(millis.size())))]; };
   std::printf("GeoTopo per pair (4 searches, 1 thread): p50 %.2f ms, p90 %.2f ms, p99 %.2f ms, max %.2f ms; %.0f energy evaluations/s; "

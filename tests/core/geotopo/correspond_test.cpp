@@ -5,12 +5,15 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <set>
 #include <thread>
 
 #include "core/common/errors.h"
+#include "core/synthetic/generators.h"
 #include "storage/correspondence_txt.h"
 #include "storage/shape_io.h"
 #include "tests/support/graph_builders.h"
@@ -319,6 +322,40 @@ TEST(Correspond, AuthorsChairPairMatchesTheirCorrespondenceExactly) {
   EXPECT_DOUBLE_EQ(recall, 1.0) << text;
   EXPECT_TRUE(r.reversed) << "the authors get it through the reverse direction";
   EXPECT_TRUE(std::isfinite(r.energy));
+}
+
+// ---- the turn trial: a tall end goes to the tall end ---------------------------------------------
+
+GeneratedShape first_bed_with(const std::string& board_a, const std::string& board_b) {
+  for (std::uint64_t seed = 1; seed < 500; ++seed) {
+    GeneratedShape bed = generate_bed(ShapeOptions{.random_turns = false}, seed);
+    auto has = [&](const std::string& l) { return std::find(bed.labels.begin(), bed.labels.end(), l) != bed.labels.end(); };
+    if (has(board_a) && has(board_b)) return bed;
+  }
+  ADD_FAILURE() << "no bed with " << board_a << " and " << board_b;
+  return {};
+}
+
+// A bed with a headboard panel and a barred footboard against a bed with a barred headboard and a
+// footboard panel, turned 180° about z: the bars weigh most in a sample-cloud distance (which then
+// prefers bars on bars, head to foot), but the silhouette puts the tall headboard on the tall
+// headboard, so every head part (headboard, head legs) maps to a head part.
+TEST(Correspond, TurnedBedsMapHeadToHeadWhateverTheBoardsAreMadeOf) {
+  const GeneratedShape a = first_bed_with("headboard.panel", "footboard.bar");
+  GeneratedShape b = first_bed_with("headboard.bar", "footboard.panel");
+  Affine3 turn = Affine3::Identity();
+  turn.rotate(Eigen::AngleAxisd(std::numbers::pi, Vec3::UnitZ()));
+  b.graph.transform(turn);
+  auto head = [](const std::string& l) { return l.starts_with("headboard") || l.starts_with("leg.head"); };
+  auto foot = [](const std::string& l) { return l.starts_with("footboard") || l.starts_with("leg.foot"); };
+  for (TurnTest test : {TurnTest::ProfileThenChamfer, TurnTest::HeightProfile}) {
+    const GeoTopoResult r = correspond(a.graph, b.graph, GeoTopoOptions{.turn_test = test});
+    EXPECT_TRUE(r.turned) << "test " << static_cast<int>(test);
+    for (const auto& [s, t] : r.correspondence.pairs()) {
+      EXPECT_FALSE(head(a.labels[s]) && foot(b.labels[t])) << a.labels[s] << " -> " << b.labels[t] << " (test " << static_cast<int>(test) << ")";
+      EXPECT_FALSE(foot(a.labels[s]) && head(b.labels[t])) << a.labels[s] << " -> " << b.labels[t] << " (test " << static_cast<int>(test) << ")";
+    }
+  }
 }
 
 }  // namespace
