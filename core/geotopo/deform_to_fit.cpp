@@ -12,7 +12,7 @@
 #include <numeric>
 
 namespace topomorph {
-using namespace detail;  // NOLINT: the fitting vocabulary of this file
+using namespace detail;  // the fitting vocabulary of this file (a .cpp, never a header)
 
 std::vector<std::vector<PartId>> resolve_part_targets(const SearchGroup& s, const SearchGroup& t) {
   const std::size_t n = s.members.size(), m = t.members.size();
