@@ -11,6 +11,7 @@
 #include <tuple>
 
 #include "core/common/errors.h"
+#include "core/geotopo/cover_unmatched.h"
 
 namespace topomorph {
 namespace {
@@ -39,6 +40,28 @@ std::vector<SearchGroupId> coarse_groups(const ShapeSamples& s, std::size_t n) {
   return out;
 }
 
+// Merges matches so that a split reads 1 → m and a merge k → 1, sorted.
+void merge_matches(std::vector<PartMatch>& matches) {
+  auto merge_by = [](std::vector<PartMatch>& in, bool by_source) {
+    std::map<std::vector<PartId>, std::vector<PartId>> grouped;
+    for (const PartMatch& m : in) {
+      auto& other = grouped[by_source ? m.source : m.target];
+      const auto& add = by_source ? m.target : m.source;
+      other.insert(other.end(), add.begin(), add.end());
+    }
+    in.clear();
+    for (auto& [key, other] : grouped) {
+      std::sort(other.begin(), other.end());
+      other.erase(std::unique(other.begin(), other.end()), other.end());
+      in.push_back(by_source ? PartMatch{key, other} : PartMatch{other, key});
+    }
+  };
+  merge_by(matches, true);
+  merge_by(matches, false);
+  std::sort(matches.begin(), matches.end(),
+            [](const PartMatch& a, const PartMatch& b) { return std::tie(a.source, a.target) < std::tie(b.source, b.target); });
+}
+
 // Matches of the searched direction, expressed input source → input target, merged so that a
 // split reads 1 → m and a merge k → 1.
 Correspondence build_correspondence(const ShapeSamples& searched_source, const DeformedShape& state, bool reversed) {
@@ -54,23 +77,7 @@ Correspondence build_correspondence(const ShapeSamples& searched_source, const D
     if (reversed) std::swap(m.source, m.target);
     raw.push_back(std::move(m));
   }
-  auto merge_by = [](std::vector<PartMatch>& in, bool by_source) {
-    std::map<std::vector<PartId>, std::vector<PartId>> grouped;
-    for (const PartMatch& m : in) {
-      auto& other = grouped[by_source ? m.source : m.target];
-      const auto& add = by_source ? m.target : m.source;
-      other.insert(other.end(), add.begin(), add.end());
-    }
-    in.clear();
-    for (auto& [key, other] : grouped) {
-      std::sort(other.begin(), other.end());
-      other.erase(std::unique(other.begin(), other.end()), other.end());
-      in.push_back(by_source ? PartMatch{key, other} : PartMatch{other, key});
-    }
-  };
-  merge_by(raw, true);
-  merge_by(raw, false);
-  std::sort(raw.begin(), raw.end(), [](const PartMatch& a, const PartMatch& b) { return std::tie(a.source, a.target) < std::tie(b.source, b.target); });
+  merge_matches(raw);
   return Correspondence{raw};
 }
 
@@ -299,6 +306,16 @@ GeoTopoResult correspond(const PreparedShape& source, const PreparedShape& targe
   result.terms = best->run.terms;
   result.correspondence = build_correspondence(*win.source, best->state, win.reversed);
   if (options.expand_repeated_groups) expand_repeated(*win.source, *win.target, best->state, result.correspondence, win.reversed);
+  if (options.cover_distance > 0.0) {
+    // The searched target's unmatched parts: input target parts, or input source parts when reversed.
+    std::vector<PartId> open = win.reversed ? unmatched_source(result.correspondence, source.input())
+                                            : unmatched_target(result.correspondence, target.input());
+    for (auto [s, t] : cover_unmatched_targets(*win.source, *win.target, open, options.cover_distance)) {
+      if (win.reversed) std::swap(s, t);
+      result.correspondence.matches.push_back(PartMatch{{s}, {t}});
+    }
+    merge_matches(result.correspondence.matches);
+  }
   result.unmatched_source = unmatched_source(result.correspondence, source.input());
   result.unmatched_target = unmatched_target(result.correspondence, target.input());
   if (options.keep_deformed) result.deformed = build_deformed(*win.source, *win.target, best->state);

@@ -83,6 +83,11 @@ struct GeoTopoOptions {
   /// translational arrays (or rotational arrays of ≥ 5) are matched, every member pairs with every
   /// member (their order is arbitrary; the original's .match output expands to target groups too).
   bool expand_repeated_groups = true;
+  /// Coverage completion (cover_unmatched_targets): a target part the search left unmatched is also
+  /// matched to the source part it lies on, when its samples are on average within this distance of
+  /// that part once each shape is stretched onto the other's box (unit-height units); 0 = off, the
+  /// thesis' and the code's output, where such parts stay unmatched.
+  double cover_distance = 0.04;
   /// One source curve → several target curves may also split into equal-length pieces (thesis §3.5).
   bool allow_equal_length_cuts = true;
   std::size_t max_cut_pieces = 6;  ///< equal-length cuts into at most this many pieces

@@ -3,6 +3,7 @@
 list(APPEND core_sources
   geotopo/beam_search.cpp
   geotopo/correspond.cpp
+  geotopo/cover_unmatched.cpp
   geotopo/deform_to_fit.cpp
   geotopo/deformed_shape.cpp
   geotopo/energy.cpp
