@@ -2,8 +2,8 @@
 // GeoTopo quality and speed on the procedural benchmark (issue 4 "Quality"): every ordered pair within
 // each category, fine / coarse precision and recall of the baseline, GeoTopo without symmetry and
 // GeoTopo, in the layout of thesis Table 3.3, then per-pair time percentiles of GeoTopo.
-// Usage: topomorph_geotopo_quality [shapes per category = 15] [seed = 2026] [--exact] [--no-turn-alignment] [--chamfer-turn] [--turn-ambiguity X] [--centre-gate X]
-//        [--no-expand] [--thesis-energy] [--hull-solidity]
+// Usage: topomorph_geotopo_quality [shapes per category = 15] [seed = 2026] [--exact] [--no-turn-alignment] [--chamfer-turn] [--turn-ambiguity X] [--centre-gate X] [--cover-distance X]
+//        [--no-expand] [--thesis-energy] [--hull-solidity] [--category NAME] [--no-ablation]
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -25,6 +25,11 @@ int main(int argc, char** argv) {
   CollectionSpec spec;
   GeoTopoOptions with_sym{};
   std::vector<std::string> positional;
+  std::string only_category;  // empty: every category
+  bool ablation = true;       // also run GeoTopo without symmetry
+  bool direction_study = false;  // also score each direction alone and the better of the two
+  std::size_t wrong_pair_listing = 0;  // list the most frequent wrong (source label, target label) pairs
+  std::map<std::pair<std::string, std::string>, std::size_t> wrong_pairs, missed_pairs;
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--exact") == 0) {
       spec.shape.exact = true;
@@ -34,12 +39,22 @@ int main(int argc, char** argv) {
       with_sym.turn_test = TurnTest::Chamfer;
     } else if (std::strcmp(argv[i], "--turn-ambiguity") == 0 && i + 1 < argc) {
       with_sym.turn_ambiguity = std::atof(argv[++i]);
+    } else if (std::strcmp(argv[i], "--cover-distance") == 0 && i + 1 < argc) {
+      with_sym.cover_distance = std::atof(argv[++i]);
     } else if (std::strcmp(argv[i], "--centre-gate") == 0 && i + 1 < argc) {
       with_sym.search.centre_gate = std::atof(argv[++i]);
     } else if (std::strcmp(argv[i], "--no-expand") == 0) {
       with_sym.expand_repeated_groups = false;
     } else if (std::strcmp(argv[i], "--thesis-energy") == 0) {
       with_sym.energy_form = EnergyForm::Thesis;
+    } else if (std::strcmp(argv[i], "--category") == 0 && i + 1 < argc) {
+      only_category = argv[++i];
+    } else if (std::strcmp(argv[i], "--direction-study") == 0) {
+      direction_study = true;
+    } else if (std::strcmp(argv[i], "--wrong-pairs") == 0 && i + 1 < argc) {
+      wrong_pair_listing = static_cast<std::size_t>(std::atoi(argv[++i]));
+    } else if (std::strcmp(argv[i], "--no-ablation") == 0) {
+      ablation = false;
     } else if (std::strcmp(argv[i], "--hull-solidity") == 0) {
       with_sym.solidity = SolidityForm::ConvexHull;
     } else {
@@ -59,7 +74,7 @@ int main(int argc, char** argv) {
     prepared_nosym.emplace_back(s.shape.graph, no_sym);
     baseline.push_back(prepare_baseline_shape(s.shape.graph));
   }
-  std::vector<ScoredPair> base_scores, geo_scores, nosym_scores;
+  std::vector<ScoredPair> base_scores, geo_scores, nosym_scores, forward_scores, backward_scores, best_direction_scores;
   std::vector<double> millis;
   std::size_t evaluations = 0, fallbacks = 0, reversed = 0;
   double total_seconds = 0.0;
@@ -69,6 +84,7 @@ int main(int argc, char** argv) {
     for (std::size_t j = 0; j < shapes.size(); ++j) {
       if (i == j || shapes[i].category != shapes[j].category) continue;
       const std::string cat = to_string(shapes[i].category);
+      if (!only_category.empty() && cat != only_category) continue;
       const auto& li = shapes[i].shape.labels;
       const auto& lj = shapes[j].shape.labels;
       const BaselineResult b = correspond_baseline(baseline[i], baseline[j]);
@@ -82,6 +98,14 @@ int main(int argc, char** argv) {
       fallbacks += g.trace.fallback_levels;
       reversed += g.reversed ? 1 : 0;
       geo_scores.push_back({cat, evaluate_pair(g.correspondence.pairs(), li, lj), false});
+      if (wrong_pair_listing > 0) {
+        const std::vector<PartPair> truth = ground_truth_pairs(li, lj, LabelLevel::Fine);
+        const std::vector<PartPair> predicted = g.correspondence.pairs();
+        for (const PartPair& p : predicted)
+          if (!std::binary_search(truth.begin(), truth.end(), p)) ++wrong_pairs[{cat + ": " + li[p.first], lj[p.second]}];
+        for (const PartPair& p : truth)
+          if (std::find(predicted.begin(), predicted.end(), p) == predicted.end()) ++missed_pairs[{cat + ": " + li[p.first], lj[p.second]}];
+      }
       // Diagnostics only (the matcher never sees it): did the winning run use the generator's turn?
       auto& [right_turn, pairs_seen] = turn_stats[cat];
       right_turn += (g.turned == (shapes[i].shape.turned != shapes[j].shape.turned)) ? 1 : 0;
@@ -104,8 +128,25 @@ int main(int argc, char** argv) {
         for (const PartId u : g.unmatched_source) std::printf("   %s -> (none)\n", li[u].c_str());
         for (const PartId u : g.unmatched_target) std::printf("   (none) -> %s\n", lj[u].c_str());
       }
-      const GeoTopoResult n = correspond(prepared_nosym[i], prepared_nosym[j], no_sym);
-      nosym_scores.push_back({cat, evaluate_pair(n.correspondence.pairs(), li, lj), false});
+      if (direction_study) {
+        GeoTopoOptions one_way = with_sym;
+        one_way.both_directions = false;
+        const GeoTopoResult f = correspond(prepared[i], prepared[j], one_way);
+        const GeoTopoResult r = correspond(prepared[j], prepared[i], one_way);
+        std::vector<PartPair> swapped;
+        for (const auto& [a, b] : r.correspondence.pairs()) swapped.emplace_back(b, a);
+        const PairEvaluation ef = evaluate_pair(f.correspondence.pairs(), li, lj), er = evaluate_pair(swapped, li, lj);
+        forward_scores.push_back({cat, ef, false});
+        backward_scores.push_back({cat, er, false});
+        const auto f1 = [](const PairScore& x) { return x.precision + x.recall; };
+        best_direction_scores.push_back({cat, f1(ef.fine) >= f1(er.fine) ? ef : er, false});
+      }
+      if (ablation) {
+        const GeoTopoResult n = correspond(prepared_nosym[i], prepared_nosym[j], no_sym);
+        nosym_scores.push_back({cat, evaluate_pair(n.correspondence.pairs(), li, lj), false});
+      } else {
+        nosym_scores.push_back(geo_scores.back());
+      }
     }
   const EvaluationTable tb = tabulate(base_scores), tg = tabulate(geo_scores), tn = tabulate(nosym_scores);
   std::printf("fine level (coarse in brackets), %zu shapes per category, seed %llu%s\n", spec.count,
@@ -119,6 +160,26 @@ int main(int argc, char** argv) {
   };
   for (std::size_t k = 0; k < tg.categories.size(); ++k) row(tb.categories[k], tn.categories[k], tg.categories[k]);
   row(tb.mean, tn.mean, tg.mean);
+  const auto list_most_frequent = [&](const char* title, const auto& counts) {
+    std::vector<std::pair<std::size_t, std::pair<std::string, std::string>>> sorted;
+    for (const auto& [k, n] : counts) sorted.emplace_back(n, k);
+    std::sort(sorted.rbegin(), sorted.rend());
+    std::printf("%s\n", title);
+    for (std::size_t k = 0; k < std::min(wrong_pair_listing, sorted.size()); ++k)
+      std::printf("  %5zu  %s -> %s\n", sorted[k].first, sorted[k].second.first.c_str(), sorted[k].second.second.c_str());
+  };
+  if (wrong_pair_listing > 0) {
+    list_most_frequent("most frequent wrong pairs (count, source label -> target label)", wrong_pairs);
+    list_most_frequent("most frequent missed truth pairs", missed_pairs);
+  }
+  if (direction_study) {
+    const EvaluationTable f = tabulate(forward_scores), r = tabulate(backward_scores), o = tabulate(best_direction_scores);
+    std::printf("direction study (fine P R): forward only | backward only | better of the two by P+R\n");
+    for (std::size_t k = 0; k < f.categories.size(); ++k)
+      std::printf("%-11s | %.2f %.2f | %.2f %.2f | %.2f %.2f\n", f.categories[k].category.c_str(), f.categories[k].fine.precision,
+                  f.categories[k].fine.recall, r.categories[k].fine.precision, r.categories[k].fine.recall,
+                  o.categories[k].fine.precision, o.categories[k].fine.recall);
+  }
   std::printf("winning run turned as the generator did:");
   for (const auto& [cat, st] : turn_stats) std::printf(" %s %zu/%zu", cat.c_str(), st.first, st.second);
   std::printf("\n");
