@@ -7,6 +7,7 @@ add_library(topomorph_engine STATIC
   cli/convert_command.cpp
   cli/correspond_command.cpp cli/correspondence_runs.cpp cli/evaluate_command.cpp
   cli/exit_codes.cpp
+  cli/geotopo_flags.cpp
   cli/generate_command.cpp
   cli/info_command.cpp
   cli/validate_command.cpp

@@ -8,6 +8,12 @@
 namespace topomorph::storage::schema {
 
 /// Bumped whenever a name, type or meaning below changes; readers refuse other versions.
+/// Additions that old readers may ignore and new readers treat as optional keep the version:
+///   - manifest.json "parameters" (added in version 1): an array of the run's matcher parameters as
+///     canonical "key=value" strings sorted by key (workers::describe_parameters), e.g.
+///     "geotopo.cover_distance=0.04"; absent in stores made before it was recorded. A resume
+///     requires equal arrays; a store without the field cannot be resumed by a run that has one.
+///   - the results.h5 root attribute parameters_json gained the same array as its "parameters".
 inline constexpr int kVersion = 1;
 inline constexpr const char* kFormatName = "topomorph-results";
 
@@ -30,7 +36,10 @@ inline constexpr const char* kAttrShapeCount = "shape_count";
 inline constexpr const char* kAttrPairCount = "pair_count";  ///< n(n-1)/2
 inline constexpr const char* kAttrPairsCommitted = "pairs_committed";
 inline constexpr const char* kAttrComplete = "complete";  ///< 1 when every pair is in
+/// JSON object {"method", "seed", "parameters": [the manifest's "key=value" strings]}.
 inline constexpr const char* kAttrParameters = "parameters_json";
+/// manifest.json key of the parameter lines (see kVersion).
+inline constexpr const char* kManifestParameters = "parameters";
 inline constexpr const char* kAttrToolVersion = "topomorph_version";
 inline constexpr const char* kAttrHdf5Version = "hdf5_version";
 

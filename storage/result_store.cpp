@@ -62,6 +62,57 @@ namespace {
 
 // ---- manifest -----------------------------------------------------------------------------------
 
+/// The lines of a RunManifest::parameters text, without their '\n'.
+std::vector<std::string> parameter_lines(const std::string& text) {
+  std::vector<std::string> lines;
+  std::size_t pos = 0;
+  while (pos < text.size()) {
+    const std::size_t nl = text.find('\n', pos);
+    const std::size_t end = nl == std::string::npos ? text.size() : nl;
+    lines.push_back(text.substr(pos, end - pos));
+    pos = end + 1;
+  }
+  return lines;
+}
+
+/// "key=value" → (key, value); a line without '=' is all key.
+std::pair<std::string, std::string> split_parameter(const std::string& line) {
+  const std::size_t eq = line.find('=');
+  if (eq == std::string::npos) return {line, ""};
+  return {line.substr(0, eq), line.substr(eq + 1)};
+}
+
+/// Why `stored` and `wanted` (both parameter texts) differ, naming the first differing key in key
+/// order with both values; empty when equal.
+std::string parameter_mismatch(const fs::path& dir, const RunManifest& stored, const RunManifest& wanted) {
+  if (stored.parameters == wanted.parameters) return {};
+  if (stored.parameters.empty())
+    return fmt::format(
+        "store {} was made by topomorph {} before matcher parameters were recorded in its {}, so this run's "
+        "parameters cannot be shown to match",
+        dir.string(), stored.tool_version.empty() ? "(unknown version)" : stored.tool_version, schema::kManifestFile);
+  if (wanted.parameters.empty())
+    return fmt::format("store {} records its matcher parameters but this run gives none", dir.string());
+  std::map<std::string, std::string> a, b;
+  for (const std::string& line : parameter_lines(stored.parameters)) a.insert(split_parameter(line));
+  for (const std::string& line : parameter_lines(wanted.parameters)) b.insert(split_parameter(line));
+  auto ia = a.begin();
+  auto ib = b.begin();
+  while (ia != a.end() || ib != b.end()) {
+    if (ib == b.end() || (ia != a.end() && ia->first < ib->first))
+      return fmt::format("store {} was made with {}={}, this run does not have {}", dir.string(), ia->first, ia->second,
+                         ia->first);
+    if (ia == a.end() || ib->first < ia->first)
+      return fmt::format("store {} was made without {}, this run has {}={}", dir.string(), ib->first, ib->first, ib->second);
+    if (ia->second != ib->second)
+      return fmt::format("store {} was made with {}={}, this run has {}", dir.string(), ia->first, ia->second, ib->second);
+    ++ia;
+    ++ib;
+  }
+  // Same keys and values, different bytes (order or duplicate lines): still not the same record.
+  return fmt::format("store {} records its matcher parameters in another form than this run", dir.string());
+}
+
 json manifest_json(const RunManifest& m) {
   json j;
   j["format"] = schema::kFormatName;
@@ -70,6 +121,7 @@ json manifest_json(const RunManifest& m) {
   j["method"] = m.method;
   j["seed"] = m.seed;
   j["topomorph_version"] = m.tool_version;
+  if (!m.parameters.empty()) j[schema::kManifestParameters] = parameter_lines(m.parameters);
   j["shapes"] = json::array();
   for (const StoreShape& s : m.shapes)
     j["shapes"].push_back({{"name", s.name}, {"path", s.source_path}, {"parts", s.part_count}, {"graph", s.graph_json}});
@@ -98,6 +150,8 @@ RunManifest read_manifest(const fs::path& dir) {
     m.method = j.at("method").get<std::string>();
     m.seed = j.at("seed").get<std::uint64_t>();
     m.tool_version = j.value("topomorph_version", "");
+    if (j.contains(schema::kManifestParameters))
+      for (const json& line : j.at(schema::kManifestParameters)) m.parameters += line.get<std::string>() + "\n";
     for (const json& s : j.at("shapes"))
       m.shapes.push_back({s.at("name").get<std::string>(), s.at("path").get<std::string>(), s.at("graph").get<std::string>(),
                           s.at("parts").get<std::uint32_t>()});
@@ -314,6 +368,11 @@ ResultStore ResultStore::open(const fs::path& dir, RunManifest manifest, bool re
           fmt::format("{}: refusing to mix runs: the store was computed with method {} and seed {}, this run asks for "
                       "method {} and seed {}; use a new --out folder",
                       dir.string(), old.method, old.seed, manifest.method, manifest.seed));
+    if (const std::string why = parameter_mismatch(dir, old, manifest); !why.empty())
+      throw StoreError(
+          fmt::format("refusing to mix runs: {}; use a new --out folder, or rerun with the store's "
+                      "parameters (`topomorph --json store info {}` lists them)",
+                      why, dir.string()));
     if (!resume)
       throw StoreError(dir.string() +
                        ": already holds this run; pass --resume to continue it (committed pairs are skipped), "
@@ -438,7 +497,11 @@ void ResultStore::consolidate(const RunTiming& timing, std::size_t window_pairs)
     f.attr_u64("/", schema::kAttrPairCount, pair_count(n));
     f.attr_u64("/", schema::kAttrPairsCommitted, refs.size());
     f.attr_u64("/", schema::kAttrComplete, refs.size() == pair_count(n) ? 1 : 0);
-    f.attr_string("/", schema::kAttrParameters, json({{"method", manifest_.method}, {"seed", manifest_.seed}}).dump());
+    f.attr_string("/", schema::kAttrParameters,
+                  json({{"method", manifest_.method},
+                        {"seed", manifest_.seed},
+                        {schema::kManifestParameters, parameter_lines(manifest_.parameters)}})
+                      .dump());
     f.attr_string("/", schema::kAttrToolVersion, manifest_.tool_version);
     f.attr_string("/", schema::kAttrHdf5Version, hdf5_version());
 

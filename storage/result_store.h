@@ -3,7 +3,8 @@
 // "Result store").
 //
 // A store is a folder RESULTS/:
-//   manifest.json      run identity (collection fingerprint, method, seed, the shapes' graphs)
+//   manifest.json      run identity (collection fingerprint, method, seed, matcher parameters, the
+//                      shapes' graphs)
 //   batches/*.h5       immutable batch files, each written under a temporary name, fsynced, renamed
 //   journal.log        one fsynced line per committed batch; a batch counts once its line is whole
 //   results.h5         the consolidated result set (a final merge of every committed batch, in
@@ -55,6 +56,10 @@ struct SkippedShape {
 struct RunManifest {
   std::string method;  ///< "geotopo" or "baseline"
   std::uint64_t seed = 0;
+  /// Every matcher parameter as canonical `key=value` lines, each ending in '\n', sorted by key
+  /// (workers::describe_parameters). Stored verbatim as the manifest's "parameters" array; empty =
+  /// not recorded (stores written before topomorph recorded parameters lack the field).
+  std::string parameters;
   std::vector<StoreShape> shapes;  ///< index = shape id
   std::vector<SkippedShape> skipped;
   std::string tool_version;  ///< topomorph version that created the store
@@ -95,7 +100,10 @@ class ResultStore {
  public:
   /// Opens `dir` for a run of `manifest`. A new or empty folder becomes a new store. An existing
   /// store is continued only with `resume` and only when its manifest has the same fingerprint,
-  /// method and seed; anything else is refused.
+  /// method, seed and parameters text; anything else is refused and the store is left untouched.
+  /// A parameter mismatch names the first differing key (in key order) with both values; a store
+  /// without recorded parameters (older topomorph) is refused for a run that has them, and the
+  /// other way round, since neither side can show the parameter sets are the same.
   /// \throw StoreError naming the folder and the mismatch; CannotCreate when the folder cannot be made
   [[nodiscard]] static ResultStore open(const std::filesystem::path& dir, RunManifest manifest, bool resume);
 

@@ -31,6 +31,10 @@ set(storage_test_sources)
 include(storage/sources.cmake)
 topomorph_add_test_binary(topomorph_storage_tests LABEL fast SOURCES ${storage_test_sources} LIBS topomorph::storage)
 
+set(workers_test_sources)
+include(workers/sources.cmake)
+topomorph_add_test_binary(topomorph_workers_tests LABEL fast SOURCES ${workers_test_sources} LIBS topomorph::workers)
+
 set(scheduler_test_sources)
 include(scheduler/sources.cmake)
 topomorph_add_test_binary(topomorph_scheduler_tests LABEL fast SOURCES ${scheduler_test_sources} LIBS topomorph::scheduler topomorph::workers)

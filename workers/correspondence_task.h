@@ -22,8 +22,9 @@ enum class MatchMethod { GeoTopo, Baseline };
 /// Parses "geotopo" / "baseline". \throw InvalidInput naming the text.
 [[nodiscard]] MatchMethod parse_match_method(const std::string& text);
 
-/// Everything besides the two shapes that determines a result (recorded in stores, so a run with
-/// other parameters is never mixed into an existing store).
+/// Everything besides the two shapes that determines a result (recorded in stores as
+/// describe_parameters() text, workers/correspondence_parameters.h, so a run with other parameters
+/// is never mixed into an existing store).
 struct CorrespondenceParameters {
   MatchMethod method = MatchMethod::GeoTopo;
   std::uint64_t seed = 0;  ///< run seed; a task's randomness derives from task_seed(seed, task id)

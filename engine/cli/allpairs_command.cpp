@@ -15,6 +15,7 @@
 #include "core/common/errors.h"
 #include "engine/cli/command.h"
 #include "engine/cli/exit_codes.h"
+#include "engine/cli/geotopo_flags.h"
 #include "scheduler/interrupt.h"
 #include "scheduler/local_executor.h"
 #include "scheduler/mpi_session.h"
@@ -22,6 +23,7 @@
 #include "scheduler/progress.h"
 #include "storage/native_graph.h"
 #include "storage/shape_io.h"
+#include "workers/correspondence_parameters.h"
 
 namespace topomorph::engine {
 namespace fs = std::filesystem;
@@ -93,6 +95,7 @@ storage::RunManifest make_manifest(const LoadedCollection& c, const workers::Cor
   storage::RunManifest m;
   m.method = workers::to_string(parameters.method);
   m.seed = parameters.seed;
+  m.parameters = workers::describe_parameters(parameters);
   m.tool_version = TOPOMORPH_VERSION;
   for (std::size_t i = 0; i < c.graphs.size(); ++i)
     m.shapes.push_back({c.graphs[i].name, c.paths[i], storage::format_native_graph(c.graphs[i]),
@@ -156,6 +159,7 @@ scheduler::RunSummary run_allpairs(const AllPairsOptions& o, const scheduler::Mp
   workers::CorrespondenceParameters parameters;
   parameters.method = workers::parse_match_method(o.method);
   parameters.seed = o.seed;
+  parameters.geotopo = o.geotopo;
 
   // Every rank reads the shapes itself (shared read-only by its threads); only rank 0 logs.
   // A rank that cannot read the collection (another node's view of a shared folder) must not leave
@@ -268,9 +272,12 @@ void add_allpairs_command(CLI::App& app, const GlobalOptions& global, CommandAct
   cmd->add_flag("--skip-bad", o->skip_bad, "Leave unreadable shape files out (recorded in the store) instead of stopping");
   cmd->add_option("--batch-pairs", o->batch_pairs, "Pairs per committed batch file (at most)")->check(CLI::PositiveNumber);
   cmd->add_option("--batch-seconds", o->batch_seconds, "Commit a non-empty batch at least this often");
+  add_geotopo_flags(cmd, o->geotopo);
   cmd->footer(examples({"topomorph allpairs chairs/ --out chairs.results --method baseline",
                         "mpirun -np 4 --bind-to none topomorph allpairs chairs/ --out chairs.results --threads 2",
-                        "topomorph allpairs chairs/ --out chairs.results --resume   # after a crash or Ctrl-C (exit 75)"}));
+                        "topomorph allpairs chairs/ --out chairs.results --resume   # after a crash or Ctrl-C (exit 75)",
+                        "topomorph allpairs chairs/ --out chairs-nosym.results --no-symmetry   # the matcher's flags are "
+                        "recorded; --resume refuses others"}));
   cmd->callback([o, &global, &action] { action = [o, &global] { return allpairs_action(*o, global); }; });
 }
 

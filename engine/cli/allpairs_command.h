@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "core/geotopo/geotopo_options.h"
 #include "core/graph/structure_graph.h"
 #include "scheduler/mpi_dispatcher.h"
 #include "scheduler/mpi_session.h"
@@ -30,6 +31,7 @@ struct AllPairsOptions {
   bool skip_bad = false;
   std::size_t batch_pairs = 256;
   double batch_seconds = 10.0;
+  GeoTopoOptions geotopo{};  ///< used with method geotopo; recorded in the store either way
 };
 
 /// The shapes of a collection, ordered by name (= shape id).

@@ -14,6 +14,7 @@
 #include "core/common/errors.h"
 #include "engine/cli/allpairs_command.h"
 #include "engine/cli/command.h"
+#include "engine/cli/geotopo_flags.h"
 #include "scheduler/mpi_session.h"
 
 namespace topomorph::engine {
@@ -27,6 +28,7 @@ struct BenchOptions {
   std::size_t shard_size = 4;
   std::string work;
   bool skip_mpi = false;
+  GeoTopoOptions geotopo;  ///< the GeoTopo flags, also handed to the mpirun runs
 };
 
 struct Measure {
@@ -55,6 +57,7 @@ Measure measure_local(const BenchOptions& o, const fs::path& out, std::size_t th
   a.method = o.method;
   a.limit_pairs = o.limit_pairs;
   a.skip_bad = true;
+  a.geotopo = o.geotopo;
   const scheduler::MpiSession none;  // not launched by mpirun: plain process
   const auto s = run_allpairs(a, none, true);
   return {fmt::format("1 process × {} thread(s)", threads),
@@ -72,6 +75,7 @@ Measure measure_mpi(const BenchOptions& o, const fs::path& out, int ranks) {
       "--threads 1 --method {} --shard-size {} --skip-bad",
       ranks, quote(self_binary()), quote(o.collection), quote(out.string()), o.method, o.shard_size);
   if (o.limit_pairs > 0) cmd += fmt::format(" --limit-pairs {}", o.limit_pairs);
+  for (const std::string& arg : geotopo_flag_arguments(o.geotopo)) cmd += " " + quote(arg);
   cmd += " 2>/dev/null";
   std::string text;
   if (FILE* pipe = ::popen(cmd.c_str(), "r")) {
@@ -163,6 +167,7 @@ void add_bench_allpairs_command(CLI::App& bench, const GlobalOptions& global, Co
   cmd->add_option("--shard-size", o->shard_size, "Pairs per shard")->check(CLI::PositiveNumber);
   cmd->add_option("--work", o->work, "Keep the scratch stores in this folder (default: a removed temporary folder)");
   cmd->add_flag("--no-mpi", o->skip_mpi, "Skip the mpirun runs");
+  add_geotopo_flags(cmd, o->geotopo);
   cmd->footer(examples({"topomorph bench allpairs", "topomorph bench allpairs bench-collection/ --method baseline",
                         "topomorph --json bench allpairs bench-collection/ --limit-pairs 500"}));
   cmd->callback([o, &global, &action] { action = [o, &global] { return run_bench(*o, global); }; });

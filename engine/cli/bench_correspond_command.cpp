@@ -17,6 +17,7 @@
 #include "core/geotopo/correspond.h"
 #include "engine/cli/command.h"
 #include "engine/cli/exit_codes.h"
+#include "engine/cli/geotopo_flags.h"
 #include "storage/labelled_collection.h"
 
 namespace topomorph::engine {
@@ -24,8 +25,9 @@ namespace {
 
 struct BenchCorrespondOptions {
   std::string collection;
-  bool full_energy = false;     ///< also time the searches with the full-recompute oracle
-  std::size_t max_pairs = 0;    ///< 0 = every ordered pair within each category
+  bool full_energy = false;   ///< also time the searches with the full-recompute oracle
+  std::size_t max_pairs = 0;  ///< 0 = every ordered pair within each category
+  GeoTopoOptions geotopo;     ///< the GeoTopo flags
 };
 
 struct Timing {
@@ -67,7 +69,7 @@ Timing time_pairs(const std::vector<storage::LabelledShape>& shapes, const std::
 
 int run(const BenchCorrespondOptions& o, const GlobalOptions& global) {
   const auto shapes = storage::read_labelled_collection(o.collection, {.load_meshes = true, .require_meshes = false});
-  GeoTopoOptions options;
+  GeoTopoOptions options = o.geotopo;
   options.keep_deformed = false;
   const auto prep_start = std::chrono::steady_clock::now();
   std::vector<PreparedShape> prepared;
@@ -123,6 +125,8 @@ void add_bench_correspond_command(CLI::App& bench, const GlobalOptions& global, 
   cmd->add_option("collection", o->collection, "Labelled collection DIR/<category>/<name>.xml (topomorph generate)")->required();
   cmd->add_flag("--full-energy", o->full_energy, "Also run with the full-recompute energy oracle and print the speed ratio");
   cmd->add_option("--max-pairs", o->max_pairs, "Stop after this many pairs (0 = all)")->capture_default_str();
+  // This command's own --full-energy times both energies, so the shared one is left out.
+  add_geotopo_flags(cmd, o->geotopo, {.full_energy = false});
   cmd->footer(examples({"topomorph generate bench && topomorph bench correspond bench", "topomorph --json bench correspond bench --full-energy"}));
   cmd->callback([o, &global, &action] { action = [o, &global] { return run(*o, global); }; });
 }

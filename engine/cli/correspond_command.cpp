@@ -15,6 +15,7 @@
 #include "engine/cli/command.h"
 #include "engine/cli/correspondence_runs.h"
 #include "engine/cli/exit_codes.h"
+#include "engine/cli/geotopo_flags.h"
 #include "storage/shape_io.h"
 
 namespace topomorph::engine {
@@ -29,7 +30,8 @@ struct CorrespondOptions {
   std::optional<double> threshold;
   std::optional<double> tolerance;
   bool same_kind = false;
-  std::string deformed;  ///< GeoTopo pair mode: write the winning search's deformed source here
+  std::string deformed;    ///< GeoTopo pair mode: write the winning search's deformed source here
+  GeoTopoOptions geotopo;  ///< the GeoTopo flags
 };
 
 /// GeoTopo's members after the contract ones: both directed energies, the winning direction, the
@@ -47,8 +49,7 @@ storage::CorrespondenceDocument with_method_fields(storage::CorrespondenceDocume
 }
 
 workers::CorrespondenceParameters parameters_from(const CorrespondOptions& o) {
-  workers::CorrespondenceParameters p;
-  p.method = workers::parse_match_method(o.method);
+  workers::CorrespondenceParameters p = method_parameters(o.method, o.geotopo);
   if (o.threshold) p.baseline.similarity_threshold = *o.threshold;
   if (o.tolerance) p.baseline.tolerance = *o.tolerance;
   p.baseline.require_same_kind = o.same_kind;
@@ -151,10 +152,12 @@ void add_correspond_command(CLI::App& app, const GlobalOptions& global, CommandA
   cmd->add_option("--tolerance", o->tolerance, "Baseline: 1→many tolerance around the chosen cost (default 0.04)");
   cmd->add_flag("--same-kind", o->same_kind, "Baseline: pair curves only with curves and sheets only with sheets");
   cmd->add_option("--deformed", o->deformed, "GeoTopo pair mode: write the deformed source graph (.xml or .json) to OUT");
+  add_geotopo_flags(cmd, o->geotopo);
   cmd->footer(
       examples({"topomorph --json correspond --method baseline ../shared/data/topoblend-CB1_CB2/Source/SimpleChair1.xml "
                 "../shared/data/topoblend-CB1_CB2/Target/shortChair01.xml",
                 "topomorph correspond --method baseline --collection bench --out bench-pred",
+                "topomorph --json correspond --no-symmetry --cover-distance 0 SRC.xml TGT.xml",
                 "topomorph evaluate bench-pred --collection bench"}));
   cmd->callback([o, &global, &action] {
     const bool collection = !o->collection.empty();

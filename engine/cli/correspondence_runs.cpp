@@ -6,6 +6,18 @@
 
 namespace topomorph::engine {
 
+workers::CorrespondenceParameters method_parameters(const std::string& name, const GeoTopoOptions& geotopo) {
+  workers::CorrespondenceParameters p;
+  p.geotopo = geotopo;
+  if (name == kMethodGeoTopoNoSymmetry) {
+    p.method = workers::MatchMethod::GeoTopo;
+    p.geotopo.use_symmetry = false;
+    return p;
+  }
+  p.method = workers::parse_match_method(name);
+  return p;
+}
+
 storage::CorrespondenceDocument to_document(const workers::CorrespondenceRecord& record, const StructureGraph& source,
                                             const StructureGraph& target) {
   storage::CorrespondenceDocument d;

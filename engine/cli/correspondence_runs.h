@@ -15,6 +15,14 @@
 
 namespace topomorph::engine {
 
+/// Matcher names the CLI takes: the workers' methods, plus engine-level variants of them.
+inline constexpr const char* kMethodGeoTopoNoSymmetry = "geotopo-nosym";
+
+/// The parameters of the named matcher: "geotopo" (with `geotopo`), "baseline", or
+/// "geotopo-nosym" — GeoTopo with `geotopo` but no symmetry-group nodes (use_symmetry off; thesis
+/// Table 3.3's "no symmetry" column). \throw InvalidInput naming an unknown name
+[[nodiscard]] workers::CorrespondenceParameters method_parameters(const std::string& name, const GeoTopoOptions& geotopo);
+
 /// The record as the JSON contract stores it: part ids → the shapes' part names.
 [[nodiscard]] storage::CorrespondenceDocument to_document(const workers::CorrespondenceRecord& record,
                                                           const StructureGraph& source, const StructureGraph& target);

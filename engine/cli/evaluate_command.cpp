@@ -14,6 +14,7 @@
 #include "engine/cli/command.h"
 #include "engine/cli/correspondence_runs.h"
 #include "engine/cli/exit_codes.h"
+#include "engine/cli/geotopo_flags.h"
 #include "storage/correspondence_txt.h"
 #include "storage/shape_io.h"
 
@@ -28,6 +29,7 @@ struct EvaluateOptions {
   std::string collection;
   std::string source, target, truth;  ///< pair mode
   std::size_t threads = 0;
+  GeoTopoOptions geotopo;  ///< the GeoTopo flags, for every GeoTopo method (geotopo, geotopo-nosym)
 };
 
 /// One method's scores: where they came from and the table.
@@ -37,8 +39,10 @@ struct MethodTable {
   EvaluationTable table;
 };
 
-bool needs_meshes(const std::vector<std::string>& methods) {
-  return std::find(methods.begin(), methods.end(), "geotopo") != methods.end();
+bool needs_meshes(const EvaluateOptions& o) {
+  return std::any_of(o.methods.begin(), o.methods.end(), [&o](const std::string& m) {
+    return method_parameters(m, o.geotopo).method == workers::MatchMethod::GeoTopo;
+  });
 }
 
 MethodTable score_folder(const std::filesystem::path& dir, const std::vector<storage::LabelledShape>& shapes,
@@ -64,11 +68,10 @@ MethodTable score_folder(const std::filesystem::path& dir, const std::vector<sto
 }
 
 MethodTable score_method(const std::string& method, const std::vector<storage::LabelledShape>& shapes,
-                         const std::vector<workers::CorrespondenceTask>& tasks, std::size_t threads) {
-  workers::CorrespondenceParameters parameters;
-  parameters.method = workers::parse_match_method(method);
+                         const std::vector<workers::CorrespondenceTask>& tasks, const EvaluateOptions& o) {
+  const workers::CorrespondenceParameters parameters = method_parameters(method, o.geotopo);
   spdlog::info("evaluate: running {} on {} ordered pairs", method, tasks.size());
-  const auto records = run_tasks(shapes, tasks, parameters, threads);
+  const auto records = run_tasks(shapes, tasks, parameters, o.threads);
   std::vector<ScoredPair> scored;
   for (std::size_t k = 0; k < tasks.size(); ++k) {
     const auto& s = shapes[tasks[k].source.index()];
@@ -119,11 +122,11 @@ void print_tables(const std::vector<MethodTable>& tables, const std::string& col
 }
 
 int run_collection(const EvaluateOptions& o, const GlobalOptions& global) {
-  const auto shapes = storage::read_labelled_collection(o.collection, {.load_meshes = needs_meshes(o.methods)});
+  const auto shapes = storage::read_labelled_collection(o.collection, {.load_meshes = needs_meshes(o)});
   const auto tasks = pairs_within_categories(shapes);
   std::vector<MethodTable> tables;
   for (const auto& dir : o.inputs) tables.push_back(score_folder(dir, shapes, tasks));
-  for (const auto& method : o.methods) tables.push_back(score_method(method, shapes, tasks, o.threads));
+  for (const auto& method : o.methods) tables.push_back(score_method(method, shapes, tasks, o));
   if (global.json) {
     ordered_json doc{
         {"collection", o.collection}, {"shapes", shapes.size()}, {"pairs", tasks.size()}, {"methods", ordered_json::array()}};
@@ -141,8 +144,8 @@ int run_collection(const EvaluateOptions& o, const GlobalOptions& global) {
 }
 
 int run_pair(const EvaluateOptions& o, const GlobalOptions& global) {
-  const StructureGraph source = storage::read_shape(o.source, {.load_meshes = needs_meshes(o.methods)});
-  const StructureGraph target = storage::read_shape(o.target, {.load_meshes = needs_meshes(o.methods)});
+  const StructureGraph source = storage::read_shape(o.source, {.load_meshes = needs_meshes(o)});
+  const StructureGraph target = storage::read_shape(o.target, {.load_meshes = needs_meshes(o)});
   std::vector<PartPair> truth;
   try {
     truth = ground_truth_pairs(resolve_names(storage::read_correspondence_txt(o.truth), source, target));
@@ -160,8 +163,7 @@ int run_pair(const EvaluateOptions& o, const GlobalOptions& global) {
     rows.push_back({doc.method, file, score_pairs(doc.error ? std::vector<PartPair>{} : predicted, truth)});
   }
   for (const auto& method : o.methods) {
-    workers::CorrespondenceParameters parameters;
-    parameters.method = workers::parse_match_method(method);
+    const workers::CorrespondenceParameters parameters = method_parameters(method, o.geotopo);
     const auto record = workers::run_correspondence_task({TaskId(0), ShapeId(0), ShapeId(1)}, source, target, parameters);
     if (!record.ok) spdlog::warn("{}", record.error);
     rows.push_back({method, "computed", score_pairs(record.ok ? record.correspondence.pairs() : std::vector<PartPair>{}, truth)});
@@ -200,15 +202,19 @@ void add_evaluate_command(CLI::App& app, const GlobalOptions& global, CommandAct
   cmd->add_option(
       "predictions", o->inputs,
       "Prediction folders written by `correspond --collection` (one method each); with --truth, prediction JSON files");
-  cmd->add_option("--method", o->methods, "Also run this matcher in memory and score it (repeatable): geotopo, baseline")
-      ->check(CLI::IsMember({"geotopo", "baseline"}));
+  cmd->add_option("--method", o->methods,
+                  "Also run this matcher in memory and score it (repeatable): geotopo, baseline, or geotopo-nosym "
+                  "(GeoTopo without symmetry-group nodes, thesis Table 3.3's \"no symmetry\" column)")
+      ->check(CLI::IsMember({"geotopo", "baseline", kMethodGeoTopoNoSymmetry}));
   cmd->add_option("--collection", o->collection,
                   "Labelled collection DIR/<category>/<name>.xml (+ .labels): score every ordered pair within each category");
   cmd->add_option("--truth", o->truth, "Pair mode: a reference correspondence.txt as ground truth for --source → --target");
   cmd->add_option("--source", o->source, "Pair mode: the source shape file");
   cmd->add_option("--target", o->target, "Pair mode: the target shape file");
   cmd->add_option("--threads", o->threads, "Worker threads for --method runs (0 = all cores)")->capture_default_str();
+  add_geotopo_flags(cmd, o->geotopo);
   cmd->footer(examples({"topomorph evaluate --method baseline --collection bench",
+                        "topomorph evaluate --collection bench --method baseline --method geotopo --method geotopo-nosym",
                         "topomorph evaluate bench-pred --collection bench --json",
                         "topomorph evaluate --method baseline --truth ../shared/data/topoblend-CB1_CB2/correspondence.txt "
                         "--source ../shared/data/topoblend-CB1_CB2/Source/SimpleChair1.xml "

@@ -13,6 +13,7 @@
 #include "core/common/errors.h"
 #include "engine/cli/command.h"
 #include "storage/result_store.h"
+#include "workers/correspondence_parameters.h"
 
 namespace topomorph::engine {
 namespace {
@@ -22,6 +23,33 @@ struct StoreOptions {
   std::size_t k = 3;
   std::vector<std::string> shapes;
 };
+
+std::vector<std::string> lines_of(const std::string& text) {
+  std::vector<std::string> lines;
+  std::size_t pos = 0;
+  while (pos < text.size()) {
+    const std::size_t nl = std::min(text.find('\n', pos), text.size());
+    lines.push_back(text.substr(pos, nl - pos));
+    pos = nl + 1;
+  }
+  return lines;
+}
+
+/// The store's parameter lines that are not this topomorph's defaults for its method and seed.
+std::vector<std::string> non_default_parameters(const storage::RunManifest& m) {
+  workers::CorrespondenceParameters defaults;
+  defaults.seed = m.seed;
+  try {
+    defaults.method = workers::parse_match_method(m.method);
+  } catch (const InvalidInput&) {
+    return lines_of(m.parameters);
+  }
+  const auto d = lines_of(workers::describe_parameters(defaults));
+  std::vector<std::string> out;
+  for (const std::string& line : lines_of(m.parameters))
+    if (std::find(d.begin(), d.end(), line) == d.end()) out.push_back(line);
+  return out;
+}
 
 int run_info(const StoreOptions& o, const GlobalOptions& global) {
   const storage::StoreInfo info = storage::read_store_info(o.dir);
@@ -41,6 +69,8 @@ int run_info(const StoreOptions& o, const GlobalOptions& global) {
                      {"has_results", info.has_results},
                      {"results_pairs", info.results_pairs},
                      {"complete", info.has_results && info.results_pairs == info.pair_total}};
+    // The manifest's canonical "key=value" lines; null for a store made before they were recorded.
+    j["parameters"] = m.parameters.empty() ? nlohmann::json(nullptr) : nlohmann::json(lines_of(m.parameters));
     if (info.timing)
       j["timing"] = {{"wall_seconds", info.timing->wall_seconds},
                      {"ranks", info.timing->ranks},
@@ -54,6 +84,14 @@ int run_info(const StoreOptions& o, const GlobalOptions& global) {
   std::cout << fmt::format("store {} (schema v{}, topomorph {})\n", o.dir, storage::schema::kVersion, m.tool_version);
   std::cout << fmt::format("  collection: {} shapes, fingerprint {}; method {}, seed {}\n", m.shapes.size(), info.fingerprint,
                            m.method, m.seed);
+  if (m.parameters.empty()) {
+    std::cout << "  parameters: not recorded (store made before topomorph recorded them; it cannot be resumed)\n";
+  } else {
+    std::string changed;
+    for (const std::string& line : non_default_parameters(m)) changed += " " + line;
+    std::cout << (changed.empty() ? std::string("  parameters: this topomorph's defaults\n")
+                                  : "  parameters: this topomorph's defaults except" + changed + "\n");
+  }
   std::cout << fmt::format("  committed: {} of {} pairs ({:.1f}%) in {} batches; {} failed\n", info.pairs_committed,
                            info.pair_total, pct, info.batches, info.pairs_failed);
   if (info.has_results)
