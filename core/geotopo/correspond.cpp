@@ -273,7 +273,12 @@ GeoTopoResult correspond(const PreparedShape& source, const PreparedShape& targe
 
   std::optional<DirectedSearchResult> best;
   std::size_t best_index = 0;
-  double forward = std::numeric_limits<double>::infinity(), backward = forward;
+  // Best (key, energy) per direction; the key is what the direction rule compares.
+  const auto direction_key = [&](const SearchRun& run) {
+    return options.direction_rule == DirectionRule::SummedEnergy ? run.terms.summed : run.energy;
+  };
+  constexpr double kNone = std::numeric_limits<double>::infinity();
+  std::pair<double, double> forward{kNone, kNone}, backward{kNone, kNone};
   for (std::size_t i = 0; i < trials.size(); ++i) {
     const Trial& tr = trials[i];
     std::vector<SearchGroupId> only;
@@ -284,14 +289,19 @@ GeoTopoResult correspond(const PreparedShape& source, const PreparedShape& targe
     r.run.quarter_turn = tr.quarter;
     TOPOMORPH_CHECK(std::isfinite(r.run.energy), "GeoTopo: non-finite energy for shapes '" + source.input().name + "' and '" +
                                                      target.input().name + "'");
-    double& directed = tr.reversed ? backward : forward;
-    directed = std::min(directed, r.run.energy);
     result.trace.runs.push_back(r.run);
     result.trace.energy_evaluations += r.run.energy_evaluations;
     result.trace.fallback_levels += r.run.fallback_levels;
-    // Clearly lower wins: near-ties (rounding noise of symmetric shapes) keep the earlier run
-    // (forward before backward, upright before turned), so identity stays the identity.
-    if (!best || r.run.energy < best->run.energy - 1e-12) {
+    // Per direction and overall, a clearly lower key wins: near-ties (rounding noise of symmetric
+    // shapes) keep the earlier run (forward before backward, upright before turned), so identity
+    // stays the identity.
+    const double key = direction_key(r.run);
+    auto& [directed_key, directed] = tr.reversed ? backward : forward;
+    if (key < directed_key - 1e-12) {
+      directed_key = key;
+      directed = r.run.energy;
+    }
+    if (!best || key < direction_key(best->run) - 1e-12) {
       best = std::move(r);
       best_index = i;
     }
@@ -299,8 +309,8 @@ GeoTopoResult correspond(const PreparedShape& source, const PreparedShape& targe
   const Trial& win = trials[best_index];
   result.trace.winner = best_index;
   result.energy = best->run.energy;
-  result.energy_forward = forward;
-  result.energy_backward = options.both_directions ? backward : forward;
+  result.energy_forward = forward.second;
+  result.energy_backward = options.both_directions ? backward.second : forward.second;
   result.reversed = win.reversed;
   result.turned = win.turned;
   result.terms = best->run.terms;

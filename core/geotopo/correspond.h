@@ -49,9 +49,12 @@ struct GeoTopoResult {
   Correspondence correspondence;  ///< every source part matched (coarse mode: the selected ones)
   std::vector<PartId> unmatched_source;
   std::vector<PartId> unmatched_target;
-  double energy = 0.0;           ///< min(energy_forward, energy_backward): the correspondence distance
-  double energy_forward = 0.0;   ///< best source → target search
-  double energy_backward = 0.0;  ///< best target → source search (= forward when not searched)
+  /// Energy of the returned correspondence (the winning search's, GeoTopoOptions::energy_form): the
+  /// correspondence distance. The same for (a, b) and (b, a). Under DirectionRule::LowerEnergy it is
+  /// min(energy_forward, energy_backward).
+  double energy = 0.0;
+  double energy_forward = 0.0;   ///< the source → target search the direction rule prefers
+  double energy_backward = 0.0;  ///< the target → source one (= forward when not searched)
   bool reversed = false;         ///< the backward search won
   bool turned = false;           ///< the winning search turned its target 180° about +z
   CorrespondenceEnergy terms;    ///< terms of the winning search
@@ -64,7 +67,8 @@ struct GeoTopoResult {
 /// GeoTopo correspondence of two shapes (thesis §3.3-3.5, ALGORITHM-NOTES "Correspondence"): both
 /// shapes scaled to unit height; beam searches source → target and (both_directions) target →
 /// source, each with the target upright and (try_turn) turned 180° about +z, and a 90° turn when the
-/// global mirror planes differ (align_reflection_planes); the lowest energy wins.
+/// global mirror planes differ (align_reflection_planes); the direction rule picks the winner
+/// (default: the lower summed energy, thesis §3.5).
 /// Typical cost: a few milliseconds per pair of ~10-part shapes on one core.
 /// Thread-safe: many threads may call it at once on the same shapes.
 /// \pre both graphs pass validate() and have ≥ 1 part.

@@ -89,10 +89,24 @@ void deform_to_fit(const ShapeSamples& source, const ShapeSamples& target, const
       const Part& tp = tgraph.parts[t];
       const auto& mates = onto[t.index()];
       if (!tp.is_curve() && mates.size() > 1) {
-        // Strip of this curve: order the merged curves across the sheet's longer-side iso-lines.
+        // Strip of this curve, ordered across the sheet. A translational array (bars, slats) runs
+        // side by side, so its strips are the iso-lines running the way the curves do (the code's
+        // convertToNURBSCurve "along the curve direction": bars merged onto a headboard panel stay
+        // upright); other merges take the longer side's iso-lines, as one curve does.
         const BSplineSheet& sh = tp.sheet();
         const auto [lu, lv] = grid_lengths(sh.controls(), sh.count_u(), sh.count_v());
-        const bool along_u = lu >= lv;
+        bool along_u = lu >= lv;
+        if (sg.kind == SymmetryKind::Translation) {
+          const Vec3 du = sh.point(1, 0.5) - sh.point(0, 0.5), dv = sh.point(0.5, 1) - sh.point(0.5, 0);
+          double with_u = 0.0, with_v = 0.0;
+          for (std::size_t k : mates) {
+            const auto c = std::as_const(state).controls(static_cast<std::uint32_t>(sg.members[k].index()), source.control_count(sg.members[k]));
+            const Vec3 d = c.back() - c.front();
+            with_u += std::abs(d.dot(du)) / std::max(du.norm(), 1e-12);
+            with_v += std::abs(d.dot(dv)) / std::max(dv.norm(), 1e-12);
+          }
+          if (with_u != with_v) along_u = with_u > with_v;
+        }
         const Vec3 across = along_u ? Vec3(sh.point(0.5, 1) - sh.point(0.5, 0)) : Vec3(sh.point(1, 0.5) - sh.point(0, 0.5));
         std::vector<std::pair<double, std::size_t>> order;
         for (std::size_t k : mates) {

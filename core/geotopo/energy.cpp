@@ -99,8 +99,9 @@ CorrespondenceEnergy combine(const EnergyContext& ctx, const DeformedShape& stat
   } else {
     e.deformation = std::max(0.0, ed_edges);
     e.connectivity = std::max(0.0, ec_edges);
-    e.total = e.deformation + ctx.weights.connectivity * e.connectivity + ctx.weights.split * e.split;
   }
+  e.summed = std::max(0.0, ed_edges) + ctx.weights.connectivity * std::max(0.0, ec_edges) + ctx.weights.split * e.split;
+  if (ctx.form == EnergyForm::Thesis) e.total = e.summed;
   return e;
 }
 

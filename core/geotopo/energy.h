@@ -17,7 +17,10 @@ struct CorrespondenceEnergy {
   double deformation = 0.0;   ///< Ed: rod direction changes (thesis Eq. 3.2-3.3)
   double connectivity = 0.0;  ///< Ec: contacts drifting apart (thesis Eq. 3.4)
   double split = 0.0;         ///< Es: solidity change of split / merged groups (thesis Eq. 3.5)
-  double total = 0.0;
+  double total = 0.0;         ///< the combination of EnergyContext::form
+  /// Thesis Eq. 3.1 total of the same state whatever the form: Σ_contacts Ed + w_c Σ_contacts Ec +
+  /// w_s Es. It grows with the source's contact count, which is what DirectionRule::SummedEnergy uses.
+  double summed = 0.0;
   bool operator==(const CorrespondenceEnergy&) const = default;
 };
 

@@ -41,6 +41,18 @@ enum class TurnTest {
   Chamfer,
 };
 
+/// Which directed search's correspondence is returned (thesis §3.5, "Both directions").
+enum class DirectionRule {
+  /// The search whose energy summed over the source's contacts (CorrespondenceEnergy::summed,
+  /// thesis Eq. 3.1) is lower: the thesis' "least deformation energy", which "often has the result
+  /// of leaving extraneous parts of the more complex shape of the input pair unmatched" instead of
+  /// forcing them onto parts they are not (a footboard onto legs). Default.
+  SummedEnergy,
+  /// The search whose energy (the `energy_form` combination, by default bounded and normalised per
+  /// term) is lower: the code's rule; the returned energy is then min(forward, backward).
+  LowerEnergy,
+};
+
 /// Term weights. Code form: w_d = 1.1, w_c = 0.6, w_s = 0.4 normalised by 2.1 (E = 0.524 Ed +
 /// 0.286 Ec + 0.190 Es). Thesis form uses only w_c and w_s (thesis §3.4.3: w_c = 0.6, w_s = 0.4).
 struct EnergyWeights {
@@ -68,7 +80,8 @@ struct GeoTopoOptions {
   std::size_t samples_per_direction = 6;
   /// Search over symmetry-group nodes (thesis §3.3); off = every part is its own node ("no symmetry").
   bool use_symmetry = true;
-  bool both_directions = true;         ///< also search target → source, keep the lower energy
+  bool both_directions = true;         ///< also search target → source; `direction_rule` picks the result
+  DirectionRule direction_rule = DirectionRule::SummedEnergy;
   bool try_turn = true;                ///< also search with the target turned 180° about +z
   bool align_reflection_planes = true; ///< quarter-turn the target when the global mirror planes differ
   /// Search the turned alignment only when it is plausible: when the `turn_test` distance of the
@@ -87,7 +100,7 @@ struct GeoTopoOptions {
   /// matched to the source part it lies on, when its samples are on average within this distance of
   /// that part once each shape is stretched onto the other's box (unit-height units); 0 = off, the
   /// thesis' and the code's output, where such parts stay unmatched.
-  double cover_distance = 0.04;
+  double cover_distance = 0.05;
   /// One source curve → several target curves may also split into equal-length pieces (thesis §3.5).
   bool allow_equal_length_cuts = true;
   std::size_t max_cut_pieces = 6;  ///< equal-length cuts into at most this many pieces

@@ -41,7 +41,7 @@ void expect_complete_and_finite(const GeoTopoResult& r, const StructureGraph& so
   EXPECT_TRUE(std::isfinite(r.terms.deformation) && std::isfinite(r.terms.connectivity) && std::isfinite(r.terms.split));
   EXPECT_GE(r.energy, 0.0);
   EXPECT_LE(r.energy, 1.0);
-  EXPECT_DOUBLE_EQ(r.energy, std::min(r.energy_forward, r.energy_backward));
+  EXPECT_DOUBLE_EQ(r.energy, r.reversed ? r.energy_backward : r.energy_forward) << "the energy is the returned search's";
   std::set<PartId> seen_source, seen_target;
   for (const auto& [s, t] : r.correspondence.pairs()) {
     seen_source.insert(s);
@@ -355,6 +355,39 @@ TEST(Correspond, TurnedBedsMapHeadToHeadWhateverTheBoardsAreMadeOf) {
       EXPECT_FALSE(head(a.labels[s]) && foot(b.labels[t])) << a.labels[s] << " -> " << b.labels[t] << " (test " << static_cast<int>(test) << ")";
       EXPECT_FALSE(foot(a.labels[s]) && head(b.labels[t])) << a.labels[s] << " -> " << b.labels[t] << " (test " << static_cast<int>(test) << ")";
     }
+  }
+}
+
+TEST(GeoTopoDirection, SummedRuleReturnsTheRunWithTheLowestSummedEnergy) {
+  const StructureGraph chair = testing::simple_chair(), table = testing::simple_table();
+  const GeoTopoResult r = correspond(chair, table);
+  ASSERT_FALSE(r.trace.runs.empty());
+  const SearchRun& won = r.trace.runs[r.trace.winner];
+  for (const SearchRun& run : r.trace.runs) EXPECT_LE(won.terms.summed, run.terms.summed + 1e-12);
+  EXPECT_DOUBLE_EQ(r.energy, won.energy);
+  EXPECT_EQ(r.reversed, won.reversed);
+}
+
+TEST(GeoTopoDirection, LowerEnergyRuleReturnsTheMinimumEnergy) {
+  const StructureGraph chair = testing::simple_chair(), table = testing::simple_table();
+  const GeoTopoResult r = correspond(chair, table, GeoTopoOptions{.direction_rule = DirectionRule::LowerEnergy});
+  for (const SearchRun& run : r.trace.runs) EXPECT_LE(r.energy, run.energy + 1e-12);
+  EXPECT_DOUBLE_EQ(r.energy, std::min(r.energy_forward, r.energy_backward));
+}
+
+TEST(GeoTopoDirection, BothRulesAgreeBothWaysRound) {
+  // (a, b) and (b, a) run the same four searches with roles swapped: the same energy and the
+  // same pairs, mirrored.
+  const StructureGraph chair = testing::simple_chair(), table = testing::simple_table();
+  for (const DirectionRule rule : {DirectionRule::SummedEnergy, DirectionRule::LowerEnergy}) {
+    const GeoTopoOptions o{.direction_rule = rule};
+    const GeoTopoResult ab = correspond(chair, table, o), ba = correspond(table, chair, o);
+    EXPECT_DOUBLE_EQ(ab.energy, ba.energy);
+    EXPECT_NE(ab.reversed, ba.reversed);
+    std::vector<std::pair<PartId, PartId>> mirrored;
+    for (const auto& [s, t] : ba.correspondence.pairs()) mirrored.emplace_back(t, s);
+    std::sort(mirrored.begin(), mirrored.end());
+    EXPECT_EQ(ab.correspondence.pairs(), mirrored);
   }
 }
 

@@ -69,9 +69,14 @@ void check_random_states(const StructureGraph& a, const StructureGraph& b, Energ
       const SearchGroupId tg(static_cast<std::size_t>(rng.uniform_int(0, static_cast<int>(t.groups().size()) - 1)));
       const SplitMode split = rng.chance(0.5) ? SplitMode::EqualLengthCut : SplitMode::Clone;
       apply_assignment(s, t, {g, tg, split}, state, true);
-      const double inc = evaluate_energy(ctx, state, scratch).total;
+      const CorrespondenceEnergy inc_terms = evaluate_energy(ctx, state, scratch);
+      const double inc = inc_terms.total;
       const CorrespondenceEnergy full = evaluate_energy_full(ctx, state);
       ASSERT_NEAR(inc, full.total, 1e-9) << "trial " << trial;
+      ASSERT_NEAR(inc_terms.summed, full.summed, 1e-9) << "trial " << trial;
+      if (form == EnergyForm::Thesis) {
+        ASSERT_DOUBLE_EQ(full.summed, full.total);
+      }
       ASSERT_TRUE(std::isfinite(inc));
       if (form == EnergyForm::Code) {
         ASSERT_GE(inc, 0.0);
