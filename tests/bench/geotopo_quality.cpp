@@ -2,7 +2,7 @@
 // GeoTopo quality and speed on the procedural benchmark (issue 4 "Quality"): every ordered pair within
 // each category, fine / coarse precision and recall of the baseline, GeoTopo without symmetry and
 // GeoTopo, in the layout of thesis Table 3.3, then per-pair time percentiles of GeoTopo.
-// Usage: topomorph_geotopo_quality [shapes per category = 15] [seed = 2026] [--exact] [--no-turn-alignment] [--chamfer-turn] [--turn-ambiguity X] [--centre-gate X] [--cover-distance X]
+// Usage: topomorph_geotopo_quality [shapes per category = 15] [seed = 2026] [--exact] [--no-turn-alignment] [--chamfer-turn] [--turn-ambiguity X] [--centre-gate X] [--cover-distance X] [--beam k K] [--increment-gate X]
 //        [--no-expand] [--thesis-energy] [--hull-solidity] [--category NAME] [--no-ablation]
 #include <algorithm>
 #include <chrono>
@@ -39,6 +39,11 @@ int main(int argc, char** argv) {
       with_sym.turn_test = TurnTest::Chamfer;
     } else if (std::strcmp(argv[i], "--turn-ambiguity") == 0 && i + 1 < argc) {
       with_sym.turn_ambiguity = std::atof(argv[++i]);
+    } else if (std::strcmp(argv[i], "--beam") == 0 && i + 2 < argc) {
+      with_sym.search.local_width = static_cast<std::size_t>(std::atoi(argv[++i]));
+      with_sym.search.global_width = static_cast<std::size_t>(std::atoi(argv[++i]));
+    } else if (std::strcmp(argv[i], "--increment-gate") == 0 && i + 1 < argc) {
+      with_sym.search.increment_gate = std::atof(argv[++i]);
     } else if (std::strcmp(argv[i], "--cover-distance") == 0 && i + 1 < argc) {
       with_sym.cover_distance = std::atof(argv[++i]);
     } else if (std::strcmp(argv[i], "--centre-gate") == 0 && i + 1 < argc) {
@@ -74,7 +79,7 @@ int main(int argc, char** argv) {
     prepared_nosym.emplace_back(s.shape.graph, no_sym);
     baseline.push_back(prepare_baseline_shape(s.shape.graph));
   }
-  std::vector<ScoredPair> base_scores, geo_scores, nosym_scores, forward_scores, backward_scores, best_direction_scores;
+  std::vector<ScoredPair> base_scores, geo_scores, nosym_scores, forward_scores, backward_scores, best_direction_scores, agreement_scores;
   std::vector<double> millis;
   std::size_t evaluations = 0, fallbacks = 0, reversed = 0;
   double total_seconds = 0.0;
@@ -102,7 +107,13 @@ int main(int argc, char** argv) {
         const std::vector<PartPair> truth = ground_truth_pairs(li, lj, LabelLevel::Fine);
         const std::vector<PartPair> predicted = g.correspondence.pairs();
         for (const PartPair& p : predicted)
-          if (!std::binary_search(truth.begin(), truth.end(), p)) ++wrong_pairs[{cat + ": " + li[p.first], lj[p.second]}];
+          if (!std::binary_search(truth.begin(), truth.end(), p)) {
+            ++wrong_pairs[{cat + ": " + li[p.first], lj[p.second]}];
+            const bool source_has_partner = std::any_of(truth.begin(), truth.end(), [&](const PartPair& x) { return x.first == p.first; });
+            const bool target_has_partner = std::any_of(truth.begin(), truth.end(), [&](const PartPair& x) { return x.second == p.second; });
+            ++wrong_pairs[{"~" + cat + ": wrong pairs whose parts have partners (source, target)",
+                           std::to_string(int(source_has_partner)) + std::to_string(int(target_has_partner))}];
+          }
         for (const PartPair& p : truth)
           if (std::find(predicted.begin(), predicted.end(), p) == predicted.end()) ++missed_pairs[{cat + ": " + li[p.first], lj[p.second]}];
       }
@@ -140,6 +151,27 @@ int main(int argc, char** argv) {
         backward_scores.push_back({cat, er, false});
         const auto f1 = [](const PairScore& x) { return x.precision + x.recall; };
         best_direction_scores.push_back({cat, f1(ef.fine) >= f1(er.fine) ? ef : er, false});
+        {
+          const std::vector<PartPair> fp = f.correspondence.pairs();
+          std::vector<PartPair> rp = swapped;
+          std::sort(rp.begin(), rp.end());
+          std::vector<PartPair> common;
+          std::set_intersection(fp.begin(), fp.end(), rp.begin(), rp.end(), std::back_inserter(common));
+          const double af = fp.empty() ? 0 : double(common.size()) / double(fp.size());
+          const double ar = rp.empty() ? 0 : double(common.size()) / double(rp.size());
+          const double margin = std::atof(std::getenv("AGREE_MARGIN") ? std::getenv("AGREE_MARGIN") : "0");
+          bool pick_forward = f.energy <= r.energy;
+          if (af > ar + margin) pick_forward = true;
+          if (ar > af + margin) pick_forward = false;
+          agreement_scores.push_back({cat, pick_forward ? ef : er, false});
+        }
+        if (std::getenv("GEOTOPO_QUALITY_DIRECTION_DEBUG") != nullptr && std::abs(ef.fine.precision - er.fine.precision) > 0.05 &&
+            (ef.fine.precision > er.fine.precision) != (f.energy < r.energy))
+          std::printf("direction miss %s -> %s: forward E %.4f P %.2f R %.2f (unmatched target %zu) | backward E %.4f P %.2f R %.2f "
+                      "(unmatched target %zu) | parts %zu %zu\n",
+                      shapes[i].name.c_str(), shapes[j].name.c_str(), f.energy, ef.fine.precision, ef.fine.recall,
+                      f.unmatched_target.size(), r.energy, er.fine.precision, er.fine.recall, r.unmatched_target.size(),
+                      shapes[i].shape.graph.part_count(), shapes[j].shape.graph.part_count());
       }
       if (ablation) {
         const GeoTopoResult n = correspond(prepared_nosym[i], prepared_nosym[j], no_sym);
@@ -151,9 +183,9 @@ int main(int argc, char** argv) {
   const EvaluationTable tb = tabulate(base_scores), tg = tabulate(geo_scores), tn = tabulate(nosym_scores);
   std::printf("fine level (coarse in brackets), %zu shapes per category, seed %llu%s\n", spec.count,
               static_cast<unsigned long long>(spec.seed), spec.shape.exact ? ", exact" : "");
-  std::printf("%-11s %5s | %-21s | %-21s | %-21s\n", "category", "pairs", "baseline P R", "GeoTopo no-sym P R", "GeoTopo P R");
+  std::printf("%-11s %5s | %-25s | %-25s | %-25s\n", "category", "pairs", "baseline P R", "GeoTopo no-sym P R", "GeoTopo P R");
   auto row = [](const CategoryScore& b, const CategoryScore& n, const CategoryScore& g) {
-    std::printf("%-11s %5zu | %.2f %.2f (%.2f %.2f) | %.2f %.2f (%.2f %.2f) | %.2f %.2f (%.2f %.2f)%s\n", g.category.c_str(), g.pairs,
+    std::printf("%-11s %5zu | %.3f %.3f (%.3f %.3f) | %.3f %.3f (%.3f %.3f) | %.3f %.3f (%.3f %.3f)%s\n", g.category.c_str(), g.pairs,
                 b.fine.precision, b.fine.recall, b.coarse.precision, b.coarse.recall, n.fine.precision, n.fine.recall,
                 n.coarse.precision, n.coarse.recall, g.fine.precision, g.fine.recall, g.coarse.precision, g.coarse.recall,
                 (g.fine.precision > b.fine.precision && g.fine.recall > b.fine.recall) ? "" : "  <-- not above baseline");
@@ -173,12 +205,13 @@ int main(int argc, char** argv) {
     list_most_frequent("most frequent missed truth pairs", missed_pairs);
   }
   if (direction_study) {
-    const EvaluationTable f = tabulate(forward_scores), r = tabulate(backward_scores), o = tabulate(best_direction_scores);
-    std::printf("direction study (fine P R): forward only | backward only | better of the two by P+R\n");
+    const EvaluationTable f = tabulate(forward_scores), r = tabulate(backward_scores), o = tabulate(best_direction_scores),
+                          a = tabulate(agreement_scores);
+    std::printf("direction study (fine P R): forward only | backward only | better of the two by P+R | more agreed with the other\n");
     for (std::size_t k = 0; k < f.categories.size(); ++k)
-      std::printf("%-11s | %.2f %.2f | %.2f %.2f | %.2f %.2f\n", f.categories[k].category.c_str(), f.categories[k].fine.precision,
+      std::printf("%-11s | %.3f %.3f | %.3f %.3f | %.3f %.3f | %.3f %.3f\n", f.categories[k].category.c_str(), f.categories[k].fine.precision,
                   f.categories[k].fine.recall, r.categories[k].fine.precision, r.categories[k].fine.recall,
-                  o.categories[k].fine.precision, o.categories[k].fine.recall);
+                  o.categories[k].fine.precision, o.categories[k].fine.recall, a.categories[k].fine.precision, a.categories[k].fine.recall);
   }
   std::printf("winning run turned as the generator did:");
   for (const auto& [cat, st] : turn_stats) std::printf(" %s %zu/%zu", cat.c_str(), st.first, st.second);
