@@ -180,9 +180,20 @@ int clear_alignment(double up, double down, double ambiguity) {
   return 0;
 }
 
-// Matched repeated groups pair as a whole (GeoTopoOptions::expand_repeated_groups).
-bool is_repeated(const SearchGroup& g) {
-  return g.kind == SymmetryKind::Translation || (g.kind == SymmetryKind::Rotation && g.members.size() >= 5);
+// Matched repeated groups pair as a whole (GeoTopoOptions::expand_repeated_groups): arrays whose
+// members are interchangeable. Translational arrays and rotational ones of ≥ 5 are; so is a
+// rotational fan of curves running across the axis (spokes, the feet of a swivel base), whatever
+// its count. Four legs parallel to the axis are not: each stands at its own corner.
+bool is_repeated(const SearchGroup& g, const ShapeSamples& shape) {
+  if (g.kind == SymmetryKind::Translation || (g.kind == SymmetryKind::Rotation && g.members.size() >= 5)) return true;
+  if (g.kind != SymmetryKind::Rotation) return false;
+  const Vec3 axis = g.generator.axis.normalized();
+  return axis.allFinite() && std::all_of(g.members.begin(), g.members.end(), [&](PartId p) {
+           const Part& part = shape.graph().parts[p];
+           if (!part.is_curve()) return false;
+           const Vec3 d = (part.point(1, 0) - part.point(0, 0)).normalized();
+           return d.allFinite() && std::abs(d.dot(axis)) < 0.7;  // within ~45° of the plane across the axis
+         });
 }
 
 void expand_repeated(const ShapeSamples& source, const ShapeSamples& target, const DeformedShape& state, Correspondence& c,
@@ -192,7 +203,7 @@ void expand_repeated(const ShapeSamples& source, const ShapeSamples& target, con
     if (!t.is_valid()) continue;
     const SearchGroup& sg = source.groups()[g];
     const SearchGroup& tg = target.groups()[t];
-    if (sg.is_single() || tg.is_single() || !is_repeated(sg) || !is_repeated(tg)) continue;
+    if (sg.is_single() || tg.is_single() || !is_repeated(sg, source) || !is_repeated(tg, target)) continue;
     PartMatch m{sg.members, tg.members};
     std::sort(m.source.begin(), m.source.end());
     std::sort(m.target.begin(), m.target.end());

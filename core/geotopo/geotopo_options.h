@@ -93,8 +93,9 @@ struct GeoTopoOptions {
   double turn_ambiguity = 0.9;
   std::size_t profile_bins = 8;  ///< bins per horizontal axis of the HeightProfile test
   /// Report matched repeated groups as a whole: when a source and a target group that are both
-  /// translational arrays (or rotational arrays of ≥ 5) are matched, every member pairs with every
-  /// member (their order is arbitrary; the original's .match output expands to target groups too).
+  /// translational arrays, rotational arrays of ≥ 5, or rotational fans of curves across the axis
+  /// (spokes, swivel-base feet) are matched, every member pairs with every member (their order is
+  /// arbitrary; the original's .match output expands to target groups too).
   bool expand_repeated_groups = true;
   /// Coverage completion (cover_unmatched_targets): a target part the search left unmatched is also
   /// matched to the source part it lies on, when its samples are on average within this distance of

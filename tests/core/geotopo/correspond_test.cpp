@@ -391,5 +391,43 @@ TEST(GeoTopoDirection, BothRulesAgreeBothWaysRound) {
   }
 }
 
+// A swivel base: a seat on a post over `feet` curves fanning out across the post's axis.
+StructureGraph swivel_stool(int feet, double reach) {
+  GraphBuilder b("swivel_" + std::to_string(feet));
+  b.add_sheet("seat", flat_sheet({-0.25, -0.25, 0.5}, {0.5, 0, 0}, {0, 0.5, 0}));
+  b.add_curve("post", line_curve({0, 0, 0.05}, {0, 0, 0.5}));
+  b.add_contact("seat", "post", {0.5, 0.5}, {1.0, 0});
+  std::vector<std::string> names;
+  for (int k = 0; k < feet; ++k) {
+    const double a = 2 * std::numbers::pi * k / feet + 0.3;
+    const std::string name = "foot" + std::to_string(k);
+    b.add_curve(name, line_curve({0, 0, 0.05}, {reach * std::cos(a), reach * std::sin(a), 0.0}));
+    b.add_contact("post", name, {0.0, 0}, {0.0, 0});
+    names.push_back(name);
+  }
+  b.add_group(names);
+  return b.build();
+}
+
+TEST(GeoTopoExpansion, SwivelFeetPairAsAWholeTableLegsDoNot) {
+  const StructureGraph four = swivel_stool(4, 0.3), three = swivel_stool(3, 0.35);
+  const GeoTopoResult r = correspond(four, three);
+  std::set<std::pair<std::string, std::string>> feet_pairs;
+  for (const auto& [s, t] : r.correspondence.pairs())
+    if (four.parts[s].name.starts_with("foot") && three.parts[t].name.starts_with("foot"))
+      feet_pairs.emplace(four.parts[s].name, three.parts[t].name);
+  EXPECT_EQ(feet_pairs.size(), 12u) << "every foot of one base pairs with every foot of the other";
+
+  const GeoTopoResult plain = correspond(four, three, GeoTopoOptions{.expand_repeated_groups = false});
+  std::size_t plain_feet = 0;
+  for (const auto& [s, t] : plain.correspondence.pairs())
+    plain_feet += four.parts[s].name.starts_with("foot") && three.parts[t].name.starts_with("foot") ? 1 : 0;
+  EXPECT_LT(plain_feet, 12u);
+
+  // Four table legs run along the rotation axis: each keeps its own corner.
+  const StructureGraph table = testing::simple_table();
+  EXPECT_EQ(correspond(table, table).correspondence.pairs(), identity_pairs(table));
+}
+
 }  // namespace
 }  // namespace topomorph
