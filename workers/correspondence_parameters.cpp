@@ -34,6 +34,16 @@ const char* solidity_name(SolidityForm form) {
   return "unknown";
 }
 
+const char* direction_rule_name(DirectionRule rule) {
+  switch (rule) {
+    case DirectionRule::SummedEnergy:
+      return "summed_energy";
+    case DirectionRule::LowerEnergy:
+      return "lower_energy";
+  }
+  return "unknown";
+}
+
 const char* turn_test_name(TurnTest test) {
   switch (test) {
     case TurnTest::HeightProfile:
@@ -102,6 +112,7 @@ void describe(Lines& l, const GeoTopoOptions& g) {
   l.add("geotopo.samples_per_direction", std::uint64_t{g.samples_per_direction});
   l.add("geotopo.use_symmetry", g.use_symmetry);
   l.add("geotopo.both_directions", g.both_directions);
+  l.add("geotopo.direction_rule", direction_rule_name(g.direction_rule));
   l.add("geotopo.try_turn", g.try_turn);
   l.add("geotopo.align_reflection_planes", g.align_reflection_planes);
   l.add("geotopo.turn_by_alignment", g.turn_by_alignment);

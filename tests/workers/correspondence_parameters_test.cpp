@@ -49,7 +49,7 @@ constexpr const char* kAddedField =
     "workers/correspondence_parameters.cpp, add it to EveryFieldChangesTheDescription below, and update this count";
 
 TEST(CorrespondenceParameters, GuardsTheFieldsOfEveryOptionsStruct) {
-  EXPECT_EQ(field_count<GeoTopoOptions>(), 20u) << "GeoTopoOptions: " << kAddedField;
+  EXPECT_EQ(field_count<GeoTopoOptions>(), 21u) << "GeoTopoOptions: " << kAddedField;
   EXPECT_EQ(field_count<BeamSearchOptions>(), 5u) << "BeamSearchOptions: " << kAddedField;
   EXPECT_EQ(field_count<EnergyWeights>(), 3u) << "EnergyWeights: " << kAddedField;
   EXPECT_EQ(field_count<BaselineOptions>(), 8u) << "BaselineOptions: " << kAddedField;
@@ -73,8 +73,8 @@ TEST(CorrespondenceParameters, DescriptionIsSortedKeyValueLines) {
     ASSERT_NE(eq, std::string::npos) << line;
     EXPECT_TRUE(keys.insert(line.substr(0, eq)).second) << "twice: " << line;
   }
-  // method + seed + 10 baseline leaves + 26 GeoTopo leaves.
-  EXPECT_EQ(l.size(), 38u) << text;
+  // method + seed + 10 baseline leaves + 27 GeoTopo leaves.
+  EXPECT_EQ(l.size(), 39u) << text;
   // Values follow the options' defaults (which the matcher's authors may retune), so the numbers
   // below are read from a changed copy rather than assumed.
   CorrespondenceParameters p;
@@ -134,6 +134,11 @@ TEST(CorrespondenceParameters, EveryFieldChangesTheDescription) {
       {"geotopo.samples_per_direction", [](auto& p) { p.geotopo.samples_per_direction = 5; }},
       {"geotopo.use_symmetry", [](auto& p) { p.geotopo.use_symmetry = false; }},
       {"geotopo.both_directions", [](auto& p) { p.geotopo.both_directions = false; }},
+      {"geotopo.direction_rule",
+       [](auto& p) {
+         p.geotopo.direction_rule =
+             p.geotopo.direction_rule == DirectionRule::LowerEnergy ? DirectionRule::SummedEnergy : DirectionRule::LowerEnergy;
+       }},
       {"geotopo.try_turn", [](auto& p) { p.geotopo.try_turn = false; }},
       {"geotopo.align_reflection_planes", [](auto& p) { p.geotopo.align_reflection_planes = false; }},
       {"geotopo.turn_by_alignment", [](auto& p) { p.geotopo.turn_by_alignment = false; }},
