@@ -63,6 +63,10 @@ void add_geotopo_flags(CLI::App* cmd, GeoTopoOptions& o, GeoTopoFlagSet set) {
   g->add_flag_callback(
       "--one-direction", [&o] { o.both_directions = false; }, "Search source → target only (no backward search)");
   g->add_flag_callback(
+      "--lower-energy-direction", [&o] { o.direction_rule = DirectionRule::LowerEnergy; },
+      "Return the direction with the lower energy (the code's rule) instead of the lower energy summed over the source's "
+      "contacts (the thesis' rule)");
+  g->add_flag_callback(
       "--no-turn", [&o] { o.try_turn = false; }, "Never try the target turned 180° about z");
   g->add_flag_callback(
       "--no-turn-test", [&o] { o.turn_by_alignment = false; },
@@ -100,6 +104,8 @@ std::vector<std::string> geotopo_flag_arguments(const GeoTopoOptions& o) {
   if (o.solidity == SolidityForm::ConvexHull && d.solidity != SolidityForm::ConvexHull) a.emplace_back("--hull-solidity");
   if (!o.use_symmetry && d.use_symmetry) a.emplace_back("--no-symmetry");
   if (!o.both_directions && d.both_directions) a.emplace_back("--one-direction");
+  if (o.direction_rule == DirectionRule::LowerEnergy && d.direction_rule != DirectionRule::LowerEnergy)
+    a.emplace_back("--lower-energy-direction");
   if (!o.try_turn && d.try_turn) a.emplace_back("--no-turn");
   if (!o.turn_by_alignment && d.turn_by_alignment) a.emplace_back("--no-turn-test");
   if (o.cover_distance != d.cover_distance) value("--cover-distance", number(o.cover_distance));

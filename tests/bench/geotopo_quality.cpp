@@ -2,7 +2,7 @@
 // GeoTopo quality and speed on the procedural benchmark (issue 4 "Quality"): every ordered pair within
 // each category, fine / coarse precision and recall of the baseline, GeoTopo without symmetry and
 // GeoTopo, in the layout of thesis Table 3.3, then per-pair time percentiles of GeoTopo.
-// Usage: topomorph_geotopo_quality [shapes per category = 15] [seed = 2026] [--exact] [--no-turn-alignment] [--chamfer-turn] [--turn-ambiguity X] [--centre-gate X] [--cover-distance X] [--beam k K] [--increment-gate X]
+// Usage: topomorph_geotopo_quality [shapes per category = 15] [seed = 2026] [--exact] [--no-turn-alignment] [--chamfer-turn] [--turn-ambiguity X] [--centre-gate X] [--cover-distance X] [--beam k K] [--increment-gate X] [--no-symmetry] [--lower-energy-direction]
 //        [--no-expand] [--thesis-energy] [--hull-solidity] [--category NAME] [--no-ablation]
 #include <algorithm>
 #include <chrono>
@@ -58,6 +58,10 @@ int main(int argc, char** argv) {
       direction_study = true;
     } else if (std::strcmp(argv[i], "--wrong-pairs") == 0 && i + 1 < argc) {
       wrong_pair_listing = static_cast<std::size_t>(std::atoi(argv[++i]));
+    } else if (std::strcmp(argv[i], "--no-symmetry") == 0) {
+      with_sym.use_symmetry = false;
+    } else if (std::strcmp(argv[i], "--lower-energy-direction") == 0) {
+      with_sym.direction_rule = DirectionRule::LowerEnergy;
     } else if (std::strcmp(argv[i], "--no-ablation") == 0) {
       ablation = false;
     } else if (std::strcmp(argv[i], "--hull-solidity") == 0) {
@@ -192,6 +196,11 @@ int main(int argc, char** argv) {
   };
   for (std::size_t k = 0; k < tg.categories.size(); ++k) row(tb.categories[k], tn.categories[k], tg.categories[k]);
   row(tb.mean, tn.mean, tg.mean);
+  std::printf("GeoTopo minus baseline, fine P / R:");
+  for (std::size_t k = 0; k < tg.categories.size(); ++k)
+    std::printf(" %s %+.4f / %+.4f", tg.categories[k].category.c_str(), tg.categories[k].fine.precision - tb.categories[k].fine.precision,
+                tg.categories[k].fine.recall - tb.categories[k].fine.recall);
+  std::printf("\n");
   const auto list_most_frequent = [&](const char* title, const auto& counts) {
     std::vector<std::pair<std::size_t, std::pair<std::string, std::string>>> sorted;
     for (const auto& [k, n] : counts) sorted.emplace_back(n, k);

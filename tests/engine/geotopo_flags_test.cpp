@@ -36,7 +36,7 @@ TEST(GeoTopoFlags, NoFlagsKeepTheDefaults) { EXPECT_EQ(describe(parse({})), desc
 
 TEST(GeoTopoFlags, EachFlagSetsItsField) {
   const GeoTopoOptions o = parse({"--beam-local", "3", "--beam-global", "7", "--no-gates", "--samples", "4", "--thesis-energy",
-                                  "--hull-solidity", "--no-symmetry", "--one-direction", "--no-turn", "--no-turn-test",
+                                  "--hull-solidity", "--no-symmetry", "--one-direction", "--lower-energy-direction", "--no-turn", "--no-turn-test",
                                   "--cover-distance", "0.02", "--no-expand", "--coarse", "2", "--full-energy"});
   EXPECT_EQ(o.search.local_width, 3u);
   EXPECT_EQ(o.search.global_width, 7u);
@@ -46,6 +46,7 @@ TEST(GeoTopoFlags, EachFlagSetsItsField) {
   EXPECT_EQ(o.solidity, SolidityForm::ConvexHull);
   EXPECT_FALSE(o.use_symmetry);
   EXPECT_FALSE(o.both_directions);
+  EXPECT_EQ(o.direction_rule, DirectionRule::LowerEnergy);
   EXPECT_FALSE(o.try_turn);
   EXPECT_FALSE(o.turn_by_alignment);
   EXPECT_EQ(o.cover_distance, 0.02);
