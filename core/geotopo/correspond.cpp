@@ -136,8 +136,10 @@ double chamfer(const ShapeSamples& a, const ShapeSamples& b) {
 }
 
 // Silhouette-height profiles of a prepared shape (TurnTest::HeightProfile): the shape stretched to
-// the unit cube by its own box, `bins` bins along x then `bins` along y, each the highest sample in
-// it (0 when empty).
+// the unit cube by its own box, `bins` bins along x then `bins` along y, each the highest point in
+// it (0 when empty). Parts are sampled twice as densely as there are bins: the energy's 6 samples
+// per direction leave bins empty under a long base by chance, and those holes, not the shape,
+// then decided the turn.
 std::vector<double> height_profile(const ShapeSamples& s, std::size_t bins) {
   std::vector<double> out(2 * bins, 0.0);
   const Box3 box = s.graph().bounding_box();
@@ -145,7 +147,7 @@ std::vector<double> height_profile(const ShapeSamples& s, std::size_t bins) {
   for (int k = 0; k < 3; ++k) size[k] = size[k] > 1e-9 ? size[k] : 1.0;
   const double n = static_cast<double>(bins);
   for (PartId p : s.graph().parts.ids())
-    for (const Vec3& x : s.original_samples(p)) {
+    for (const Vec3& x : s.graph().parts[p].sample(2 * bins + 1)) {
       const Vec3 u = (x - box.min()).cwiseQuotient(size);
       for (int k = 0; k < 2; ++k) {
         const auto b = static_cast<std::size_t>(std::clamp(u[k] * n, 0.0, n - 1.0));

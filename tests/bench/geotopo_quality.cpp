@@ -125,7 +125,9 @@ int main(int argc, char** argv) {
       auto& [right_turn, pairs_seen] = turn_stats[cat];
       right_turn += (g.turned == (shapes[i].shape.turned != shapes[j].shape.turned)) ? 1 : 0;
       ++pairs_seen;
+      const bool wrong_turn = g.turned != (shapes[i].shape.turned != shapes[j].shape.turned);
       if (const char* dbg = std::getenv("GEOTOPO_QUALITY_DEBUG"); dbg != nullptr && cat == dbg &&
+                                                                 (std::getenv("GEOTOPO_QUALITY_DEBUG_WRONG_TURN") == nullptr || wrong_turn) &&
                                                                  geo_scores.back().evaluation.fine.precision <
                                                                      std::atof(std::getenv("GEOTOPO_QUALITY_DEBUG_MAXP") ? std::getenv("GEOTOPO_QUALITY_DEBUG_MAXP") : "2") &&
                                                                  debug_printed++ < std::atoi(std::getenv("GEOTOPO_QUALITY_DEBUG_COUNT") ? std::getenv("GEOTOPO_QUALITY_DEBUG_COUNT") : "6")) {
@@ -137,7 +139,7 @@ int main(int argc, char** argv) {
         std::printf("   alignment upright %.4f turned %.4f (truth turned %d)\n", g.trace.alignment_upright, g.trace.alignment_turned,
                     shapes[i].shape.turned != shapes[j].shape.turned ? 1 : 0);
         for (const SearchRun& run : g.trace.runs)
-          std::printf("   run %s%s: E %.4f (Ed %.4f Ec %.4f Es %.4f)\n", run.reversed ? "backward" : "forward", run.turned ? " turned" : "",
+          std::printf("   run %s%s%s: E %.4f (Ed %.4f Ec %.4f Es %.4f)\n", run.reversed ? "backward" : "forward", run.turned ? " turned" : "", run.quarter_turn ? " quarter" : "",
                       run.energy, run.terms.deformation, run.terms.connectivity, run.terms.split);
         for (const auto& [a, b] : g.correspondence.pairs()) std::printf("   %s -> %s\n", li[a].c_str(), lj[b].c_str());
         for (const PartId u : g.unmatched_source) std::printf("   %s -> (none)\n", li[u].c_str());
