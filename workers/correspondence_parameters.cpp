@@ -121,6 +121,7 @@ void describe(Lines& l, const GeoTopoOptions& g) {
   l.add("geotopo.profile_bins", std::uint64_t{g.profile_bins});
   l.add("geotopo.expand_repeated_groups", g.expand_repeated_groups);
   l.add("geotopo.cover_distance", g.cover_distance);
+  l.add("geotopo.sheet_splits_onto_arrays_only", g.sheet_splits_onto_arrays_only);
   l.add("geotopo.allow_equal_length_cuts", g.allow_equal_length_cuts);
   l.add("geotopo.max_cut_pieces", std::uint64_t{g.max_cut_pieces});
   l.add("geotopo.coarse_part_count", std::uint64_t{g.coarse_part_count});

@@ -24,6 +24,18 @@ bool child_less(const Child& a, const Child& b) {
   return std::tie(a.energy, a.parent, a.target, a.split) < std::tie(b.energy, b.parent, b.target, b.split);
 }
 
+// GeoTopoOptions::sheet_splits_onto_arrays_only: one sheet may split onto several curves only when
+// they are a translational array, side by side, which the code's pseudo-split reads as a sheet cut
+// into strips. Two legs at opposite corners or a fan are no strips of one sheet; splitting a forced
+// footboard panel onto a bed's two legs was the commonest wrong match of the benchmark.
+bool is_plausible_split(const ShapeSamples& source, const ShapeSamples& target, SearchGroupId g, SearchGroupId t) {
+  const SearchGroup& sg = source.groups()[g];
+  const SearchGroup& tg = target.groups()[t];
+  if (!sg.is_single() || source.graph().parts[sg.members[0]].is_curve() || tg.is_single() || tg.kind == SymmetryKind::Translation)
+    return true;
+  return !std::all_of(tg.members.begin(), tg.members.end(), [&](PartId q) { return target.graph().parts[q].is_curve(); });
+}
+
 // The driver of one directed search; all buffers live here and are reused level after level.
 class BeamSearch {
  public:
@@ -50,13 +62,20 @@ class BeamSearch {
     std::vector<DeformedShape> next;
     DeformedShape trial;
     std::vector<Child> all, local, kept;
+    std::vector<SearchGroupId> candidates;
     for (SearchGroupId g : order) {
       all.clear();
       kept.clear();
       bool any_passes = false;
-      // Expand every beam against every target group (and every split variant).
+      // Candidate target groups of g: the plausible ones, or all when none is (every source group
+      // is matched).
+      candidates.clear();
+      for (SearchGroupId t : target_.groups().ids())
+        if (!options_.sheet_splits_onto_arrays_only || is_plausible_split(source_, target_, g, t)) candidates.push_back(t);
+      if (candidates.empty()) candidates = target_.groups().ids();
+      // Expand every beam against every candidate target group (and every split variant).
       for (std::uint32_t b = 0; b < beams.size(); ++b) {
-        for (SearchGroupId t : target_.groups().ids()) {
+        for (SearchGroupId t : candidates) {
           const bool centre_ok = !options_.search.use_gates ||
                                  (source_.groups()[g].normalized_centre - target_.groups()[t].normalized_centre).norm() <
                                      options_.search.centre_gate;

@@ -102,6 +102,11 @@ struct GeoTopoOptions {
   /// that part once each shape is stretched onto the other's box (unit-height units); 0 = off, the
   /// thesis' and the code's output, where such parts stay unmatched.
   double cover_distance = 0.05;
+  /// A single source sheet may split onto a group of several target curves only when they are a
+  /// translational array (bars, slats: the code's pseudo-split cuts the sheet into strips across
+  /// them); not onto two legs at opposite corners or a fan. When a sheet has no other candidate it
+  /// may still split onto any group. false = any group, as the code.
+  bool sheet_splits_onto_arrays_only = true;
   /// One source curve → several target curves may also split into equal-length pieces (thesis §3.5).
   bool allow_equal_length_cuts = true;
   std::size_t max_cut_pieces = 6;  ///< equal-length cuts into at most this many pieces

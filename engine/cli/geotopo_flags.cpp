@@ -78,6 +78,9 @@ void add_geotopo_flags(CLI::App* cmd, GeoTopoOptions& o, GeoTopoFlagSet set) {
       ->capture_default_str();
   g->add_flag_callback(
       "--no-expand", [&o] { o.expand_repeated_groups = false; }, "Do not report matched repeated groups member × member");
+  g->add_flag_callback(
+      "--any-sheet-split", [&o] { o.sheet_splits_onto_arrays_only = false; },
+      "Let one sheet split onto any group of curves (the code), not only onto a translational array");
   g->add_option("--coarse", o.coarse_part_count,
                 "Coarse mode (thesis §3.6.1): match only the groups of the N largest source parts; 0 = off")
       ->type_name("N")
@@ -110,6 +113,7 @@ std::vector<std::string> geotopo_flag_arguments(const GeoTopoOptions& o) {
   if (!o.turn_by_alignment && d.turn_by_alignment) a.emplace_back("--no-turn-test");
   if (o.cover_distance != d.cover_distance) value("--cover-distance", number(o.cover_distance));
   if (!o.expand_repeated_groups && d.expand_repeated_groups) a.emplace_back("--no-expand");
+  if (!o.sheet_splits_onto_arrays_only && d.sheet_splits_onto_arrays_only) a.emplace_back("--any-sheet-split");
   if (o.coarse_part_count != d.coarse_part_count) value("--coarse", std::to_string(o.coarse_part_count));
   if (!o.incremental_energy && d.incremental_energy) a.emplace_back("--full-energy");
   return a;

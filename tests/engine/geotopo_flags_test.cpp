@@ -37,7 +37,7 @@ TEST(GeoTopoFlags, NoFlagsKeepTheDefaults) { EXPECT_EQ(describe(parse({})), desc
 TEST(GeoTopoFlags, EachFlagSetsItsField) {
   const GeoTopoOptions o = parse({"--beam-local", "3", "--beam-global", "7", "--no-gates", "--samples", "4", "--thesis-energy",
                                   "--hull-solidity", "--no-symmetry", "--one-direction", "--lower-energy-direction", "--no-turn", "--no-turn-test",
-                                  "--cover-distance", "0.02", "--no-expand", "--coarse", "2", "--full-energy"});
+                                  "--cover-distance", "0.02", "--no-expand", "--any-sheet-split", "--coarse", "2", "--full-energy"});
   EXPECT_EQ(o.search.local_width, 3u);
   EXPECT_EQ(o.search.global_width, 7u);
   EXPECT_FALSE(o.search.use_gates);
@@ -51,6 +51,7 @@ TEST(GeoTopoFlags, EachFlagSetsItsField) {
   EXPECT_FALSE(o.turn_by_alignment);
   EXPECT_EQ(o.cover_distance, 0.02);
   EXPECT_FALSE(o.expand_repeated_groups);
+  EXPECT_FALSE(o.sheet_splits_onto_arrays_only);
   EXPECT_EQ(o.coarse_part_count, 2u);
   EXPECT_FALSE(o.incremental_energy);
   // Round trip through the argument form handed to child processes.

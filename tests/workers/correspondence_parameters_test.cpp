@@ -49,7 +49,7 @@ constexpr const char* kAddedField =
     "workers/correspondence_parameters.cpp, add it to EveryFieldChangesTheDescription below, and update this count";
 
 TEST(CorrespondenceParameters, GuardsTheFieldsOfEveryOptionsStruct) {
-  EXPECT_EQ(field_count<GeoTopoOptions>(), 21u) << "GeoTopoOptions: " << kAddedField;
+  EXPECT_EQ(field_count<GeoTopoOptions>(), 22u) << "GeoTopoOptions: " << kAddedField;
   EXPECT_EQ(field_count<BeamSearchOptions>(), 5u) << "BeamSearchOptions: " << kAddedField;
   EXPECT_EQ(field_count<EnergyWeights>(), 3u) << "EnergyWeights: " << kAddedField;
   EXPECT_EQ(field_count<BaselineOptions>(), 8u) << "BaselineOptions: " << kAddedField;
@@ -73,8 +73,8 @@ TEST(CorrespondenceParameters, DescriptionIsSortedKeyValueLines) {
     ASSERT_NE(eq, std::string::npos) << line;
     EXPECT_TRUE(keys.insert(line.substr(0, eq)).second) << "twice: " << line;
   }
-  // method + seed + 10 baseline leaves + 27 GeoTopo leaves.
-  EXPECT_EQ(l.size(), 39u) << text;
+  // method + seed + 10 baseline leaves + 28 GeoTopo leaves.
+  EXPECT_EQ(l.size(), 40u) << text;
   // Values follow the options' defaults (which the matcher's authors may retune), so the numbers
   // below are read from a changed copy rather than assumed.
   CorrespondenceParameters p;
@@ -147,6 +147,7 @@ TEST(CorrespondenceParameters, EveryFieldChangesTheDescription) {
       {"geotopo.profile_bins", [](auto& p) { p.geotopo.profile_bins = 9; }},
       {"geotopo.expand_repeated_groups", [](auto& p) { p.geotopo.expand_repeated_groups = false; }},
       {"geotopo.cover_distance", [](auto& p) { p.geotopo.cover_distance = 0.02; }},
+      {"geotopo.sheet_splits_onto_arrays_only", [](auto& p) { p.geotopo.sheet_splits_onto_arrays_only = false; }},
       {"geotopo.allow_equal_length_cuts", [](auto& p) { p.geotopo.allow_equal_length_cuts = false; }},
       {"geotopo.max_cut_pieces", [](auto& p) { p.geotopo.max_cut_pieces = 5; }},
       {"geotopo.coarse_part_count", [](auto& p) { p.geotopo.coarse_part_count = 3; }},

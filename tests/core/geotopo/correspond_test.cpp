@@ -429,5 +429,50 @@ TEST(GeoTopoExpansion, SwivelFeetPairAsAWholeTableLegsDoNot) {
   EXPECT_EQ(correspond(table, table).correspondence.pairs(), identity_pairs(table));
 }
 
+TEST(GeoTopoSplits, ASheetSplitsOntoCurvesOnlyWhenTheyAreAnArrayOrNothingElseFits) {
+  // A source of one sheet (a board) against a target of two far-apart legs (a reflection pair)
+  // and a sheet: the board goes to the sheet, not split onto the legs.
+  GraphBuilder src("board");
+  src.add_sheet("base", flat_sheet({-0.5, -1, 0.3}, {1, 0, 0}, {0, 2, 0}));
+  src.add_sheet("board", flat_sheet({-0.5, -1, 0.3}, {1, 0, 0}, {0, 0, 0.3}));
+  src.add_contact("base", "board", {0.5, 0.0}, {0.5, 0.0});
+  GraphBuilder tgt("legs");
+  tgt.add_sheet("base", flat_sheet({-0.5, -1, 0.3}, {1, 0, 0}, {0, 2, 0}));
+  tgt.add_curve("leg.left", line_curve({0.45, -0.95, 0.0}, {0.45, -0.95, 0.3}));
+  tgt.add_curve("leg.right", line_curve({-0.45, -0.95, 0.0}, {-0.45, -0.95, 0.3}));
+  tgt.add_contact("base", "leg.left", {0.95, 0.03}, {1.0, 0});
+  tgt.add_contact("base", "leg.right", {0.05, 0.03}, {1.0, 0});
+  tgt.add_group({"leg.left", "leg.right"});
+  const StructureGraph s = src.build(), t = tgt.build();
+  const auto board_targets = [&](const GeoTopoResult& r) {
+    std::set<std::string> out;
+    for (const auto& [a, b] : r.correspondence.pairs())
+      if (s.parts[a].name == "board") out.insert(t.parts[b].name);
+    return out;
+  };
+  GeoTopoOptions o{.both_directions = false, .cover_distance = 0.0};
+  const GeoTopoResult plausible = correspond(s, t, o);
+  EXPECT_EQ(board_targets(plausible), std::set<std::string>{"base"});
+  o.sheet_splits_onto_arrays_only = false;
+  const GeoTopoResult any = correspond(s, t, o);
+  EXPECT_EQ(board_targets(any), (std::set<std::string>{"leg.left", "leg.right"})) << "the code would split it onto the legs";
+
+  // With nothing but the two legs to go to, the sheet still splits onto them (every source part
+  // ends matched).
+  GraphBuilder only_legs("only_legs");
+  only_legs.add_curve("leg.left", line_curve({0.45, 0, 0.0}, {0.45, 0, 0.3}));
+  only_legs.add_curve("leg.right", line_curve({-0.45, 0, 0.0}, {-0.45, 0, 0.3}));
+  only_legs.add_curve("bar", line_curve({-0.45, 0, 0.3}, {0.45, 0, 0.3}));
+  only_legs.add_contact("bar", "leg.left", {1.0, 0}, {1.0, 0});
+  only_legs.add_contact("bar", "leg.right", {0.0, 0}, {1.0, 0});
+  only_legs.add_group({"leg.left", "leg.right"});
+  GraphBuilder lone("lone_sheet");
+  lone.add_sheet("board", flat_sheet({-0.5, 0, 0.0}, {1, 0, 0}, {0, 0, 0.3}));
+  const StructureGraph l = lone.build(), ol = only_legs.build();
+  const GeoTopoResult r = correspond(l, ol, GeoTopoOptions{.both_directions = false});
+  EXPECT_TRUE(r.unmatched_source.empty());
+  EXPECT_TRUE(std::isfinite(r.energy));
+}
+
 }  // namespace
 }  // namespace topomorph
