@@ -20,8 +20,8 @@ echo "== the default benchmark collection (topomorph generate, seed 2026) in $bu
 # Precision/recall of the baseline and of GeoTopo over all ordered pairs within each category
 # (thesis Table 3.3 layout; README "Benchmark"): the baseline is the row GeoTopo must beat.
 echo
-echo "== precision/recall on the default collection (topomorph evaluate --method baseline --method geotopo)"
-"$topomorph" evaluate --method baseline --method geotopo --collection "$build/demo/benchmark"
+echo "== precision/recall on the default collection: baseline, GeoTopo without symmetry groups (the ablation), GeoTopo"
+"$topomorph" evaluate --method baseline --method geotopo-nosym --method geotopo --collection "$build/demo/benchmark"
 
 # The main job (issue 5; README "Result store"): GeoTopo correspondence of all 2775 pairs of the
 # default collection into an HDF5 result store, on every local core. Rerunning continues the store
@@ -29,7 +29,18 @@ echo "== precision/recall on the default collection (topomorph evaluate --method
 store="$build/demo/allpairs-geotopo"
 echo
 echo "== all-pairs GeoTopo on the default collection (topomorph allpairs) into $store"
-"$topomorph" allpairs "$build/demo/benchmark" --out "$store" --method geotopo --resume
+status=0
+"$topomorph" allpairs "$build/demo/benchmark" --out "$store" --method geotopo --resume || status=$?
+if [ "$status" -eq 74 ] && [ -f "$store/manifest.json" ]; then
+  # The store was made by another topomorph or with other matcher parameters (the refusal above
+  # names the difference): keep it beside, and start this run's store afresh.
+  rm -rf "$store.previous"
+  mv "$store" "$store.previous"
+  echo "(kept the earlier store as $store.previous)"
+  status=0
+  "$topomorph" allpairs "$build/demo/benchmark" --out "$store" --method geotopo || status=$?
+fi
+[ "$status" -eq 0 ] || exit "$status"
 echo
 echo "== nearest neighbours by GeoTopo distance"
 "$topomorph" store nearest "$store" chair_000 table_000 bed_000 velocipede_000 airplane_000 -k 3
