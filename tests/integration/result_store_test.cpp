@@ -11,7 +11,7 @@
 #include "core/common/errors.h"
 #include "storage/file_util.h"
 #include "storage/native_graph.h"
-#include "tests/support/graph_builders.h"
+#include "tests/support/store_fixtures.h"
 #include "tests/support/temp_dir.h"
 
 namespace topomorph {
@@ -20,18 +20,7 @@ namespace {
 using namespace topomorph::storage;
 using topomorph::testing::TempDir;
 
-RunManifest manifest(std::size_t n = 4, std::uint64_t seed = 7) {
-  RunManifest m;
-  m.method = "baseline";
-  m.seed = seed;
-  m.tool_version = "test";
-  for (std::size_t i = 0; i < n; ++i) {
-    StructureGraph g = i % 2 == 0 ? topomorph::testing::simple_table() : topomorph::testing::simple_chair();
-    g.name = "shape" + std::to_string(i);
-    m.shapes.push_back({g.name, "/in/" + g.name + ".json", format_native_graph(g), static_cast<std::uint32_t>(g.part_count())});
-  }
-  return m;
-}
+RunManifest manifest(std::size_t n = 4, std::uint64_t seed = 7) { return topomorph::testing::small_manifest(n, "baseline", seed); }
 
 PairResult result(std::uint32_t i, std::uint32_t j) {
   PairResult r;

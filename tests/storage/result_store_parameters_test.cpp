@@ -12,7 +12,7 @@
 #include "storage/file_util.h"
 #include "storage/native_graph.h"
 #include "storage/result_store.h"
-#include "tests/support/graph_builders.h"
+#include "tests/support/store_fixtures.h"
 #include "tests/support/temp_dir.h"
 
 namespace topomorph {
@@ -29,17 +29,7 @@ constexpr const char* kParameters =
     "seed=7\n";
 
 RunManifest manifest(const std::string& parameters = kParameters) {
-  RunManifest m;
-  m.method = "geotopo";
-  m.seed = 7;
-  m.parameters = parameters;
-  m.tool_version = "test";
-  for (int i = 0; i < 3; ++i) {
-    StructureGraph g = i % 2 == 0 ? topomorph::testing::simple_table() : topomorph::testing::simple_chair();
-    g.name = "shape" + std::to_string(i);
-    m.shapes.push_back({g.name, "/in/" + g.name + ".json", format_native_graph(g), static_cast<std::uint32_t>(g.part_count())});
-  }
-  return m;
+  return topomorph::testing::small_manifest(3, "geotopo", 7, parameters);
 }
 
 PairResult ok_pair(std::uint32_t i, std::uint32_t j) {
