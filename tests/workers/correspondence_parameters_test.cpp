@@ -22,7 +22,7 @@ using workers::describe_parameters;
 /// Converts to any field type; only used unevaluated, to count an aggregate's direct fields.
 struct AnyField {
   template <class T>
-  operator T() const;  // NOLINT(google-explicit-constructor): must convert implicitly
+  operator T() const;  // implicit on purpose: it must convert to whatever field it initialises
 };
 
 /// The number of direct fields of aggregate T: the most initializers T{...} accepts. Each AnyField
