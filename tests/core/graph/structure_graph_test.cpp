@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "core/common/errors.h"
 #include "core/graph/correspondence.h"
 #include "core/graph/shape_summary.h"
@@ -85,11 +87,11 @@ bool mentions(const std::vector<ValidationIssue>& issues, const std::string& whe
 
 TEST(Validate, ReportsEveryProblemWithItsId) {
   StructureGraph g = simple_table();
-  g.parts[PartId(1)].name = "top";                                       // duplicate id
-  g.parts[PartId(2)].controls()[3] = Vec3(0, NAN, 0);                    // non-finite
-  g.parts[PartId(3)].controls().clear();                                 // empty grid
-  g.contacts[ContactId(0)].b = PartId(99);                               // missing part
-  g.contacts[ContactId(1)].coords_a[0].u = 1.5;                          // out of range
+  g.parts[PartId(1)].name = "top";                                                                            // duplicate id
+  g.parts[PartId(2)].controls()[3] = Vec3(0, NAN, 0);                                                         // non-finite
+  g.parts[PartId(3)].controls().clear();                                                                      // empty grid
+  g.contacts[ContactId(0)].b = PartId(99);                                                                    // missing part
+  g.contacts[ContactId(1)].coords_a[0].u = 1.5;                                                               // out of range
   g.groups.push_back(SymmetryGroup{.members = {PartId(4)}, .kind = SymmetryKind::Unknown, .generator = {}});  // one member
   g.groups.push_back(SymmetryGroup{.members = {PartId(4), PartId(42)}, .kind = SymmetryKind::Unknown, .generator = {}});
   const auto issues = validate(g);
@@ -131,6 +133,31 @@ TEST(ShapeSummary, MeasuresPartsContactsAndGroups) {
   ASSERT_EQ(s.contacts.size(), 4u);
   EXPECT_LT(s.contacts[0].gap, 1e-9);  // legs touch the top exactly
   EXPECT_EQ(s.groups[0].kind, SymmetryKind::Rotation);
+}
+
+TEST(Correspondence, JoinSharedPartsGivesAPartition) {
+  Correspondence c;
+  c.matches.push_back({.source = {PartId(0)}, .target = {PartId(1)}, .origin = MatchOrigin::Coverage});
+  c.matches.push_back({.source = {PartId(0)}, .target = {PartId(0)}});
+  c.matches.push_back({.source = {PartId(2)},
+                       .target = {PartId(2), PartId(3)},
+                       .origin = MatchOrigin::Search,
+                       .split = SplitForm::Cut,
+                       .pieces = {1, 0}});
+  c.matches.push_back({.source = {PartId(4)}, .target = {PartId(0)}, .origin = MatchOrigin::Coverage});
+  const Correspondence j = join_shared_parts(c);
+  ASSERT_EQ(j.matches.size(), 2u);
+  // Matches 0, 1 and 3 share source part 0 or target part 0.
+  EXPECT_EQ(j.matches[0].source, (std::vector<PartId>{PartId(0), PartId(4)}));
+  EXPECT_EQ(j.matches[0].target, (std::vector<PartId>{PartId(0), PartId(1)}));
+  EXPECT_EQ(j.matches[0].origin, MatchOrigin::Search);
+  EXPECT_EQ(j.matches[0].split, SplitForm::None);
+  // A lone Cut split is kept as it is.
+  EXPECT_EQ(j.matches[1], c.matches[2]);
+  // The joined 2 → 2 match implies every pair of its sides, one more than the pieces named.
+  const auto joined = j.pairs(), original = c.pairs();
+  EXPECT_TRUE(std::includes(joined.begin(), joined.end(), original.begin(), original.end()));
+  EXPECT_EQ(joined.size(), original.size() + 1);
 }
 
 }  // namespace
