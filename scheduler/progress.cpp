@@ -43,7 +43,8 @@ std::string ProgressReporter::line(std::uint64_t done, double elapsed) const {
   const std::uint64_t left = total_ > already_ + done ? total_ - already_ - done : 0;
   const double eta = rate > 0 ? static_cast<double>(left) / rate : std::numeric_limits<double>::infinity();
   const double pct = total_ > 0 ? 100.0 * static_cast<double>(already_ + done) / static_cast<double>(total_) : 100.0;
-  return fmt::format("pairs {}/{} ({:.1f}%), {:.2f} pairs/s, ETA {}", already_ + done, total_, pct, rate, format_duration(eta));
+  return fmt::format("{} {}/{} ({:.1f}%), {:.2f} {}/s, ETA {}", options_.unit, already_ + done, total_, pct, rate, options_.unit,
+                     format_duration(eta));
 }
 
 void ProgressReporter::update(std::uint64_t done) {

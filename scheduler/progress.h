@@ -9,7 +9,7 @@
 
 namespace topomorph::scheduler {
 
-/// Rate-limited progress: on a TTY one line redrawn with '\r' (done/total, pairs/s, ETA); otherwise
+/// Rate-limited progress: on a TTY one line redrawn with '\r' (done/total, units/s, ETA); otherwise
 /// a plain spdlog line every 10% or 30 s. Thread-safety: one thread.
 class ProgressReporter {
  public:
@@ -18,9 +18,10 @@ class ProgressReporter {
     bool quiet = false;   ///< no progress at all
     double min_interval_s = 0.5;
     double log_interval_s = 30.0;
+    std::string unit = "pairs";  ///< what is counted, e.g. "pairs" or "paths"
   };
   ProgressReporter(std::uint64_t total, std::uint64_t already_done, Options options);
-  /// `done` counts pairs finished in this run (committed or not).
+  /// `done` counts units finished in this run (committed or not).
   void update(std::uint64_t done);
   /// Ends the live line.
   void finish();

@@ -1,19 +1,37 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
-# storage: every byte on disk — shape formats and (later) the HDF5 result store.
+# storage: every byte on disk — shape formats, labels, predictions and the HDF5 result store.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
+
 add_library(topomorph_storage STATIC
+  # shape and label formats
+  correspondence_json.cpp
   correspondence_txt.cpp
-  correspondence_json.cpp labelled_collection.cpp
-  file_util.cpp
+  labelled_collection.cpp
   labels_io.cpp
   native_graph.cpp
   obj_io.cpp
+  shape_collection.cpp
   shape_io.cpp
   text_parse.cpp
   topoblender_xml.cpp
-  hdf5_library.cpp)
+  # files and the run mechanism shared by every run kind
+  batch_file.cpp
+  batch_log.cpp
+  durable_file.cpp
+  file_util.cpp
+  hdf5_file.cpp
+  hdf5_library.cpp
+  run_journal.cpp
+  run_parameters.cpp
+  # the all-pairs run and the store's readers
+  allpairs_manifest.cpp
+  allpairs_store.cpp
+  pair_record.cpp
+  store_check.cpp
+  store_info.cpp
+  store_reader.cpp)
 add_library(topomorph::storage ALIAS topomorph_storage)
 target_link_libraries(topomorph_storage
   PUBLIC topomorph::core
-  PRIVATE pugixml::pugixml nlohmann_json::nlohmann_json HDF5::HDF5)
-target_sources(topomorph_storage PRIVATE hdf5_file.cpp result_store.cpp)  # the HDF5 result store (issue 5)
-target_link_libraries(topomorph_storage PRIVATE fmt::fmt)
+  PRIVATE pugixml::pugixml nlohmann_json::nlohmann_json HDF5::HDF5 fmt::fmt PkgConfig::XXHASH)

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/common/errors.h"
+#include "storage/durable_file.h"
 #include "storage/file_util.h"
 
 namespace topomorph::storage {

@@ -291,6 +291,46 @@ std::vector<std::string> H5File::read_strings(const std::string& name) const {
   return out;
 }
 
+H5Dataset H5File::open_dataset(const std::string& name, std::size_t cache_bytes) const {
+  H5Id dapl = plist(H5P_DATASET_ACCESS);
+  // 521 hash slots (a prime, as the HDF5 guide advises) for up to cache_bytes of decoded chunks.
+  H5Pset_chunk_cache(dapl.get(), 521, cache_bytes, 1.0);
+  H5Id ds(H5Dopen2(id(), name.c_str(), dapl.get()), H5Dclose);
+  if (ds.get() < 0) fail("missing dataset " + name);
+  return H5Dataset(std::move(ds), path_.string() + ": " + name);
+}
+
+void H5Dataset::fail(const std::string& what) const { throw StoreError(where_ + ": " + what); }
+
+std::vector<hsize_t> H5Dataset::dims() const {
+  H5Id space(H5Dget_space(dataset_.get()), H5Sclose);
+  const int rank = H5Sget_simple_extent_ndims(space.get());
+  if (rank < 0) fail("bad dataspace");
+  std::vector<hsize_t> d(static_cast<std::size_t>(rank));
+  H5Sget_simple_extent_dims(space.get(), d.data(), nullptr);
+  return d;
+}
+
+void H5Dataset::read_rows(hid_t type, void* data, std::size_t first, std::size_t count) const {
+  if (count == 0) return;
+  H5Id fspace(H5Dget_space(dataset_.get()), H5Sclose);
+  const hsize_t start[1] = {first}, n[1] = {count};
+  if (H5Sselect_hyperslab(fspace.get(), H5S_SELECT_SET, start, nullptr, n, nullptr) < 0) fail("rows out of range");
+  H5Id mspace(H5Screate_simple(1, n, nullptr), H5Sclose);
+  if (H5Dread(dataset_.get(), type, mspace.get(), fspace.get(), H5P_DEFAULT, data) < 0) fail("cannot read rows");
+}
+
+void H5Dataset::read_matrix_rows(double* data, std::size_t first, std::size_t count) const {
+  const auto d = dims();
+  if (d.size() != 2) fail("not a matrix");
+  if (count == 0) return;
+  H5Id fspace(H5Dget_space(dataset_.get()), H5Sclose);
+  const hsize_t start[2] = {first, 0}, n[2] = {count, d[1]};
+  if (H5Sselect_hyperslab(fspace.get(), H5S_SELECT_SET, start, nullptr, n, nullptr) < 0) fail("rows out of range");
+  H5Id mspace(H5Screate_simple(2, n, nullptr), H5Sclose);
+  if (H5Dread(dataset_.get(), H5T_NATIVE_DOUBLE, mspace.get(), fspace.get(), H5P_DEFAULT, data) < 0) fail("cannot read rows");
+}
+
 H5Id pair_row_type() {
   using schema::PairRow;
   H5Id t(H5Tcreate(H5T_COMPOUND, sizeof(PairRow)), H5Tclose);
@@ -298,6 +338,7 @@ H5Id pair_row_type() {
   H5Tinsert(t.get(), "target", offsetof(PairRow, target), H5T_NATIVE_UINT32);
   H5Tinsert(t.get(), "status", offsetof(PairRow, status), H5T_NATIVE_UINT8);
   H5Tinsert(t.get(), "reversed", offsetof(PairRow, reversed), H5T_NATIVE_UINT8);
+  H5Tinsert(t.get(), "target_turns", offsetof(PairRow, target_turns), H5T_NATIVE_UINT8);
   H5Tinsert(t.get(), "energy", offsetof(PairRow, energy), H5T_NATIVE_DOUBLE);
   H5Tinsert(t.get(), "energy_forward", offsetof(PairRow, energy_forward), H5T_NATIVE_DOUBLE);
   H5Tinsert(t.get(), "energy_backward", offsetof(PairRow, energy_backward), H5T_NATIVE_DOUBLE);
@@ -318,6 +359,9 @@ H5Id part_pair_row_type() {
   H5Tinsert(t.get(), "source_part", offsetof(PartPairRow, source_part), H5T_NATIVE_UINT32);
   H5Tinsert(t.get(), "target_part", offsetof(PartPairRow, target_part), H5T_NATIVE_UINT32);
   H5Tinsert(t.get(), "kind", offsetof(PartPairRow, kind), H5T_NATIVE_UINT8);
+  H5Tinsert(t.get(), "origin", offsetof(PartPairRow, origin), H5T_NATIVE_UINT8);
+  H5Tinsert(t.get(), "split", offsetof(PartPairRow, split), H5T_NATIVE_UINT8);
+  H5Tinsert(t.get(), "piece", offsetof(PartPairRow, piece), H5T_NATIVE_UINT16);
   return t;
 }
 
@@ -336,22 +380,6 @@ H5Id error_row_type() {
   H5Id s = fixed_string_type(schema::kErrorLength);
   H5Tinsert(t.get(), "message", offsetof(ErrorRow, message), s.get());
   return t;
-}
-
-void sync_file(const std::filesystem::path& path) {
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0) throw IoError(path.string() + ": cannot reopen for fsync (" + std::strerror(errno) + ")");
-  const int rc = ::fsync(fd);
-  const int err = errno;
-  ::close(fd);
-  if (rc != 0) throw IoError(path.string() + ": fsync failed (" + std::strerror(err) + ")");
-}
-
-void sync_dir(const std::filesystem::path& dir) {
-  const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-  if (fd < 0) return;  // best effort: some filesystems refuse directory fds
-  (void)::fsync(fd);
-  ::close(fd);
 }
 
 }  // namespace topomorph::storage::detail

@@ -49,6 +49,27 @@ class H5Id {
   Closer closer_ = nullptr;
 };
 
+class H5File;
+
+/// An open dataset for repeated reads (a server's hot path): its chunk cache survives between
+/// reads, so neighbouring rows cost no second decompression. Not thread-safe; callers serialise.
+class H5Dataset {
+ public:
+  H5Dataset() = default;  ///< no dataset; open one with H5File::open_dataset
+  [[nodiscard]] std::vector<hsize_t> dims() const;
+  /// Rows [first, first + count) of a 1-D dataset, converted to memory type `type`.
+  void read_rows(hid_t type, void* data, std::size_t first, std::size_t count) const;
+  /// Rows [first, first + count) × every column of a 2-D float64 dataset, row-major.
+  void read_matrix_rows(double* data, std::size_t first, std::size_t count) const;
+
+ private:
+  friend class H5File;
+  H5Dataset(H5Id dataset, std::string where) : dataset_(std::move(dataset)), where_(std::move(where)) {}
+  [[noreturn]] void fail(const std::string& what) const;
+  H5Id dataset_;
+  std::string where_;  ///< "file: /dataset" for messages
+};
+
 /// An HDF5 file being written or read; errors are StoreError/IoError naming the file and object.
 class H5File {
  public:
@@ -87,6 +108,8 @@ class H5File {
   /// Reads rows [first, first + count) of a 1-D dataset.
   void read_rows(const std::string& name, hid_t type, void* data, std::size_t first, std::size_t count) const;
   [[nodiscard]] std::vector<std::string> read_strings(const std::string& name) const;
+  /// Opens a dataset for repeated reads with a chunk cache of `cache_bytes`. \throw StoreError when absent
+  [[nodiscard]] H5Dataset open_dataset(const std::string& name, std::size_t cache_bytes = std::size_t{16} << 20) const;
 
   template <typename T>
   [[nodiscard]] std::vector<T> read_vector(const std::string& name, hid_t type) const {
@@ -134,9 +157,5 @@ class RowWriter {
 [[nodiscard]] H5Id part_pair_row_type();
 [[nodiscard]] H5Id unmatched_row_type();
 [[nodiscard]] H5Id error_row_type();
-
-/// fsync of a closed file and of its folder, so a following rename is durable. \throw IoError
-void sync_file(const std::filesystem::path& path);
-void sync_dir(const std::filesystem::path& dir);
 
 }  // namespace topomorph::storage::detail

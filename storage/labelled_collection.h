@@ -21,9 +21,10 @@ struct LabelledShape {
   PartLabels labels;           ///< one label per part
 };
 
-/// Reads every shape file directly inside each sub-folder of `dir` (a category; hidden folders
-/// are skipped, files at the top level such as collection.json are ignored) and its labels file.
-/// When a shape exists as both .xml and .json, the .xml is read. Sorted by category, then name.
+/// Reads every shape file below each sub-folder of `dir` (its category; found by
+/// find_shape_files, so hidden folders are skipped, the XML wins over a JSON twin and names must be
+/// unique; files at the top level such as collection.json are ignored) and its labels file.
+/// Sorted by category, then name.
 /// \throw MissingInput  `dir` or a labels file does not exist
 /// \throw FormatError   a malformed shape or labels file, or no shapes at all
 [[nodiscard]] std::vector<LabelledShape> read_labelled_collection(const std::filesystem::path& dir,

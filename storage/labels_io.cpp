@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/common/errors.h"
+#include "storage/durable_file.h"
 #include "storage/file_util.h"
 
 namespace topomorph::storage {
@@ -23,14 +24,17 @@ PartLabels parse_labels(std::string_view text, std::string_view name, const Stru
   } catch (const nlohmann::json::exception& e) {  // parse_error, and out_of_range for overflowing numbers
     throw FormatError(where + ": not valid JSON (" + e.what() + ")");
   }
-  if (!doc.is_object() || doc.value("format", "") != "topomorph-labels") throw FormatError(where + ": not a topomorph-labels document");
+  if (!doc.is_object() || doc.value("format", "") != "topomorph-labels")
+    throw FormatError(where + ": not a topomorph-labels document");
   if (!doc.contains("version") || doc["version"] != 1) throw FormatError(where + ": version: unsupported (this build reads 1)");
-  if (!doc.contains("labels") || !doc["labels"].is_object()) throw FormatError(where + ": labels: expected an object of part id → label");
+  if (!doc.contains("labels") || !doc["labels"].is_object())
+    throw FormatError(where + ": labels: expected an object of part id → label");
   PartLabels labels(graph.part_count());
   for (const auto& [part, label] : doc["labels"].items()) {
     const auto id = graph.find_part(part);
     if (!id) throw FormatError(where + ": labels: part '" + part + "' is not in shape '" + graph.name + "'");
-    if (!label.is_string() || label.get<std::string>().empty()) throw FormatError(where + ": labels." + part + ": expected a non-empty label");
+    if (!label.is_string() || label.get<std::string>().empty())
+      throw FormatError(where + ": labels." + part + ": expected a non-empty label");
     labels[*id] = label.get<std::string>();
   }
   for (PartId p : graph.parts.ids())

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "core/common/errors.h"
+#include "storage/durable_file.h"
 #include "storage/file_util.h"
 #include "storage/text_parse.h"
 
@@ -29,7 +30,8 @@ TriangleMesh parse_obj(std::string_view text, std::string_view name) {
       Vec3 p;
       for (int k = 0; k < 3; ++k) {
         const auto value = detail::parse_double(tokens[static_cast<std::size_t>(k) + 1]);
-        if (!value) throw fail("vertex coordinate '" + std::string(tokens[static_cast<std::size_t>(k) + 1]) + "' is not a number");
+        if (!value)
+          throw fail("vertex coordinate '" + std::string(tokens[static_cast<std::size_t>(k) + 1]) + "' is not a number");
         p[k] = *value;
       }
       if (!p.allFinite()) throw fail("vertex coordinate is not finite");
@@ -45,7 +47,8 @@ TriangleMesh parse_obj(std::string_view text, std::string_view name) {
         const long long n = static_cast<long long>(mesh.vertices.size());
         const long long resolved = negative ? n - *index : *index - 1;
         if (resolved < 0 || resolved >= n)
-          throw fail("face index " + std::string(index_text) + " names a vertex not defined before it (" + std::to_string(n) + " so far)");
+          throw fail("face index " + std::string(index_text) + " names a vertex not defined before it (" + std::to_string(n) +
+                     " so far)");
         corners.push_back(static_cast<std::uint32_t>(resolved));
       }
       for (std::size_t k = 1; k + 1 < corners.size(); ++k) mesh.faces.push_back({corners[0], corners[k], corners[k + 1]});
@@ -71,8 +74,6 @@ std::string format_obj(const TriangleMesh& mesh, std::string_view group) {
   return out;
 }
 
-void write_obj(const TriangleMesh& mesh, const std::filesystem::path& path) {
-  write_file_atomically(path, format_obj(mesh));
-}
+void write_obj(const TriangleMesh& mesh, const std::filesystem::path& path) { write_file_atomically(path, format_obj(mesh)); }
 
 }  // namespace topomorph::storage

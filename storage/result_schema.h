@@ -7,15 +7,19 @@
 
 namespace topomorph::storage::schema {
 
-/// Bumped whenever a name, type or meaning below changes; readers refuse other versions.
-/// Additions that old readers may ignore and new readers treat as optional keep the version:
-///   - manifest.json "parameters" (added in version 1): an array of the run's matcher parameters as
-///     canonical "key=value" strings sorted by key (workers::describe_parameters), e.g.
-///     "geotopo.cover_distance=0.04"; absent in stores made before it was recorded. A resume
-///     requires equal arrays; a store without the field cannot be resumed by a run that has one.
-///   - the results.h5 root attribute parameters_json gained the same array as its "parameters".
-inline constexpr int kVersion = 1;
+/// Bumped whenever a name, type or meaning below changes; readers refuse other versions, naming
+/// both (a store of another version is never written to; README "Result store" says what to do).
+///   1: first release.
+///   2: batch files of every run kind hold encoded records (/task_ids, /record_offsets, /records);
+///      part pair rows gained origin, split and piece; pair rows gained target_turns; the journal
+///      gained `publish` lines (the hash of each consolidated file); manifest.json gained run_kind.
+inline constexpr int kVersion = 2;
 inline constexpr const char* kFormatName = "topomorph-results";
+inline constexpr const char* kBatchFormatName = "topomorph-batch";
+
+// ---- run kinds -----------------------------------------------------------------------------------
+/// Every run folder's manifest.json and batch files name their kind.
+inline constexpr const char* kRunAllPairs = "allpairs";
 
 // ---- files inside a store folder RESULTS/ ------------------------------------------------------
 inline constexpr const char* kManifestFile = "manifest.json";  ///< run identity, written once
@@ -24,7 +28,8 @@ inline constexpr const char* kBatchDir = "batches";            ///< immutable ba
 inline constexpr const char* kBatchPrefix = "batch-";
 inline constexpr const char* kResultsFile = "results.h5";  ///< the consolidated, deterministic file
 inline constexpr const char* kTimingFile = "timing.h5";    ///< wall-clock figures, never compared
-inline constexpr const char* kJournalCommit = "commit";    ///< journal line: commit SEQ FILE PAIRS HASH
+inline constexpr const char* kJournalCommit = "commit";    ///< journal line: commit SEQ FILE RECORDS HASH
+inline constexpr const char* kJournalPublish = "publish";  ///< journal line: publish FILE BYTES HASH
 
 // ---- root attributes of results.h5 and of every batch file -------------------------------------
 inline constexpr const char* kAttrFormat = "format";
@@ -38,7 +43,8 @@ inline constexpr const char* kAttrPairsCommitted = "pairs_committed";
 inline constexpr const char* kAttrComplete = "complete";  ///< 1 when every pair is in
 /// JSON object {"method", "seed", "parameters": [the manifest's "key=value" strings]}.
 inline constexpr const char* kAttrParameters = "parameters_json";
-/// manifest.json key of the parameter lines (see kVersion).
+/// manifest.json key of the matcher parameters: canonical "key=value" strings sorted by key
+/// (workers::describe_parameters). A resume requires an equal array.
 inline constexpr const char* kManifestParameters = "parameters";
 inline constexpr const char* kAttrToolVersion = "topomorph_version";
 inline constexpr const char* kAttrHdf5Version = "hdf5_version";
@@ -67,9 +73,16 @@ inline constexpr const char* kCorrPartPairs = "/correspondences/part_pairs";    
 inline constexpr const char* kCorrUnmatched = "/correspondences/unmatched";     ///< UnmatchedRow, CSR by pair
 inline constexpr const char* kCorrErrors = "/correspondences/errors";           ///< ErrorRow per failed pair
 
-// Batch files hold the same three tables for their own pairs (no matrices, no shapes) plus
-// per-pair wall seconds, which consolidation moves into timing.h5.
-inline constexpr const char* kBatchSeconds = "/seconds";
+// ---- batch files (every run kind) -----------------------------------------------------------------
+// batches/batch-NNNNNNNN.h5 holds the encoded records of r tasks (storage/batch_file.h): the record
+// bytes are the run kind's codec (e.g. storage/pair_record.h), the same bytes an MPI worker sent.
+inline constexpr const char* kBatchTasks = "/task_ids";                ///< r uint64, ascending
+inline constexpr const char* kBatchRecordOffsets = "/record_offsets";  ///< r+1 uint64 into /records
+inline constexpr const char* kBatchRecords = "/records";               ///< uint8, the records back to back
+inline constexpr const char* kBatchSeconds = "/seconds";               ///< r float64 wall seconds (never compared)
+inline constexpr const char* kAttrRunKind = "run_kind";
+inline constexpr const char* kAttrRunFingerprint = "run_fingerprint";  ///< the run's identity (16 hex digits)
+inline constexpr const char* kAttrBatchSeq = "batch";
 
 // timing.h5
 inline constexpr const char* kTimingSeconds = "/pair_seconds";  ///< per pair, same row order as pairs
@@ -100,10 +113,13 @@ inline constexpr std::uint32_t kNoPart = 0xffffffffu;
 
 #pragma pack(push, 1)
 struct PairRow {
-  std::uint32_t source = 0;    ///< shape i (i < j)
-  std::uint32_t target = 0;    ///< shape j
-  std::uint8_t status = 0;     ///< PairStatus
-  std::uint8_t reversed = 0;   ///< 1 when the target → source search won
+  std::uint32_t source = 0;   ///< shape i (i < j)
+  std::uint32_t target = 0;   ///< shape j
+  std::uint8_t status = 0;    ///< PairStatus
+  std::uint8_t reversed = 0;  ///< 1 when the target → source search won
+  /// Quarter turns (0-3, counter-clockwise about +z through the bottom centre of shape j's box)
+  /// that align shape j with shape i in the winning search (GeoTopo's turn trials; 0 for baseline).
+  std::uint8_t target_turns = 0;
   double energy = 0;           ///< the pair's distance
   double energy_forward = 0;   ///< search i → j
   double energy_backward = 0;  ///< search j → i
@@ -120,7 +136,13 @@ struct PartPairRow {
   std::uint32_t source_part = 0;  ///< part index in shape i, or kNoPart
   std::uint32_t target_part = 0;  ///< part index in shape j, or kNoPart
   std::uint8_t kind = 0;          ///< MatchKind
+  std::uint8_t origin = 0;        ///< MatchOrigin (core/graph/correspondence.h): 0 search, 1 coverage, 2 expansion, 3 given
+  std::uint8_t split = 0;         ///< SplitForm of the match: 0 none, 1 clone, 2 cut
+  /// Cut: the piece (0-based along u) of the match's single part that this row's part of the many
+  /// side received; kNoPiece otherwise.
+  std::uint16_t piece = 0xffff;
 };
+inline constexpr std::uint16_t kNoPiece = 0xffff;
 struct UnmatchedRow {
   std::uint8_t side = 0;  ///< 0 = part of shape i, 1 = part of shape j
   std::uint32_t part = 0;

@@ -6,6 +6,7 @@
 
 #include "core/common/errors.h"
 #include "core/graph/validate.h"
+#include "storage/durable_file.h"
 #include "storage/file_util.h"
 #include "storage/native_graph.h"
 #include "storage/obj_io.h"
@@ -28,7 +29,8 @@ void load_meshes(StructureGraph& graph, const std::filesystem::path& shape_file,
     std::error_code ec;
     if (!std::filesystem::is_regular_file(mesh_file, ec)) {
       if (!options.require_meshes) continue;
-      throw MissingInput(shape_file.string() + ": node '" + part.name + "': mesh file '" + mesh_file.string() + "' does not exist");
+      throw MissingInput(shape_file.string() + ": node '" + part.name + "': mesh file '" + mesh_file.string() +
+                         "' does not exist");
     }
     try {
       part.mesh = read_obj(mesh_file);

@@ -7,6 +7,7 @@
 
 #include "core/common/errors.h"
 #include "core/geotopo/correspond.h"
+#include "workers/prepared_shapes.h"
 
 namespace topomorph::workers {
 namespace {
@@ -17,28 +18,31 @@ std::string pair_text(const CorrespondenceTask& task, const StructureGraph& sour
 
 /// The baseline is symmetric up to ties (Hausdorff costs, a rigid front/back turn), so it runs
 /// once and reports the same energy for both directions.
-void run_baseline(CorrespondenceRecord& record, const StructureGraph& source, const StructureGraph& target,
+void run_baseline(CorrespondenceRecord& record, const PreparedInputs& source, const PreparedInputs& target,
                   const BaselineOptions& options) {
-  BaselineResult result = correspond_baseline(source, target, options);
+  TOPOMORPH_CHECK(source.baseline && target.baseline, "shapes were prepared for another matcher than the baseline");
+  BaselineResult result = correspond_baseline(*source.baseline, *target.baseline, options);
   record.energy = record.energy_forward = record.energy_backward = result.energy;
   record.reversed = false;
   record.correspondence = std::move(result.correspondence);
-  record.unmatched_source = unmatched_source(record.correspondence, source);
-  record.unmatched_target = unmatched_target(record.correspondence, target);
+  record.unmatched_source = unmatched_source(record.correspondence, *source.graph);
+  record.unmatched_target = unmatched_target(record.correspondence, *target.graph);
   record.ok = true;
 }
 
 /// GeoTopo searches both directions; the record keeps both directed energies and the winner's
 /// correspondence as (source part, target part) pairs.
-void run_geotopo(CorrespondenceRecord& record, const StructureGraph& source, const StructureGraph& target,
+void run_geotopo(CorrespondenceRecord& record, const PreparedInputs& source, const PreparedInputs& target,
                  const GeoTopoOptions& options) {
+  TOPOMORPH_CHECK(source.geotopo && target.geotopo, "shapes were prepared for another matcher than GeoTopo");
   GeoTopoOptions o = options;
   o.keep_deformed = false;
-  GeoTopoResult result = correspond(source, target, o);
+  GeoTopoResult result = correspond(*source.geotopo, *target.geotopo, o);
   record.energy = result.energy;
   record.energy_forward = result.energy_forward;
   record.energy_backward = result.energy_backward;
   record.reversed = result.reversed;
+  record.target_quarter_turns = result.target_quarter_turns;
   record.terms = {result.terms.deformation, result.terms.connectivity, result.terms.split};
   record.correspondence = std::move(result.correspondence);
   record.unmatched_source = std::move(result.unmatched_source);
@@ -50,8 +54,10 @@ void run_geotopo(CorrespondenceRecord& record, const StructureGraph& source, con
 
 const char* to_string(MatchMethod method) {
   switch (method) {
-    case MatchMethod::GeoTopo: return "geotopo";
-    case MatchMethod::Baseline: return "baseline";
+    case MatchMethod::GeoTopo:
+      return "geotopo";
+    case MatchMethod::Baseline:
+      return "baseline";
   }
   return "unknown";
 }
@@ -65,6 +71,19 @@ MatchMethod parse_match_method(const std::string& text) {
 CorrespondenceRecord run_correspondence_task(const CorrespondenceTask& task, const StructureGraph& source,
                                              const StructureGraph& target, const CorrespondenceParameters& parameters) noexcept {
   const auto start = std::chrono::steady_clock::now();
+  const PreparedInputs s = prepare_inputs(source, parameters), t = prepare_inputs(target, parameters);
+  CorrespondenceRecord record = run_correspondence_task(task, s, t, parameters);
+  // The preparation is part of a one-off task's time.
+  record.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return record;
+}
+
+CorrespondenceRecord run_correspondence_task(const CorrespondenceTask& task, const PreparedInputs& source_inputs,
+                                             const PreparedInputs& target_inputs,
+                                             const CorrespondenceParameters& parameters) noexcept {
+  const auto start = std::chrono::steady_clock::now();
+  const StructureGraph& source = *source_inputs.graph;
+  const StructureGraph& target = *target_inputs.graph;
   const auto fresh = [&] {
     CorrespondenceRecord r;
     r.id = task.id;
@@ -75,9 +94,15 @@ CorrespondenceRecord run_correspondence_task(const CorrespondenceTask& task, con
   };
   CorrespondenceRecord record = fresh();
   try {
+    for (const PreparedInputs* p : {&source_inputs, &target_inputs})
+      if (!p->error.empty()) throw InvalidInput(p->error);
     switch (parameters.method) {
-      case MatchMethod::Baseline: run_baseline(record, source, target, parameters.baseline); break;
-      case MatchMethod::GeoTopo: run_geotopo(record, source, target, parameters.geotopo); break;
+      case MatchMethod::Baseline:
+        run_baseline(record, source_inputs, target_inputs, parameters.baseline);
+        break;
+      case MatchMethod::GeoTopo:
+        run_geotopo(record, source_inputs, target_inputs, parameters.geotopo);
+        break;
     }
   } catch (const std::exception& e) {
     record = fresh();  // nothing half-filled survives a failure

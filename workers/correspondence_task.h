@@ -27,9 +27,9 @@ enum class MatchMethod { GeoTopo, Baseline };
 /// is never mixed into an existing store).
 struct CorrespondenceParameters {
   MatchMethod method = MatchMethod::GeoTopo;
-  std::uint64_t seed = 0;  ///< run seed; a task's randomness derives from task_seed(seed, task id)
+  std::uint64_t seed = 0;      ///< run seed; a task's randomness derives from task_seed(seed, task id)
   BaselineOptions baseline{};  ///< used when method == Baseline (thesis §4.4.2 defaults)
-  GeoTopoOptions geotopo{};     ///< used when method == GeoTopo (ALGORITHM-NOTES defaults)
+  GeoTopoOptions geotopo{};    ///< used when method == GeoTopo (ALGORITHM-NOTES defaults)
 };
 
 /// Match `source` onto `target` (both indices into the caller's shape list).
@@ -62,16 +62,27 @@ struct CorrespondenceRecord {
   double energy_forward = std::numeric_limits<double>::quiet_NaN();   ///< source → target search
   double energy_backward = std::numeric_limits<double>::quiet_NaN();  ///< target → source search
   bool reversed = false;  ///< true when the backward search won (pairs are still source → target)
-  EnergyTerms terms;      ///< terms of the winning search
+  /// Quarter turns about +z that align the target with the source (GeoTopoResult); 0 for baseline.
+  int target_quarter_turns = 0;
+  EnergyTerms terms;  ///< terms of the winning search
 
-  Correspondence correspondence;       ///< matches as (source parts, target parts)
+  /// Matches as (source parts, target parts), each with its origin and split form.
+  Correspondence correspondence;
   std::vector<PartId> unmatched_source;
   std::vector<PartId> unmatched_target;
   double seconds = 0.0;  ///< wall time of the task (not deterministic; never part of comparisons)
 };
 
-/// Runs one task on borrowed, immutable shapes; safe to call from many threads at once.
-/// Never throws: failures come back as ok == false with the message in `error`.
+struct PreparedInputs;
+
+/// Runs one task on shapes prepared once (workers/prepared_shapes.h) for `parameters.method`; safe
+/// to call from many threads at once on shared inputs. Never throws: failures (including a shape
+/// whose preparation failed) come back as ok == false with the message in `error`.
+[[nodiscard]] CorrespondenceRecord run_correspondence_task(const CorrespondenceTask& task, const PreparedInputs& source,
+                                                           const PreparedInputs& target,
+                                                           const CorrespondenceParameters& parameters) noexcept;
+
+/// One-off form: prepares both shapes, then runs the task.
 [[nodiscard]] CorrespondenceRecord run_correspondence_task(const CorrespondenceTask& task, const StructureGraph& source,
                                                            const StructureGraph& target,
                                                            const CorrespondenceParameters& parameters) noexcept;

@@ -10,18 +10,20 @@
 namespace topomorph {
 
 /// A small typed index: ids of different kinds (a part of the source, a group) cannot be mixed.
-template <typename Tag>
+/// `Value` is 32-bit for elements of one shape or collection, 64-bit for units of distributed work.
+template <typename Tag, typename Value = std::uint32_t>
 struct StrongId {
-  static constexpr std::uint32_t kInvalid = std::numeric_limits<std::uint32_t>::max();
-  std::uint32_t value = kInvalid;
+  using value_type = Value;
+  static constexpr Value kInvalid = std::numeric_limits<Value>::max();
+  Value value = kInvalid;
 
   constexpr StrongId() = default;
   constexpr explicit StrongId(std::uint32_t v) : value(v) {}
-  constexpr explicit StrongId(std::size_t v) : value(static_cast<std::uint32_t>(v)) {}
-  constexpr explicit StrongId(int v) : value(static_cast<std::uint32_t>(v)) {}
+  constexpr explicit StrongId(std::uint64_t v) : value(static_cast<Value>(v)) {}
+  constexpr explicit StrongId(int v) : value(static_cast<Value>(v)) {}
 
   [[nodiscard]] constexpr bool is_valid() const { return value != kInvalid; }
-  [[nodiscard]] constexpr std::size_t index() const { return value; }
+  [[nodiscard]] constexpr std::size_t index() const { return static_cast<std::size_t>(value); }
   constexpr auto operator<=>(const StrongId&) const = default;
 };
 
@@ -29,8 +31,10 @@ using PartId = StrongId<struct PartTag>;
 using ContactId = StrongId<struct ContactTag>;
 using GroupId = StrongId<struct GroupTag>;
 using ShapeId = StrongId<struct ShapeTag>;
-using TaskId = StrongId<struct TaskTag>;
-using ShardId = StrongId<struct ShardTag>;
+/// A unit of distributed work (an all-pairs pair, a blend path of a pair): 64-bit, since
+/// pairs × paths of a 10⁴-shape collection exceed 2³².
+using TaskId = StrongId<struct TaskTag, std::uint64_t>;
+using ShardId = StrongId<struct ShardTag, std::uint64_t>;
 
 /// A vector indexed only by its own id type (pmp's property arrays, geometry-central's containers).
 template <typename Id, typename T>

@@ -4,9 +4,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <numbers>
-#include <limits>
 #include <optional>
 #include <tuple>
 
@@ -40,40 +40,71 @@ std::vector<SearchGroupId> coarse_groups(const ShapeSamples& s, std::size_t n) {
   return out;
 }
 
-// Merges matches so that a split reads 1 → m and a merge k → 1, sorted.
+bool match_order(const PartMatch& a, const PartMatch& b) {
+  return std::tie(a.source, a.target, a.origin) < std::tie(b.source, b.target, b.origin);
+}
+
+// Joins matches of one origin that share their whole source side (then their whole target side),
+// so a split reads 1 → m and a merge k → 1; sorted. Matches of different origins stay apart (the
+// stored provenance is per match). A join of several matches keeps no split structure beyond
+// "clone": the pieces of one search split are never joined with anything (their keys are unique).
 void merge_matches(std::vector<PartMatch>& matches) {
   auto merge_by = [](std::vector<PartMatch>& in, bool by_source) {
-    std::map<std::vector<PartId>, std::vector<PartId>> grouped;
-    for (const PartMatch& m : in) {
-      auto& other = grouped[by_source ? m.source : m.target];
-      const auto& add = by_source ? m.target : m.source;
-      other.insert(other.end(), add.begin(), add.end());
-    }
-    in.clear();
-    for (auto& [key, other] : grouped) {
+    std::map<std::pair<MatchOrigin, std::vector<PartId>>, std::vector<std::size_t>> grouped;
+    for (std::size_t k = 0; k < in.size(); ++k) grouped[{in[k].origin, by_source ? in[k].source : in[k].target}].push_back(k);
+    std::vector<PartMatch> out;
+    for (auto& [key, members] : grouped) {
+      if (members.size() == 1) {
+        out.push_back(std::move(in[members.front()]));
+        continue;
+      }
+      PartMatch m;
+      m.origin = key.first;
+      (by_source ? m.source : m.target) = key.second;
+      auto& other = by_source ? m.target : m.source;
+      for (std::size_t k : members) {
+        const auto& add = by_source ? in[k].target : in[k].source;
+        other.insert(other.end(), add.begin(), add.end());
+      }
       std::sort(other.begin(), other.end());
       other.erase(std::unique(other.begin(), other.end()), other.end());
-      in.push_back(by_source ? PartMatch{key, other} : PartMatch{other, key});
+      if (m.source.size() == 1 && m.target.size() > 1) m.split = SplitForm::Clone;
+      if (m.target.size() == 1 && m.source.size() > 1) m.split = SplitForm::Clone;
+      out.push_back(std::move(m));
     }
+    in = std::move(out);
   };
   merge_by(matches, true);
   merge_by(matches, false);
-  std::sort(matches.begin(), matches.end(),
-            [](const PartMatch& a, const PartMatch& b) { return std::tie(a.source, a.target) < std::tie(b.source, b.target); });
+  std::sort(matches.begin(), matches.end(), match_order);
 }
 
-// Matches of the searched direction, expressed input source → input target, merged so that a
-// split reads 1 → m and a merge k → 1.
+// Matches of the searched direction, expressed input source → input target (origin Search). A
+// part fitted onto several targets is a split: a Cut when the search cut it into equal-length
+// pieces (each target's piece recorded), else a Clone; reversed, it reads as a k → 1 merge whose
+// single part is the input target part.
 Correspondence build_correspondence(const ShapeSamples& searched_source, const DeformedShape& state, bool reversed) {
   std::vector<PartMatch> raw;
   for (PartId p : searched_source.graph().parts.ids()) {
-    std::vector<PartId> targets;
-    for (std::uint32_t i = static_cast<std::uint32_t>(p.index()); i != PartInstance::kNone; i = state.instance(i).next)
-      if (state.instance(i).target.is_valid()) targets.push_back(state.instance(i).target);
-    if (targets.empty()) continue;
-    std::sort(targets.begin(), targets.end());
-    targets.erase(std::unique(targets.begin(), targets.end()), targets.end());
-    PartMatch m{{p}, targets};
+    std::vector<std::pair<PartId, std::uint16_t>> fitted;  // (target, piece)
+    bool cut = false;
+    for (std::uint32_t i = static_cast<std::uint32_t>(p.index()); i != PartInstance::kNone; i = state.instance(i).next) {
+      const PartInstance& inst = state.instance(i);
+      if (!inst.target.is_valid()) continue;
+      fitted.emplace_back(inst.target, inst.piece);
+      cut = cut || inst.piece_count > 1;
+    }
+    if (fitted.empty()) continue;
+    std::sort(fitted.begin(), fitted.end());
+    fitted.erase(std::unique(fitted.begin(), fitted.end(), [](const auto& a, const auto& b) { return a.first == b.first; }),
+                 fitted.end());
+    PartMatch m{{p}, {}};
+    for (const auto& [t, piece] : fitted) {
+      m.target.push_back(t);
+      if (cut) m.pieces.push_back(piece);
+    }
+    if (m.target.size() > 1) m.split = cut ? SplitForm::Cut : SplitForm::Clone;
+    if (m.split != SplitForm::Cut) m.pieces.clear();
     if (reversed) std::swap(m.source, m.target);
     raw.push_back(std::move(m));
   }
@@ -93,7 +124,8 @@ StructureGraph build_deformed(const ShapeSamples& source, const ShapeSamples& ta
   }
   for (PartId p : source.graph().parts.ids()) {
     std::size_t k = 1;
-    for (std::uint32_t i = state.instance(static_cast<std::uint32_t>(p.index())).next; i != PartInstance::kNone; i = state.instance(i).next) {
+    for (std::uint32_t i = state.instance(static_cast<std::uint32_t>(p.index())).next; i != PartInstance::kNone;
+         i = state.instance(i).next) {
       Part clone = g.parts[p];
       const auto c = state.controls(i, clone.control_count());
       std::copy(c.begin(), c.end(), clone.controls().begin());
@@ -206,21 +238,23 @@ void expand_repeated(const ShapeSamples& source, const ShapeSamples& target, con
     const SearchGroup& sg = source.groups()[g];
     const SearchGroup& tg = target.groups()[t];
     if (sg.is_single() || tg.is_single() || !is_repeated(sg, source) || !is_repeated(tg, target)) continue;
-    PartMatch m{sg.members, tg.members};
-    std::sort(m.source.begin(), m.source.end());
-    std::sort(m.target.begin(), m.target.end());
-    if (reversed) std::swap(m.source, m.target);
-    // Replace the member-level matches of these parts by the group match.
-    auto touches = [&](const PartMatch& x) {
-      for (PartId p : reversed ? x.target : x.source)
-        if (std::find(sg.members.begin(), sg.members.end(), p) != sg.members.end()) return true;
-      return false;
-    };
-    std::erase_if(c.matches, touches);
-    c.matches.push_back(std::move(m));
+    // Every member pairs with every member: the pairs the search did not make are added as
+    // expansion matches, so each (source part, target part) pair keeps one origin.
+    for (PartId member : sg.members) {
+      std::vector<PartId> others = tg.members;
+      for (const PartMatch& m : c.matches) {
+        const auto& mine = reversed ? m.target : m.source;
+        if (std::find(mine.begin(), mine.end(), member) == mine.end()) continue;
+        for (PartId q : reversed ? m.source : m.target) std::erase(others, q);
+      }
+      if (others.empty()) continue;
+      std::sort(others.begin(), others.end());
+      PartMatch m{{member}, others, MatchOrigin::Expansion};
+      if (reversed) std::swap(m.source, m.target);
+      c.matches.push_back(std::move(m));
+    }
   }
-  std::sort(c.matches.begin(), c.matches.end(),
-            [](const PartMatch& a, const PartMatch& b) { return std::tie(a.source, a.target) < std::tie(b.source, b.target); });
+  merge_matches(c.matches);
 }
 
 struct Trial {
@@ -234,7 +268,22 @@ struct Trial {
 }  // namespace
 
 PreparedShape::PreparedShape(const StructureGraph& graph, const GeoTopoOptions& options)
-    : input_(graph), upright_(graph, with_placement(options, 0.0)), turned_(graph, with_placement(options, std::numbers::pi)) {}
+    : input_(graph), upright_(graph, with_placement(options, 0.0)), turned_(graph, with_placement(options, std::numbers::pi)) {
+  if (options.align_reflection_planes && upright_.mirror_axis() >= 0) {
+    quarter_.emplace(graph, with_placement(options, 0.5 * std::numbers::pi));
+    three_quarter_.emplace(graph, with_placement(options, 1.5 * std::numbers::pi));
+  }
+  for (Part& part : input_.parts) {
+    part.mesh.reset();
+    part.surface_samples = {};
+  }
+}
+
+std::size_t PreparedShape::memory_bytes() const {
+  std::size_t bytes = sizeof(*this) + graph_memory_bytes(input_) + upright_.memory_bytes() + turned_.memory_bytes();
+  if (quarter_) bytes += quarter_->memory_bytes() + three_quarter_->memory_bytes();
+  return bytes;
+}
 
 GeoTopoResult correspond(const StructureGraph& source, const StructureGraph& target, const GeoTopoOptions& options) {
   const PreparedShape s(source, options), t(target, options);
@@ -249,15 +298,12 @@ GeoTopoResult correspond(const PreparedShape& source, const PreparedShape& targe
   // clear and perpendicular, the searched target is turned a quarter first.
   const int ax = source.upright().mirror_axis(), bx = target.upright().mirror_axis();
   const bool quarter = options.align_reflection_planes && ax >= 0 && bx >= 0 && ax != bx;
-  std::optional<ShapeSamples> q_target, q_target_turned, q_source, q_source_turned;
-  if (quarter) {
-    q_target.emplace(target.input(), with_placement(options, 0.5 * std::numbers::pi));
-    q_target_turned.emplace(target.input(), with_placement(options, 1.5 * std::numbers::pi));
-    if (options.both_directions) {
-      q_source.emplace(source.input(), with_placement(options, 0.5 * std::numbers::pi));
-      q_source_turned.emplace(source.input(), with_placement(options, 1.5 * std::numbers::pi));
-    }
-  }
+  TOPOMORPH_CHECK(!quarter || (source.has_quarter_turns() && target.has_quarter_turns()),
+                  "GeoTopo: shapes were prepared without mirror-plane alignment");
+  const ShapeSamples* q_target = quarter ? &target.quarter() : nullptr;
+  const ShapeSamples* q_target_turned = quarter ? &target.three_quarter() : nullptr;
+  const ShapeSamples* q_source = quarter ? &source.quarter() : nullptr;
+  const ShapeSamples* q_source_turned = quarter ? &source.three_quarter() : nullptr;
   // Which alignments to search: both turns, or only the clearly better one (turn_by_alignment).
   bool search_upright = true, search_turned = options.try_turn;
   GeoTopoResult result;
@@ -300,8 +346,8 @@ GeoTopoResult correspond(const PreparedShape& source, const PreparedShape& targe
     r.run.reversed = tr.reversed;
     r.run.turned = tr.turned;
     r.run.quarter_turn = tr.quarter;
-    TOPOMORPH_CHECK(std::isfinite(r.run.energy), "GeoTopo: non-finite energy for shapes '" + source.input().name + "' and '" +
-                                                     target.input().name + "'");
+    TOPOMORPH_CHECK(std::isfinite(r.run.energy),
+                    "GeoTopo: non-finite energy for shapes '" + source.input().name + "' and '" + target.input().name + "'");
     result.trace.runs.push_back(r.run);
     result.trace.energy_evaluations += r.run.energy_evaluations;
     result.trace.fallback_levels += r.run.fallback_levels;
@@ -326,6 +372,12 @@ GeoTopoResult correspond(const PreparedShape& source, const PreparedShape& targe
   result.energy_backward = options.both_directions ? backward.second : forward.second;
   result.reversed = win.reversed;
   result.turned = win.turned;
+  {
+    // The searched target was turned (quarter ? 90° : 0) + (turned ? 180° : 0) about +z; reversed,
+    // the turned shape is the input source, which is the target turned the other way.
+    const int quarters = (win.quarter ? 1 : 0) + (win.turned ? 2 : 0);
+    result.target_quarter_turns = win.reversed ? (4 - quarters) % 4 : quarters;
+  }
   result.terms = best->run.terms;
   result.correspondence = build_correspondence(*win.source, best->state, win.reversed);
   if (options.expand_repeated_groups) expand_repeated(*win.source, *win.target, best->state, result.correspondence, win.reversed);
@@ -335,7 +387,7 @@ GeoTopoResult correspond(const PreparedShape& source, const PreparedShape& targe
                                             : unmatched_target(result.correspondence, target.input());
     for (auto [s, t] : cover_unmatched_targets(*win.source, *win.target, open, options.cover_distance)) {
       if (win.reversed) std::swap(s, t);
-      result.correspondence.matches.push_back(PartMatch{{s}, {t}});
+      result.correspondence.matches.push_back(PartMatch{{s}, {t}, MatchOrigin::Coverage});
     }
     merge_matches(result.correspondence.matches);
   }

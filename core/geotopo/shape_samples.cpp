@@ -204,7 +204,8 @@ ShapeSamples::ShapeSamples(const StructureGraph& input, const ShapeSamplesOption
   to_prepared_ = options.placement * to_prepared_;
   graph_.transform(to_prepared_);
   for (const Part& part : graph_.parts)
-    for (const Vec3& c : part.controls()) TOPOMORPH_CHECK(c.allFinite(), shape + " part '" + part.name + "' has a non-finite control point");
+    for (const Vec3& c : part.controls())
+      TOPOMORPH_CHECK(c.allFinite(), shape + " part '" + part.name + "' has a non-finite control point");
 
   const std::size_t e = options.samples_per_direction;
   const std::size_t n_parts = graph_.parts.size();
@@ -238,7 +239,8 @@ ShapeSamples::ShapeSamples(const StructureGraph& input, const ShapeSamplesOption
       for (std::size_t m = 2; m <= options.max_cut_pieces; ++m)
         for (std::size_t piece = 0; piece < m; ++piece)
           for (std::size_t i = 0; i < e; ++i)
-            piece_samples_.push_back(part.point((static_cast<double>(piece) + static_cast<double>(i) * step) / static_cast<double>(m), 0.0));
+            piece_samples_.push_back(
+                part.point((static_cast<double>(piece) + static_cast<double>(i) * step) / static_cast<double>(m), 0.0));
     }
     part_volume_[p] = part_volume_of(part);
   }
@@ -387,6 +389,26 @@ ShapeSamples::ShapeSamples(const StructureGraph& input, const ShapeSamplesOption
     const double best = std::min(ex, ey), other = std::max(ex, ey);
     if (best < 0.03 && other > 2.0 * best + 0.02) mirror_axis_ = ex < ey ? 0 : 1;
   }
+  // Meshes served volumes and solidity above; nothing reads them from a prepared shape, and a
+  // collection of 10⁴ prepared shapes must not hold every mesh several times over.
+  for (Part& part : graph_.parts) {
+    part.mesh.reset();
+    part.surface_samples = {};
+  }
+}
+
+std::size_t ShapeSamples::memory_bytes() const {
+  std::size_t bytes = sizeof(*this) + graph_memory_bytes(graph_);
+  bytes += basis_.capacity() * sizeof(SampleBasis);
+  bytes += (original_samples_.capacity() + piece_samples_.capacity() + units_.capacity()) * sizeof(Vec3);
+  bytes += contacts_.size() * sizeof(ContactRods);
+  for (const auto& list : contacts_of_) bytes += list.capacity() * sizeof(ContactId);
+  for (const auto& list : neighbours_) bytes += list.capacity() * sizeof(PartId);
+  for (const SearchGroup& g : groups_)
+    bytes += sizeof(SearchGroup) + g.members.capacity() * sizeof(PartId) + g.member_angle.capacity() * sizeof(double) +
+             g.member_position.capacity() * sizeof(Vec3) + g.neighbours.capacity() * sizeof(SearchGroupId);
+  bytes += order_.capacity() * sizeof(SearchGroupId) + 8 * graph_.parts.size() * sizeof(std::uint32_t);
+  return bytes;
 }
 
 }  // namespace topomorph

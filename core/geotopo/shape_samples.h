@@ -56,15 +56,15 @@ struct SearchGroup {
   std::vector<PartId> members;
   SymmetryKind kind = SymmetryKind::Unknown;  ///< Unknown for single parts and undetectable groups
   SymmetryGenerator generator;
-  std::vector<double> member_angle;  ///< rotation groups: angle of each member about the axis from member 0
-  Vec3 axis_point = Vec3::Zero();    ///< rotation groups: centroid of the member centres (original)
-  Box3 box;                          ///< box of the members' controls (prepared frame)
+  std::vector<double> member_angle;              ///< rotation groups: angle of each member about the axis from member 0
+  Vec3 axis_point = Vec3::Zero();                ///< rotation groups: centroid of the member centres (original)
+  Box3 box;                                      ///< box of the members' controls (prepared frame)
   Vec3 normalized_centre = Vec3::Constant(0.5);  ///< box centre in the shape box, (c − min)/size per axis
-  std::vector<Vec3> member_position;  ///< member centres normalised in the group box (0.5 on flat axes)
-  std::vector<SearchGroupId> neighbours;  ///< groups with a member in contact with a member of this one
-  double solidity = 1.0;  ///< s of the split term (thesis §3.4.3)
-  double volume = 0.0;    ///< Σ member volumes (m³ in the prepared frame; mesh hulls or abstraction proxies)
-  bool is_loop = false;   ///< first member is a closed curve (|end − start| < 0.01 · length)
+  std::vector<Vec3> member_position;             ///< member centres normalised in the group box (0.5 on flat axes)
+  std::vector<SearchGroupId> neighbours;         ///< groups with a member in contact with a member of this one
+  double solidity = 1.0;                         ///< s of the split term (thesis §3.4.3)
+  double volume = 0.0;   ///< Σ member volumes (m³ in the prepared frame; mesh hulls or abstraction proxies)
+  bool is_loop = false;  ///< first member is a closed curve (|end − start| < 0.01 · length)
   [[nodiscard]] bool is_single() const { return members.size() == 1; }
 };
 
@@ -85,7 +85,8 @@ struct ShapeSamplesOptions {
 /// (immutable after construction; thesis §3.4.3 sampling, §3.3 group nodes).
 ///
 /// The prepared graph is the input under `to_prepared()`: unit height (z up), bottom centre at the
-/// origin, then `placement`. Lengths below are in these unit-height units.
+/// origin, then `placement`. Lengths below are in these unit-height units. Part meshes and surface
+/// samples are read during preparation (volumes, solidity) and not kept.
 class ShapeSamples {
  public:
   /// \pre graph passes validate() and has at least one part.
@@ -129,6 +130,8 @@ class ShapeSamples {
   [[nodiscard]] double part_volume(PartId p) const { return part_volume_[p]; }
   /// Global mirror plane normal: 0 = x, 1 = y, −1 = none clear (ScorerLib's two candidates).
   [[nodiscard]] int mirror_axis() const { return mirror_axis_; }
+  /// Bytes held (vector payloads and the prepared graph), for memory bounds of shape caches.
+  [[nodiscard]] std::size_t memory_bytes() const;
 
  private:
   StructureGraph graph_;

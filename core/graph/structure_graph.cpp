@@ -113,4 +113,18 @@ StructureGraph normalized(const StructureGraph& graph) {
   return out;
 }
 
+std::size_t graph_memory_bytes(const StructureGraph& graph) {
+  std::size_t bytes = sizeof(StructureGraph) + graph.name.capacity();
+  for (const Part& part : graph.parts) {
+    bytes += sizeof(Part) + part.name.capacity() + part.mesh_path.capacity() + part.controls().capacity() * sizeof(Vec3) +
+             part.surface_samples.capacity() * sizeof(Vec3);
+    if (part.mesh)
+      bytes += part.mesh->vertices.capacity() * sizeof(Vec3) + part.mesh->faces.capacity() * sizeof(part.mesh->faces[0]);
+  }
+  for (const Contact& c : graph.contacts)
+    bytes += sizeof(Contact) + c.name.capacity() + (c.coords_a.capacity() + c.coords_b.capacity()) * sizeof(PartCoord);
+  for (const SymmetryGroup& g : graph.groups) bytes += sizeof(SymmetryGroup) + g.members.capacity() * sizeof(PartId);
+  return bytes;
+}
+
 }  // namespace topomorph

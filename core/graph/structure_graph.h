@@ -47,6 +47,10 @@ class StructureGraph {
   bool operator==(const StructureGraph&) const = default;
 };
 
+/// Approximate bytes a graph holds (control points, meshes, samples, names, contacts, groups), for
+/// memory bounds of caches.
+[[nodiscard]] std::size_t graph_memory_bytes(const StructureGraph& graph);
+
 /// The similarity transform that scales `graph` to unit height (z up) and moves the centre of its
 /// bounding box's bottom face to the origin. A graph of zero height is scaled by its largest extent
 /// instead; an empty or point-like graph gets the identity.

@@ -9,9 +9,11 @@
 
 #include "core/geotopo/geotopo_options.h"
 #include "core/graph/structure_graph.h"
-#include "scheduler/mpi_dispatcher.h"
 #include "scheduler/mpi_session.h"
-#include "storage/result_store.h"
+#include "scheduler/task_dispatcher.h"
+#include "storage/batch_log.h"
+#include "storage/pair_record.h"
+#include "storage/shape_collection.h"
 #include "workers/correspondence_task.h"
 
 namespace topomorph::engine {
@@ -31,27 +33,29 @@ struct AllPairsOptions {
   bool skip_bad = false;
   std::size_t batch_pairs = 256;
   double batch_seconds = 10.0;
+  /// Memory bound of the shapes each rank keeps prepared (0 = unbounded).
+  std::size_t shape_cache_mb = 4096;
+  /// Prepare every shape once per rank and share it across its pairs (the default); false
+  /// prepares both shapes again for every pair (how topomorph ran before; `bench allpairs` compares).
+  bool reuse_prepared_shapes = true;
   GeoTopoOptions geotopo{};  ///< used with method geotopo; recorded in the store either way
 };
 
-/// The shapes of a collection, ordered by name (= shape id).
-struct LoadedCollection {
-  std::vector<StructureGraph> graphs;
-  std::vector<std::string> paths;
-  std::vector<storage::SkippedShape> skipped;
+/// What an all-pairs run did: the dispatcher's summary and rank 0's store work.
+struct AllPairsSummary {
+  scheduler::RunSummary run;
+  double consolidate_seconds = 0;        ///< writing results.h5 (included in run.store_seconds)
+  std::uint64_t shape_preparations = 0;  ///< on rank 0 (= shapes touched when the cache holds them all)
+  std::size_t prepared_peak_mb = 0;      ///< rank 0's peak bytes of prepared shapes, MiB
+  std::vector<storage::LostBatch> lost;  ///< damaged batches a resume set aside and recomputed
 };
 
-/// Shape files under `collection` (recursively; hidden entries, meshes, labels and collection.json
-/// are not shapes), one per name, ordered by name. \throw InvalidInput naming both files of a
-/// duplicate name; MissingInput when the folder is absent or holds no shapes
-[[nodiscard]] std::vector<std::filesystem::path> find_shape_files(const std::filesystem::path& collection);
-
-/// Reads every shape. Unreadable files are an error listing each by name, or with `skip_bad`
-/// are left out and returned in `skipped`. \throw FormatError / MissingInput / InvalidInput
-[[nodiscard]] LoadedCollection load_collection(const std::filesystem::path& collection, bool skip_bad, bool log);
+/// A worker's record of pair (source < target) in the store's terms: matches expanded into part
+/// pair rows (k × m rows per match, with its kind, origin, split form and piece; an empty side
+/// gives rows with kNoPart), unmatched parts as side-tagged rows.
+[[nodiscard]] storage::PairRecord to_pair_record(const workers::CorrespondenceRecord& record);
 
 /// One run on every rank of `session` (collective); the summary is meaningful on rank 0.
-[[nodiscard]] scheduler::RunSummary run_allpairs(const AllPairsOptions& options, const scheduler::MpiSession& session,
-                                                 bool quiet);
+[[nodiscard]] AllPairsSummary run_allpairs(const AllPairsOptions& options, const scheduler::MpiSession& session, bool quiet);
 
 }  // namespace topomorph::engine

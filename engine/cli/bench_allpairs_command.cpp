@@ -28,6 +28,7 @@ struct BenchOptions {
   std::size_t shard_size = 4;
   std::string work;
   bool skip_mpi = false;
+  bool skip_reuse_study = false;
   GeoTopoOptions geotopo;  ///< the GeoTopo flags, also handed to the mpirun runs
 };
 
@@ -48,8 +49,9 @@ std::string self_binary() {
 
 std::string quote(const std::string& s) { return "'" + s + "'"; }
 
-Measure measure_local(const BenchOptions& o, const fs::path& out, std::size_t threads) {
+Measure measure_local(const BenchOptions& o, const fs::path& out, std::size_t threads, bool reuse_prepared_shapes = true) {
   AllPairsOptions a;
+  a.reuse_prepared_shapes = reuse_prepared_shapes;
   a.collection = o.collection;
   a.out = out;
   a.threads = threads;
@@ -59,12 +61,12 @@ Measure measure_local(const BenchOptions& o, const fs::path& out, std::size_t th
   a.skip_bad = true;
   a.geotopo = o.geotopo;
   const scheduler::MpiSession none;  // not launched by mpirun: plain process
-  const auto s = run_allpairs(a, none, true);
-  return {fmt::format("1 process × {} thread(s)", threads),
-          s.wall_seconds > 0 ? static_cast<double>(s.pairs_done) / s.wall_seconds : 0,
+  const auto s = run_allpairs(a, none, true).run;
+  return {fmt::format("1 process × {} thread(s){}", threads, reuse_prepared_shapes ? "" : ", per pair"),
+          s.wall_seconds > 0 ? static_cast<double>(s.tasks_done) / s.wall_seconds : 0,
           s.wall_seconds,
           s.store_seconds,
-          s.pairs_done,
+          s.tasks_done,
           s.peak_rss_mb};
 }
 
@@ -117,8 +119,11 @@ int run_bench(const BenchOptions& options, const GlobalOptions& global) {
     m.push_back(measure_mpi(o, work / "r1", 1));
     m.push_back(measure_mpi(o, work / "r2", 2));
   }
+  // Before prepared shapes were shared: both shapes prepared again for every pair (1 thread).
+  if (!o.skip_reuse_study) m.push_back(measure_local(o, work / "p1", 1, false));
   const double thread_speedup = m[1].pairs_per_second / std::max(m[0].pairs_per_second, 1e-12);
   const double rank_speedup = o.skip_mpi ? 0.0 : m[3].pairs_per_second / std::max(m[2].pairs_per_second, 1e-12);
+  const double reuse_speedup = o.skip_reuse_study ? 0.0 : m[0].pairs_per_second / std::max(m.back().pairs_per_second, 1e-12);
   // Store overhead: rank 0's main-thread time committing batches and consolidating, against the
   // run's wall time (compute happens on the oneTBB threads meanwhile).
   const double store_share = m[1].store_seconds / std::max(m[1].wall_seconds - m[1].store_seconds, 1e-12);
@@ -128,6 +133,7 @@ int run_bench(const BenchOptions& options, const GlobalOptions& global) {
                      {"thread_speedup", thread_speedup},
                      {"rank_speedup", rank_speedup},
                      {"store_share_of_compute", store_share},
+                     {"prepared_shape_speedup", reuse_speedup},
                      {"runs", nlohmann::json::array()}};
     for (const auto& r : m)
       j["runs"].push_back({{"run", r.label},
@@ -149,6 +155,8 @@ int run_bench(const BenchOptions& options, const GlobalOptions& global) {
     std::cout << fmt::format("speed-up 2 vs 1 threads: {:.2f}x (goal >= 1.8x)\n", thread_speedup);
     if (!o.skip_mpi) std::cout << fmt::format("speed-up 2 vs 1 MPI ranks: {:.2f}x (goal >= 1.8x)\n", rank_speedup);
     std::cout << fmt::format("store overhead: {:.2f}% of compute (goal <= 5%)\n", 100.0 * store_share);
+    if (!o.skip_reuse_study)
+      std::cout << fmt::format("shapes prepared once per rank vs per pair (1 thread): {:.2f}x pairs/s\n", reuse_speedup);
   }
   if (options.work.empty()) fs::remove_all(work);
   return 0;
@@ -167,6 +175,8 @@ void add_bench_allpairs_command(CLI::App& bench, const GlobalOptions& global, Co
   cmd->add_option("--shard-size", o->shard_size, "Pairs per shard")->check(CLI::PositiveNumber);
   cmd->add_option("--work", o->work, "Keep the scratch stores in this folder (default: a removed temporary folder)");
   cmd->add_flag("--no-mpi", o->skip_mpi, "Skip the mpirun runs");
+  cmd->add_flag("--no-reuse-study", o->skip_reuse_study,
+                "Skip the 1-thread run that prepares both shapes for every pair (the before of shared prepared shapes)");
   add_geotopo_flags(cmd, o->geotopo);
   cmd->footer(examples({"topomorph bench allpairs", "topomorph bench allpairs bench-collection/ --method baseline",
                         "topomorph --json bench allpairs bench-collection/ --limit-pairs 500"}));

@@ -14,6 +14,7 @@
 #include "core/common/errors.h"
 #include "core/synthetic/collection.h"
 #include "engine/cli/command.h"
+#include "storage/durable_file.h"
 #include "storage/file_util.h"
 #include "storage/labels_io.h"
 #include "storage/obj_io.h"

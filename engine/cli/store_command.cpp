@@ -10,9 +10,14 @@
 #include <nlohmann/json.hpp>
 #include <numeric>
 
+#include "core/collection/nearest_shapes.h"
 #include "core/common/errors.h"
 #include "engine/cli/command.h"
-#include "storage/result_store.h"
+#include "storage/result_schema.h"
+#include "storage/run_parameters.h"
+#include "storage/store_check.h"
+#include "storage/store_info.h"
+#include "storage/store_reader.h"
 #include "workers/correspondence_parameters.h"
 
 namespace topomorph::engine {
@@ -24,29 +29,18 @@ struct StoreOptions {
   std::vector<std::string> shapes;
 };
 
-std::vector<std::string> lines_of(const std::string& text) {
-  std::vector<std::string> lines;
-  std::size_t pos = 0;
-  while (pos < text.size()) {
-    const std::size_t nl = std::min(text.find('\n', pos), text.size());
-    lines.push_back(text.substr(pos, nl - pos));
-    pos = nl + 1;
-  }
-  return lines;
-}
-
 /// The store's parameter lines that are not this topomorph's defaults for its method and seed.
-std::vector<std::string> non_default_parameters(const storage::RunManifest& m) {
+std::vector<std::string> non_default_parameters(const storage::AllPairsManifest& m) {
   workers::CorrespondenceParameters defaults;
   defaults.seed = m.seed;
   try {
     defaults.method = workers::parse_match_method(m.method);
   } catch (const InvalidInput&) {
-    return lines_of(m.parameters);
+    return storage::parameter_lines(m.parameters);
   }
-  const auto d = lines_of(workers::describe_parameters(defaults));
+  const auto d = storage::parameter_lines(workers::describe_parameters(defaults));
   std::vector<std::string> out;
-  for (const std::string& line : lines_of(m.parameters))
+  for (const std::string& line : storage::parameter_lines(m.parameters))
     if (std::find(d.begin(), d.end(), line) == d.end()) out.push_back(line);
   return out;
 }
@@ -68,9 +62,11 @@ int run_info(const StoreOptions& o, const GlobalOptions& global) {
                      {"batches", info.batches},
                      {"has_results", info.has_results},
                      {"results_pairs", info.results_pairs},
-                     {"complete", info.has_results && info.results_pairs == info.pair_total}};
+                     {"complete", info.has_results && info.results_pairs == info.pair_total},
+                     {"results_problem", info.results_problem},
+                     {"lost_batches", info.lost_batches}};
     // The manifest's canonical "key=value" lines; null for a store made before they were recorded.
-    j["parameters"] = m.parameters.empty() ? nlohmann::json(nullptr) : nlohmann::json(lines_of(m.parameters));
+    j["parameters"] = m.parameters.empty() ? nlohmann::json(nullptr) : nlohmann::json(storage::parameter_lines(m.parameters));
     if (info.timing)
       j["timing"] = {{"wall_seconds", info.timing->wall_seconds},
                      {"ranks", info.timing->ranks},
@@ -100,7 +96,9 @@ int run_info(const StoreOptions& o, const GlobalOptions& global) {
                              : info.results_pairs == info.pairs_committed ? " (partial)"
                                                                           : " (stale: run allpairs --resume to consolidate)");
   else
-    std::cout << "  results.h5: not written yet (run allpairs --resume to finish)\n";
+    std::cout << fmt::format("  results.h5: not served: {} (run allpairs --resume to finish)\n", info.results_problem);
+  for (const auto& lost : info.lost_batches)
+    std::cout << fmt::format("  damaged batch: {} (allpairs --resume recomputes its pairs)\n", lost);
   if (info.timing)
     std::cout << fmt::format("  last run: {:.2f} s wall on {} rank(s) × {} thread(s)\n", info.timing->wall_seconds,
                              info.timing->ranks, info.timing->threads_per_rank);
@@ -129,31 +127,22 @@ int run_check(const StoreOptions& o, const GlobalOptions& global) {
 }
 
 int run_nearest(const StoreOptions& o, const GlobalOptions& global) {
-  const storage::DistanceTable t = storage::read_distances(o.dir);
-  const std::size_t n = t.names.size();
-  std::vector<std::size_t> which;
-  for (const std::string& name : o.shapes) {
-    const auto it = std::find(t.names.begin(), t.names.end(), name);
-    if (it == t.names.end()) throw NotFound(o.dir + ": no shape named '" + name + "'");
-    which.push_back(static_cast<std::size_t>(it - t.names.begin()));
-  }
+  const auto reader = storage::StoreReader::open(o.dir);
+  const auto& shapes = reader->manifest().shapes;
+  std::vector<std::uint32_t> which;
+  for (const std::string& name : o.shapes) which.push_back(reader->shape_id(name));
   if (which.empty())
-    for (std::size_t i = 0; i < n; ++i) which.push_back(i);
+    for (std::uint32_t i = 0; i < reader->shape_count(); ++i) which.push_back(i);
   nlohmann::json out = nlohmann::json::array();
-  for (std::size_t i : which) {
-    std::vector<std::size_t> others;
-    for (std::size_t j = 0; j < n; ++j)
-      if (j != i && std::isfinite(t.distance[i * n + j])) others.push_back(j);
-    std::stable_sort(others.begin(), others.end(),
-                     [&](std::size_t a, std::size_t b) { return t.distance[i * n + a] < t.distance[i * n + b]; });
-    others.resize(std::min(others.size(), o.k));
+  for (std::uint32_t i : which) {
+    const auto nearest = nearest_shapes(reader->distance_row(i), i, o.k);
     if (global.json) {
-      nlohmann::json row{{"shape", t.names[i]}, {"nearest", nlohmann::json::array()}};
-      for (std::size_t j : others) row["nearest"].push_back({{"shape", t.names[j]}, {"distance", t.distance[i * n + j]}});
+      nlohmann::json row{{"shape", shapes[i].name}, {"nearest", nlohmann::json::array()}};
+      for (const Neighbour& nb : nearest) row["nearest"].push_back({{"shape", shapes[nb.shape].name}, {"distance", nb.distance}});
       out.push_back(row);
     } else {
-      std::string line = fmt::format("{:<24}", t.names[i]);
-      for (std::size_t j : others) line += fmt::format("  {} ({:.4f})", t.names[j], t.distance[i * n + j]);
+      std::string line = fmt::format("{:<24}", shapes[i].name);
+      for (const Neighbour& nb : nearest) line += fmt::format("  {} ({:.4f})", shapes[nb.shape].name, nb.distance);
       std::cout << line << "\n";
     }
   }

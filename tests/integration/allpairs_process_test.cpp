@@ -16,8 +16,8 @@
 
 #include "core/common/rng.h"
 #include "storage/file_util.h"
-#include "storage/result_store.h"
 #include "storage/shape_io.h"
+#include "storage/store_reader.h"
 #include "tests/support/graph_builders.h"
 #include "tests/support/shared_data.h"
 #include "tests/support/temp_dir.h"
@@ -389,7 +389,7 @@ TEST(AllPairsGeoTopo, IdenticalBytesAcrossThreadsShardsAndRanks) {
   const std::string expected = results_bytes(tmp / "serial");
   EXPECT_EQ(results_bytes(tmp / "threads"), expected);
   EXPECT_EQ(results_bytes(tmp / "ranks"), expected);
-  const auto pair = storage::read_pair(tmp / "serial", 0, 1);
+  const auto pair = storage::StoreReader::open(tmp / "serial")->pair(0, 1);
   ASSERT_TRUE(pair);
   EXPECT_TRUE(pair->ok) << pair->error;
   EXPECT_FALSE(pair->part_pairs.empty());

@@ -1,6 +1,4 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "storage/result_store.h"
-
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -9,8 +7,12 @@
 #include <thread>
 
 #include "core/common/errors.h"
+#include "storage/allpairs_store.h"
 #include "storage/file_util.h"
 #include "storage/native_graph.h"
+#include "storage/store_check.h"
+#include "storage/store_info.h"
+#include "storage/store_reader.h"
 #include "tests/support/store_fixtures.h"
 #include "tests/support/temp_dir.h"
 
@@ -20,37 +22,13 @@ namespace {
 using namespace topomorph::storage;
 using topomorph::testing::TempDir;
 
-RunManifest manifest(std::size_t n = 4, std::uint64_t seed = 7) { return topomorph::testing::small_manifest(n, "baseline", seed); }
-
-PairResult result(std::uint32_t i, std::uint32_t j) {
-  PairResult r;
-  r.source = i;
-  r.target = j;
-  r.ok = (i + j) % 5 != 4;
-  if (!r.ok) {
-    r.error = "pair failed on purpose";
-    return r;
-  }
-  r.energy_forward = 0.1 * i + 0.01 * j;
-  r.energy_backward = 0.1 * j + 0.01 * i;
-  r.energy = std::min(r.energy_forward, r.energy_backward);
-  r.reversed = r.energy_backward < r.energy_forward;
-  r.deformation = 0.5;
-  r.connectivity = 0.25;
-  r.split = 0.0;
-  for (std::uint32_t k = 0; k < 3; ++k)
-    r.part_pairs.push_back({k, k, k + 1, static_cast<std::uint8_t>(schema::MatchKind::OneToOne)});
-  r.unmatched.push_back({1, 4});
-  r.seconds = 0.001 * (i + 1);
-  return r;
+AllPairsManifest manifest(std::size_t n = 4, std::uint64_t seed = 7) {
+  return topomorph::testing::small_manifest(n, "baseline", seed);
 }
 
-std::vector<PairResult> all_results(std::uint32_t n) {
-  std::vector<PairResult> out;
-  for (std::uint32_t i = 0; i < n; ++i)
-    for (std::uint32_t j = i + 1; j < n; ++j) out.push_back(result(i, j));
-  return out;
-}
+PairRecord result(std::uint32_t i, std::uint32_t j) { return topomorph::testing::fixture_pair(i, j); }
+
+std::vector<PairRecord> all_results(std::uint32_t n) { return topomorph::testing::fixture_pairs(n); }
 
 TEST(PairIndex, RoundTripsEveryPair) {
   for (std::uint64_t n : {2u, 3u, 7u, 40u}) {
@@ -68,10 +46,10 @@ TEST(ResultStore, CommitsConsolidatesAndReadsBack) {
   const TempDir tmp;
   const auto dir = tmp / "store";
   {
-    auto store = ResultStore::open(dir, manifest(), false);
+    auto store = AllPairsStore::open(dir, manifest(), false);
     auto all = all_results(4);
-    store.commit({all.begin(), all.begin() + 2});
-    store.commit({all.begin() + 2, all.end()});
+    store.commit_records({all.begin(), all.begin() + 2});
+    store.commit_records({all.begin() + 2, all.end()});
     EXPECT_EQ(store.committed_count(), 6u);
     store.consolidate({1.5, 1, 2});
   }
@@ -84,16 +62,18 @@ TEST(ResultStore, CommitsConsolidatesAndReadsBack) {
   ASSERT_TRUE(info.timing);
   EXPECT_EQ(info.timing->threads_per_rank, 2u);
 
-  const auto table = read_distances(dir);
-  ASSERT_EQ(table.names.size(), 4u);
-  EXPECT_EQ(table.names[2], "shape2");
-  EXPECT_DOUBLE_EQ(table.distance[0 * 4 + 2], result(0, 2).energy);
-  EXPECT_DOUBLE_EQ(table.distance[2 * 4 + 0], result(0, 2).energy);
-  EXPECT_DOUBLE_EQ(table.directed_energy[0 * 4 + 2], result(0, 2).energy_forward);
-  EXPECT_DOUBLE_EQ(table.directed_energy[2 * 4 + 0], result(0, 2).energy_backward);
-  EXPECT_TRUE(std::isnan(table.distance[1 * 4 + 3]));  // failed pair
+  const auto reader = StoreReader::open(dir);
+  ASSERT_EQ(reader->shape_count(), 4u);
+  EXPECT_TRUE(reader->has_results());
+  EXPECT_EQ(reader->manifest().shapes[2].name, "shape2");
+  EXPECT_DOUBLE_EQ(reader->distance(0, 2), result(0, 2).energy);
+  EXPECT_DOUBLE_EQ(reader->distance(2, 0), result(0, 2).energy);
+  EXPECT_DOUBLE_EQ(reader->directed_energy(0, 2), result(0, 2).energy_forward);
+  EXPECT_DOUBLE_EQ(reader->directed_energy(2, 0), result(0, 2).energy_backward);
+  EXPECT_TRUE(std::isnan(reader->distance(1, 3)));  // failed pair
+  EXPECT_EQ(reader->distance_row(2)[2], 0.0);
 
-  const auto pair = read_pair(dir, 3, 2);
+  const auto pair = reader->pair(3, 2);
   ASSERT_TRUE(pair);
   EXPECT_EQ(pair->source, 2u);
   EXPECT_EQ(pair->target, 3u);
@@ -101,7 +81,8 @@ TEST(ResultStore, CommitsConsolidatesAndReadsBack) {
   EXPECT_EQ(pair->part_pairs[2].target_part, 3u);
   ASSERT_EQ(pair->unmatched.size(), 1u);
   EXPECT_EQ(pair->unmatched[0].part, 4u);
-  const auto failed = read_pair(dir, 1, 3);
+  EXPECT_EQ(*pair, result(2, 3));
+  const auto failed = reader->pair(1, 3);
   ASSERT_TRUE(failed);
   EXPECT_FALSE(failed->ok);
   EXPECT_EQ(failed->error, "pair failed on purpose");
@@ -115,16 +96,17 @@ TEST(ResultStore, ConsolidatedBytesDoNotDependOnBatchingOrTime) {
   const TempDir tmp;
   auto all = all_results(5);
   {
-    auto a = ResultStore::open(tmp / "a", manifest(5), false);
-    a.commit(all);
+    auto a = AllPairsStore::open(tmp / "a", manifest(5), false);
+    a.commit_records(all);
     a.consolidate({1.0, 1, 1});
   }
   std::this_thread::sleep_for(std::chrono::milliseconds(1100));  // object timestamps would differ now
   {
-    auto b = ResultStore::open(tmp / "b", manifest(5), false);
-    std::vector<PairResult> reversed(all.rbegin(), all.rend());
+    auto b = AllPairsStore::open(tmp / "b", manifest(5), false);
+    std::vector<PairRecord> reversed(all.rbegin(), all.rend());
     for (std::size_t k = 0; k < reversed.size(); k += 3)
-      b.commit({reversed.begin() + static_cast<long>(k), reversed.begin() + static_cast<long>(std::min(k + 3, reversed.size()))});
+      b.commit_records(
+          {reversed.begin() + static_cast<long>(k), reversed.begin() + static_cast<long>(std::min(k + 3, reversed.size()))});
     b.consolidate({9.0, 4, 2});
   }
   EXPECT_EQ(read_file(tmp / "a" / "results.h5"), read_file(tmp / "b" / "results.h5"));
@@ -135,9 +117,9 @@ TEST(ResultStore, MergeWindowDoesNotChangeBytesEvenAcrossChunks) {
   // 60 shapes: 1770 pairs and 5310 part pair rows, more than one 4096-row chunk.
   const TempDir tmp;
   auto all = all_results(60);
-  auto store = ResultStore::open(tmp / "s", manifest(60), false);
+  auto store = AllPairsStore::open(tmp / "s", manifest(60), false);
   for (std::size_t k = 0; k < all.size(); k += 97)
-    store.commit({all.begin() + static_cast<long>(k), all.begin() + static_cast<long>(std::min(k + 97, all.size()))});
+    store.commit_records({all.begin() + static_cast<long>(k), all.begin() + static_cast<long>(std::min(k + 97, all.size()))});
   store.consolidate({});
   const std::string whole = read_file(tmp / "s" / "results.h5");
   for (std::size_t window : {1u, 7u, 500u}) {
@@ -153,30 +135,30 @@ TEST(ResultStore, RefusesOtherRunsAndResumesItsOwn) {
   const auto dir = tmp / "store";
   auto all = all_results(4);
   {
-    auto store = ResultStore::open(dir, manifest(), false);
-    store.commit({all.begin(), all.begin() + 3});
+    auto store = AllPairsStore::open(dir, manifest(), false);
+    store.commit_records({all.begin(), all.begin() + 3});
   }
-  EXPECT_THROW((void)ResultStore::open(dir, manifest(), false), StoreError);
+  EXPECT_THROW((void)AllPairsStore::open(dir, manifest(), false), StoreError);
   try {
-    (void)ResultStore::open(dir, manifest(5), true);
+    (void)AllPairsStore::open(dir, manifest(5), true);
     FAIL() << "another collection was accepted";
   } catch (const StoreError& e) {
     EXPECT_NE(std::string(e.what()).find("another collection"), std::string::npos) << e.what();
   }
   try {
-    (void)ResultStore::open(dir, manifest(4, 8), true);
+    (void)AllPairsStore::open(dir, manifest(4, 8), true);
     FAIL() << "another seed was accepted";
   } catch (const StoreError& e) {
     EXPECT_NE(std::string(e.what()).find("seed"), std::string::npos) << e.what();
   }
-  auto resumed = ResultStore::open(dir, manifest(), true);
+  auto resumed = AllPairsStore::open(dir, manifest(), true);
   EXPECT_EQ(resumed.committed_count(), 3u);
   EXPECT_TRUE(resumed.is_committed(pair_index(0, 1, 4)));
   EXPECT_FALSE(resumed.is_committed(pair_index(1, 2, 4)));
-  EXPECT_THROW(resumed.commit({result(0, 1)}), InvalidInput);  // never twice
+  EXPECT_THROW(resumed.commit_records({result(0, 1)}), InvalidInput);  // never twice
   // A non-store folder with files in it is never taken over.
   topomorph::testing::write_text(tmp / "other" / "notes.txt", "mine");
-  EXPECT_THROW((void)ResultStore::open(tmp / "other", manifest(), false), StoreError);
+  EXPECT_THROW((void)AllPairsStore::open(tmp / "other", manifest(), false), StoreError);
 }
 
 TEST(ResultStore, TornJournalLineAndOrphanBatchAreIgnored) {
@@ -184,16 +166,16 @@ TEST(ResultStore, TornJournalLineAndOrphanBatchAreIgnored) {
   const auto dir = tmp / "store";
   auto all = all_results(4);
   {
-    auto store = ResultStore::open(dir, manifest(), false);
-    store.commit({all.begin(), all.begin() + 2});
+    auto store = AllPairsStore::open(dir, manifest(), false);
+    store.commit_records({all.begin(), all.begin() + 2});
   }
   // A crash mid-append leaves a partial line; a crash after the rename leaves an orphan file.
   { std::ofstream(dir / "journal.log", std::ios::app) << "commit 1 batch-00000001.h5 4 00"; }
   std::filesystem::copy_file(dir / "batches" / "batch-00000000.h5", dir / "batches" / "batch-00000001.h5");
   {
-    auto store = ResultStore::open(dir, manifest(), true);
+    auto store = AllPairsStore::open(dir, manifest(), true);
     EXPECT_EQ(store.committed_count(), 2u);
-    store.commit({all.begin() + 2, all.end()});  // overwrites the orphan name
+    store.commit_records({all.begin() + 2, all.end()});  // overwrites the orphan name
     store.consolidate({});
   }
   const auto check = check_store(dir);
@@ -205,8 +187,8 @@ TEST(ResultStore, CheckFindsDamagedBatches) {
   const TempDir tmp;
   const auto dir = tmp / "store";
   {
-    auto store = ResultStore::open(dir, manifest(), false);
-    store.commit(all_results(4));
+    auto store = AllPairsStore::open(dir, manifest(), false);
+    store.commit_records(all_results(4));
     store.consolidate({});
   }
   {
@@ -223,8 +205,8 @@ TEST(ResultStore, CheckFindsDamagedBatches) {
 TEST(ResultStore, UnwritableFolderIsAClearError) {
   const TempDir tmp;
   topomorph::testing::write_text(tmp / "file", "x");
-  EXPECT_THROW((void)ResultStore::open(tmp / "file", manifest(), false), CannotCreate);
-  EXPECT_THROW((void)ResultStore::open(tmp / "file" / "sub", manifest(), false), CannotCreate);
+  EXPECT_THROW((void)AllPairsStore::open(tmp / "file", manifest(), false), CannotCreate);
+  EXPECT_THROW((void)AllPairsStore::open(tmp / "file" / "sub", manifest(), false), CannotCreate);
 }
 
 }  // namespace

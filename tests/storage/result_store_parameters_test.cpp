@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// storage/result_store.h: the manifest's "parameters" record, and resumes that are refused when it
+// storage/allpairs_store.h: the manifest's "parameters" record, and resumes that are refused when it
 // differs (the store left byte for byte as it was).
 #include <gtest/gtest.h>
 
@@ -9,9 +9,12 @@
 #include <string>
 
 #include "core/common/errors.h"
+#include "storage/allpairs_store.h"
 #include "storage/file_util.h"
 #include "storage/native_graph.h"
-#include "storage/result_store.h"
+#include "storage/store_check.h"
+#include "storage/store_info.h"
+#include "storage/store_reader.h"
 #include "tests/support/store_fixtures.h"
 #include "tests/support/temp_dir.h"
 
@@ -28,12 +31,12 @@ constexpr const char* kParameters =
     "method=geotopo\n"
     "seed=7\n";
 
-RunManifest manifest(const std::string& parameters = kParameters) {
+AllPairsManifest manifest(const std::string& parameters = kParameters) {
   return topomorph::testing::small_manifest(3, "geotopo", 7, parameters);
 }
 
-PairResult ok_pair(std::uint32_t i, std::uint32_t j) {
-  PairResult r;
+PairRecord ok_pair(std::uint32_t i, std::uint32_t j) {
+  PairRecord r;
   r.source = i;
   r.target = j;
   r.ok = true;
@@ -52,14 +55,14 @@ std::map<std::string, std::string> snapshot(const fs::path& dir) {
 }
 
 /// A store of `m` with one committed pair.
-void make_store(const fs::path& dir, const RunManifest& m) {
-  auto store = ResultStore::open(dir, m, false);
-  store.commit({ok_pair(0, 1)});
+void make_store(const fs::path& dir, const AllPairsManifest& m) {
+  auto store = AllPairsStore::open(dir, m, false);
+  store.commit_records({ok_pair(0, 1)});
 }
 
-std::string refusal(const fs::path& dir, const RunManifest& m) {
+std::string refusal(const fs::path& dir, const AllPairsManifest& m) {
   try {
-    (void)ResultStore::open(dir, m, true);
+    (void)AllPairsStore::open(dir, m, true);
   } catch (const StoreError& e) {
     return e.what();
   }
@@ -75,10 +78,10 @@ TEST(ResultStoreParameters, ManifestRecordsTheLinesAndResumeKeepsThem) {
   EXPECT_EQ(j["parameters"],
             nlohmann::json({"geotopo.cover_distance=0.04", "geotopo.search.local_width=4", "method=geotopo", "seed=7"}));
   EXPECT_EQ(read_store_info(dir).manifest.parameters, kParameters);
-  auto resumed = ResultStore::open(dir, manifest(), true);
+  auto resumed = AllPairsStore::open(dir, manifest(), true);
   EXPECT_EQ(resumed.committed_count(), 1u);
   EXPECT_EQ(resumed.manifest().parameters, kParameters);
-  resumed.commit({ok_pair(0, 2), ok_pair(1, 2)});
+  resumed.commit_records({ok_pair(0, 2), ok_pair(1, 2)});
   resumed.consolidate({});
   EXPECT_TRUE(check_store(dir).problems.empty());
 }
@@ -101,8 +104,8 @@ TEST(ResultStoreParameters, OtherValueIsRefusedNamingTheFirstDifferingKeyAndBoth
   EXPECT_EQ(read_store_info(dir).pairs_committed, 1u);
   // Without --resume the parameter mismatch is what is reported, not "already holds this run".
   try {
-    (void)ResultStore::open(dir, manifest("geotopo.cover_distance=0.04\ngeotopo.search.local_width=5\nmethod=geotopo\nseed=7\n"),
-                            false);
+    (void)AllPairsStore::open(
+        dir, manifest("geotopo.cover_distance=0.04\ngeotopo.search.local_width=5\nmethod=geotopo\nseed=7\n"), false);
     FAIL() << "not refused";
   } catch (const StoreError& e) {
     EXPECT_NE(std::string(e.what()).find("geotopo.search.local_width=4, this run has 5"), std::string::npos) << e.what();
@@ -120,31 +123,41 @@ TEST(ResultStoreParameters, MissingOrExtraKeyIsRefused) {
   EXPECT_NE(missing.find("was made with geotopo.search.local_width=4, this run does not have"), std::string::npos) << missing;
 }
 
-TEST(ResultStoreParameters, StoreWithoutTheFieldStaysReadableButIsNotResumed) {
+TEST(ResultStoreParameters, EmptyParameterRecordIsNotMixedWithAFullOne) {
   const TempDir tmp;
-  const fs::path dir = tmp / "old";
-  make_store(dir, manifest(""));  // as written before parameters were recorded
+  const fs::path dir = tmp / "bare";
+  make_store(dir, manifest(""));
   const auto j = nlohmann::json::parse(read_file(dir / schema::kManifestFile));
-  EXPECT_FALSE(j.contains("parameters"));
+  EXPECT_EQ(j["parameters"], nlohmann::json::array());
   const auto before = snapshot(dir);
-  const StoreInfo info = read_store_info(dir);
-  EXPECT_TRUE(info.manifest.parameters.empty());
-  EXPECT_EQ(info.pairs_committed, 1u);
-  EXPECT_TRUE(check_store(dir).problems.empty());
   const std::string why = refusal(dir, manifest());
-  EXPECT_NE(why.find("before matcher parameters were recorded"), std::string::npos) << why;
+  EXPECT_NE(why.find("records no parameters but this run has some"), std::string::npos) << why;
   EXPECT_NE(why.find(dir.string()), std::string::npos) << why;
   EXPECT_EQ(snapshot(dir), before);
-  // An old store resumed by an old-style caller (no parameters either way) still works.
-  EXPECT_EQ(ResultStore::open(dir, manifest(""), true).committed_count(), 1u);
+  EXPECT_EQ(AllPairsStore::open(dir, manifest(""), true).committed_count(), 1u);
+}
+
+TEST(ResultStoreParameters, StoreOfAnotherSchemaVersionIsRefusedAndLeftAlone) {
+  const TempDir tmp;
+  const fs::path dir = tmp / "old";
+  make_store(dir, manifest());
+  // As a store written by topomorph before schema 2 would read.
+  auto j = nlohmann::json::parse(read_file(dir / schema::kManifestFile));
+  j["schema_version"] = 1;
+  topomorph::testing::write_text(dir / schema::kManifestFile, j.dump(1));
+  const auto before = snapshot(dir);
+  const std::string why = refusal(dir, manifest());
+  EXPECT_NE(why.find("schema version 1, this topomorph reads version 2"), std::string::npos) << why;
+  EXPECT_THROW((void)read_store_info(dir), StoreError);
+  EXPECT_EQ(snapshot(dir), before);
 }
 
 TEST(ResultStoreParameters, ConsolidatedFileCarriesTheParameters) {
   const TempDir tmp;
   const fs::path dir = tmp / "store";
   {
-    auto store = ResultStore::open(dir, manifest(), false);
-    store.commit({ok_pair(0, 1), ok_pair(0, 2), ok_pair(1, 2)});
+    auto store = AllPairsStore::open(dir, manifest(), false);
+    store.commit_records({ok_pair(0, 1), ok_pair(0, 2), ok_pair(1, 2)});
     store.consolidate({});
   }
   const auto r = testing::run_command("h5dump -a /parameters_json '" + (dir / schema::kResultsFile).string() + "'");

@@ -6,5 +6,6 @@ topomorph_add_test_binary(topomorph_geotopo_tests LABEL fast
     core/geotopo/deform_to_fit_test.cpp
     core/geotopo/correspond_test.cpp
     core/geotopo/cover_unmatched_test.cpp
+    core/geotopo/provenance_test.cpp
     core/geotopo/correspondence_task_geotopo_test.cpp
   LIBS topomorph::core topomorph::storage topomorph::workers)

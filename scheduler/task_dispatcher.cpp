@@ -1,13 +1,13 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// topomorph: dynamic master/worker all-pairs execution.
+// topomorph: dynamic master/worker execution of a shard plan.
 //
 // Protocol (tags below). A worker whose queue runs low sends kTagResults — its thread count
-// (uint32), then the results finished since its last message — which doubles as the request for
-// more work; rank 0 answers kTagShard (the pair indices of one or more shards) or kTagStop. A
-// stopped worker finishes its queue and sends kTagFinal with the last results. Only the main thread
-// of each rank calls MPI (MPI_THREAD_FUNNELED); the oneTBB threads of its LocalPool compute, so
-// rank 0's main thread keeps answering workers and committing batches while its own pool computes.
-#include "scheduler/mpi_dispatcher.h"
+// (uint32), then the outcomes finished since its last message — which doubles as the request for
+// more work; rank 0 answers kTagShard (the task ids of one or more shards) or kTagStop. A stopped
+// worker finishes its queue and sends kTagFinal with the last outcomes. Only the main thread of
+// each rank calls MPI (MPI_THREAD_FUNNELED); the oneTBB threads of its LocalPool compute, so rank
+// 0's main thread keeps answering workers and committing batches while its own pool computes.
+#include "scheduler/task_dispatcher.h"
 
 #include <fmt/format.h>
 #include <mpi.h>
@@ -25,7 +25,6 @@
 #include "core/common/errors.h"
 #include "scheduler/interrupt.h"
 #include "scheduler/local_executor.h"
-#include "scheduler/pair_codec.h"
 
 namespace topomorph::scheduler {
 
@@ -45,25 +44,23 @@ constexpr int kTagFinal = 14;  ///< a stopped worker's last results; it sends no
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
-/// One pair, timed.
-storage::PairResult compute_pair(std::uint64_t k, std::uint64_t n, const PairRunner& runner) {
-  const auto [i, j] = storage::pair_at(k, n);
+/// One task, timed.
+TaskOutcome run_one(std::uint64_t id, const TaskFunction& task) {
   const auto t0 = Clock::now();
-  storage::PairResult r = runner(k, i, j);
-  r.seconds = since(t0);
-  r.source = i;
-  r.target = j;
-  return r;
+  TaskOutcome o = task(id);
+  o.seconds = since(t0);
+  o.task = id;
+  return o;
 }
 
-/// This rank's compute: one long-running loop per oneTBB thread of the LocalExecutor pulls pairs
-/// from a queue, so a slow pair never holds the other threads at a barrier. The main thread feeds
-/// pairs and collects results (and alone talks MPI). Counters without a lock are main-thread only.
+/// This rank's compute: one long-running loop per oneTBB thread of the LocalExecutor pulls tasks
+/// from a queue, so a slow task never holds the other threads at a barrier. The main thread feeds
+/// tasks and collects outcomes (and alone talks MPI). Counters without a lock are main-thread only.
 class LocalPool {
  public:
-  LocalPool(std::uint64_t n, const PairRunner& runner, const LocalExecutor& executor)
-      : driver_([this, n, &runner, &executor] {
-          executor.for_each_index(executor.threads(), [this, n, &runner](std::size_t) { loop(n, runner); });
+  LocalPool(const TaskFunction& task, const LocalExecutor& executor)
+      : driver_([this, &task, &executor] {
+          executor.for_each_index(executor.threads(), [this, &task](std::size_t) { loop(task); });
         }) {}
   ~LocalPool() {
     close();
@@ -72,32 +69,32 @@ class LocalPool {
   LocalPool(const LocalPool&) = delete;
   LocalPool& operator=(const LocalPool&) = delete;
 
-  void push(const std::vector<std::uint64_t>& pairs) {
+  void push(const std::vector<std::uint64_t>& tasks) {
     {
       std::lock_guard lock(mutex_);
-      queue_.insert(queue_.end(), pairs.begin(), pairs.end());
+      queue_.insert(queue_.end(), tasks.begin(), tasks.end());
     }
-    outstanding_ += pairs.size();
+    outstanding_ += tasks.size();
     cv_.notify_all();
   }
-  /// Pairs queued and not started yet.
+  /// Tasks queued and not started yet.
   [[nodiscard]] std::size_t backlog() {
     std::lock_guard lock(mutex_);
     return queue_.size();
   }
-  /// Forgets the pairs not started yet (an interrupt: they stay uncommitted for --resume).
+  /// Forgets the tasks not started yet (an interrupt: they stay uncommitted for --resume).
   void drop_backlog() {
     std::lock_guard lock(mutex_);
     outstanding_ -= queue_.size();
     queue_.clear();
   }
-  /// True when every pushed pair has come back through take().
+  /// True when every pushed task has come back through take().
   [[nodiscard]] bool idle() const { return outstanding_ == 0; }
-  /// Finished results, waiting up to `wait` for the first one.
-  std::vector<storage::PairResult> take(std::chrono::milliseconds wait) {
+  /// Finished outcomes, waiting up to `wait` for the first one.
+  std::vector<TaskOutcome> take(std::chrono::milliseconds wait) {
     std::unique_lock lock(mutex_);
     if (outstanding_ > 0) done_cv_.wait_for(lock, wait, [this] { return !results_.empty(); });
-    std::vector<storage::PairResult> out = std::move(results_);
+    std::vector<TaskOutcome> out = std::move(results_);
     results_.clear();
     outstanding_ -= out.size();
     return out;
@@ -111,7 +108,7 @@ class LocalPool {
     }
     cv_.notify_all();
   }
-  void loop(std::uint64_t n, const PairRunner& runner) {
+  void loop(const TaskFunction& task) {
     while (true) {
       std::uint64_t k = 0;
       {
@@ -121,7 +118,7 @@ class LocalPool {
         k = queue_.front();
         queue_.pop_front();
       }
-      storage::PairResult r = compute_pair(k, n, runner);
+      TaskOutcome r = run_one(k, task);
       {
         std::lock_guard lock(mutex_);
         results_.push_back(std::move(r));
@@ -132,7 +129,7 @@ class LocalPool {
   std::mutex mutex_;
   std::condition_variable cv_, done_cv_;
   std::deque<std::uint64_t> queue_;
-  std::vector<storage::PairResult> results_;
+  std::vector<TaskOutcome> results_;
   std::size_t outstanding_ = 0;
   bool closed_ = false;
   std::thread driver_;  // last: starts once the members above exist
@@ -140,54 +137,48 @@ class LocalPool {
 
 class MpiMaster {
  public:
-  MpiMaster(const MpiSession& session, storage::ResultStore& store, const ShardPlan& plan, std::uint64_t n,
-            const PairRunner& runner, const DispatchOptions& options)
-      : session_(session), store_(store), plan_(plan), n_(n), runner_(runner), options_(options) {}
+  MpiMaster(const MpiSession& session, const ShardPlan& plan, std::uint64_t tasks_before, const TaskFunction& task,
+            const CommitSink& sink, const DispatchOptions& options)
+      : session_(session), plan_(plan), tasks_before_(tasks_before), task_(task), sink_(sink), options_(options) {}
 
   RunSummary run() {
     const auto start = Clock::now();
     RunSummary s;
-    s.pairs_total = plan_.pair_total;
-    s.pairs_before = store_.committed_count();
-    s.pairs_planned = plan_.pair_planned;
+    s.tasks_total = plan_.task_total;
+    s.tasks_before = tasks_before_;
+    s.tasks_planned = plan_.task_planned;
     s.ranks = session_.size();
     const LocalExecutor executor(options_.threads);
     s.threads_per_rank = executor.threads();
-    ProgressReporter progress(plan_.pair_total, s.pairs_before, options_.progress);
+    ProgressReporter progress(plan_.task_total, s.tasks_before, options_.progress);
     const int workers = session_.is_active() ? session_.size() - 1 : 0;
     int finished = 0;  // workers whose final results arrived
     std::size_t next = 0;
-    // Keep a couple of pairs per thread queued so no thread waits for the main loop.
+    // Keep a couple of tasks per thread queued so no thread waits for the main loop.
     const std::size_t low = 2 * executor.threads();
     last_commit_ = Clock::now();
     {
-      LocalPool local(n_, runner_, executor);
+      LocalPool local(task_, executor);
       while (true) {
         if (interrupt_requested() && !s.interrupted) {
           s.interrupted = true;
           local.drop_backlog();
-          spdlog::warn("signal {}: finishing the pairs in flight, committing, then stopping (rerun with --resume)",
-                       interrupt_signal());
+          spdlog::warn("signal {}: finishing the {} in flight, committing, then stopping (rerun with --resume)",
+                       interrupt_signal(), options_.progress.unit);
         }
         // Rank 0 computes too, whenever its own queue runs low.
-        while (!s.interrupted && next < plan_.shards.size() && local.backlog() < low) local.push(plan_.shards[next++].pairs);
+        while (!s.interrupted && next < plan_.shards.size() && local.backlog() < low) local.push(plan_.shards[next++].tasks);
         bool progressed = false;
         if (workers > finished) progressed = serve_workers(next, s.interrupted, finished);
         for (auto& r : local.take(std::chrono::milliseconds(progressed ? 0 : 2))) pending_.push_back(std::move(r));
         maybe_commit(s, false);
-        progress.update(s.pairs_done + pending_.size());
+        progress.update(s.tasks_done + pending_.size());
         const bool left = !s.interrupted && next < plan_.shards.size();
         if (!left && local.idle() && finished == workers) break;
       }
     }
     maybe_commit(s, true);
     progress.finish();
-    if (!s.interrupted && options_.consolidate) {
-      const auto t0 = Clock::now();
-      store_.consolidate({since(start), static_cast<std::uint32_t>(s.ranks), static_cast<std::uint32_t>(s.threads_per_rank)});
-      s.consolidate_seconds = since(t0);
-      s.store_seconds += s.consolidate_seconds;
-    }
     s.wall_seconds = since(start);
     return s;
   }
@@ -208,25 +199,25 @@ class MpiMaster {
       MPI_Recv(buffer.data(), bytes, MPI_BYTE, status.MPI_SOURCE, status.MPI_TAG, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
       std::uint32_t threads = 1;  // message = worker's thread count, then its encoded results
       if (buffer.size() >= sizeof threads) std::memcpy(&threads, buffer.data(), sizeof threads);
-      if (buffer.size() > sizeof threads) incoming_.push_back(decode_results(buffer.substr(sizeof threads)));
+      if (buffer.size() > sizeof threads) incoming_.push_back(decode_outcomes(std::string_view(buffer).substr(sizeof threads)));
       if (status.MPI_TAG == kTagFinal) {
         ++finished;
       } else if (!interrupted && next < plan_.shards.size()) {
-        const auto pairs = take_job(next, threads);
-        MPI_Send(pairs.data(), static_cast<int>(pairs.size()), MPI_UINT64_T, status.MPI_SOURCE, kTagShard, MPI_COMM_WORLD);
+        const auto tasks = take_job(next, threads);
+        MPI_Send(tasks.data(), static_cast<int>(tasks.size()), MPI_UINT64_T, status.MPI_SOURCE, kTagShard, MPI_COMM_WORLD);
       } else {
         MPI_Send(nullptr, 0, MPI_BYTE, status.MPI_SOURCE, kTagStop, MPI_COMM_WORLD);
       }
     }
   }
 
-  /// The next shards in plan order, at least one, until the job has 2 pairs per thread of the
+  /// The next shards in plan order, at least one, until the job has 2 tasks per thread of the
   /// asking rank (fewer round trips for ranks with many threads).
   std::vector<std::uint64_t> take_job(std::size_t& next, std::size_t threads) const {
     std::vector<std::uint64_t> job;
     do {
-      const auto& pairs = plan_.shards[next++].pairs;
-      job.insert(job.end(), pairs.begin(), pairs.end());
+      const auto& tasks = plan_.shards[next++].tasks;
+      job.insert(job.end(), tasks.begin(), tasks.end());
     } while (next < plan_.shards.size() && job.size() < 2 * std::max<std::size_t>(threads, 1));
     return job;
   }
@@ -236,56 +227,55 @@ class MpiMaster {
       for (auto& r : batch) pending_.push_back(std::move(r));
     incoming_.clear();
     if (pending_.empty()) return;
-    if (!final && pending_.size() < options_.commit_pairs && since(last_commit_) < options_.commit_seconds) return;
+    if (!final && pending_.size() < options_.commit_tasks && since(last_commit_) < options_.commit_seconds) return;
     const auto t0 = Clock::now();
-    std::vector<storage::PairResult> batch;
+    std::vector<TaskOutcome> batch;
     batch.reserve(pending_.size());
     for (auto& r : pending_) {
-      s.pair_seconds.push_back(r.seconds);
+      s.task_seconds.push_back(r.seconds);
       if (!r.ok) {
-        ++s.pairs_failed;
+        ++s.tasks_failed;
         if (s.failures.size() < 20) s.failures.push_back(r.error);
       }
       batch.push_back(std::move(r));
     }
     pending_.clear();
     const std::size_t count = batch.size();
-    store_.commit(std::move(batch));
-    s.pairs_done += count;
+    sink_(std::move(batch));
+    s.tasks_done += count;
     s.store_seconds += since(t0);
     last_commit_ = Clock::now();
   }
 
   const MpiSession& session_;
-  storage::ResultStore& store_;
   const ShardPlan& plan_;
-  std::uint64_t n_;
-  const PairRunner& runner_;
+  std::uint64_t tasks_before_;
+  const TaskFunction& task_;
+  const CommitSink& sink_;
   const DispatchOptions& options_;
-  std::vector<storage::PairResult> pending_;
-  std::vector<std::vector<storage::PairResult>> incoming_;
+  std::vector<TaskOutcome> pending_;
+  std::vector<std::vector<TaskOutcome>> incoming_;
   Clock::time_point last_commit_;
 };
 
 class MpiWorker {
  public:
-  MpiWorker(std::uint64_t n, const PairRunner& runner, const DispatchOptions& options)
-      : n_(n), runner_(runner), options_(options) {}
+  MpiWorker(const TaskFunction& task, const DispatchOptions& options) : task_(task), options_(options) {}
 
   void run() {
     const LocalExecutor executor(options_.threads);
     const auto threads = static_cast<std::uint32_t>(executor.threads());
     const std::string header(reinterpret_cast<const char*>(&threads), sizeof threads);
     const std::size_t low = 3 * executor.threads();
-    LocalPool pool(n_, runner_, executor);
-    std::vector<storage::PairResult> done;
+    LocalPool pool(task_, executor);
+    std::vector<TaskOutcome> done;
     bool stopped = false;
     while (true) {
       const bool hungry = !stopped && pool.backlog() < low;
       for (auto& r : pool.take(std::chrono::milliseconds(hungry ? 0 : 5))) done.push_back(std::move(r));
       if (hungry) {
-        // Results so far travel with the request for more work.
-        const std::string message = header + (done.empty() ? std::string() : encode_results(done));
+        // Outcomes so far travel with the request for more work.
+        const std::string message = header + (done.empty() ? std::string() : encode_outcomes(done));
         done.clear();
         MPI_Send(message.data(), static_cast<int>(message.size()), MPI_BYTE, 0, kTagResults, MPI_COMM_WORLD);
         // Open MPI's blocking probe spins a core; poll gently so the pool's threads keep theirs.
@@ -298,13 +288,13 @@ class MpiWorker {
         } else {
           int count = 0;
           MPI_Get_count(&status, MPI_UINT64_T, &count);
-          std::vector<std::uint64_t> pairs(static_cast<std::size_t>(count));
-          MPI_Recv(pairs.data(), count, MPI_UINT64_T, 0, kTagShard, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
-          pool.push(pairs);
+          std::vector<std::uint64_t> tasks(static_cast<std::size_t>(count));
+          MPI_Recv(tasks.data(), count, MPI_UINT64_T, 0, kTagShard, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+          pool.push(tasks);
         }
       }
       if (stopped && pool.idle()) {
-        const std::string message = header + (done.empty() ? std::string() : encode_results(done));
+        const std::string message = header + (done.empty() ? std::string() : encode_outcomes(done));
         MPI_Send(message.data(), static_cast<int>(message.size()), MPI_BYTE, 0, kTagFinal, MPI_COMM_WORLD);
         return;
       }
@@ -312,21 +302,20 @@ class MpiWorker {
   }
 
  private:
-  std::uint64_t n_;
-  const PairRunner& runner_;
+  const TaskFunction& task_;
   const DispatchOptions& options_;
 };
 
 }  // namespace
 
-RunSummary run_all_pairs(const MpiSession& session, storage::ResultStore* store, const ShardPlan& plan, std::uint64_t shape_count,
-                         const PairRunner& runner, const DispatchOptions& options, DynamicDispatch /*policy*/) {
+RunSummary run_tasks(const MpiSession& session, const ShardPlan& plan, std::uint64_t tasks_before, const TaskFunction& task,
+                     const CommitSink& sink, const DispatchOptions& options, DynamicDispatch /*policy*/) {
   RunSummary summary;
   if (session.is_master()) {
-    TOPOMORPH_CHECK(store != nullptr, "rank 0 needs the result store");
-    summary = MpiMaster(session, *store, plan, shape_count, runner, options).run();
+    TOPOMORPH_CHECK(static_cast<bool>(sink), "rank 0 needs a commit sink");
+    summary = MpiMaster(session, plan, tasks_before, task, sink, options).run();
   } else {
-    MpiWorker(shape_count, runner, options).run();
+    MpiWorker(task, options).run();
   }
   summary.peak_rss_mb = session.gather(peak_rss_mb());
   return summary;

@@ -1,0 +1,60 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// topomorph: running a ShardPlan across MPI ranks with oneTBB inside each rank (*how* a plan runs),
+// for every run kind. Dynamic master/worker (DynamicDispatch): rank 0 hands out shards on demand to
+// whichever rank asks (MPI_ANY_SOURCE), computes shards itself on its own oneTBB arena, and alone
+// passes finished tasks to the commit sink (the single writer of the store). Without MPI the same
+// code runs with rank 0 alone. Tasks are 64-bit ids in, encoded records out (task_outcome.h): the
+// dispatcher knows nothing of shapes, pairs or store rows.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "scheduler/mpi_session.h"
+#include "scheduler/progress.h"
+#include "scheduler/shard_plan.h"
+#include "scheduler/task_outcome.h"
+
+namespace topomorph::scheduler {
+
+/// Shards go to ranks in plan order as ranks ask for work.
+struct DynamicDispatch {};
+
+struct DispatchOptions {
+  std::size_t threads = 0;         ///< oneTBB threads per rank; 0 = every core of the affinity mask
+  std::size_t commit_tasks = 256;  ///< tasks per committed batch (at most; a batch also closes on time)
+  double commit_seconds = 10.0;    ///< a non-empty batch is committed at least this often
+  ProgressReporter::Options progress;
+};
+
+/// What a run did, for the final summary and the benchmarks.
+struct RunSummary {
+  std::uint64_t tasks_total = 0;   ///< tasks of the whole run
+  std::uint64_t tasks_before = 0;  ///< already committed when the run started
+  std::uint64_t tasks_planned = 0;
+  std::uint64_t tasks_done = 0;  ///< computed and committed by this run
+  std::uint64_t tasks_failed = 0;
+  std::vector<std::string> failures;  ///< first messages of failed tasks
+  double wall_seconds = 0;            ///< dispatch start to last commit
+  double store_seconds = 0;           ///< rank 0 main-thread time in the commit sink
+  std::vector<double> task_seconds;   ///< per computed task
+  int ranks = 1;
+  std::size_t threads_per_rank = 1;
+  bool interrupted = false;
+  std::vector<double> peak_rss_mb;  ///< per rank (rank 0 first)
+};
+
+/// Runs `plan` to completion (or to an interrupt: the tasks in flight are finished and committed)
+/// and returns the summary on rank 0; other ranks return an empty summary. `sink` is called on
+/// rank 0 only (others may pass an empty function); `tasks_before` is what the store already holds.
+/// Collective: every rank of `session` must call it.
+/// \throw whatever the sink throws (rank 0); earlier batches stay committed
+[[nodiscard]] RunSummary run_tasks(const MpiSession& session, const ShardPlan& plan, std::uint64_t tasks_before,
+                                   const TaskFunction& task, const CommitSink& sink, const DispatchOptions& options,
+                                   DynamicDispatch policy = {});
+
+/// Peak resident set of this process, MiB (getrusage).
+[[nodiscard]] double peak_rss_mb();
+
+}  // namespace topomorph::scheduler

@@ -1,0 +1,47 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// topomorph: `store info`.
+#include "storage/store_info.h"
+
+#include "core/common/errors.h"
+#include "storage/batch_log.h"
+#include "storage/durable_file.h"
+#include "storage/hdf5_file.h"
+#include "storage/result_schema.h"
+#include "storage/run_journal.h"
+#include "storage/store_reader.h"
+
+namespace topomorph::storage {
+namespace fs = std::filesystem;
+
+StoreInfo read_store_info(const fs::path& dir) {
+  const auto reader = StoreReader::open(dir, {.verify_results = true, .skip_damaged_batches = true});
+  StoreInfo info;
+  info.manifest = reader->manifest();
+  info.fingerprint = info.manifest.fingerprint();
+  info.pair_total = reader->pair_total();
+  info.pairs_committed = reader->pairs_committed();
+  info.pairs_failed = reader->pairs_failed();
+  info.has_results = reader->has_results();
+  info.results_pairs = reader->results_pairs();
+  info.results_problem = reader->results_problem();
+  info.lost_batches = reader->lost_batches();
+
+  const Journal journal = read_journal(dir / schema::kJournalFile);
+  for (const JournalEntry& e : journal.entries)
+    if (e.kind == JournalEntry::Kind::Commit) ++info.batches;
+  info.batches -= std::min<std::uint64_t>(info.batches, info.lost_batches.size());
+
+  // timing.h5 is read only when it is the file its publish line names.
+  const fs::path timing = dir / schema::kTimingFile;
+  std::error_code ec;
+  const JournalEntry* sealed = last_publish(journal, schema::kTimingFile);
+  if (sealed != nullptr && fs::exists(timing, ec) && file_hash(timing) == sealed->hash) {
+    const detail::H5File t = detail::H5File::open_read(timing);
+    info.timing = RunTiming{t.read_attr_f64("/", schema::kAttrWallSeconds),
+                            static_cast<std::uint32_t>(t.read_attr_u64("/", schema::kAttrRanks)),
+                            static_cast<std::uint32_t>(t.read_attr_u64("/", schema::kAttrThreads))};
+  }
+  return info;
+}
+
+}  // namespace topomorph::storage
