@@ -11,56 +11,17 @@
 #include <utility>
 #include <vector>
 
+#include "core/geotopo/geotopo_option_table.h"
+
 namespace topomorph::workers {
 namespace {
-
-const char* energy_form_name(EnergyForm form) {
-  switch (form) {
-    case EnergyForm::Code:
-      return "code";
-    case EnergyForm::Thesis:
-      return "thesis";
-  }
-  return "unknown";
-}
-
-const char* solidity_name(SolidityForm form) {
-  switch (form) {
-    case SolidityForm::PcaFill:
-      return "pca_fill";
-    case SolidityForm::ConvexHull:
-      return "convex_hull";
-  }
-  return "unknown";
-}
-
-const char* direction_rule_name(DirectionRule rule) {
-  switch (rule) {
-    case DirectionRule::SummedEnergy:
-      return "summed_energy";
-    case DirectionRule::LowerEnergy:
-      return "lower_energy";
-  }
-  return "unknown";
-}
-
-const char* turn_test_name(TurnTest test) {
-  switch (test) {
-    case TurnTest::HeightProfile:
-      return "height_profile";
-    case TurnTest::ProfileThenChamfer:
-      return "profile_then_chamfer";
-    case TurnTest::Chamfer:
-      return "chamfer";
-  }
-  return "unknown";
-}
 
 /// Collects key=value lines; sorted once at the end, so the order fields are added in is free.
 class Lines {
  public:
   void add(std::string key, bool value) { lines_.emplace_back(std::move(key), value ? "true" : "false"); }
   void add(std::string key, const char* value) { lines_.emplace_back(std::move(key), value); }
+  void add(std::string key, std::string_view value) { lines_.emplace_back(std::move(key), std::string(value)); }
   void add(std::string key, std::uint64_t value) { lines_.emplace_back(std::move(key), std::to_string(value)); }
   // Shortest round-trip text (to_chars without a precision): exact, and locale-independent
   // unlike printf or iostreams.
@@ -99,34 +60,16 @@ void describe(Lines& l, const BaselineOptions& b) {
 }
 
 void describe(Lines& l, const GeoTopoOptions& g) {
-  l.add("geotopo.search.local_width", std::uint64_t{g.search.local_width});
-  l.add("geotopo.search.global_width", std::uint64_t{g.search.global_width});
-  l.add("geotopo.search.use_gates", g.search.use_gates);
-  l.add("geotopo.search.centre_gate", g.search.centre_gate);
-  l.add("geotopo.search.increment_gate", g.search.increment_gate);
-  l.add("geotopo.weights.deformation", g.weights.deformation);
-  l.add("geotopo.weights.connectivity", g.weights.connectivity);
-  l.add("geotopo.weights.split", g.weights.split);
-  l.add("geotopo.energy_form", energy_form_name(g.energy_form));
-  l.add("geotopo.solidity", solidity_name(g.solidity));
-  l.add("geotopo.samples_per_direction", std::uint64_t{g.samples_per_direction});
-  l.add("geotopo.use_symmetry", g.use_symmetry);
-  l.add("geotopo.both_directions", g.both_directions);
-  l.add("geotopo.direction_rule", direction_rule_name(g.direction_rule));
-  l.add("geotopo.try_turn", g.try_turn);
-  l.add("geotopo.align_reflection_planes", g.align_reflection_planes);
-  l.add("geotopo.turn_by_alignment", g.turn_by_alignment);
-  l.add("geotopo.turn_test", turn_test_name(g.turn_test));
-  l.add("geotopo.turn_ambiguity", g.turn_ambiguity);
-  l.add("geotopo.profile_bins", std::uint64_t{g.profile_bins});
-  l.add("geotopo.expand_repeated_groups", g.expand_repeated_groups);
-  l.add("geotopo.cover_distance", g.cover_distance);
-  l.add("geotopo.sheet_splits_onto_arrays_only", g.sheet_splits_onto_arrays_only);
-  l.add("geotopo.allow_equal_length_cuts", g.allow_equal_length_cuts);
-  l.add("geotopo.max_cut_pieces", std::uint64_t{g.max_cut_pieces});
-  l.add("geotopo.coarse_part_count", std::uint64_t{g.coarse_part_count});
-  l.add("geotopo.incremental_energy", g.incremental_energy);
-  l.add("geotopo.keep_deformed", g.keep_deformed);
+  visit_geotopo_options(g, [&l](const OptionInfo& info, const auto& value) {
+    using T = std::decay_t<decltype(value)>;
+    const std::string key = "geotopo." + std::string(info.key);
+    if constexpr (std::is_same_v<T, bool> || std::is_same_v<T, double>)
+      l.add(key, value);
+    else if constexpr (std::is_same_v<T, std::size_t>)
+      l.add(key, std::uint64_t{value});
+    else
+      l.add(key, enum_name(value));
+  });
 }
 
 }  // namespace

@@ -24,7 +24,7 @@ bool child_less(const Child& a, const Child& b) {
   return std::tie(a.energy, a.parent, a.target, a.split) < std::tie(b.energy, b.parent, b.target, b.split);
 }
 
-// GeoTopoOptions::sheet_splits_onto_arrays_only: one sheet may split onto several curves only when
+// SplitOptions::sheet_splits_onto_arrays_only: one sheet may split onto several curves only when
 // they are a translational array, side by side, which the code's pseudo-split reads as a sheet cut
 // into strips. Two legs at opposite corners or a fan are no strips of one sheet; splitting a forced
 // footboard panel onto a bed's two legs was the commonest wrong match of the benchmark.
@@ -71,7 +71,7 @@ class BeamSearch {
       // is matched).
       candidates.clear();
       for (SearchGroupId t : target_.groups().ids())
-        if (!options_.sheet_splits_onto_arrays_only || is_plausible_split(source_, target_, g, t)) candidates.push_back(t);
+        if (!options_.splits.sheet_splits_onto_arrays_only || is_plausible_split(source_, target_, g, t)) candidates.push_back(t);
       if (candidates.empty()) candidates = target_.groups().ids();
       // Expand every beam against every candidate target group (and every split variant).
       for (std::uint32_t b = 0; b < beams.size(); ++b) {
@@ -82,7 +82,7 @@ class BeamSearch {
           for (int variant = 0; variant < 2; ++variant) {
             const SplitMode split = variant == 0 ? SplitMode::Clone : SplitMode::EqualLengthCut;
             if (split == SplitMode::EqualLengthCut &&
-                (!options_.allow_equal_length_cuts || !can_cut(source_, target_, g, t, options_.max_cut_pieces)))
+                (!options_.splits.allow_equal_length_cuts || !can_cut(source_, target_, g, t, options_.splits.max_cut_pieces)))
               continue;
             Child c{0.0, b, t, split, centre_ok, false};
             if (!centre_ok) {

@@ -214,7 +214,7 @@ int clear_alignment(double up, double down, double ambiguity) {
   return 0;
 }
 
-// Matched repeated groups pair as a whole (GeoTopoOptions::expand_repeated_groups): arrays whose
+// Matched repeated groups pair as a whole (ReportingOptions::expand_repeated_groups): arrays whose
 // members are interchangeable. Translational arrays and rotational ones of ≥ 5 are; so is a
 // rotational fan of curves running across the axis (spokes, the feet of a swivel base), whatever
 // its count. Four legs parallel to the axis are not: each stands at its own corner.
@@ -269,7 +269,7 @@ struct Trial {
 
 PreparedShape::PreparedShape(const StructureGraph& graph, const GeoTopoOptions& options)
     : input_(graph), upright_(graph, with_placement(options, 0.0)), turned_(graph, with_placement(options, std::numbers::pi)) {
-  if (options.align_reflection_planes && upright_.mirror_axis() >= 0) {
+  if (options.alignment.align_reflection_planes && upright_.mirror_axis() >= 0) {
     quarter_.emplace(graph, with_placement(options, 0.5 * std::numbers::pi));
     three_quarter_.emplace(graph, with_placement(options, 1.5 * std::numbers::pi));
   }
@@ -297,7 +297,7 @@ GeoTopoResult correspond(const PreparedShape& source, const PreparedShape& targe
   // Mirror-plane alignment (thesis §3.5 "Initial alignment"): when the two global mirror planes are
   // clear and perpendicular, the searched target is turned a quarter first.
   const int ax = source.upright().mirror_axis(), bx = target.upright().mirror_axis();
-  const bool quarter = options.align_reflection_planes && ax >= 0 && bx >= 0 && ax != bx;
+  const bool quarter = options.alignment.align_reflection_planes && ax >= 0 && bx >= 0 && ax != bx;
   TOPOMORPH_CHECK(!quarter || (source.has_quarter_turns() && target.has_quarter_turns()),
                   "GeoTopo: shapes were prepared without mirror-plane alignment");
   const ShapeSamples* q_target = quarter ? &target.quarter() : nullptr;
@@ -305,17 +305,19 @@ GeoTopoResult correspond(const PreparedShape& source, const PreparedShape& targe
   const ShapeSamples* q_source = quarter ? &source.quarter() : nullptr;
   const ShapeSamples* q_source_turned = quarter ? &source.three_quarter() : nullptr;
   // Which alignments to search: both turns, or only the clearly better one (turn_by_alignment).
-  bool search_upright = true, search_turned = options.try_turn;
+  bool search_upright = true, search_turned = options.alignment.try_turn;
   GeoTopoResult result;
-  if (options.try_turn && options.turn_by_alignment) {
+  if (options.alignment.try_turn && options.alignment.turn_by_alignment) {
     const ShapeSamples& up_target = quarter ? *q_target : target.upright();
     const ShapeSamples& down_target = quarter ? *q_target_turned : target.turned();
-    const TurnTest first = options.turn_test == TurnTest::ProfileThenChamfer ? TurnTest::HeightProfile : options.turn_test;
-    auto [up, down] = alignment_distances(source.upright(), up_target, down_target, first, options.profile_bins);
-    int verdict = clear_alignment(up, down, options.turn_ambiguity);
-    if (verdict == 0 && options.turn_test == TurnTest::ProfileThenChamfer) {
-      std::tie(up, down) = alignment_distances(source.upright(), up_target, down_target, TurnTest::Chamfer, options.profile_bins);
-      verdict = clear_alignment(up, down, options.turn_ambiguity);
+    const TurnTest first =
+        options.alignment.turn_test == TurnTest::ProfileThenChamfer ? TurnTest::HeightProfile : options.alignment.turn_test;
+    auto [up, down] = alignment_distances(source.upright(), up_target, down_target, first, options.alignment.profile_bins);
+    int verdict = clear_alignment(up, down, options.alignment.turn_ambiguity);
+    if (verdict == 0 && options.alignment.turn_test == TurnTest::ProfileThenChamfer) {
+      std::tie(up, down) =
+          alignment_distances(source.upright(), up_target, down_target, TurnTest::Chamfer, options.alignment.profile_bins);
+      verdict = clear_alignment(up, down, options.alignment.turn_ambiguity);
     }
     result.trace.alignment_upright = up;
     result.trace.alignment_turned = down;
@@ -380,12 +382,13 @@ GeoTopoResult correspond(const PreparedShape& source, const PreparedShape& targe
   }
   result.terms = best->run.terms;
   result.correspondence = build_correspondence(*win.source, best->state, win.reversed);
-  if (options.expand_repeated_groups) expand_repeated(*win.source, *win.target, best->state, result.correspondence, win.reversed);
-  if (options.cover_distance > 0.0) {
+  if (options.reporting.expand_repeated_groups)
+    expand_repeated(*win.source, *win.target, best->state, result.correspondence, win.reversed);
+  if (options.reporting.cover_distance > 0.0) {
     // The searched target's unmatched parts: input target parts, or input source parts when reversed.
     std::vector<PartId> open = win.reversed ? unmatched_source(result.correspondence, source.input())
                                             : unmatched_target(result.correspondence, target.input());
-    for (auto [s, t] : cover_unmatched_targets(*win.source, *win.target, open, options.cover_distance)) {
+    for (auto [s, t] : cover_unmatched_targets(*win.source, *win.target, open, options.reporting.cover_distance)) {
       if (win.reversed) std::swap(s, t);
       result.correspondence.matches.push_back(PartMatch{{s}, {t}, MatchOrigin::Coverage});
     }

@@ -49,7 +49,7 @@ struct SearchTrace {
   std::size_t energy_evaluations = 0;  ///< Σ over runs
   std::size_t fallback_levels = 0;     ///< Σ over runs (levels where every candidate failed a gate)
   /// Alignment distance of the prepared shapes upright and with the target turned 180° under the
-  /// test that decided (GeoTopoOptions::turn_test; 0 when not computed), which decides the turn
+  /// test that decided (AlignmentOptions::turn_test; 0 when not computed), which decides the turn
   /// trials (turn_by_alignment).
   double alignment_upright = 0.0;
   double alignment_turned = 0.0;

@@ -70,20 +70,11 @@ struct BeamSearchOptions {
   double increment_gate = 0.3;  ///< max energy increment E_child − E_parent of a kept candidate
 };
 
-/// All options of correspond(); aggregates with defaults, set with designated initializers.
-struct GeoTopoOptions {
-  BeamSearchOptions search{};
-  EnergyWeights weights{};
-  EnergyForm energy_form = EnergyForm::Code;
-  SolidityForm solidity = SolidityForm::PcaFill;
-  /// Sample parameters per direction (u = 0, 1/(e-1), …, 1): e per curve, e² per sheet (thesis §3.4.3).
-  std::size_t samples_per_direction = 6;
-  /// Search over symmetry-group nodes (thesis §3.3); off = every part is its own node ("no symmetry").
-  bool use_symmetry = true;
-  bool both_directions = true;         ///< also search target → source; `direction_rule` picks the result
-  DirectionRule direction_rule = DirectionRule::SummedEnergy;
-  bool try_turn = true;                ///< also search with the target turned 180° about +z
-  bool align_reflection_planes = true; ///< quarter-turn the target when the global mirror planes differ
+/// How the target is aligned with the source before the searches (thesis §3.5 "Initial alignment";
+/// the turn pre-test is ours).
+struct AlignmentOptions {
+  bool try_turn = true;                 ///< also search with the target turned 180° about +z
+  bool align_reflection_planes = true;  ///< quarter-turn the target when the global mirror planes differ
   /// Search the turned alignment only when it is plausible: when the `turn_test` distance of the
   /// shapes in one alignment is below `turn_ambiguity` times that of the other, only the better
   /// alignment is searched (the baseline's front/back test); otherwise both are searched and the
@@ -92,6 +83,11 @@ struct GeoTopoOptions {
   TurnTest turn_test = TurnTest::ProfileThenChamfer;
   double turn_ambiguity = 0.9;
   std::size_t profile_bins = 8;  ///< bins per horizontal axis of the HeightProfile test
+};
+
+/// What the reported correspondence adds to the search's one-to-one group assignment (ours; the
+/// thesis reports the search's matches only).
+struct ReportingOptions {
   /// Report matched repeated groups as a whole: when a source and a target group that are both
   /// translational arrays, rotational arrays of ≥ 5, or rotational fans of curves across the axis
   /// (spokes, swivel-base feet) are matched, every member pairs with every member (their order is
@@ -102,6 +98,10 @@ struct GeoTopoOptions {
   /// that part once each shape is stretched onto the other's box (unit-height units); 0 = off, the
   /// thesis' and the code's output, where such parts stay unmatched.
   double cover_distance = 0.05;
+};
+
+/// Which one-to-many assignments the search may try (thesis §3.5 "split").
+struct SplitOptions {
   /// A single source sheet may split onto a group of several target curves only when they are a
   /// translational array (bars, slats: the code's pseudo-split cuts the sheet into strips across
   /// them); not onto two legs at opposite corners or a fan. When a sheet has no other candidate it
@@ -110,6 +110,25 @@ struct GeoTopoOptions {
   /// One source curve → several target curves may also split into equal-length pieces (thesis §3.5).
   bool allow_equal_length_cuts = true;
   std::size_t max_cut_pieces = 6;  ///< equal-length cuts into at most this many pieces
+};
+
+/// All options of correspond(); aggregates with defaults, set with designated initializers. Every
+/// field is listed once more, with its key, flag and help text, in geotopo_option_table.h: what
+/// stores record, the CLI offers and presets set all come from there.
+struct GeoTopoOptions {
+  BeamSearchOptions search{};
+  EnergyWeights weights{};
+  EnergyForm energy_form = EnergyForm::Code;
+  SolidityForm solidity = SolidityForm::PcaFill;
+  /// Sample parameters per direction (u = 0, 1/(e-1), …, 1): e per curve, e² per sheet (thesis §3.4.3).
+  std::size_t samples_per_direction = 6;
+  /// Search over symmetry-group nodes (thesis §3.3); off = every part is its own node ("no symmetry").
+  bool use_symmetry = true;
+  bool both_directions = true;  ///< also search target → source; `direction_rule` picks the result
+  DirectionRule direction_rule = DirectionRule::SummedEnergy;
+  AlignmentOptions alignment{};
+  ReportingOptions reporting{};
+  SplitOptions splits{};
   /// Coarse mode (thesis §3.6.1): when > 0, only the groups holding the N largest-volume source parts
   /// are searched and matched; the other source parts stay unmatched (the one exception to "every
   /// source part ends matched"). In the backward search the searched source is the input target.

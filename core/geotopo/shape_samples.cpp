@@ -178,7 +178,7 @@ ShapeSamplesOptions shape_samples_options(const GeoTopoOptions& options) {
   out.samples_per_direction = options.samples_per_direction;
   out.use_symmetry = options.use_symmetry;
   out.solidity = options.solidity;
-  out.max_cut_pieces = options.max_cut_pieces;
+  out.max_cut_pieces = options.splits.max_cut_pieces;
   return out;
 }
 

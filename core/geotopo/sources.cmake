@@ -8,6 +8,7 @@ list(APPEND core_sources
   geotopo/deformed_shape.cpp
   geotopo/energy.cpp
   geotopo/fit_geometry.cpp
+  geotopo/geotopo_option_table.cpp
   geotopo/propagate_proximity.cpp
   geotopo/propagate_symmetry.cpp
   geotopo/shape_samples.cpp)

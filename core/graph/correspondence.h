@@ -17,7 +17,7 @@ class StructureGraph;
 /// the others were added to the reported correspondence afterwards.
 enum class MatchOrigin : std::uint8_t {
   Search = 0,     ///< assigned by the beam search (GeoTopo) or the matcher itself (baseline)
-  Coverage = 1,   ///< coverage completion: a target part lying on a source part (GeoTopoOptions::cover_distance)
+  Coverage = 1,   ///< coverage completion: a target part lying on a source part (ReportingOptions::cover_distance)
   Expansion = 2,  ///< repeated-group expansion: members of matched arrays paired as a whole
   Given = 3,      ///< read from a file (correspondence.txt, a prediction JSON)
 };

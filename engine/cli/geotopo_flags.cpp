@@ -1,12 +1,19 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// topomorph: the GeoTopo matcher flags.
+// topomorph: the GeoTopo matcher flags, generated from the option table
+// (core/geotopo/geotopo_option_table.h).
 #include "engine/cli/geotopo_flags.h"
 
 #include <fmt/format.h>
 
 #include <charconv>
 #include <cmath>
+#include <functional>
 #include <limits>
+#include <map>
+#include <memory>
+#include <type_traits>
+
+#include "core/geotopo/geotopo_option_table.h"
 
 namespace topomorph::engine {
 namespace {
@@ -32,91 +39,104 @@ std::string number(double value) {
   return ec == std::errc() ? std::string(buf, end) : fmt::format("{}", value);
 }
 
+const char* origin_tag(OptionOrigin origin) {
+  switch (origin) {
+    case OptionOrigin::Thesis:
+      return "[thesis]";
+    case OptionOrigin::Code:
+      return "[code]";
+    case OptionOrigin::Ours:
+      return "[ours]";
+  }
+  return "";
+}
+
+template <class T>
+std::string text_of(const T& value) {
+  if constexpr (std::is_same_v<T, bool>)
+    return value ? "true" : "false";
+  else if constexpr (std::is_same_v<T, double>)
+    return number(value);
+  else if constexpr (std::is_same_v<T, std::size_t>)
+    return std::to_string(value);
+  else
+    return std::string(enum_name(value));
+}
+
+/// What the parse collects before it is resolved: the preset, then the flags given on top of it.
+struct Staging {
+  std::string preset = "default";
+  GeoTopoOptions values;                                    ///< each number flag's parsed value
+  std::map<std::string, bool> active;                       ///< bool flags: the value the flag was given
+  std::map<std::string, std::string> enums;                 ///< enum flags: the name given
+  std::vector<std::function<void(GeoTopoOptions&)>> apply;  ///< each flag that was given, applied to the preset
+};
+
 }  // namespace
 
-void add_geotopo_flags(CLI::App* cmd, GeoTopoOptions& o, GeoTopoFlagSet set) {
-  CLI::App* g = cmd->add_option_group("GeoTopo", "GeoTopo matcher options (thesis §3.4–3.5; defaults after =)");
-  g->add_option("--beam-local", o.search.local_width, "Beam width k ≥ 1: children kept per expanded node")
-      ->type_name("k")
-      ->check(at_least(1))
+void add_geotopo_flags(CLI::App* cmd, GeoTopoOptions& options, GeoTopoFlagSet set) {
+  auto staging = std::make_shared<Staging>();
+  CLI::App* g = cmd->add_option_group(
+      "GeoTopo",
+      "GeoTopo matcher options (thesis §3.4–3.5; defaults after = are --preset default's; [thesis], [code] or [ours] "
+      "says where each comes from)");
+  g->add_option("--preset", staging->preset,
+                "Option set the flags below start from: default (topomorph's matcher) or thesis (the method as the thesis "
+                "publishes it: Eq. 3.1 energy, hull solidity, no gates, the energy decides the turn, the search's matches only)")
+      ->check(CLI::IsMember({"default", "thesis"}))
       ->capture_default_str();
-  g->add_option("--beam-global", o.search.global_width,
-                "Beam width K ≥ 1: partial solutions kept per level (raised to the target's group count)")
-      ->type_name("K")
-      ->check(at_least(1))
-      ->capture_default_str();
-  g->add_flag_callback(
-      "--no-gates", [&o] { o.search.use_gates = false; }, "Keep every candidate (no centre-distance or energy-increment gate)");
-  g->add_option("--samples", o.samples_per_direction, "Samples per direction, e ≥ 2: e per curve, e×e per sheet")
-      ->type_name("e")
-      ->check(at_least(2))
-      ->capture_default_str();
-  g->add_flag_callback(
-      "--thesis-energy", [&o] { o.energy_form = EnergyForm::Thesis; },
-      "Energy of thesis Eq. 3.1 (sums over edges) instead of the code's normalised form");
-  g->add_flag_callback(
-      "--hull-solidity", [&o] { o.solidity = SolidityForm::ConvexHull; },
-      "Group solidity from convex hulls (thesis §3.4) instead of the code's PCA fill ratio");
-  g->add_flag_callback(
-      "--no-symmetry", [&o] { o.use_symmetry = false; },
-      "Every part its own node, no symmetry-group nodes (thesis Table 3.3, \"no symmetry\")");
-  g->add_flag_callback(
-      "--one-direction", [&o] { o.both_directions = false; }, "Search source → target only (no backward search)");
-  g->add_flag_callback(
-      "--lower-energy-direction", [&o] { o.direction_rule = DirectionRule::LowerEnergy; },
-      "Return the direction with the lower energy (the code's rule) instead of the lower energy summed over the source's "
-      "contacts (the thesis' rule)");
-  g->add_flag_callback(
-      "--no-turn", [&o] { o.try_turn = false; }, "Never try the target turned 180° about z");
-  g->add_flag_callback(
-      "--no-turn-test", [&o] { o.turn_by_alignment = false; },
-      "Search both turns and let the energy decide (no silhouette/chamfer pre-test)");
-  g->add_option("--cover-distance", o.cover_distance,
-                "Also match a target part left unmatched to the source part it lies on within X ≥ 0 (unit height); 0 = off")
-      ->type_name("X")
-      ->check(at_least(0))
-      ->capture_default_str();
-  g->add_flag_callback(
-      "--no-expand", [&o] { o.expand_repeated_groups = false; }, "Do not report matched repeated groups member × member");
-  g->add_flag_callback(
-      "--any-sheet-split", [&o] { o.sheet_splits_onto_arrays_only = false; },
-      "Let one sheet split onto any group of curves (the code), not only onto a translational array");
-  g->add_option("--coarse", o.coarse_part_count,
-                "Coarse mode (thesis §3.6.1): match only the groups of the N largest source parts; 0 = off")
-      ->type_name("N")
-      ->check(at_least(0))
-      ->capture_default_str();
-  if (set.full_energy)
-    g->add_flag_callback(
-        "--full-energy", [&o] { o.incremental_energy = false; },
-        "Recompute the whole energy per candidate (the reference oracle; slower)");
+  const GeoTopoOptions defaults{};
+  std::vector<std::function<void(GeoTopoOptions&)>> appliers;
+  visit_geotopo_fields([&](const OptionInfo& info, auto field) {
+    using T = std::decay_t<decltype(field(staging->values))>;
+    if (info.flag.empty()) return;
+    if (info.key == "incremental_energy" && !set.full_energy) return;
+    const std::string key(info.key), flag(info.flag), help = std::string(info.help) + " " + origin_tag(info.origin);
+    const T default_value = field(defaults);
+    CLI::Option* opt = nullptr;
+    std::function<void(GeoTopoOptions&)> apply;
+    Staging* st = staging.get();  // owned by the callback below, which outlives every apply
+    if constexpr (std::is_same_v<T, bool>) {
+      opt = g->add_flag(flag, st->active[key],
+                        help + fmt::format(" (default {}; the flag sets {})", text_of(default_value), text_of(!default_value)));
+      // The flag sets the opposite of the default; "--flag=false" keeps the default.
+      apply = [st, key, field, default_value](GeoTopoOptions& o) { field(o) = st->active[key] ? !default_value : default_value; };
+    } else if constexpr (std::is_same_v<T, std::size_t> || std::is_same_v<T, double>) {
+      opt = g->add_option(flag, field(st->values), help + fmt::format(" (≥ {})", number(info.minimum)))
+                ->check(at_least(info.minimum))
+                ->capture_default_str();
+      apply = [st, field](GeoTopoOptions& o) { field(o) = field(st->values); };
+    } else {
+      std::vector<std::string> names;
+      for (const auto& [v, name] : EnumNames<T>::values) names.emplace_back(name);
+      st->enums[key] = std::string(enum_name(default_value));
+      opt = g->add_option(flag, st->enums[key], help)->check(CLI::IsMember(names))->capture_default_str();
+      apply = [st, key, field](GeoTopoOptions& o) { field(o) = *parse_enum<T>(st->enums[key]); };
+    }
+    appliers.push_back([opt, apply](GeoTopoOptions& o) {
+      if (opt->count() > 0) apply(o);
+    });
+  });
+  staging->apply = std::move(appliers);
+  // Resolved once the subcommand's arguments are parsed: the preset first, then every flag given,
+  // wherever it stood on the command line.
+  cmd->parse_complete_callback([staging, &options] {
+    GeoTopoOptions resolved = geotopo_preset(*parse_geotopo_preset(staging->preset));
+    for (const auto& apply : staging->apply) apply(resolved);
+    options = resolved;
+  });
 }
 
 std::vector<std::string> geotopo_flag_arguments(const GeoTopoOptions& o) {
   const GeoTopoOptions d{};
-  std::vector<std::string> a;
-  const auto value = [&a](const char* flag, std::string text) {
-    a.emplace_back(flag);
-    a.push_back(std::move(text));
-  };
-  if (o.search.local_width != d.search.local_width) value("--beam-local", std::to_string(o.search.local_width));
-  if (o.search.global_width != d.search.global_width) value("--beam-global", std::to_string(o.search.global_width));
-  if (!o.search.use_gates && d.search.use_gates) a.emplace_back("--no-gates");
-  if (o.samples_per_direction != d.samples_per_direction) value("--samples", std::to_string(o.samples_per_direction));
-  if (o.energy_form == EnergyForm::Thesis && d.energy_form != EnergyForm::Thesis) a.emplace_back("--thesis-energy");
-  if (o.solidity == SolidityForm::ConvexHull && d.solidity != SolidityForm::ConvexHull) a.emplace_back("--hull-solidity");
-  if (!o.use_symmetry && d.use_symmetry) a.emplace_back("--no-symmetry");
-  if (!o.both_directions && d.both_directions) a.emplace_back("--one-direction");
-  if (o.direction_rule == DirectionRule::LowerEnergy && d.direction_rule != DirectionRule::LowerEnergy)
-    a.emplace_back("--lower-energy-direction");
-  if (!o.try_turn && d.try_turn) a.emplace_back("--no-turn");
-  if (!o.turn_by_alignment && d.turn_by_alignment) a.emplace_back("--no-turn-test");
-  if (o.cover_distance != d.cover_distance) value("--cover-distance", number(o.cover_distance));
-  if (!o.expand_repeated_groups && d.expand_repeated_groups) a.emplace_back("--no-expand");
-  if (!o.sheet_splits_onto_arrays_only && d.sheet_splits_onto_arrays_only) a.emplace_back("--any-sheet-split");
-  if (o.coarse_part_count != d.coarse_part_count) value("--coarse", std::to_string(o.coarse_part_count));
-  if (!o.incremental_energy && d.incremental_energy) a.emplace_back("--full-energy");
-  return a;
+  std::vector<std::string> args;
+  visit_geotopo_fields([&](const OptionInfo& info, auto field) {
+    using T = std::decay_t<decltype(field(o))>;
+    if (info.flag.empty() || text_of(field(o)) == text_of(field(d))) return;
+    args.emplace_back(info.flag);  // a bool differing from its default is what its flag sets
+    if constexpr (!std::is_same_v<T, bool>) args.push_back(text_of(field(o)));
+  });
+  return args;
 }
 
 }  // namespace topomorph::engine

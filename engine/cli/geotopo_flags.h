@@ -17,17 +17,17 @@ struct GeoTopoFlagSet {
   bool full_energy = true;
 };
 
-/// Adds the option group "GeoTopo" to `cmd`: --beam-local, --beam-global, --no-gates, --samples,
-/// --thesis-energy, --hull-solidity, --no-symmetry, --one-direction, --no-turn, --no-turn-test,
-/// --cover-distance, --no-expand, --coarse and (per `set`) --full-energy. Parsing writes into
-/// `options`, which must outlive the parse; fields without a flag keep their value. Values out of
-/// range (k < 1, K < 1, e < 2, X < 0 or not finite) fail the parse with a CLI::ValidationError
-/// naming the flag (exit 64).
+/// Adds the option group "GeoTopo" to `cmd`: `--preset default|thesis` and one flag per field of
+/// the option table (core/geotopo/geotopo_option_table.h; `--full-energy` per `set`). Once `cmd`
+/// is parsed, `options` (which must outlive the parse) becomes the preset with every given flag
+/// applied on top, wherever it stood; fields without a flag take the preset's value. Values out of
+/// range (k < 1, e < 2, a negative distance, not finite) or unknown names fail the parse with a
+/// CLI::ValidationError naming the flag (exit 64). Uses `cmd`'s parse-complete callback.
 void add_geotopo_flags(CLI::App* cmd, GeoTopoOptions& options, GeoTopoFlagSet set = {});
 
-/// The flags that reproduce `options` when parsed by add_geotopo_flags over default options (only
-/// the fields that differ from the defaults and have a flag), e.g. {"--cover-distance", "0.02"};
-/// for handing a run's options to a child process. Fields without a flag are not rendered.
+/// The flags that reproduce `options` when parsed by add_geotopo_flags without a preset (only the
+/// fields that differ from the defaults and have a flag), e.g. {"--cover-distance", "0.02"}; for
+/// handing a run's options to a child process. Fields without a flag are not rendered.
 [[nodiscard]] std::vector<std::string> geotopo_flag_arguments(const GeoTopoOptions& options);
 
 }  // namespace topomorph::engine

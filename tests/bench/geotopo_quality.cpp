@@ -2,16 +2,17 @@
 // GeoTopo quality and speed on the procedural benchmark (issue 4 "Quality"): every ordered pair within
 // each category, fine / coarse precision and recall of the baseline, GeoTopo without symmetry and
 // GeoTopo, in the layout of thesis Table 3.3, then per-pair time percentiles of GeoTopo.
-// Usage: topomorph_geotopo_quality [shapes per category = 15] [seed = 2026] [--exact] [--no-turn-alignment] [--chamfer-turn] [--turn-ambiguity X] [--centre-gate X] [--cover-distance X] [--beam k K] [--increment-gate X] [--no-symmetry] [--lower-energy-direction]
-//        [--no-expand] [--thesis-energy] [--hull-solidity] [--category NAME] [--no-ablation]
+// Usage: topomorph_geotopo_quality [shapes per category = 15] [seed = 2026] [--exact] [--category NAME]
+//        [--no-ablation] [--direction-study] [--wrong-pairs N] [every GeoTopo flag of the CLI, --preset]
+// (--help lists them; they are the CLI's own, engine/cli/geotopo_flags.h).
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <map>
-#include <utility>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/baseline/correspond_baseline.h"
@@ -19,59 +20,32 @@
 #include "core/evaluation/precision_recall.h"
 #include "core/geotopo/correspond.h"
 #include "core/synthetic/collection.h"
+#include "engine/cli/geotopo_flags.h"
 
 int main(int argc, char** argv) {
   using namespace topomorph;
   CollectionSpec spec;
   GeoTopoOptions with_sym{};
-  std::vector<std::string> positional;
-  std::string only_category;  // empty: every category
-  bool ablation = true;       // also run GeoTopo without symmetry
-  bool direction_study = false;  // also score each direction alone and the better of the two
+  std::string only_category;           // empty: every category
+  bool ablation = true;                // also run GeoTopo without symmetry
+  bool direction_study = false;        // also score each direction alone and the better of the two
   std::size_t wrong_pair_listing = 0;  // list the most frequent wrong (source label, target label) pairs
   std::map<std::pair<std::string, std::string>, std::size_t> wrong_pairs, missed_pairs;
-  for (int i = 1; i < argc; ++i) {
-    if (std::strcmp(argv[i], "--exact") == 0) {
-      spec.shape.exact = true;
-    } else if (std::strcmp(argv[i], "--no-turn-alignment") == 0) {
-      with_sym.turn_by_alignment = false;
-    } else if (std::strcmp(argv[i], "--chamfer-turn") == 0) {
-      with_sym.turn_test = TurnTest::Chamfer;
-    } else if (std::strcmp(argv[i], "--turn-ambiguity") == 0 && i + 1 < argc) {
-      with_sym.turn_ambiguity = std::atof(argv[++i]);
-    } else if (std::strcmp(argv[i], "--beam") == 0 && i + 2 < argc) {
-      with_sym.search.local_width = static_cast<std::size_t>(std::atoi(argv[++i]));
-      with_sym.search.global_width = static_cast<std::size_t>(std::atoi(argv[++i]));
-    } else if (std::strcmp(argv[i], "--increment-gate") == 0 && i + 1 < argc) {
-      with_sym.search.increment_gate = std::atof(argv[++i]);
-    } else if (std::strcmp(argv[i], "--cover-distance") == 0 && i + 1 < argc) {
-      with_sym.cover_distance = std::atof(argv[++i]);
-    } else if (std::strcmp(argv[i], "--centre-gate") == 0 && i + 1 < argc) {
-      with_sym.search.centre_gate = std::atof(argv[++i]);
-    } else if (std::strcmp(argv[i], "--no-expand") == 0) {
-      with_sym.expand_repeated_groups = false;
-    } else if (std::strcmp(argv[i], "--thesis-energy") == 0) {
-      with_sym.energy_form = EnergyForm::Thesis;
-    } else if (std::strcmp(argv[i], "--category") == 0 && i + 1 < argc) {
-      only_category = argv[++i];
-    } else if (std::strcmp(argv[i], "--direction-study") == 0) {
-      direction_study = true;
-    } else if (std::strcmp(argv[i], "--wrong-pairs") == 0 && i + 1 < argc) {
-      wrong_pair_listing = static_cast<std::size_t>(std::atoi(argv[++i]));
-    } else if (std::strcmp(argv[i], "--no-symmetry") == 0) {
-      with_sym.use_symmetry = false;
-    } else if (std::strcmp(argv[i], "--lower-energy-direction") == 0) {
-      with_sym.direction_rule = DirectionRule::LowerEnergy;
-    } else if (std::strcmp(argv[i], "--no-ablation") == 0) {
-      ablation = false;
-    } else if (std::strcmp(argv[i], "--hull-solidity") == 0) {
-      with_sym.solidity = SolidityForm::ConvexHull;
-    } else {
-      positional.emplace_back(argv[i]);
-    }
-  }
-  if (!positional.empty()) spec.count = static_cast<std::size_t>(std::atoi(positional[0].c_str()));
-  if (positional.size() > 1) spec.seed = static_cast<std::uint64_t>(std::atoll(positional[1].c_str()));
+  CLI::App app{"GeoTopo quality and speed on the procedural benchmark (thesis Table 3.3 layout)"};
+  std::size_t count = spec.count;
+  std::uint64_t seed = spec.seed;
+  app.add_option("count", count, "Shapes per category")->capture_default_str();
+  app.add_option("seed", seed, "Collection seed")->capture_default_str();
+  app.add_flag("--exact", spec.shape.exact, "Exact shapes (no 1 mm noise)");
+  app.add_option("--category", only_category, "Only this category");
+  app.add_flag(
+      "--no-ablation", [&ablation](std::int64_t) { ablation = false; }, "Skip GeoTopo without symmetry");
+  app.add_flag("--direction-study", direction_study, "Score each direction alone and the better of the two");
+  app.add_option("--wrong-pairs", wrong_pair_listing, "List the N most frequent wrong (source label, target label) pairs");
+  engine::add_geotopo_flags(&app, with_sym);
+  CLI11_PARSE(app, argc, argv);
+  spec.count = count;
+  spec.seed = seed;
   const std::vector<CollectionShape> shapes = generate_collection(spec);
 
   GeoTopoOptions no_sym = with_sym;
@@ -83,7 +57,8 @@ int main(int argc, char** argv) {
     prepared_nosym.emplace_back(s.shape.graph, no_sym);
     baseline.push_back(prepare_baseline_shape(s.shape.graph));
   }
-  std::vector<ScoredPair> base_scores, geo_scores, nosym_scores, forward_scores, backward_scores, best_direction_scores, agreement_scores;
+  std::vector<ScoredPair> base_scores, geo_scores, nosym_scores, forward_scores, backward_scores, best_direction_scores,
+      agreement_scores;
   std::vector<double> millis;
   std::size_t evaluations = 0, fallbacks = 0, reversed = 0;
   double total_seconds = 0.0;
@@ -113,34 +88,39 @@ int main(int argc, char** argv) {
         for (const PartPair& p : predicted)
           if (!std::binary_search(truth.begin(), truth.end(), p)) {
             ++wrong_pairs[{cat + ": " + li[p.first], lj[p.second]}];
-            const bool source_has_partner = std::any_of(truth.begin(), truth.end(), [&](const PartPair& x) { return x.first == p.first; });
-            const bool target_has_partner = std::any_of(truth.begin(), truth.end(), [&](const PartPair& x) { return x.second == p.second; });
+            const bool source_has_partner =
+                std::any_of(truth.begin(), truth.end(), [&](const PartPair& x) { return x.first == p.first; });
+            const bool target_has_partner =
+                std::any_of(truth.begin(), truth.end(), [&](const PartPair& x) { return x.second == p.second; });
             ++wrong_pairs[{"~" + cat + ": wrong pairs whose parts have partners (source, target)",
                            std::to_string(int(source_has_partner)) + std::to_string(int(target_has_partner))}];
           }
         for (const PartPair& p : truth)
-          if (std::find(predicted.begin(), predicted.end(), p) == predicted.end()) ++missed_pairs[{cat + ": " + li[p.first], lj[p.second]}];
+          if (std::find(predicted.begin(), predicted.end(), p) == predicted.end())
+            ++missed_pairs[{cat + ": " + li[p.first], lj[p.second]}];
       }
       // Diagnostics only (the matcher never sees it): did the winning run use the generator's turn?
       auto& [right_turn, pairs_seen] = turn_stats[cat];
       right_turn += (g.turned == (shapes[i].shape.turned != shapes[j].shape.turned)) ? 1 : 0;
       ++pairs_seen;
       const bool wrong_turn = g.turned != (shapes[i].shape.turned != shapes[j].shape.turned);
-      if (const char* dbg = std::getenv("GEOTOPO_QUALITY_DEBUG"); dbg != nullptr && cat == dbg &&
-                                                                 (std::getenv("GEOTOPO_QUALITY_DEBUG_WRONG_TURN") == nullptr || wrong_turn) &&
-                                                                 geo_scores.back().evaluation.fine.precision <
-                                                                     std::atof(std::getenv("GEOTOPO_QUALITY_DEBUG_MAXP") ? std::getenv("GEOTOPO_QUALITY_DEBUG_MAXP") : "2") &&
-                                                                 debug_printed++ < std::atoi(std::getenv("GEOTOPO_QUALITY_DEBUG_COUNT") ? std::getenv("GEOTOPO_QUALITY_DEBUG_COUNT") : "6")) {
+      if (const char* dbg = std::getenv("GEOTOPO_QUALITY_DEBUG");
+          dbg != nullptr && cat == dbg && (std::getenv("GEOTOPO_QUALITY_DEBUG_WRONG_TURN") == nullptr || wrong_turn) &&
+          geo_scores.back().evaluation.fine.precision <
+              std::atof(std::getenv("GEOTOPO_QUALITY_DEBUG_MAXP") ? std::getenv("GEOTOPO_QUALITY_DEBUG_MAXP") : "2") &&
+          debug_printed++ <
+              std::atoi(std::getenv("GEOTOPO_QUALITY_DEBUG_COUNT") ? std::getenv("GEOTOPO_QUALITY_DEBUG_COUNT") : "6")) {
         const PairEvaluation e = geo_scores.back().evaluation;
         std::printf("%s -> %s: E %.4f (fwd %.4f bwd %.4f) %s%s P %.2f R %.2f (baseline P %.2f R %.2f)\n", shapes[i].name.c_str(),
                     shapes[j].name.c_str(), g.energy, g.energy_forward, g.energy_backward, g.reversed ? "reversed" : "forward",
                     g.turned ? " turned" : "", e.fine.precision, e.fine.recall, base_scores.back().evaluation.fine.precision,
                     base_scores.back().evaluation.fine.recall);
-        std::printf("   alignment upright %.4f turned %.4f (truth turned %d)\n", g.trace.alignment_upright, g.trace.alignment_turned,
-                    shapes[i].shape.turned != shapes[j].shape.turned ? 1 : 0);
+        std::printf("   alignment upright %.4f turned %.4f (truth turned %d)\n", g.trace.alignment_upright,
+                    g.trace.alignment_turned, shapes[i].shape.turned != shapes[j].shape.turned ? 1 : 0);
         for (const SearchRun& run : g.trace.runs)
-          std::printf("   run %s%s%s: E %.4f (Ed %.4f Ec %.4f Es %.4f)\n", run.reversed ? "backward" : "forward", run.turned ? " turned" : "", run.quarter_turn ? " quarter" : "",
-                      run.energy, run.terms.deformation, run.terms.connectivity, run.terms.split);
+          std::printf("   run %s%s%s: E %.4f (Ed %.4f Ec %.4f Es %.4f)\n", run.reversed ? "backward" : "forward",
+                      run.turned ? " turned" : "", run.quarter_turn ? " quarter" : "", run.energy, run.terms.deformation,
+                      run.terms.connectivity, run.terms.split);
         for (const auto& [a, b] : g.correspondence.pairs()) std::printf("   %s -> %s\n", li[a].c_str(), lj[b].c_str());
         for (const PartId u : g.unmatched_source) std::printf("   %s -> (none)\n", li[u].c_str());
         for (const PartId u : g.unmatched_target) std::printf("   (none) -> %s\n", lj[u].c_str());
@@ -173,11 +153,12 @@ int main(int argc, char** argv) {
         }
         if (std::getenv("GEOTOPO_QUALITY_DIRECTION_DEBUG") != nullptr && std::abs(ef.fine.precision - er.fine.precision) > 0.05 &&
             (ef.fine.precision > er.fine.precision) != (f.energy < r.energy))
-          std::printf("direction miss %s -> %s: forward E %.4f P %.2f R %.2f (unmatched target %zu) | backward E %.4f P %.2f R %.2f "
-                      "(unmatched target %zu) | parts %zu %zu\n",
-                      shapes[i].name.c_str(), shapes[j].name.c_str(), f.energy, ef.fine.precision, ef.fine.recall,
-                      f.unmatched_target.size(), r.energy, er.fine.precision, er.fine.recall, r.unmatched_target.size(),
-                      shapes[i].shape.graph.part_count(), shapes[j].shape.graph.part_count());
+          std::printf(
+              "direction miss %s -> %s: forward E %.4f P %.2f R %.2f (unmatched target %zu) | backward E %.4f P %.2f R %.2f "
+              "(unmatched target %zu) | parts %zu %zu\n",
+              shapes[i].name.c_str(), shapes[j].name.c_str(), f.energy, ef.fine.precision, ef.fine.recall,
+              f.unmatched_target.size(), r.energy, er.fine.precision, er.fine.recall, r.unmatched_target.size(),
+              shapes[i].shape.graph.part_count(), shapes[j].shape.graph.part_count());
       }
       if (ablation) {
         const GeoTopoResult n = correspond(prepared_nosym[i], prepared_nosym[j], no_sym);
@@ -191,8 +172,8 @@ int main(int argc, char** argv) {
               static_cast<unsigned long long>(spec.seed), spec.shape.exact ? ", exact" : "");
   std::printf("%-11s %5s | %-25s | %-25s | %-25s\n", "category", "pairs", "baseline P R", "GeoTopo no-sym P R", "GeoTopo P R");
   auto row = [](const CategoryScore& b, const CategoryScore& n, const CategoryScore& g) {
-    std::printf("%-11s %5zu | %.3f %.3f (%.3f %.3f) | %.3f %.3f (%.3f %.3f) | %.3f %.3f (%.3f %.3f)%s\n", g.category.c_str(), g.pairs,
-                b.fine.precision, b.fine.recall, b.coarse.precision, b.coarse.recall, n.fine.precision, n.fine.recall,
+    std::printf("%-11s %5zu | %.3f %.3f (%.3f %.3f) | %.3f %.3f (%.3f %.3f) | %.3f %.3f (%.3f %.3f)%s\n", g.category.c_str(),
+                g.pairs, b.fine.precision, b.fine.recall, b.coarse.precision, b.coarse.recall, n.fine.precision, n.fine.recall,
                 n.coarse.precision, n.coarse.recall, g.fine.precision, g.fine.recall, g.coarse.precision, g.coarse.recall,
                 (g.fine.precision > b.fine.precision && g.fine.recall > b.fine.recall) ? "" : "  <-- not above baseline");
   };
@@ -200,7 +181,8 @@ int main(int argc, char** argv) {
   row(tb.mean, tn.mean, tg.mean);
   std::printf("GeoTopo minus baseline, fine P / R:");
   for (std::size_t k = 0; k < tg.categories.size(); ++k)
-    std::printf(" %s %+.4f / %+.4f", tg.categories[k].category.c_str(), tg.categories[k].fine.precision - tb.categories[k].fine.precision,
+    std::printf(" %s %+.4f / %+.4f", tg.categories[k].category.c_str(),
+                tg.categories[k].fine.precision - tb.categories[k].fine.precision,
                 tg.categories[k].fine.recall - tb.categories[k].fine.recall);
   std::printf("\n");
   const auto list_most_frequent = [&](const char* title, const auto& counts) {
@@ -218,20 +200,26 @@ int main(int argc, char** argv) {
   if (direction_study) {
     const EvaluationTable f = tabulate(forward_scores), r = tabulate(backward_scores), o = tabulate(best_direction_scores),
                           a = tabulate(agreement_scores);
-    std::printf("direction study (fine P R): forward only | backward only | better of the two by P+R | more agreed with the other\n");
+    std::printf(
+        "direction study (fine P R): forward only | backward only | better of the two by P+R | more agreed with the other\n");
     for (std::size_t k = 0; k < f.categories.size(); ++k)
-      std::printf("%-11s | %.3f %.3f | %.3f %.3f | %.3f %.3f | %.3f %.3f\n", f.categories[k].category.c_str(), f.categories[k].fine.precision,
-                  f.categories[k].fine.recall, r.categories[k].fine.precision, r.categories[k].fine.recall,
-                  o.categories[k].fine.precision, o.categories[k].fine.recall, a.categories[k].fine.precision, a.categories[k].fine.recall);
+      std::printf("%-11s | %.3f %.3f | %.3f %.3f | %.3f %.3f | %.3f %.3f\n", f.categories[k].category.c_str(),
+                  f.categories[k].fine.precision, f.categories[k].fine.recall, r.categories[k].fine.precision,
+                  r.categories[k].fine.recall, o.categories[k].fine.precision, o.categories[k].fine.recall,
+                  a.categories[k].fine.precision, a.categories[k].fine.recall);
   }
   std::printf("winning run turned as the generator did:");
   for (const auto& [cat, st] : turn_stats) std::printf(" %s %zu/%zu", cat.c_str(), st.first, st.second);
   std::printf("\n");
   std::sort(millis.begin(), millis.end());
-  auto pct = [&](double q) { return millis.empty() ? 0.0 : millis[std::min(millis.size() - 1, static_cast<std::size_t>(q * static_cast<double>(millis.size())))]; };
-  std::printf("GeoTopo per pair (4 searches, 1 thread): p50 %.2f ms, p90 %.2f ms, p99 %.2f ms, max %.2f ms; %.0f energy evaluations/s; "
-              "%zu fallback levels; %zu of %zu pairs won by the reverse direction\n",
-              pct(0.5), pct(0.9), pct(0.99), millis.empty() ? 0.0 : millis.back(),
-              total_seconds > 0 ? static_cast<double>(evaluations) / total_seconds : 0.0, fallbacks, reversed, millis.size());
+  auto pct = [&](double q) {
+    return millis.empty() ? 0.0
+                          : millis[std::min(millis.size() - 1, static_cast<std::size_t>(q * static_cast<double>(millis.size())))];
+  };
+  std::printf(
+      "GeoTopo per pair (4 searches, 1 thread): p50 %.2f ms, p90 %.2f ms, p99 %.2f ms, max %.2f ms; %.0f energy evaluations/s; "
+      "%zu fallback levels; %zu of %zu pairs won by the reverse direction\n",
+      pct(0.5), pct(0.9), pct(0.99), millis.empty() ? 0.0 : millis.back(),
+      total_seconds > 0 ? static_cast<double>(evaluations) / total_seconds : 0.0, fallbacks, reversed, millis.size());
   return 0;
 }

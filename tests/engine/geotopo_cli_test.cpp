@@ -97,11 +97,11 @@ TEST(GeoTopoCli, ResumeWithOtherParametersIsRefusedAndTheStoreKept) {
   const auto manifest = nlohmann::json::parse(run_command("cat " + q(tmp / "store" / "manifest.json")).out);
   ASSERT_TRUE(manifest.contains("parameters"));
   const auto& lines = manifest["parameters"];
-  EXPECT_NE(std::find(lines.begin(), lines.end(), "geotopo.cover_distance=0.03"), lines.end()) << lines.dump();
+  EXPECT_NE(std::find(lines.begin(), lines.end(), "geotopo.reporting.cover_distance=0.03"), lines.end()) << lines.dump();
 
   const auto refused = topomorph(run + "--resume --cover-distance 0.02");
   EXPECT_EQ(refused.exit_code, 74) << refused.err;  // as the method and seed refusals (StoreError)
-  EXPECT_NE(refused.err.find("geotopo.cover_distance=0.03, this run has 0.02"), std::string::npos) << refused.err;
+  EXPECT_NE(refused.err.find("geotopo.reporting.cover_distance=0.03, this run has 0.02"), std::string::npos) << refused.err;
   EXPECT_NE(refused.err.find((tmp / "store").string()), std::string::npos) << refused.err;
 
   const auto check = topomorph("--json store check " + q(tmp / "store"));

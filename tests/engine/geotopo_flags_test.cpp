@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "core/geotopo/geotopo_option_table.h"
 #include "workers/correspondence_parameters.h"
 
 namespace topomorph {
@@ -35,28 +36,109 @@ std::string describe(const GeoTopoOptions& g) {
 TEST(GeoTopoFlags, NoFlagsKeepTheDefaults) { EXPECT_EQ(describe(parse({})), describe({})); }
 
 TEST(GeoTopoFlags, EachFlagSetsItsField) {
-  const GeoTopoOptions o = parse({"--beam-local", "3", "--beam-global", "7", "--no-gates", "--samples", "4", "--thesis-energy",
-                                  "--hull-solidity", "--no-symmetry", "--one-direction", "--lower-energy-direction", "--no-turn", "--no-turn-test",
-                                  "--cover-distance", "0.02", "--no-expand", "--any-sheet-split", "--coarse", "2", "--full-energy"});
+  const GeoTopoOptions o = parse({"--beam-local",
+                                  "3",
+                                  "--beam-global",
+                                  "7",
+                                  "--no-gates",
+                                  "--centre-gate",
+                                  "0.4",
+                                  "--increment-gate",
+                                  "0.2",
+                                  "--weight-deformation",
+                                  "1",
+                                  "--weight-connectivity",
+                                  "0.5",
+                                  "--weight-split",
+                                  "0.3",
+                                  "--energy-form",
+                                  "thesis",
+                                  "--solidity",
+                                  "convex_hull",
+                                  "--samples",
+                                  "4",
+                                  "--no-symmetry",
+                                  "--one-direction",
+                                  "--direction-rule",
+                                  "lower_energy",
+                                  "--no-turn",
+                                  "--no-mirror-alignment",
+                                  "--no-turn-test",
+                                  "--turn-test",
+                                  "chamfer",
+                                  "--turn-ambiguity",
+                                  "0.8",
+                                  "--profile-bins",
+                                  "5",
+                                  "--no-expand",
+                                  "--cover-distance",
+                                  "0.02",
+                                  "--any-sheet-split",
+                                  "--no-cuts",
+                                  "--max-cut-pieces",
+                                  "4",
+                                  "--coarse",
+                                  "2",
+                                  "--full-energy"});
   EXPECT_EQ(o.search.local_width, 3u);
   EXPECT_EQ(o.search.global_width, 7u);
   EXPECT_FALSE(o.search.use_gates);
+  EXPECT_EQ(o.search.centre_gate, 0.4);
+  EXPECT_EQ(o.search.increment_gate, 0.2);
+  EXPECT_EQ(o.weights.deformation, 1.0);
+  EXPECT_EQ(o.weights.connectivity, 0.5);
+  EXPECT_EQ(o.weights.split, 0.3);
   EXPECT_EQ(o.samples_per_direction, 4u);
   EXPECT_EQ(o.energy_form, EnergyForm::Thesis);
   EXPECT_EQ(o.solidity, SolidityForm::ConvexHull);
   EXPECT_FALSE(o.use_symmetry);
   EXPECT_FALSE(o.both_directions);
   EXPECT_EQ(o.direction_rule, DirectionRule::LowerEnergy);
-  EXPECT_FALSE(o.try_turn);
-  EXPECT_FALSE(o.turn_by_alignment);
-  EXPECT_EQ(o.cover_distance, 0.02);
-  EXPECT_FALSE(o.expand_repeated_groups);
-  EXPECT_FALSE(o.sheet_splits_onto_arrays_only);
+  EXPECT_FALSE(o.alignment.try_turn);
+  EXPECT_FALSE(o.alignment.align_reflection_planes);
+  EXPECT_FALSE(o.alignment.turn_by_alignment);
+  EXPECT_EQ(o.alignment.turn_test, TurnTest::Chamfer);
+  EXPECT_EQ(o.alignment.turn_ambiguity, 0.8);
+  EXPECT_EQ(o.alignment.profile_bins, 5u);
+  EXPECT_EQ(o.reporting.cover_distance, 0.02);
+  EXPECT_FALSE(o.reporting.expand_repeated_groups);
+  EXPECT_FALSE(o.splits.sheet_splits_onto_arrays_only);
+  EXPECT_FALSE(o.splits.allow_equal_length_cuts);
+  EXPECT_EQ(o.splits.max_cut_pieces, 4u);
   EXPECT_EQ(o.coarse_part_count, 2u);
   EXPECT_FALSE(o.incremental_energy);
+  // Every flagged field was set: the description differs from the default's in every line but
+  // the one field without a flag (keep_deformed).
+  std::size_t arguments = 0;
+  visit_geotopo_fields([&arguments, &o](const OptionInfo& info, auto field) {
+    using T = std::decay_t<decltype(field(o))>;
+    if (!info.flag.empty()) arguments += std::is_same_v<T, bool> ? 1 : 2;  // a bool flag takes no value
+  });
+  EXPECT_EQ(geotopo_flag_arguments(o).size(), arguments);
   // Round trip through the argument form handed to child processes.
   EXPECT_EQ(describe(parse(geotopo_flag_arguments(o))), describe(o));
   EXPECT_TRUE(geotopo_flag_arguments({}).empty());
+}
+
+TEST(GeoTopoFlags, PresetsStartTheFlagsAndFlagsWinWhereverTheyStand) {
+  EXPECT_EQ(describe(parse({"--preset", "thesis"})), describe(geotopo_preset(GeoTopoPreset::Thesis)));
+  EXPECT_EQ(describe(parse({"--preset", "default"})), describe({}));
+  const GeoTopoOptions thesis = geotopo_preset(GeoTopoPreset::Thesis);
+  EXPECT_EQ(thesis.energy_form, EnergyForm::Thesis);
+  EXPECT_EQ(thesis.reporting.cover_distance, 0.0);
+  EXPECT_FALSE(thesis.search.use_gates);
+  // A flag before or after the preset changes only its field.
+  for (const auto& args : std::vector<std::vector<std::string>>{{"--cover-distance", "0.03", "--preset", "thesis"},
+                                                                {"--preset", "thesis", "--cover-distance", "0.03"}}) {
+    GeoTopoOptions want = thesis;
+    want.reporting.cover_distance = 0.03;
+    EXPECT_EQ(describe(parse(args)), describe(want)) << args[0];
+  }
+  // "--flag=false" keeps the default, whatever the preset set.
+  EXPECT_TRUE(parse({"--preset", "thesis", "--no-gates=false"}).search.use_gates);
+  EXPECT_FALSE(parse({"--preset", "thesis"}).search.use_gates);
+  EXPECT_THROW((void)parse({"--preset", "draft"}), CLI::ParseError);
+  EXPECT_THROW((void)parse({"--energy-form", "sum"}), CLI::ParseError);
 }
 
 TEST(GeoTopoFlags, OutOfRangeValuesAreValidationErrorsNamingTheFlag) {
@@ -71,7 +153,7 @@ TEST(GeoTopoFlags, OutOfRangeValuesAreValidationErrorsNamingTheFlag) {
       EXPECT_NE(std::string(e.what()).find(args[0]), std::string::npos) << e.what();
     }
   }
-  EXPECT_EQ(parse({"--cover-distance", "0"}).cover_distance, 0.0);
+  EXPECT_EQ(parse({"--cover-distance", "0"}).reporting.cover_distance, 0.0);
   EXPECT_EQ(parse({"--samples", "2"}).samples_per_direction, 2u);
 }
 

@@ -13,6 +13,8 @@
 #include <utility>
 #include <vector>
 
+#include "core/geotopo/geotopo_option_table.h"
+
 namespace topomorph {
 namespace {
 
@@ -49,7 +51,14 @@ constexpr const char* kAddedField =
     "workers/correspondence_parameters.cpp, add it to EveryFieldChangesTheDescription below, and update this count";
 
 TEST(CorrespondenceParameters, GuardsTheFieldsOfEveryOptionsStruct) {
-  EXPECT_EQ(field_count<GeoTopoOptions>(), 22u) << "GeoTopoOptions: " << kAddedField;
+  EXPECT_EQ(field_count<GeoTopoOptions>(), 14u) << "GeoTopoOptions: " << kAddedField;
+  EXPECT_EQ(field_count<AlignmentOptions>(), 6u) << "AlignmentOptions: " << kAddedField;
+  EXPECT_EQ(field_count<ReportingOptions>(), 2u) << "ReportingOptions: " << kAddedField;
+  EXPECT_EQ(field_count<SplitOptions>(), 3u) << "SplitOptions: " << kAddedField;
+  // The option table lists every leaf once: 14 direct fields, 5 of them structs of 5 + 3 + 6 + 2 + 3.
+  std::size_t table = 0;
+  visit_geotopo_fields([&table](const OptionInfo&, auto) { ++table; });
+  EXPECT_EQ(table, 14u - 5u + 5u + 3u + 6u + 2u + 3u) << "core/geotopo/geotopo_option_table.h misses a field";
   EXPECT_EQ(field_count<BeamSearchOptions>(), 5u) << "BeamSearchOptions: " << kAddedField;
   EXPECT_EQ(field_count<EnergyWeights>(), 3u) << "EnergyWeights: " << kAddedField;
   EXPECT_EQ(field_count<BaselineOptions>(), 8u) << "BaselineOptions: " << kAddedField;
@@ -79,30 +88,30 @@ TEST(CorrespondenceParameters, DescriptionIsSortedKeyValueLines) {
   // below are read from a changed copy rather than assumed.
   CorrespondenceParameters p;
   p.geotopo.search.local_width = 3;
-  p.geotopo.cover_distance = 0.25;
+  p.geotopo.reporting.cover_distance = 0.25;
   p.geotopo.weights.deformation = 1.1;
   p.geotopo.energy_form = EnergyForm::Thesis;
   p.geotopo.solidity = SolidityForm::ConvexHull;
-  p.geotopo.turn_test = TurnTest::HeightProfile;
+  p.geotopo.alignment.turn_test = TurnTest::HeightProfile;
   p.geotopo.use_symmetry = false;
   p.baseline.reflection.angle_steps = 91;
   p.method = workers::MatchMethod::Baseline;
   p.seed = 12;
   const auto c = lines(describe_parameters(p));
   for (const char* expected :
-       {"method=baseline", "seed=12", "geotopo.search.local_width=3", "geotopo.cover_distance=0.25",
+       {"method=baseline", "seed=12", "geotopo.search.local_width=3", "geotopo.reporting.cover_distance=0.25",
         "geotopo.weights.deformation=1.1", "geotopo.energy_form=thesis", "geotopo.solidity=convex_hull",
-        "geotopo.turn_test=height_profile", "geotopo.use_symmetry=false", "baseline.reflection.angle_steps=91"})
+        "geotopo.alignment.turn_test=height_profile", "geotopo.use_symmetry=false", "baseline.reflection.angle_steps=91"})
     EXPECT_NE(std::find(c.begin(), c.end(), expected), c.end()) << expected << " not in\n" << describe_parameters(p);
   EXPECT_NE(std::find(l.begin(), l.end(), "method=geotopo"), l.end()) << text;
 }
 
 TEST(CorrespondenceParameters, NumbersAreExact) {
   CorrespondenceParameters p;
-  p.geotopo.cover_distance = 0.1 + 0.2;
+  p.geotopo.reporting.cover_distance = 0.1 + 0.2;
   p.seed = 18446744073709551615ULL;
   const std::string text = describe_parameters(p);
-  EXPECT_NE(text.find("geotopo.cover_distance=0.30000000000000004\n"), std::string::npos) << text;
+  EXPECT_NE(text.find("geotopo.reporting.cover_distance=0.30000000000000004\n"), std::string::npos) << text;
   EXPECT_NE(text.find("seed=18446744073709551615\n"), std::string::npos) << text;
 }
 
@@ -139,17 +148,17 @@ TEST(CorrespondenceParameters, EveryFieldChangesTheDescription) {
          p.geotopo.direction_rule =
              p.geotopo.direction_rule == DirectionRule::LowerEnergy ? DirectionRule::SummedEnergy : DirectionRule::LowerEnergy;
        }},
-      {"geotopo.try_turn", [](auto& p) { p.geotopo.try_turn = false; }},
-      {"geotopo.align_reflection_planes", [](auto& p) { p.geotopo.align_reflection_planes = false; }},
-      {"geotopo.turn_by_alignment", [](auto& p) { p.geotopo.turn_by_alignment = false; }},
-      {"geotopo.turn_test", [](auto& p) { p.geotopo.turn_test = TurnTest::Chamfer; }},
-      {"geotopo.turn_ambiguity", [](auto& p) { p.geotopo.turn_ambiguity = 0.8; }},
-      {"geotopo.profile_bins", [](auto& p) { p.geotopo.profile_bins = 9; }},
-      {"geotopo.expand_repeated_groups", [](auto& p) { p.geotopo.expand_repeated_groups = false; }},
-      {"geotopo.cover_distance", [](auto& p) { p.geotopo.cover_distance = 0.02; }},
-      {"geotopo.sheet_splits_onto_arrays_only", [](auto& p) { p.geotopo.sheet_splits_onto_arrays_only = false; }},
-      {"geotopo.allow_equal_length_cuts", [](auto& p) { p.geotopo.allow_equal_length_cuts = false; }},
-      {"geotopo.max_cut_pieces", [](auto& p) { p.geotopo.max_cut_pieces = 5; }},
+      {"geotopo.alignment.try_turn", [](auto& p) { p.geotopo.alignment.try_turn = false; }},
+      {"geotopo.alignment.align_reflection_planes", [](auto& p) { p.geotopo.alignment.align_reflection_planes = false; }},
+      {"geotopo.alignment.turn_by_alignment", [](auto& p) { p.geotopo.alignment.turn_by_alignment = false; }},
+      {"geotopo.alignment.turn_test", [](auto& p) { p.geotopo.alignment.turn_test = TurnTest::Chamfer; }},
+      {"geotopo.alignment.turn_ambiguity", [](auto& p) { p.geotopo.alignment.turn_ambiguity = 0.8; }},
+      {"geotopo.alignment.profile_bins", [](auto& p) { p.geotopo.alignment.profile_bins = 9; }},
+      {"geotopo.reporting.expand_repeated_groups", [](auto& p) { p.geotopo.reporting.expand_repeated_groups = false; }},
+      {"geotopo.reporting.cover_distance", [](auto& p) { p.geotopo.reporting.cover_distance = 0.02; }},
+      {"geotopo.splits.sheet_splits_onto_arrays_only", [](auto& p) { p.geotopo.splits.sheet_splits_onto_arrays_only = false; }},
+      {"geotopo.splits.allow_equal_length_cuts", [](auto& p) { p.geotopo.splits.allow_equal_length_cuts = false; }},
+      {"geotopo.splits.max_cut_pieces", [](auto& p) { p.geotopo.splits.max_cut_pieces = 5; }},
       {"geotopo.coarse_part_count", [](auto& p) { p.geotopo.coarse_part_count = 3; }},
       {"geotopo.incremental_energy", [](auto& p) { p.geotopo.incremental_energy = false; }},
       {"geotopo.keep_deformed", [](auto& p) { p.geotopo.keep_deformed = false; }},

@@ -128,7 +128,8 @@ TEST(Correspond, IsDeterministicAndThreadSafe) {
   for (int threads : {1, 2, 4}) {
     std::vector<GeoTopoResult> results(static_cast<std::size_t>(threads));
     std::vector<std::thread> pool;
-    for (int i = 0; i < threads; ++i) pool.emplace_back([&, i] { results[static_cast<std::size_t>(i)] = correspond(chair, table, options); });
+    for (int i = 0; i < threads; ++i)
+      pool.emplace_back([&, i] { results[static_cast<std::size_t>(i)] = correspond(chair, table, options); });
     for (auto& t : pool) t.join();
     for (const auto& r : results) {
       EXPECT_EQ(r.correspondence, first.correspondence);
@@ -149,7 +150,7 @@ TEST(Correspond, IncrementalAndFullEnergySearchesAgree) {
 
 TEST(Correspond, OptionsAreHonoured) {
   const StructureGraph chair = testing::simple_chair(), table = testing::simple_table();
-  const GeoTopoResult one = correspond(chair, table, {.both_directions = false, .try_turn = false});
+  const GeoTopoResult one = correspond(chair, table, {.both_directions = false, .alignment = {.try_turn = false}});
   EXPECT_EQ(one.trace.runs.size(), 1u);
   EXPECT_FALSE(one.reversed);
   const GeoTopoResult thesis = correspond(chair, table, {.energy_form = EnergyForm::Thesis});
@@ -227,9 +228,15 @@ StructureGraph two_components() {
 }
 
 TEST(CorrespondBadInput, EveryOddShapeGivesAFiniteCompleteResult) {
-  const std::vector<StructureGraph> odd = {testing::single_part_graph(), testing::disconnected_graph(), flat_graph(),
-                                           degenerate_graph(), no_contacts_graph(), point_graph(), two_components()};
-  const std::vector<StructureGraph> partners = {testing::simple_chair(), testing::single_part_graph(), flat_graph(), point_graph()};
+  const std::vector<StructureGraph> odd = {testing::single_part_graph(),
+                                           testing::disconnected_graph(),
+                                           flat_graph(),
+                                           degenerate_graph(),
+                                           no_contacts_graph(),
+                                           point_graph(),
+                                           two_components()};
+  const std::vector<StructureGraph> partners = {testing::simple_chair(), testing::single_part_graph(), flat_graph(),
+                                                point_graph()};
   for (const StructureGraph& a : odd)
     for (const StructureGraph& b : partners) {
       SCOPED_TRACE(a.name + " vs " + b.name);
@@ -297,7 +304,7 @@ StructureGraph fence(std::size_t posts, double lean) {
 TEST(Correspond, TwoHundredPartPairCompletes) {
   const StructureGraph a = fence(100, 0.0), b = fence(101, 0.05);
   ASSERT_GE(a.part_count(), 199u);
-  const GeoTopoResult r = correspond(a, b, {.both_directions = false, .try_turn = false});
+  const GeoTopoResult r = correspond(a, b, {.both_directions = false, .alignment = {.try_turn = false}});
   expect_complete_and_finite(r, a, b);
   const std::size_t groups = 20;  // ≈ levels; K = max(20, target groups)
   EXPECT_LE(r.trace.energy_evaluations, (groups + 1) * 21 * 2 * 22 + 100);
@@ -349,11 +356,13 @@ TEST(Correspond, TurnedBedsMapHeadToHeadWhateverTheBoardsAreMadeOf) {
   auto head = [](const std::string& l) { return l.starts_with("headboard") || l.starts_with("leg.head"); };
   auto foot = [](const std::string& l) { return l.starts_with("footboard") || l.starts_with("leg.foot"); };
   for (TurnTest test : {TurnTest::ProfileThenChamfer, TurnTest::HeightProfile}) {
-    const GeoTopoResult r = correspond(a.graph, b.graph, GeoTopoOptions{.turn_test = test});
+    const GeoTopoResult r = correspond(a.graph, b.graph, GeoTopoOptions{.alignment = {.turn_test = test}});
     EXPECT_TRUE(r.turned) << "test " << static_cast<int>(test);
     for (const auto& [s, t] : r.correspondence.pairs()) {
-      EXPECT_FALSE(head(a.labels[s]) && foot(b.labels[t])) << a.labels[s] << " -> " << b.labels[t] << " (test " << static_cast<int>(test) << ")";
-      EXPECT_FALSE(foot(a.labels[s]) && head(b.labels[t])) << a.labels[s] << " -> " << b.labels[t] << " (test " << static_cast<int>(test) << ")";
+      EXPECT_FALSE(head(a.labels[s]) && foot(b.labels[t]))
+          << a.labels[s] << " -> " << b.labels[t] << " (test " << static_cast<int>(test) << ")";
+      EXPECT_FALSE(foot(a.labels[s]) && head(b.labels[t]))
+          << a.labels[s] << " -> " << b.labels[t] << " (test " << static_cast<int>(test) << ")";
     }
   }
 }
@@ -418,7 +427,7 @@ TEST(GeoTopoExpansion, SwivelFeetPairAsAWholeTableLegsDoNot) {
       feet_pairs.emplace(four.parts[s].name, three.parts[t].name);
   EXPECT_EQ(feet_pairs.size(), 12u) << "every foot of one base pairs with every foot of the other";
 
-  const GeoTopoResult plain = correspond(four, three, GeoTopoOptions{.expand_repeated_groups = false});
+  const GeoTopoResult plain = correspond(four, three, GeoTopoOptions{.reporting = {.expand_repeated_groups = false}});
   std::size_t plain_feet = 0;
   for (const auto& [s, t] : plain.correspondence.pairs())
     plain_feet += four.parts[s].name.starts_with("foot") && three.parts[t].name.starts_with("foot") ? 1 : 0;
@@ -450,10 +459,10 @@ TEST(GeoTopoSplits, ASheetSplitsOntoCurvesOnlyWhenTheyAreAnArrayOrNothingElseFit
       if (s.parts[a].name == "board") out.insert(t.parts[b].name);
     return out;
   };
-  GeoTopoOptions o{.both_directions = false, .cover_distance = 0.0};
+  GeoTopoOptions o{.both_directions = false, .reporting = {.cover_distance = 0.0}};
   const GeoTopoResult plausible = correspond(s, t, o);
   EXPECT_EQ(board_targets(plausible), std::set<std::string>{"base"});
-  o.sheet_splits_onto_arrays_only = false;
+  o.splits.sheet_splits_onto_arrays_only = false;
   const GeoTopoResult any = correspond(s, t, o);
   EXPECT_EQ(board_targets(any), (std::set<std::string>{"leg.left", "leg.right"})) << "the code would split it onto the legs";
 

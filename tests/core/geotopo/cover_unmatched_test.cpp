@@ -106,10 +106,12 @@ TEST(CoverUnmatched, CorrespondMatchesThePanelToTheWholeHeadboard) {
   std::vector<PartId> expected = expected_open;
   std::sort(expected.begin(), expected.end());
   EXPECT_EQ(open, expected);
-  EXPECT_DOUBLE_EQ(covered.energy, correspond(source, target, GeoTopoOptions{.both_directions = false, .cover_distance = 0.0}).energy)
+  EXPECT_DOUBLE_EQ(
+      covered.energy,
+      correspond(source, target, GeoTopoOptions{.both_directions = false, .reporting = {.cover_distance = 0.0}}).energy)
       << "coverage completion adds matches, never changes the energy";
 
-  options.cover_distance = 0.0;  // the thesis' output: the one-to-one group search reaches one group
+  options.reporting.cover_distance = 0.0;  // the thesis' output: the one-to-one group search reaches one group
   const GeoTopoResult plain = correspond(source, target, options);
   EXPECT_GT(plain.unmatched_target.size(), 2u);
 }
