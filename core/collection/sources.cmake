@@ -1,0 +1,5 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Collection analyses (issue 12); paths relative to core/.
+list(APPEND core_sources
+  collection/distance_matrix.cpp
+  collection/retrieval_scores.cpp)

@@ -1,0 +1,7 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Collection analyses (issue 12); paths relative to tests/.
+topomorph_add_test_binary(topomorph_collection_tests LABEL fast
+  SOURCES
+    core/collection/distance_matrix_test.cpp
+    core/collection/retrieval_scores_test.cpp
+  LIBS topomorph::core)
