@@ -2,4 +2,6 @@
 # Collection analyses (issue 12); paths relative to core/.
 list(APPEND core_sources
   collection/distance_matrix.cpp
+  collection/k_medoids.cpp
+  collection/medoids.cpp
   collection/retrieval_scores.cpp)

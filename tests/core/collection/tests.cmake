@@ -3,5 +3,6 @@
 topomorph_add_test_binary(topomorph_collection_tests LABEL fast
   SOURCES
     core/collection/distance_matrix_test.cpp
+    core/collection/medoids_test.cpp
     core/collection/retrieval_scores_test.cpp
   LIBS topomorph::core)
