@@ -4,4 +4,5 @@ list(APPEND core_sources
   collection/distance_matrix.cpp
   collection/k_medoids.cpp
   collection/medoids.cpp
-  collection/retrieval_scores.cpp)
+  collection/retrieval_scores.cpp
+  collection/shape_clusters.cpp)

@@ -5,4 +5,5 @@ topomorph_add_test_binary(topomorph_collection_tests LABEL fast
     core/collection/distance_matrix_test.cpp
     core/collection/medoids_test.cpp
     core/collection/retrieval_scores_test.cpp
+    core/collection/shape_clusters_test.cpp
   LIBS topomorph::core)
