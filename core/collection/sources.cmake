@@ -1,8 +1,11 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 # Collection analyses (issue 12); paths relative to core/.
 list(APPEND core_sources
+  collection/classical_mds.cpp
   collection/distance_matrix.cpp
+  collection/exploration_map.cpp
   collection/k_medoids.cpp
   collection/medoids.cpp
   collection/retrieval_scores.cpp
-  collection/shape_clusters.cpp)
+  collection/shape_clusters.cpp
+  geometry/cgal/delaunay_2.cpp)
