@@ -1,6 +1,7 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 # Collection analyses (issue 12); paths relative to core/.
 list(APPEND core_sources
+  collection/bridge_paths.cpp
   collection/classical_mds.cpp
   collection/distance_matrix.cpp
   collection/exploration_map.cpp
@@ -8,4 +9,5 @@ list(APPEND core_sources
   collection/medoids.cpp
   collection/retrieval_scores.cpp
   collection/shape_clusters.cpp
+  collection/transitive_correspondence.cpp
   geometry/cgal/delaunay_2.cpp)

@@ -2,10 +2,12 @@
 # Collection analyses (issue 12); paths relative to tests/.
 topomorph_add_test_binary(topomorph_collection_tests LABEL fast
   SOURCES
+    core/collection/bridge_paths_test.cpp
     core/collection/classical_mds_test.cpp
     core/collection/distance_matrix_test.cpp
     core/collection/exploration_map_test.cpp
     core/collection/medoids_test.cpp
     core/collection/retrieval_scores_test.cpp
     core/collection/shape_clusters_test.cpp
+    core/collection/transitive_correspondence_test.cpp
   LIBS topomorph::core)
