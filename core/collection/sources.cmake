@@ -7,6 +7,9 @@ list(APPEND core_sources
   collection/exploration_map.cpp
   collection/k_medoids.cpp
   collection/medoids.cpp
+  collection/part_class_scores.cpp
+  collection/part_clusters.cpp
+  collection/part_graph.cpp
   collection/retrieval_scores.cpp
   collection/shape_clusters.cpp
   collection/transitive_correspondence.cpp

@@ -7,6 +7,7 @@ topomorph_add_test_binary(topomorph_collection_tests LABEL fast
     core/collection/distance_matrix_test.cpp
     core/collection/exploration_map_test.cpp
     core/collection/medoids_test.cpp
+    core/collection/part_clusters_test.cpp
     core/collection/retrieval_scores_test.cpp
     core/collection/shape_clusters_test.cpp
     core/collection/transitive_correspondence_test.cpp
