@@ -3,6 +3,7 @@
 list(APPEND core_sources
   collection/bridge_paths.cpp
   collection/classical_mds.cpp
+  collection/collection_distance.cpp
   collection/distance_matrix.cpp
   collection/exploration_map.cpp
   collection/k_medoids.cpp
@@ -13,4 +14,5 @@ list(APPEND core_sources
   collection/retrieval_scores.cpp
   collection/shape_clusters.cpp
   collection/transitive_correspondence.cpp
+  collection/uncovered_share.cpp
   geometry/cgal/delaunay_2.cpp)

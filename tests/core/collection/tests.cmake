@@ -4,6 +4,7 @@ topomorph_add_test_binary(topomorph_collection_tests LABEL fast
   SOURCES
     core/collection/bridge_paths_test.cpp
     core/collection/classical_mds_test.cpp
+    core/collection/collection_distance_test.cpp
     core/collection/distance_matrix_test.cpp
     core/collection/exploration_map_test.cpp
     core/collection/medoids_test.cpp
