@@ -34,7 +34,7 @@ Nearest nearest_medoids(const FilledDistance& dist, const std::vector<std::size_
   Nearest out{std::vector<std::size_t>(n, 0), std::vector<double>(n, kInf), std::vector<double>(n, kInf)};
   for (std::size_t o = 0; o < n; ++o)
     for (std::size_t s = 0; s < medoids.size(); ++s) {
-      const double v = dist(o, medoids[s]);
+      const double v = dist(medoids[s], o);
       if (v < out.first[o]) {
         out.second[o] = out.first[o];
         out.first[o] = v;
@@ -63,7 +63,7 @@ std::vector<std::size_t> build(const FilledDistance& dist, std::size_t n, std::s
     for (std::size_t x = 0; x < n; ++x) {
       if (chosen[x]) continue;
       double value = 0.0;  // first medoid: the distance sum; later ones: the change of the total
-      for (std::size_t o = 0; o < n; ++o) value += added == 0 ? dist(o, x) : std::min(dist(o, x) - nearest[o], 0.0);
+      for (std::size_t o = 0; o < n; ++o) value += added == 0 ? dist(x, o) : std::min(dist(x, o) - nearest[o], 0.0);
       if (value < best_value) {
         best_value = value;
         best = x;
@@ -71,7 +71,7 @@ std::vector<std::size_t> build(const FilledDistance& dist, std::size_t n, std::s
     }
     chosen[best] = true;
     medoids.push_back(best);
-    for (std::size_t o = 0; o < n; ++o) nearest[o] = std::min(nearest[o], dist(o, best));
+    for (std::size_t o = 0; o < n; ++o) nearest[o] = std::min(nearest[o], dist(best, o));
   }
   return medoids;
 }
@@ -106,7 +106,7 @@ KMedoidsResult k_medoids(const DistanceMatrix& d, const KMedoidsOptions& options
       double shared = 0.0;
       std::fill(slot_change.begin(), slot_change.end(), 0.0);
       for (std::size_t o = 0; o < n; ++o) {
-        const double dox = dist(o, x);
+        const double dox = dist(x, o);  // d is symmetric; row x is contiguous in memory
         const double dn = near.first[o];
         if (dox < dn)
           shared += dox - dn;  // o moves to x whichever medoid leaves; no correction (min(d_ox, d_s) = d_ox)
