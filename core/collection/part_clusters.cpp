@@ -27,7 +27,22 @@ void normalise(std::vector<Entry>& column) {
     for (Entry& e : column) e.value /= sum;
 }
 
-Columns flow_matrix(const PartGraph& g, double self_loop) {
+// Keeps the `keep` largest entries of `candidates` (ties: lower row) as an exactly sized column in
+// row order, renormalised; an empty column keeps the node's own flow.
+void select_into(std::vector<Entry>& candidates, std::size_t keep, std::uint32_t self, std::vector<Entry>& column) {
+  if (candidates.size() > keep) {
+    std::partial_sort(candidates.begin(), candidates.begin() + static_cast<std::ptrdiff_t>(keep), candidates.end(),
+                      [](const Entry& x, const Entry& y) { return x.value > y.value || (x.value == y.value && x.row < y.row); });
+    candidates.resize(keep);
+  }
+  if (candidates.empty()) candidates.push_back({self, 1.0});
+  std::sort(candidates.begin(), candidates.end(), [](const Entry& x, const Entry& y) { return x.row < y.row; });
+  column.assign(candidates.begin(), candidates.end());  // exact size: the scratch's capacity stays behind
+  normalise(column);
+}
+
+Columns flow_matrix(const PartGraph& g, const MarkovClusteringOptions& o) {
+  const double self_loop = o.self_loop;
   const std::size_t nodes = g.node_count();
   Columns m(nodes);
   for (std::size_t u = 0; u < nodes; ++u) {
@@ -44,13 +59,16 @@ Columns flow_matrix(const PartGraph& g, double self_loop) {
       column.push_back({g.links[k], g.weights[k]});
     }
     if (!placed && loop > 0.0) column.push_back({static_cast<std::uint32_t>(u), loop});
-    normalise(column);
+    // A hub (a part many others keep as a strong link) would make every expansion through it cost
+    // its degree; its column keeps the strongest entries only, like every expanded column.
+    std::vector<Entry> candidates = column;
+    select_into(candidates, o.max_entries, static_cast<std::uint32_t>(u), column);
   }
   return m;
 }
 
-// (M · M) column by column, with a dense accumulator over the rows touched.
-Columns expand(const Columns& m, std::vector<double>& acc, std::vector<std::uint32_t>& touched,
+// (M · M) column by column, with a dense accumulator over the rows touched, pruned as it goes.
+Columns expand(const Columns& m, std::vector<double>& acc, std::vector<std::uint32_t>& touched, std::vector<Entry>& candidates,
                const MarkovClusteringOptions& o) {
   Columns out(m.size());
   for (std::size_t j = 0; j < m.size(); ++j) {
@@ -60,20 +78,12 @@ Columns expand(const Columns& m, std::vector<double>& acc, std::vector<std::uint
         if (acc[e.row] == 0.0) touched.push_back(e.row);
         acc[e.row] += e.value * via.value;
       }
-    std::vector<Entry>& column = out[j];
+    candidates.clear();
     for (std::uint32_t r : touched) {
-      if (acc[r] >= o.prune_below) column.push_back({r, acc[r]});
+      if (acc[r] >= o.prune_below) candidates.push_back({r, acc[r]});
       acc[r] = 0.0;
     }
-    if (column.size() > o.max_entries) {
-      std::partial_sort(
-          column.begin(), column.begin() + static_cast<std::ptrdiff_t>(o.max_entries), column.end(),
-          [](const Entry& x, const Entry& y) { return x.value > y.value || (x.value == y.value && x.row < y.row); });
-      column.resize(o.max_entries);
-    }
-    if (column.empty()) column.push_back({static_cast<std::uint32_t>(j), 1.0});  // everything pruned: the node keeps its own flow
-    std::sort(column.begin(), column.end(), [](const Entry& x, const Entry& y) { return x.row < y.row; });
-    normalise(column);
+    select_into(candidates, o.max_entries, static_cast<std::uint32_t>(j), out[j]);
   }
   return out;
 }
@@ -119,11 +129,12 @@ PartClusters cluster_parts(const PartGraph& graph, const MarkovClusteringOptions
   TOPOMORPH_CHECK(options.max_entries > 0, "cluster_parts: max_entries must be at least 1");
   const std::size_t nodes = graph.node_count();
   PartClusters out;
-  Columns m = flow_matrix(graph, options.self_loop);
+  Columns m = flow_matrix(graph, options);
   std::vector<double> acc(nodes, 0.0);
   std::vector<std::uint32_t> touched;
+  std::vector<Entry> candidates;
   while (out.iterations < options.max_iterations) {
-    Columns next = expand(m, acc, touched, options);
+    Columns next = expand(m, acc, touched, candidates, options);
     inflate(next, options.inflation);
     ++out.iterations;
     const double change = largest_change(m, next);

@@ -14,7 +14,11 @@ namespace topomorph {
 
 /// MCL parameters (van Dongen 2000 §9 and the mcl program's defaults where they apply).
 struct MarkovClusteringOptions {
-  double inflation = 2.0;        ///< r: entrywise power of each inflation step; larger = finer classes
+  /// r: entrywise power of each inflation step; larger = finer classes. The mcl program's 2.0
+  /// splits the sparse top-k part graph of a large set into fragments of a few parts (6,893 classes
+  /// for 72 planted ones at 2,000 synthetic shapes, tests/bench/analyze_bench scale), 1.6 recovers
+  /// the planted classes there and on the default benchmark (seed 2026) loses 0.03 of precision.
+  double inflation = 1.6;
   double self_loop = 1.0;        ///< loop weight added to every node, × its strongest link (mcl's default loops)
   double prune_below = 1e-4;     ///< after expansion, column entries below this are dropped (mcl -P 10000)
   std::size_t max_entries = 64;  ///< and at most this many of the largest are kept per column (mcl -S)
@@ -34,7 +38,8 @@ struct PartClusters {
 /// power r and columns renormalised: strong flow strengthened, weak flow starved) until it stops
 /// changing; each node then flows to its attractors, and the classes are the connected groups of
 /// nodes and attractors. Isolated nodes are classes of their own. Columns are pruned after each
-/// expansion (prune_below, max_entries; ties keep the lower row) to keep the matrix sparse:
+/// expansion (prune_below, max_entries; ties keep the lower row) to keep the matrix sparse, and so
+/// are the flow matrix's columns (a part many others link to keeps only its strongest links):
 /// O(nodes · max_entries²) per iteration, O(nodes · max_entries) memory.
 /// Deterministic: sums run in a fixed order and no step depends on threads.
 /// \throw InvalidInput when inflation ≤ 1, self_loop < 0, prune_below ∉ [0, 1), max_entries = 0

@@ -9,6 +9,7 @@
 #include <tuple>
 
 #include "core/common/errors.h"
+#include "core/common/rng.h"
 
 namespace topomorph {
 namespace {
@@ -19,6 +20,11 @@ std::size_t pair_slot(std::size_t a, std::size_t b, std::size_t n) {
 }
 
 std::string pair_name(std::size_t a, std::size_t b) { return "(" + std::to_string(a) + ", " + std::to_string(b) + ")"; }
+
+// The same value from either end of a link.
+std::uint64_t link_hash(std::size_t u, std::size_t v) {
+  return mix64((static_cast<std::uint64_t>(std::min(u, v)) << 32) ^ std::max(u, v));
+}
 
 }  // namespace
 
@@ -41,9 +47,13 @@ PartGraphBuilder::PartGraphBuilder(const std::vector<std::size_t>& part_counts, 
 }
 
 void PartGraphBuilder::offer(std::size_t node, Link link) {
-  // Heap order: the weakest kept link on top (lower weight; on equal weight the higher neighbour).
-  const auto stronger = [](const Link& x, const Link& y) {
-    return x.weight > y.weight || (x.weight == y.weight && x.other < y.other);
+  // Heap order: the weakest kept link on top. Equal weights are ordered by a hash of the link, not
+  // by index: with many equal weights an index order would make every part keep its links to the
+  // same low-numbered shapes, turning their parts into hubs of thousands of links.
+  const auto stronger = [node](const Link& x, const Link& y) {
+    if (x.weight != y.weight) return x.weight > y.weight;
+    const std::uint64_t hx = link_hash(node, x.other), hy = link_hash(node, y.other);
+    return hx != hy ? hx < hy : x.other < y.other;
   };
   std::vector<Link>& heap = kept_[node];
   if (heap.size() < options_.links_per_part) {
