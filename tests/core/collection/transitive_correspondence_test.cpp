@@ -7,8 +7,12 @@
 
 #include <map>
 
+#include "core/collection/collection_distance.h"
+#include "core/collection/uncovered_share.h"
 #include "core/common/errors.h"
 #include "core/evaluation/precision_recall.h"
+#include "core/geotopo/correspond.h"
+#include "core/synthetic/collection.h"
 
 namespace topomorph {
 namespace {
@@ -106,6 +110,34 @@ TEST(TransitiveCorrespondence, AMissingDirectPairTakesTheBridge) {
   EXPECT_TRUE(t.is_transitive);
   EXPECT_TRUE(t.direct.empty());
   EXPECT_EQ(c.store.lookups, 2u);
+}
+
+TEST(TransitiveCorrespondence, GeoTopoPairRepairedThroughABridgeChair) {
+  // Three chairs of the default benchmark (seed 2026): GeoTopo's direct correspondence of chair_008
+  // (11 parts) and chair_014 (8 parts) is poor (fine precision 0.42), while both correspond well
+  // with chair_011 (12 parts), and the path through it has the lower summed covered distance.
+  const ShapeOptions o;
+  std::vector<GeneratedShape> chairs;
+  for (std::size_t index : {8, 11, 14})
+    chairs.push_back(generate_shape(Category::Chair, o, shape_seed(2026, Category::Chair, index)));
+  DistanceMatrix d(3);
+  PairStore store;
+  for (std::size_t i = 0; i < 3; ++i)
+    for (std::size_t j = i + 1; j < 3; ++j) {
+      const GeoTopoResult r = correspond(chairs[i].graph, chairs[j].graph, {.keep_deformed = false});
+      store.stored[{i, j}] = r.correspondence.pairs();
+      const UncoveredShares u =
+          uncovered_shares(structure_samples(chairs[i].graph), structure_samples(chairs[j].graph), r.correspondence.pairs());
+      d.set_symmetric(i, j, collection_distance({r.energy, r.energy_forward, r.energy_backward, u.source, u.target}));
+    }
+  const TransitiveCorrespondence t = transitive_correspondence(d, BridgeGraph(d), 0, 2, std::ref(store));
+  EXPECT_EQ(t.bridge.shapes, (std::vector<std::size_t>{0, 1, 2}));
+  EXPECT_TRUE(t.is_transitive);
+  const PairEvaluation direct = evaluate_pair(t.direct, chairs[0].labels, chairs[2].labels);
+  const PairEvaluation composed = evaluate_pair(t.composed, chairs[0].labels, chairs[2].labels);
+  EXPECT_LT(direct.fine.precision, 0.5);
+  EXPECT_GT(composed.fine.precision, 0.9);
+  EXPECT_GT(composed.fine.recall, direct.fine.recall);
 }
 
 }  // namespace
