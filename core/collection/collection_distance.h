@@ -38,7 +38,8 @@ enum class CollectionDistance {
 struct CollectionDistanceOptions {
   CollectionDistance kind = CollectionDistance::Covered;
   /// λ of CollectionDistance::Covered. 0.5 is the middle of the range [0.1, 1.0] that ranks the
-  /// default benchmark (seed 2026) perfectly by nearest neighbour; other seeds were not consulted.
+  /// default benchmark (seed 2026) perfectly by nearest neighbour (P@5 0.989-0.992 across it); λ was
+  /// chosen on seed 2026 alone and held out on seeds 2, 3 and 4 (README "Collection distance").
   double uncovered_weight = 0.5;
 };
 
