@@ -386,6 +386,7 @@ struct StepReport {
 // Runs `step` in a forked child (fresh address space, so its peak RSS is the step's) and reads back
 // its time, digest and note through a pipe and its peak RSS through wait4.
 StepReport run_in_child(const std::function<std::pair<std::uint64_t, std::string>()>& step) {
+  std::fflush(stdout);  // lines printed so far appear now, and never twice
   int fds[2];
   if (pipe(fds) != 0) std::abort();
   const pid_t pid = fork();
