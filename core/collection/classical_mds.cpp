@@ -25,18 +25,26 @@ class CentredOperator {
   CentredOperator(const DistanceMatrix& d, double fill) : d_(d), fill_(fill) {}
 
   [[nodiscard]] Matrix apply(const Matrix& x) const {
-    const auto n = static_cast<Eigen::Index>(d_.size());
-    // Row-major copies, so that the row updates of the inner loop read and write contiguous memory.
+    const std::size_t n = d_.size();
+    const auto cols = static_cast<std::size_t>(x.cols());
+    // Row-major copies, so that the inner loop reads and writes contiguous memory.
     const RowMatrix y = x.rowwise() - x.colwise().mean();
-    RowMatrix z = RowMatrix::Zero(n, x.cols());
-    for (Eigen::Index i = 0; i < n; ++i) {
-      // Row i of D⁽²⁾ times y, accumulated in a fixed order (no dependence on threads or blocking).
-      for (Eigen::Index j = 0; j < n; ++j) {
-        if (j == i) continue;
-        double v = d_(static_cast<std::size_t>(i), static_cast<std::size_t>(j));
-        if (std::isnan(v)) v = fill_;
-        z.row(i).noalias() += (v * v) * y.row(j);
+    RowMatrix z = RowMatrix::Zero(x.rows(), x.cols());
+    const double* values = d_.values().data();
+    const double* yv = y.data();
+    std::vector<double> acc(cols);
+    for (std::size_t i = 0; i < n; ++i) {
+      // Row i of D⁽²⁾ times y, accumulated in a fixed order (no dependence on threads or blocking);
+      // the diagonal is 0 and adds nothing.
+      const double* row = values + i * n;
+      std::fill(acc.begin(), acc.end(), 0.0);
+      for (std::size_t j = 0; j < n; ++j) {
+        const double v = std::isnan(row[j]) ? fill_ : row[j];
+        const double w = v * v;
+        const double* yj = yv + j * cols;
+        for (std::size_t c = 0; c < cols; ++c) acc[c] += w * yj[c];
       }
+      for (std::size_t c = 0; c < cols; ++c) z(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(c)) = acc[c];
     }
     z.rowwise() -= z.colwise().mean();
     return Matrix(-0.5 * z);
