@@ -40,7 +40,7 @@ struct CollectionInputs {
 /// for the spec is there (checked against the shapes' names and part counts only: after a change of
 /// the matchers, pass `fresh`), else computes them (GeoTopo and the baseline with default options,
 /// ~3 min for 75 shapes on one core) and writes the cache.
-[[nodiscard]] CollectionInputs load_or_compute_inputs(const CollectionSpec& spec, const std::filesystem::path& cache_dir, bool fresh,
-                                                      bool verbose);
+[[nodiscard]] CollectionInputs load_or_compute_inputs(const CollectionSpec& spec, const std::filesystem::path& cache_dir,
+                                                      bool fresh, bool verbose);
 
 }  // namespace topomorph::bench
