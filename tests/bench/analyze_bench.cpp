@@ -421,10 +421,10 @@ StepReport run_in_child(const std::function<std::pair<std::uint64_t, std::string
 int run_scale(std::size_t n, const MarkovClusteringOptions& mcl, std::size_t links_per_part, bool parts_only) {
   constexpr std::uint64_t kSeed = 12;
   std::printf("## Scale: n = %zu shapes (%zu pairs), one core, each step in a fresh process, run twice\n", n, n * (n - 1) / 2);
-  std::printf("%-34s %9s %9s %10s  %-18s %s\n", "step", "time (s)", "input (s)", "peak MiB", "digest (run 1 = 2)", "result");
+  std::printf("%-40s %9s %9s %10s  %-18s %s\n", "step", "time (s)", "input (s)", "peak MiB", "digest (run 1 = 2)", "result");
   using Step = std::function<std::pair<std::uint64_t, std::string>(const DistanceMatrix&)>;
   const std::vector<std::pair<std::string, Step>> steps = {
-      {"input matrix only",
+      {"input matrix (digest only)",
        [](const DistanceMatrix& d) {
          return std::pair{digest(d.values()), std::string("n × n doubles")};
        }},
@@ -501,7 +501,7 @@ int run_scale(std::size_t n, const MarkovClusteringOptions& mcl, std::size_t lin
     int consumed = 0;
     std::sscanf(runs[0].note.c_str(), "%lf %lf %n", &run_s, &build_s, &consumed);
     const std::string note = runs[0].note.substr(static_cast<std::size_t>(consumed));
-    std::printf("%-34s %9.3f %9.3f %10.1f  %016llx %s  %s\n", name.c_str(), run_s, build_s,
+    std::printf("%-40s %9.3f %9.3f %10.1f  %016llx %s  %s\n", name.c_str(), run_s, build_s,
                 static_cast<double>(runs[0].peak_kib) / 1024.0, static_cast<unsigned long long>(runs[0].digest),
                 runs[0].digest == runs[1].digest ? "same" : "DIFFER", note.c_str());
   }
@@ -539,7 +539,7 @@ int run_scale(std::size_t n, const MarkovClusteringOptions& mcl, std::size_t lin
   double mcl_s = 0, build_s = 0;
   int consumed = 0;
   std::sscanf(runs[0].note.c_str(), "%lf %lf %n", &mcl_s, &build_s, &consumed);
-  std::printf("%-34s %9.3f %9.3f %10.1f  %016llx %s  %s\n", "part clustering (MCL) of the graph", mcl_s, build_s,
+  std::printf("%-40s %9.3f %9.3f %10.1f  %016llx %s  %s\n", "part clustering (MCL) of the graph", mcl_s, build_s,
               static_cast<double>(runs[0].peak_kib) / 1024.0, static_cast<unsigned long long>(runs[0].digest),
               runs[0].digest == runs[1].digest ? "same" : "DIFFER",
               runs[0].note.substr(static_cast<std::size_t>(consumed)).c_str());
