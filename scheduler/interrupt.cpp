@@ -16,8 +16,8 @@ static_assert(std::atomic<int>::is_always_lock_free);
 extern "C" void on_stop_signal(int sig) {
   if (g_signal != 0 && sig == SIGINT) {
     // Second Ctrl-C: the user wants out now; committed batches are safe on disk regardless.
-    constexpr char text[] = "\ninterrupted twice: aborting without waiting for the batch in flight\n";
-    (void)!::write(STDERR_FILENO, text, sizeof text - 1);
+    constexpr char kText[] = "\ninterrupted twice: aborting without waiting for the batch in flight\n";
+    (void)!::write(STDERR_FILENO, kText, sizeof kText - 1);
     ::_exit(130);
   }
   g_signal = sig;

@@ -23,14 +23,16 @@ std::vector<NamedPartMatch> parse_correspondence_txt(std::string_view text, std:
   std::size_t at = 0;
   auto next = [&](const std::string& what, long long record) -> std::string_view {
     if (at >= tokens.size())
-      throw FormatError(std::string(name) + ": record " + std::to_string(record + 1) + ": file ends where " + what + " was expected");
+      throw FormatError(std::string(name) + ": record " + std::to_string(record + 1) + ": file ends where " + what +
+                        " was expected");
     return tokens[at++];
   };
   auto names = [&](long long record, const char* side) {
     const std::string_view count_text = next(std::string(side) + " part count", record);
     const auto k = detail::parse_integer(count_text);
     if (!k || *k == 0 || *k > 100000)
-      throw FormatError(std::string(name) + ": record " + std::to_string(record + 1) + ": " + side + " count '" + std::string(count_text) + "' is not a positive integer");
+      throw FormatError(std::string(name) + ": record " + std::to_string(record + 1) + ": " + side + " count '" +
+                        std::string(count_text) + "' is not a positive integer");
     std::vector<std::string> out;
     for (long long i = 0; i < *k; ++i) out.emplace_back(next(std::string(side) + " part name", record));
     return out;
@@ -43,7 +45,9 @@ std::vector<NamedPartMatch> parse_correspondence_txt(std::string_view text, std:
     m.target = names(r, "target");
     if (has_score) {
       const std::string_view score = next("score", r);
-      if (!detail::parse_double(score)) throw FormatError(std::string(name) + ": record " + std::to_string(r + 1) + ": score '" + std::string(score) + "' is not a number");
+      if (!detail::parse_double(score))
+        throw FormatError(std::string(name) + ": record " + std::to_string(r + 1) + ": score '" + std::string(score) +
+                          "' is not a number");
     }
     matches.push_back(std::move(m));
   }

@@ -151,7 +151,8 @@ StructureGraph parse_native_graph(std::string_view text, std::string_view name) 
       const json& jg = groups[i];
       SymmetryGroup s;
       const json& members = r.array(r.field(jg, path, "members"), path + ".members");
-      for (std::size_t k = 0; k < members.size(); ++k) s.members.push_back(r.part(g, members[k], path + ".members[" + std::to_string(k) + "]"));
+      for (std::size_t k = 0; k < members.size(); ++k)
+        s.members.push_back(r.part(g, members[k], path + ".members[" + std::to_string(k) + "]"));
       if (jg.contains("kind")) {
         s.kind = kind_from(r, r.string(jg["kind"], path + ".kind"), path + ".kind");
         const json& gen = r.field(jg, path, "generator");

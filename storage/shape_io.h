@@ -10,10 +10,10 @@ namespace topomorph::storage {
 
 /// How meshes referenced by a shape file are treated.
 struct ReadShapeOptions {
-  bool load_meshes = true;               ///< read each part's OBJ (path relative to the shape file)
-  bool require_meshes = true;            ///< a referenced mesh that is missing is an error
-  std::size_t surface_samples = 256;     ///< area-proportional samples per part, beyond its vertices
-  bool validate = true;                  ///< reject graphs that validate() finds problems in
+  bool load_meshes = true;            ///< read each part's OBJ (path relative to the shape file)
+  bool require_meshes = true;         ///< a referenced mesh that is missing is an error
+  std::size_t surface_samples = 256;  ///< area-proportional samples per part, beyond its vertices
+  bool validate = true;               ///< reject graphs that validate() finds problems in
 };
 
 /// Reads a shape: `.xml` (TopoBlender graph) or `.json` (native graph). The graph is validated and

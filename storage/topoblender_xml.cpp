@@ -64,7 +64,8 @@ Part read_node(const XmlContext& ctx, const pugi::xml_node& node) {
   std::string type = child_text(node, "type");
   std::transform(type.begin(), type.end(), type.begin(), [](unsigned char c) { return static_cast<char>(std::toupper(c)); });
   if (type.empty()) throw ctx.error(node, owner + ": missing <type> (CURVE or SHEET)");
-  if (type != "CURVE" && type != "SHEET") throw ctx.error(node.child("type"), owner + ": <type> '" + type + "' is neither CURVE nor SHEET");
+  if (type != "CURVE" && type != "SHEET")
+    throw ctx.error(node.child("type"), owner + ": <type> '" + type + "' is neither CURVE nor SHEET");
   part.mesh_path = child_text(node, "mesh");
 
   const pugi::xml_node controls = node.child("controls");
@@ -83,7 +84,9 @@ Part read_node(const XmlContext& ctx, const pugi::xml_node& node) {
   std::size_t index = 0;
   for (const pugi::xml_node p : node.children("point")) {
     const std::vector<double> xyz = numbers(ctx, p, owner);
-    if (xyz.size() != 3) throw ctx.error(p, owner + ": <point> " + std::to_string(index) + " has " + std::to_string(xyz.size()) + " numbers, needs 3");
+    if (xyz.size() != 3)
+      throw ctx.error(p,
+                      owner + ": <point> " + std::to_string(index) + " has " + std::to_string(xyz.size()) + " numbers, needs 3");
     const Vec3 v{xyz[0], xyz[1], xyz[2]};
     if (!v.allFinite()) throw ctx.error(p, owner + ": <point> " + std::to_string(index) + " is not finite");
     points.push_back(v);
@@ -91,14 +94,17 @@ Part read_node(const XmlContext& ctx, const pugi::xml_node& node) {
   }
   const std::size_t expected = type == "SHEET" ? counts.front() * counts.back() : counts.front();
   if (points.size() != expected)
-    throw ctx.error(node, owner + ": <controls> promise " + std::to_string(expected) + " points, found " + std::to_string(points.size()));
+    throw ctx.error(
+        node, owner + ": <controls> promise " + std::to_string(expected) + " points, found " + std::to_string(points.size()));
 
   if (const pugi::xml_node weights = node.child("weights")) {
     const std::vector<double> w = numbers(ctx, weights, owner);
     if (w.size() != points.size())
-      throw ctx.error(weights, owner + ": " + std::to_string(w.size()) + " <weights> for " + std::to_string(points.size()) + " points");
+      throw ctx.error(weights,
+                      owner + ": " + std::to_string(w.size()) + " <weights> for " + std::to_string(points.size()) + " points");
     for (double x : w)
-      if (x != 1.0) throw ctx.error(weights, owner + ": rational weights (here " + exact_number(x) + ") are not supported; all must be 1");
+      if (x != 1.0)
+        throw ctx.error(weights, owner + ": rational weights (here " + exact_number(x) + ") are not supported; all must be 1");
   }
 
   if (type == "SHEET")
@@ -137,7 +143,8 @@ Contact read_edge(const XmlContext& ctx, const pugi::xml_node& edge, const Struc
 
   std::vector<pugi::xml_node> coords;
   for (const pugi::xml_node coord : edge.children("coord")) coords.push_back(coord);
-  if (coords.size() != 2) throw ctx.error(edge, owner + ": needs two <coord> (one per node), has " + std::to_string(coords.size()));
+  if (coords.size() != 2)
+    throw ctx.error(edge, owner + ": needs two <coord> (one per node), has " + std::to_string(coords.size()));
   c.coords_a = read_coords(ctx, coords[0], owner);
   c.coords_b = read_coords(ctx, coords[1], owner);
 
@@ -162,7 +169,10 @@ StructureGraph parse_topoblender_xml(std::string_view text, std::string_view nam
   pugi::xml_document doc;
   const pugi::xml_parse_result parsed = doc.load_buffer(text.data(), text.size(), pugi::parse_default, pugi::encoding_utf8);
   if (!parsed) {
-    const std::size_t line = 1 + static_cast<std::size_t>(std::count(text.begin(), text.begin() + std::min<std::ptrdiff_t>(parsed.offset, static_cast<std::ptrdiff_t>(text.size())), '\n'));
+    const std::size_t line =
+        1 + static_cast<std::size_t>(std::count(
+                text.begin(), text.begin() + std::min<std::ptrdiff_t>(parsed.offset, static_cast<std::ptrdiff_t>(text.size())),
+                '\n'));
     throw FormatError(std::string(name) + ":" + std::to_string(line) + ": not well-formed XML (" + parsed.description() + ")");
   }
   const pugi::xml_node root = doc.child("document");
@@ -197,10 +207,17 @@ std::string format_topoblender_xml(const StructureGraph& graph) {
     std::string e;
     for (char c : s) {
       switch (c) {
-        case '&': e += "&amp;"; break;
-        case '<': e += "&lt;"; break;
-        case '>': e += "&gt;"; break;
-        default: e += c;
+        case '&':
+          e += "&amp;";
+          break;
+        case '<':
+          e += "&lt;";
+          break;
+        case '>':
+          e += "&gt;";
+          break;
+        default:
+          e += c;
       }
     }
     return e;
@@ -222,7 +239,8 @@ std::string format_topoblender_xml(const StructureGraph& graph) {
     out += "</weights>\n</node>\n\n";
   }
   for (const Contact& c : graph.contacts) {
-    out += "<edge>\n\t<id>" + escaped(c.name) + "</id>\n\t<type>" + (c.kind == ContactKind::Point ? "POINT" : "LINE") + "</type>\n\n";
+    out += "<edge>\n\t<id>" + escaped(c.name) + "</id>\n\t<type>" + (c.kind == ContactKind::Point ? "POINT" : "LINE") +
+           "</type>\n\n";
     out += "\t<n>" + escaped(graph.parts[c.a].name) + "</n>\n\t<n>" + escaped(graph.parts[c.b].name) + "</n>\n";
     for (const auto* side : {&c.coords_a, &c.coords_b}) {
       out += "\t<coord>\n";

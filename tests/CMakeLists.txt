@@ -54,6 +54,12 @@ include(core/collection/tests.cmake OPTIONAL)
 include(core/ingest/tests.cmake OPTIONAL)
 include(integration/tests.cmake OPTIONAL)
 
+# Static checks (deploy/lint.sh): formatting, include direction, the clang-tidy profile.
+foreach(check format layering tidy)
+  add_test(NAME lint.${check} COMMAND bash ${PROJECT_SOURCE_DIR}/deploy/lint.sh ${check} ${CMAKE_BINARY_DIR})
+  set_tests_properties(lint.${check} PROPERTIES LABELS lint TIMEOUT 1200)
+endforeach()
+
 if(TOPOMORPH_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()

@@ -20,9 +20,9 @@ struct IngestTask {
 struct IngestRecord {
   TaskId id;
   bool ok = false;
-  ShapeSummary summary;                  ///< valid when ok
-  std::vector<ValidationIssue> issues;   ///< structural problems found (ok is false when any)
-  std::string error;                     ///< an unexpected failure's message
+  ShapeSummary summary;                 ///< valid when ok
+  std::vector<ValidationIssue> issues;  ///< structural problems found (ok is false when any)
+  std::string error;                    ///< an unexpected failure's message
 };
 
 /// Validates and summarizes; never throws (failures are returned inside the record).

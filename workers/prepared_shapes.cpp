@@ -40,9 +40,9 @@ PreparedInputs prepare_inputs(const StructureGraph& graph, const CorrespondenceP
   return p;
 }
 
-PreparedShapeCache::PreparedShapeCache(const std::vector<StructureGraph>& graphs, CorrespondenceParameters parameters,
+PreparedShapeCache::PreparedShapeCache(const std::vector<StructureGraph>& graphs, const CorrespondenceParameters& parameters,
                                        std::size_t budget_bytes)
-    : graphs_(graphs), parameters_(std::move(parameters)), budget_(budget_bytes) {}
+    : graphs_(graphs), parameters_(parameters), budget_(budget_bytes) {}
 
 std::shared_ptr<const PreparedInputs> PreparedShapeCache::get(ShapeId id) {
   const std::uint32_t key = id.value;

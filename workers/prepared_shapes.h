@@ -48,7 +48,8 @@ class PreparedShapeCache {
   };
 
   /// `graphs` must outlive the cache. budget_bytes 0 = unbounded.
-  PreparedShapeCache(const std::vector<StructureGraph>& graphs, CorrespondenceParameters parameters, std::size_t budget_bytes);
+  PreparedShapeCache(const std::vector<StructureGraph>& graphs, const CorrespondenceParameters& parameters,
+                     std::size_t budget_bytes);
 
   /// The prepared shape `id`. \pre id < graphs.size()
   [[nodiscard]] std::shared_ptr<const PreparedInputs> get(ShapeId id);

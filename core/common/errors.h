@@ -62,7 +62,7 @@ namespace detail {
 }  // namespace topomorph
 
 /// Always-on precondition check: throws topomorph::InvalidInput naming the source location.
-#define TOPOMORPH_CHECK(condition, message)                                      \
-  do {                                                                            \
+#define TOPOMORPH_CHECK(condition, message)                                                    \
+  do {                                                                                         \
     if (!(condition)) ::topomorph::detail::throw_check_failure(__FILE__, __LINE__, (message)); \
   } while (false)

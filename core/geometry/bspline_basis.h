@@ -10,8 +10,8 @@ namespace topomorph {
 /// Non-zero basis functions of a clamped uniform B-spline at one parameter, with first derivatives.
 /// Knots for n controls and degree p: p+1 zeros, i/(n-p) for i = 1..n-p-1, p+1 ones; domain [0,1].
 struct BasisAtParameter {
-  std::size_t first = 0;         ///< index of the first control point with a non-zero weight
-  std::size_t count = 0;         ///< number of non-zero weights (degree + 1)
+  std::size_t first = 0;               ///< index of the first control point with a non-zero weight
+  std::size_t count = 0;               ///< number of non-zero weights (degree + 1)
   std::array<double, 4> weight{};      ///< N_{first+k}(u), sums to 1
   std::array<double, 4> derivative{};  ///< dN_{first+k}/du
 };

@@ -48,8 +48,7 @@ std::vector<Vec3> BSplineCurve::sample(std::size_t count) const {
     out.push_back(point(0.5));
     return out;
   }
-  for (std::size_t i = 0; i < count; ++i)
-    out.push_back(point(static_cast<double>(i) / static_cast<double>(count - 1)));
+  for (std::size_t i = 0; i < count; ++i) out.push_back(point(static_cast<double>(i) / static_cast<double>(count - 1)));
   return out;
 }
 

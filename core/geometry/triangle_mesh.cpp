@@ -9,8 +9,7 @@ namespace topomorph {
 
 double TriangleMesh::area() const {
   double total = 0.0;
-  for (const auto& f : faces)
-    total += 0.5 * (vertices[f[1]] - vertices[f[0]]).cross(vertices[f[2]] - vertices[f[0]]).norm();
+  for (const auto& f : faces) total += 0.5 * (vertices[f[1]] - vertices[f[0]]).cross(vertices[f[2]] - vertices[f[0]]).norm();
   return total;
 }
 
@@ -42,7 +41,8 @@ std::vector<Vec3> sample_surface(const TriangleMesh& mesh, std::size_t count) {
     const double k = static_cast<double>(i) + 0.5;
     const double pick = (static_cast<double>(i) + 0.5) / static_cast<double>(count) * total;
     const auto it = std::lower_bound(cumulative.begin(), cumulative.end(), pick);
-    const auto& f = mesh.faces[static_cast<std::size_t>(std::min<std::ptrdiff_t>(it - cumulative.begin(), static_cast<std::ptrdiff_t>(mesh.faces.size()) - 1))];
+    const auto& f = mesh.faces[static_cast<std::size_t>(
+        std::min<std::ptrdiff_t>(it - cumulative.begin(), static_cast<std::ptrdiff_t>(mesh.faces.size()) - 1))];
     double r1 = std::fmod(0.5 + a1 * k, 1.0);
     double r2 = std::fmod(0.5 + a2 * k, 1.0);
     if (r1 + r2 > 1.0) {

@@ -40,7 +40,10 @@ bool is_plausible_split(const ShapeSamples& source, const ShapeSamples& target, 
 class BeamSearch {
  public:
   BeamSearch(const ShapeSamples& source, const ShapeSamples& target, const GeoTopoOptions& options)
-      : source_(source), target_(target), options_(options), resolved_(source.groups().size() * target.groups().size()),
+      : source_(source),
+        target_(target),
+        options_(options),
+        resolved_(source.groups().size() * target.groups().size()),
         has_resolved_(resolved_.size(), 0) {
     context_.source = &source;
     context_.target = &target;

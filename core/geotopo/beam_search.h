@@ -19,10 +19,10 @@ struct SearchRun {
   bool quarter_turn = false;  ///< the searched target was turned 90° (mirror-plane alignment)
   double energy = 0.0;
   CorrespondenceEnergy terms;
-  std::size_t levels = 0;            ///< source groups assigned (search tree depth)
+  std::size_t levels = 0;  ///< source groups assigned (search tree depth)
   std::size_t energy_evaluations = 0;
-  std::size_t gated_centre = 0;      ///< candidates dropped by the centre-distance gate
-  std::size_t gated_increment = 0;   ///< candidates dropped by the energy-increment gate
+  std::size_t gated_centre = 0;     ///< candidates dropped by the centre-distance gate
+  std::size_t gated_increment = 0;  ///< candidates dropped by the energy-increment gate
   /// Levels where every candidate failed a gate and the best ungated candidates were kept instead
   /// (the original returned a stale partial answer there).
   std::size_t fallback_levels = 0;
@@ -45,13 +45,13 @@ struct DirectedSearchResult {
 /// deterministic. Work ≤ levels × K × (target groups × 2) evaluations.
 /// `only_groups`, when non-empty, restricts the search to those source groups (coarse mode).
 /// Thread-safe on shared shapes: all state is local.
-[[nodiscard]] DirectedSearchResult search_beam(const ShapeSamples& source, const ShapeSamples& target, const GeoTopoOptions& options,
-                                               const std::vector<SearchGroupId>& only_groups = {});
+[[nodiscard]] DirectedSearchResult search_beam(const ShapeSamples& source, const ShapeSamples& target,
+                                               const GeoTopoOptions& options, const std::vector<SearchGroupId>& only_groups = {});
 
 /// Applies one assignment to `state`: deform_to_fit of the group, then propagation of the rest
 /// (proximity BFS from the fixed parts, with symmetric siblings regenerated). The building block of
 /// the search, exposed for tests and tools.
-void apply_assignment(const ShapeSamples& source, const ShapeSamples& target, const GroupAssignment& assignment, DeformedShape& state,
-                      bool use_symmetry);
+void apply_assignment(const ShapeSamples& source, const ShapeSamples& target, const GroupAssignment& assignment,
+                      DeformedShape& state, bool use_symmetry);
 
 }  // namespace topomorph

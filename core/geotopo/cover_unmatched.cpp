@@ -120,7 +120,8 @@ std::vector<std::pair<PartId, PartId>> cover_unmatched_targets(const ShapeSample
       // Cheap reject: the part's box must come within max_single of every mapped sample.
       const Box3 box = part.bounding_box();
       if (box.exteriorDistance(reach) > max_single) continue;
-      if (std::any_of(mapped.begin(), mapped.end(), [&](const Vec3& q) { return box.exteriorDistance(q) > max_single; })) continue;
+      if (std::any_of(mapped.begin(), mapped.end(), [&](const Vec3& q) { return box.exteriorDistance(q) > max_single; }))
+        continue;
       std::optional<FineSurface>& surface = fine[s.index()];
       if (!surface) surface.emplace(part);
       double sum = 0.0;

@@ -22,7 +22,9 @@ namespace topomorph {
 /// stays unmatched: it lies away from every source part.
 ///
 /// \return (source part, target part) pairs in the searched direction, ascending by target part.
-[[nodiscard]] std::vector<std::pair<PartId, PartId>> cover_unmatched_targets(const ShapeSamples& source, const ShapeSamples& target,
-                                                                             std::span<const PartId> unmatched, double max_distance);
+[[nodiscard]] std::vector<std::pair<PartId, PartId>> cover_unmatched_targets(const ShapeSamples& source,
+                                                                             const ShapeSamples& target,
+                                                                             std::span<const PartId> unmatched,
+                                                                             double max_distance);
 
 }  // namespace topomorph

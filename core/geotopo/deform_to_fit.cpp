@@ -2,14 +2,14 @@
 // topomorph: deform-to-fit of one assigned pair of groups.
 #include "core/geotopo/deform_to_fit.h"
 
-#include "core/geotopo/fit_geometry.h"
-
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <utility>
 #include <limits>
 #include <numeric>
+#include <utility>
+
+#include "core/geotopo/fit_geometry.h"
 
 namespace topomorph {
 using namespace detail;  // the fitting vocabulary of this file (a .cpp, never a header)
@@ -100,7 +100,8 @@ void deform_to_fit(const ShapeSamples& source, const ShapeSamples& target, const
           const Vec3 du = sh.point(1, 0.5) - sh.point(0, 0.5), dv = sh.point(0.5, 1) - sh.point(0.5, 0);
           double with_u = 0.0, with_v = 0.0;
           for (std::size_t k : mates) {
-            const auto c = std::as_const(state).controls(static_cast<std::uint32_t>(sg.members[k].index()), source.control_count(sg.members[k]));
+            const auto c = std::as_const(state).controls(static_cast<std::uint32_t>(sg.members[k].index()),
+                                                         source.control_count(sg.members[k]));
             const Vec3 d = c.back() - c.front();
             with_u += std::abs(d.dot(du)) / std::max(du.norm(), 1e-12);
             with_v += std::abs(d.dot(dv)) / std::max(dv.norm(), 1e-12);
@@ -110,7 +111,8 @@ void deform_to_fit(const ShapeSamples& source, const ShapeSamples& target, const
         const Vec3 across = along_u ? Vec3(sh.point(0.5, 1) - sh.point(0.5, 0)) : Vec3(sh.point(1, 0.5) - sh.point(0, 0.5));
         std::vector<std::pair<double, std::size_t>> order;
         for (std::size_t k : mates) {
-          const auto c = std::as_const(state).controls(static_cast<std::uint32_t>(sg.members[k].index()), source.control_count(sg.members[k]));
+          const auto c = std::as_const(state).controls(static_cast<std::uint32_t>(sg.members[k].index()),
+                                                       source.control_count(sg.members[k]));
           order.emplace_back(polyline_centre(c).dot(across), k);
         }
         std::stable_sort(order.begin(), order.end());
@@ -128,7 +130,8 @@ void deform_to_fit(const ShapeSamples& source, const ShapeSamples& target, const
       std::vector<PartId> order = targets;
       const auto cur = std::as_const(state).controls(primary, nc);
       const Vec3 centre = polyline_centre(cur);
-      const bool cut = a.split == SplitMode::EqualLengthCut && part.is_curve() && targets.size() <= source.options().max_cut_pieces &&
+      const bool cut = a.split == SplitMode::EqualLengthCut && part.is_curve() &&
+                       targets.size() <= source.options().max_cut_pieces &&
                        std::all_of(targets.begin(), targets.end(), [&](PartId t) { return tgraph.parts[t].is_curve(); });
       const Vec3 dir = cur.back() - cur.front();
       std::vector<std::pair<double, std::size_t>> keyed;

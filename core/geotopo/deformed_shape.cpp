@@ -63,7 +63,8 @@ std::uint32_t DeformedShape::add_instance(const ShapeSamples& shape, PartId p) {
 }
 
 std::size_t DeformedShape::assigned_groups() const {
-  return static_cast<std::size_t>(std::count_if(group_target_.begin(), group_target_.end(), [](SearchGroupId g) { return g.is_valid(); }));
+  return static_cast<std::size_t>(
+      std::count_if(group_target_.begin(), group_target_.end(), [](SearchGroupId g) { return g.is_valid(); }));
 }
 
 }  // namespace topomorph

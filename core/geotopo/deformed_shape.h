@@ -17,8 +17,8 @@ namespace topomorph {
 struct PartInstance {
   static constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
   PartId part;
-  PartId target;                 ///< target part this instance was fitted to; invalid while unassigned
-  std::uint32_t next = kNone;    ///< next instance of the same part
+  PartId target;               ///< target part this instance was fitted to; invalid while unassigned
+  std::uint32_t next = kNone;  ///< next instance of the same part
   std::uint32_t control_offset = 0;
   std::uint32_t sample_offset = 0;
   std::uint16_t piece = 0;        ///< equal-length cut: which piece (original samples of that range)

@@ -4,8 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <utility>
 #include <limits>
+#include <utility>
 
 namespace topomorph {
 namespace {
@@ -61,8 +61,8 @@ bool same_target(const DeformedShape& state, const ContactRods& r) {
   return ta.is_valid() && ta == tb;
 }
 
-CorrespondenceEnergy combine(const EnergyContext& ctx, const DeformedShape& state, const IdVector<ContactId, double>& rod_similarity,
-                             const IdVector<ContactId, double>& shortest) {
+CorrespondenceEnergy combine(const EnergyContext& ctx, const DeformedShape& state,
+                             const IdVector<ContactId, double>& rod_similarity, const IdVector<ContactId, double>& shortest) {
   const ShapeSamples& src = *ctx.source;
   const ShapeSamples& tgt = *ctx.target;
   CorrespondenceEnergy e;
@@ -159,7 +159,8 @@ CorrespondenceEnergy evaluate_energy(const EnergyContext& ctx, DeformedShape& st
         const PartInstance& B = state.instance(ib);
         const auto sb = std::as_const(state).samples(ib, r.n_b);
         const bool whole = A.piece_count == 1 && B.piece_count == 1;
-        add_rods(sa, sb, whole ? &src.rod_unit(r.unit_offset) : nullptr, oa, src.piece_samples(r.b, B.piece, B.piece_count), sums);
+        add_rods(sa, sb, whole ? &src.rod_unit(r.unit_offset) : nullptr, oa, src.piece_samples(r.b, B.piece, B.piece_count),
+                 sums);
         ++pairs;
       }
     }
@@ -190,7 +191,8 @@ CorrespondenceEnergy evaluate_energy_full(const EnergyContext& ctx, const Deform
     } else {
       const BSplineSheet sheet(part.sheet().count_u(), part.sheet().count_v(), std::move(controls));
       for (std::size_t s = 0; s < e; ++s)
-        for (std::size_t t = 0; t < e; ++t) out.push_back(sheet.point(static_cast<double>(s) * step, static_cast<double>(t) * step));
+        for (std::size_t t = 0; t < e; ++t)
+          out.push_back(sheet.point(static_cast<double>(s) * step, static_cast<double>(t) * step));
     }
     return out;
   };
@@ -203,7 +205,8 @@ CorrespondenceEnergy evaluate_energy_full(const EnergyContext& ctx, const Deform
       for (std::size_t s = 0; s < e; ++s) out.push_back(part.point((inst.piece + static_cast<double>(s) * step) / m, 0.0));
     } else {
       for (std::size_t s = 0; s < e; ++s)
-        for (std::size_t t = 0; t < e; ++t) out.push_back(part.point(static_cast<double>(s) * step, static_cast<double>(t) * step));
+        for (std::size_t t = 0; t < e; ++t)
+          out.push_back(part.point(static_cast<double>(s) * step, static_cast<double>(t) * step));
     }
     return out;
   };

@@ -12,7 +12,6 @@ namespace topomorph {
 
 namespace detail {
 
-
 // Point of a grid at fractional index coordinates (x along u rows, y along v), clamped.
 Vec3 grid_at(std::span<const Vec3> g, std::size_t su, std::size_t sv, double x, double y) {
   x = std::clamp(x, 0.0, static_cast<double>(su - 1));
@@ -68,7 +67,8 @@ void fit_sheet_to_curve(std::span<Vec3> out, std::size_t nu, std::size_t nv, std
   const bool along_u = lu >= lv;
   const Vec3 sc = polyline_centre(out);
   // Ends of the sheet's long direction: the middle iso-line's ends.
-  const Vec3 sf = along_u ? grid_at(out, nu, nv, 0, 0.5 * static_cast<double>(nv - 1)) : grid_at(out, nu, nv, 0.5 * static_cast<double>(nu - 1), 0);
+  const Vec3 sf = along_u ? grid_at(out, nu, nv, 0, 0.5 * static_cast<double>(nv - 1))
+                          : grid_at(out, nu, nv, 0.5 * static_cast<double>(nu - 1), 0);
   const Vec3 sb = along_u ? grid_at(out, nu, nv, static_cast<double>(nu - 1), 0.5 * static_cast<double>(nv - 1))
                           : grid_at(out, nu, nv, 0.5 * static_cast<double>(nu - 1), static_cast<double>(nv - 1));
   const bool rev = reversed_ends(sf, sb, sc, poly.front(), poly.back(), polyline_centre(poly));
@@ -161,7 +161,6 @@ void fit_instance(const Part& source_part, std::span<Vec3> controls, const Part&
     fit_sheet(controls, nu, nv, target_part.sheet().controls(), target_part.sheet().count_u(), target_part.sheet().count_v());
   }
 }
-
 
 }  // namespace detail
 

@@ -18,9 +18,9 @@ struct PropagationScratch {
   std::vector<PartId> frontier, next;
   std::vector<Vec3> buffer;
   struct Constraint {
-    Vec3 now;     ///< current contact point on the part
-    Vec3 wanted;  ///< neighbour's contact point + the original displacement
-    PartCoord at; ///< contact coordinate on the part
+    Vec3 now;      ///< current contact point on the part
+    Vec3 wanted;   ///< neighbour's contact point + the original displacement
+    PartCoord at;  ///< contact coordinate on the part
   };
   std::vector<Constraint> constraints;
 };

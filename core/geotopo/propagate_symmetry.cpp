@@ -11,8 +11,8 @@
 
 namespace topomorph {
 
-void propagate_symmetry(const ShapeSamples& shape, SearchGroupId gid, PartId rep, DeformedShape& state, std::vector<std::uint8_t>& skip,
-                        std::vector<Vec3>& buffer) {
+void propagate_symmetry(const ShapeSamples& shape, SearchGroupId gid, PartId rep, DeformedShape& state,
+                        std::vector<std::uint8_t>& skip, std::vector<Vec3>& buffer) {
   const SearchGroup& g = shape.groups()[gid];
   if (g.is_single() || g.kind == SymmetryKind::Unknown) return;
   const StructureGraph& graph = shape.graph();
@@ -77,7 +77,8 @@ void propagate_symmetry(const ShapeSamples& shape, SearchGroupId gid, PartId rep
     if (mp.is_curve() && rep_part.is_curve()) {
       detail::fit_curve(out, buffer);
     } else if (!mp.is_curve() && !rep_part.is_curve()) {
-      detail::fit_sheet(out, mp.sheet().count_u(), mp.sheet().count_v(), buffer, rep_part.sheet().count_u(), rep_part.sheet().count_v());
+      detail::fit_sheet(out, mp.sheet().count_u(), mp.sheet().count_v(), buffer, rep_part.sheet().count_u(),
+                        rep_part.sheet().count_v());
     } else {
       continue;  // mixed kinds in one group: leave the member to proximity
     }

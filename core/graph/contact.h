@@ -22,7 +22,7 @@ enum class ContactKind { Point, Line };
 
 /// Contact between parts a and b, with the contact coordinates on each side (same count).
 struct Contact {
-  std::string name;                ///< label, e.g. "Seat : LegBackLeft"
+  std::string name;  ///< label, e.g. "Seat : LegBackLeft"
   PartId a;
   PartId b;
   ContactKind kind = ContactKind::Point;

@@ -23,11 +23,13 @@ using PartGeometry = std::variant<BSplineCurve, BSplineSheet>;
 struct Part {
   std::string name;
   PartGeometry geometry;
-  std::string mesh_path;               ///< as referenced by the file (relative to it); may be empty
-  std::optional<TriangleMesh> mesh;    ///< loaded surface, when available
-  std::vector<Vec3> surface_samples;   ///< points on the surface (S × 3, metres); may be empty
+  std::string mesh_path;              ///< as referenced by the file (relative to it); may be empty
+  std::optional<TriangleMesh> mesh;   ///< loaded surface, when available
+  std::vector<Vec3> surface_samples;  ///< points on the surface (S × 3, metres); may be empty
 
-  [[nodiscard]] PartKind kind() const { return std::holds_alternative<BSplineCurve>(geometry) ? PartKind::Curve : PartKind::Sheet; }
+  [[nodiscard]] PartKind kind() const {
+    return std::holds_alternative<BSplineCurve>(geometry) ? PartKind::Curve : PartKind::Sheet;
+  }
   [[nodiscard]] bool is_curve() const { return kind() == PartKind::Curve; }
   [[nodiscard]] const BSplineCurve& curve() const { return std::get<BSplineCurve>(geometry); }
   [[nodiscard]] const BSplineSheet& sheet() const { return std::get<BSplineSheet>(geometry); }

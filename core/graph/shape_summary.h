@@ -12,8 +12,8 @@ namespace topomorph {
 struct PartSummary {
   std::string name;
   PartKind kind = PartKind::Curve;
-  std::string controls;     ///< "37" for a curve, "4x4" for a sheet
-  double extent = 0.0;      ///< curve length (m) or sheet area (m²)
+  std::string controls;  ///< "37" for a curve, "4x4" for a sheet
+  double extent = 0.0;   ///< curve length (m) or sheet area (m²)
   bool has_mesh = false;
   std::size_t mesh_vertices = 0;
   std::size_t mesh_faces = 0;
@@ -25,7 +25,7 @@ struct ContactSummary {
   ContactKind kind = ContactKind::Point;
   Vec3 point_a = Vec3::Zero();  ///< contact point on part a (middle coordinate), metres
   Vec3 point_b = Vec3::Zero();
-  double gap = 0.0;             ///< |point_a - point_b|, metres
+  double gap = 0.0;  ///< |point_a - point_b|, metres
 };
 
 struct GroupSummary {

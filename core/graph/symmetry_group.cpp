@@ -4,10 +4,14 @@
 namespace topomorph {
 const char* to_string(SymmetryKind kind) {
   switch (kind) {
-    case SymmetryKind::Reflection: return "reflection";
-    case SymmetryKind::Rotation: return "rotation";
-    case SymmetryKind::Translation: return "translation";
-    case SymmetryKind::Unknown: break;
+    case SymmetryKind::Reflection:
+      return "reflection";
+    case SymmetryKind::Rotation:
+      return "rotation";
+    case SymmetryKind::Translation:
+      return "translation";
+    case SymmetryKind::Unknown:
+      break;
   }
   return "unknown";
 }

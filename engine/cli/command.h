@@ -10,7 +10,7 @@ namespace topomorph::engine {
 
 /// Flags that apply to every subcommand.
 struct GlobalOptions {
-  bool json = false;             ///< machine-readable data on stdout
+  bool json = false;  ///< machine-readable data on stdout
   std::string log_level = "info";
 };
 

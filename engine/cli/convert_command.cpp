@@ -22,10 +22,12 @@ int run_convert(const ConvertOptions& options, const GlobalOptions& global) {
   const auto out_dir = std::filesystem::absolute(options.output).parent_path();
   for (Part& part : graph.parts)
     if (!part.mesh_path.empty())
-      part.mesh_path = (in_dir / part.mesh_path).lexically_normal().lexically_relative(out_dir.lexically_normal()).generic_string();
+      part.mesh_path =
+          (in_dir / part.mesh_path).lexically_normal().lexically_relative(out_dir.lexically_normal()).generic_string();
   storage::write_shape(graph, options.output);
   if (global.json)
-    std::cout << nlohmann::json{{"input", options.input}, {"output", options.output}, {"parts", graph.part_count()}}.dump() << "\n";
+    std::cout << nlohmann::json{{"input", options.input}, {"output", options.output}, {"parts", graph.part_count()}}.dump()
+              << "\n";
   else
     std::cerr << "wrote " << options.output << " (" << graph.part_count() << " parts)\n";
   return 0;

@@ -41,10 +41,10 @@ storage::CorrespondenceDocument with_method_fields(storage::CorrespondenceDocume
   d.extra.emplace_back("energy_forward", nlohmann::json(r.energy_forward).dump());
   d.extra.emplace_back("energy_backward", nlohmann::json(r.energy_backward).dump());
   d.extra.emplace_back("direction", nlohmann::json(r.reversed ? "backward" : "forward").dump());
-  d.extra.emplace_back("energy_terms", nlohmann::ordered_json{{"deformation", r.terms.deformation},
-                                                              {"connectivity", r.terms.connectivity},
-                                                              {"split", r.terms.split}}
-                                           .dump());
+  d.extra.emplace_back("energy_terms",
+                       nlohmann::ordered_json{
+                           {"deformation", r.terms.deformation}, {"connectivity", r.terms.connectivity}, {"split", r.terms.split}}
+                           .dump());
   return d;
 }
 

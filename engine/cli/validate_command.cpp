@@ -16,7 +16,8 @@ struct ValidateOptions {
   bool no_meshes = false;
 };
 
-int report(const GlobalOptions& global, const std::string& file, const char* status, const std::vector<std::string>& problems, int code) {
+int report(const GlobalOptions& global, const std::string& file, const char* status, const std::vector<std::string>& problems,
+           int code) {
   if (global.json) {
     std::cout << nlohmann::json{{"file", file}, {"status", status}, {"problems", problems}}.dump(2) << "\n";
   } else {

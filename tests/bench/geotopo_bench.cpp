@@ -71,8 +71,7 @@ void BM_CandidateEnergy(benchmark::State& state) {
   DeformedShape parent(s);
   const auto& order = s.search_order();
   const std::size_t half = order.size() / 2;
-  for (std::size_t i = 0; i < half; ++i)
-    apply_assignment(s, t, {order[i], SearchGroupId(i % t.groups().size())}, parent, true);
+  for (std::size_t i = 0; i < half; ++i) apply_assignment(s, t, {order[i], SearchGroupId(i % t.groups().size())}, parent, true);
   (void)evaluate_energy(ctx, parent, scratch);
   DeformedShape child = parent;
   const GroupAssignment next{order[half], SearchGroupId(half % t.groups().size())};

@@ -87,8 +87,9 @@ TEST(Cli, UsageMissingInputAndBadDataFollowSysexits) {
   const auto missing = topomorph("info '" + (tmp / "absent.xml").string() + "'");
   EXPECT_EQ(missing.exit_code, 66);
   EXPECT_NE(missing.err.find("absent.xml"), std::string::npos);
-  write_text(tmp / "nan.xml", "<document><node><id>a</id><type>CURVE</type><controls><c>2</c></controls>"
-                               "<point>0 0 nan</point><point>0 0 1</point></node></document>");
+  write_text(tmp / "nan.xml",
+             "<document><node><id>a</id><type>CURVE</type><controls><c>2</c></controls>"
+             "<point>0 0 nan</point><point>0 0 1</point></node></document>");
   const auto bad = topomorph("info '" + (tmp / "nan.xml").string() + "'");
   EXPECT_EQ(bad.exit_code, 65);
   EXPECT_NE(bad.err.find("node 'a'"), std::string::npos) << bad.err;

@@ -37,7 +37,8 @@ TEST(IngestTask, SummarizesValidGraphsAndReportsInvalidOnes) {
   StructureGraph bad = good;
   bad.contacts[ContactId(0)].b = PartId(77);
   const std::vector<workers::IngestTask> tasks{{TaskId(0), &good}, {TaskId(1), &bad}, {TaskId(2), nullptr}};
-  const auto records = scheduler::LocalExecutor(2).map(tasks, [](const workers::IngestTask& t) { return workers::run_ingest_task(t); });
+  const auto records =
+      scheduler::LocalExecutor(2).map(tasks, [](const workers::IngestTask& t) { return workers::run_ingest_task(t); });
   EXPECT_TRUE(records[0].ok);
   EXPECT_EQ(records[0].summary.parts.size(), 5u);
   EXPECT_FALSE(records[1].ok);

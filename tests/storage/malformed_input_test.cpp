@@ -47,39 +47,39 @@ TEST_P(MalformedShape, GetsATypedErrorNamingTheFileAndTheElement) {
   }
   EXPECT_TRUE(right_type) << c.file << ": " << message;
   EXPECT_NE(message.find(c.file), std::string::npos) << message;
-  for (const char* m : c.mentions) EXPECT_NE(message.find(m), std::string::npos) << c.file << ": '" << m << "' not in: " << message;
+  for (const char* m : c.mentions)
+    EXPECT_NE(message.find(m), std::string::npos) << c.file << ": '" << m << "' not in: " << message;
 }
 
 INSTANTIATE_TEST_SUITE_P(
     Corpus, MalformedShape,
-    ::testing::Values(
-        Case{"truncated.xml", Expect::Format, {"not well-formed"}},
-        Case{"missing_controls.xml", Expect::Format, {"node 'a'", "<controls>"}},
-        Case{"wrong_point_count.xml", Expect::Format, {"node 'a'", "promise 3 points, found 2"}},
-        Case{"nan_point.xml", Expect::Format, {"node 'a'", "<point> 0", "not finite"}},
-        Case{"inf_point.xml", Expect::Format, {"node 'a'", "not finite"}},
-        Case{"unknown_node_in_edge.xml", Expect::Format, {"edge 'a : ghost'", "unknown node 'ghost'"}},
-        Case{"unknown_node_in_group.xml", Expect::Format, {"group 0", "unknown node 'phantom'"}},
-        Case{"empty.xml", Expect::Format, {"empty file"}},
-        Case{"whitespace_only.xml", Expect::Format, {"empty file"}},
-        Case{"no_document_root.xml", Expect::Format, {"<document>"}},
-        Case{"bad_type.xml", Expect::Format, {"node 'a'", "'TUBE'"}},
-        Case{"point_with_two_numbers.xml", Expect::Format, {"node 'a'", "has 2 numbers, needs 3"}},
-        Case{"non_numeric_point.xml", Expect::Format, {"node 'a'", "'zero', not a number"}},
-        Case{"sheet_one_count.xml", Expect::Format, {"node 's'", "two <c> counts"}},
-        Case{"duplicate_node.xml", Expect::Format, {"node 'a' is defined twice"}},
-        Case{"edge_one_end.xml", Expect::Format, {"edge 'a : b'", "exactly two <n>"}},
-        Case{"edge_missing_coord.xml", Expect::Format, {"edge 'a : b'", "two <coord>"}},
-        Case{"weights_mismatch.xml", Expect::Format, {"node 'a'", "3 <weights> for 2 points"}},
-        Case{"group_one_member.xml", Expect::Format, {"group 0", "at least 2"}},
-        Case{"edge_coordinate_out_of_range.xml", Expect::Format, {"contact 0 'a : b'", "outside [0,1]"}},
-        Case{"missing_mesh.xml", Expect::Missing, {"node 'a'", "does_not_exist.obj"}},
-        Case{"bad_mesh.xml", Expect::Format, {"node 'a'", "bad_face.obj", ":4:", "face index 7"}},
-        Case{"bad_version.json", Expect::Format, {"version", "unsupported"}},
-        Case{"missing_points.json", Expect::Format, {"parts[0]", "missing field 'points'"}},
-        Case{"unknown_part_in_contact.json", Expect::Format, {"contacts[0].parts[1]", "unknown part 'zz'"}},
-        Case{"overflow_point.json", Expect::Format, {"not valid JSON", "overflow"}},
-        Case{"truncated.json", Expect::Format, {"not valid JSON"}}),
+    ::testing::Values(Case{"truncated.xml", Expect::Format, {"not well-formed"}},
+                      Case{"missing_controls.xml", Expect::Format, {"node 'a'", "<controls>"}},
+                      Case{"wrong_point_count.xml", Expect::Format, {"node 'a'", "promise 3 points, found 2"}},
+                      Case{"nan_point.xml", Expect::Format, {"node 'a'", "<point> 0", "not finite"}},
+                      Case{"inf_point.xml", Expect::Format, {"node 'a'", "not finite"}},
+                      Case{"unknown_node_in_edge.xml", Expect::Format, {"edge 'a : ghost'", "unknown node 'ghost'"}},
+                      Case{"unknown_node_in_group.xml", Expect::Format, {"group 0", "unknown node 'phantom'"}},
+                      Case{"empty.xml", Expect::Format, {"empty file"}},
+                      Case{"whitespace_only.xml", Expect::Format, {"empty file"}},
+                      Case{"no_document_root.xml", Expect::Format, {"<document>"}},
+                      Case{"bad_type.xml", Expect::Format, {"node 'a'", "'TUBE'"}},
+                      Case{"point_with_two_numbers.xml", Expect::Format, {"node 'a'", "has 2 numbers, needs 3"}},
+                      Case{"non_numeric_point.xml", Expect::Format, {"node 'a'", "'zero', not a number"}},
+                      Case{"sheet_one_count.xml", Expect::Format, {"node 's'", "two <c> counts"}},
+                      Case{"duplicate_node.xml", Expect::Format, {"node 'a' is defined twice"}},
+                      Case{"edge_one_end.xml", Expect::Format, {"edge 'a : b'", "exactly two <n>"}},
+                      Case{"edge_missing_coord.xml", Expect::Format, {"edge 'a : b'", "two <coord>"}},
+                      Case{"weights_mismatch.xml", Expect::Format, {"node 'a'", "3 <weights> for 2 points"}},
+                      Case{"group_one_member.xml", Expect::Format, {"group 0", "at least 2"}},
+                      Case{"edge_coordinate_out_of_range.xml", Expect::Format, {"contact 0 'a : b'", "outside [0,1]"}},
+                      Case{"missing_mesh.xml", Expect::Missing, {"node 'a'", "does_not_exist.obj"}},
+                      Case{"bad_mesh.xml", Expect::Format, {"node 'a'", "bad_face.obj", ":4:", "face index 7"}},
+                      Case{"bad_version.json", Expect::Format, {"version", "unsupported"}},
+                      Case{"missing_points.json", Expect::Format, {"parts[0]", "missing field 'points'"}},
+                      Case{"unknown_part_in_contact.json", Expect::Format, {"contacts[0].parts[1]", "unknown part 'zz'"}},
+                      Case{"overflow_point.json", Expect::Format, {"not valid JSON", "overflow"}},
+                      Case{"truncated.json", Expect::Format, {"not valid JSON"}}),
     [](const ::testing::TestParamInfo<Case>& info) {
       std::string name = info.param.file;
       for (char& ch : name)
@@ -142,7 +142,8 @@ TEST(CorrespondenceTxt, ScoredFormatWithUnmatchedIndices) {
 }
 
 TEST(ObjIo, PolygonsNegativeIndicesSlashesAndRoundTrip) {
-  const TriangleMesh m = storage::parse_obj("# quad\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvn 0 0 1\nf 1//1 2//1 3//1 -1//1\n", "quad.obj");
+  const TriangleMesh m =
+      storage::parse_obj("# quad\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvn 0 0 1\nf 1//1 2//1 3//1 -1//1\n", "quad.obj");
   ASSERT_EQ(m.faces.size(), 2u);
   EXPECT_EQ(m.faces[1], (std::array<std::uint32_t, 3>{0, 2, 3}));
   EXPECT_NEAR(m.area(), 1.0, 1e-12);

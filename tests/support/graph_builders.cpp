@@ -5,7 +5,8 @@ namespace topomorph::testing {
 
 BSplineCurve line_curve(const Vec3& a, const Vec3& b, std::size_t controls) {
   std::vector<Vec3> pts;
-  for (std::size_t i = 0; i < controls; ++i) pts.push_back(a + (b - a) * (static_cast<double>(i) / static_cast<double>(controls - 1)));
+  for (std::size_t i = 0; i < controls; ++i)
+    pts.push_back(a + (b - a) * (static_cast<double>(i) / static_cast<double>(controls - 1)));
   return BSplineCurve(std::move(pts));
 }
 
@@ -13,16 +14,19 @@ BSplineSheet flat_sheet(const Vec3& origin, const Vec3& du, const Vec3& dv, std:
   std::vector<Vec3> pts;
   for (std::size_t i = 0; i < n; ++i)
     for (std::size_t j = 0; j < n; ++j)
-      pts.push_back(origin + du * (static_cast<double>(i) / static_cast<double>(n - 1)) + dv * (static_cast<double>(j) / static_cast<double>(n - 1)));
+      pts.push_back(origin + du * (static_cast<double>(i) / static_cast<double>(n - 1)) +
+                    dv * (static_cast<double>(j) / static_cast<double>(n - 1)));
   return BSplineSheet(n, n, std::move(pts));
 }
 
 PartId GraphBuilder::add_curve(const std::string& name, BSplineCurve curve) {
-  return graph_.parts.push_back(Part{.name = name, .geometry = std::move(curve), .mesh_path = {}, .mesh = {}, .surface_samples = {}});
+  return graph_.parts.push_back(
+      Part{.name = name, .geometry = std::move(curve), .mesh_path = {}, .mesh = {}, .surface_samples = {}});
 }
 
 PartId GraphBuilder::add_sheet(const std::string& name, BSplineSheet sheet) {
-  return graph_.parts.push_back(Part{.name = name, .geometry = std::move(sheet), .mesh_path = {}, .mesh = {}, .surface_samples = {}});
+  return graph_.parts.push_back(
+      Part{.name = name, .geometry = std::move(sheet), .mesh_path = {}, .mesh = {}, .surface_samples = {}});
 }
 
 ContactId GraphBuilder::add_contact(const std::string& a, const std::string& b, PartCoord on_a, PartCoord on_b) {

@@ -7,7 +7,8 @@ namespace topomorph::testing {
 
 std::optional<std::filesystem::path> shared_data_dir() {
   const char* env = std::getenv("TOPOMORPH_SHARED_DATA");
-  const std::filesystem::path dir = env != nullptr && *env != '\0' ? std::filesystem::path(env) : std::filesystem::path(TOPOMORPH_DEFAULT_SHARED_DATA);
+  const std::filesystem::path dir =
+      env != nullptr && *env != '\0' ? std::filesystem::path(env) : std::filesystem::path(TOPOMORPH_DEFAULT_SHARED_DATA);
   std::error_code ec;
   if (!std::filesystem::is_directory(dir, ec)) return std::nullopt;
   return dir;

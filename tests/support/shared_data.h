@@ -22,9 +22,9 @@ namespace topomorph::testing {
 }  // namespace topomorph::testing
 
 /// Skips the current test, saying why, when the shared chair pair is not present.
-#define TOPOMORPH_REQUIRE_CHAIR_PAIR(dir_var)                                                           \
-  const auto dir_var##_opt = ::topomorph::testing::chair_pair_dir();                                    \
-  if (!dir_var##_opt)                                                                                    \
-    GTEST_SKIP() << "the authors' chair pair (../shared/data/topoblend-CB1_CB2) is absent; set "         \
-                    "TOPOMORPH_SHARED_DATA to the folder holding it";                                   \
+#define TOPOMORPH_REQUIRE_CHAIR_PAIR(dir_var)                                                    \
+  const auto dir_var##_opt = ::topomorph::testing::chair_pair_dir();                             \
+  if (!dir_var##_opt)                                                                            \
+    GTEST_SKIP() << "the authors' chair pair (../shared/data/topoblend-CB1_CB2) is absent; set " \
+                    "TOPOMORPH_SHARED_DATA to the folder holding it";                            \
   const std::filesystem::path dir_var = *dir_var##_opt

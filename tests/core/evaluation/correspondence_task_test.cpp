@@ -29,8 +29,8 @@ TEST(CorrespondenceTask, MethodNames) {
 
 TEST(CorrespondenceTask, BaselineRecord) {
   const StructureGraph chair = simple_chair(), table = simple_table();
-  const CorrespondenceRecord r = workers::run_correspondence_task({TaskId(7), ShapeId(1), ShapeId(2)}, chair, table,
-                                                                  {.method = MatchMethod::Baseline});
+  const CorrespondenceRecord r =
+      workers::run_correspondence_task({TaskId(7), ShapeId(1), ShapeId(2)}, chair, table, {.method = MatchMethod::Baseline});
   ASSERT_TRUE(r.ok) << r.error;
   EXPECT_EQ(r.id, TaskId(7));
   EXPECT_EQ(r.source, ShapeId(1));
@@ -43,8 +43,8 @@ TEST(CorrespondenceTask, BaselineRecord) {
   EXPECT_EQ(r.unmatched_target, unmatched_target(r.correspondence, table));
   EXPECT_GE(r.seconds, 0.0);
   // Self match: identity, no unmatched parts.
-  const CorrespondenceRecord self = workers::run_correspondence_task({TaskId(0), ShapeId(0), ShapeId(0)}, chair, chair,
-                                                                     {.method = MatchMethod::Baseline});
+  const CorrespondenceRecord self =
+      workers::run_correspondence_task({TaskId(0), ShapeId(0), ShapeId(0)}, chair, chair, {.method = MatchMethod::Baseline});
   ASSERT_TRUE(self.ok);
   EXPECT_EQ(self.correspondence.pairs().size(), chair.part_count());
   EXPECT_TRUE(self.unmatched_source.empty());
@@ -53,8 +53,8 @@ TEST(CorrespondenceTask, BaselineRecord) {
 
 TEST(CorrespondenceTask, GeoTopoRunsThroughTheTask) {
   const StructureGraph chair = simple_chair();
-  const CorrespondenceRecord r = workers::run_correspondence_task({TaskId(3), ShapeId(0), ShapeId(1)}, chair, chair,
-                                                                  {.method = MatchMethod::GeoTopo});
+  const CorrespondenceRecord r =
+      workers::run_correspondence_task({TaskId(3), ShapeId(0), ShapeId(1)}, chair, chair, {.method = MatchMethod::GeoTopo});
   ASSERT_TRUE(r.ok) << r.error;
   EXPECT_NEAR(r.energy, 0.0, 1e-9);
   EXPECT_EQ(r.correspondence.pairs().size(), chair.part_count());
@@ -83,7 +83,8 @@ TEST(CorrespondenceTask, SameRecordsAtEveryThreadCount) {
   const auto run = [&](std::size_t threads) {
     const scheduler::LocalExecutor executor(threads);
     return executor.map(tasks, [&](const CorrespondenceTask& t) {
-      return workers::run_correspondence_task(t, shapes[t.source.index()], shapes[t.target.index()], {.method = MatchMethod::Baseline});
+      return workers::run_correspondence_task(t, shapes[t.source.index()], shapes[t.target.index()],
+                                              {.method = MatchMethod::Baseline});
     });
   };
   const auto serial = run(1);

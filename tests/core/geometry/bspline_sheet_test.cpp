@@ -50,7 +50,8 @@ TEST(BSplineSheet, CylinderPatchArea) {
   std::vector<Vec3> pts;
   for (std::size_t i = 0; i < nu; ++i) {
     const double t = 0.5 * std::numbers::pi * static_cast<double>(i) / static_cast<double>(nu - 1);
-    for (std::size_t j = 0; j < nv; ++j) pts.emplace_back(r * std::cos(t), r * std::sin(t), h * static_cast<double>(j) / static_cast<double>(nv - 1));
+    for (std::size_t j = 0; j < nv; ++j)
+      pts.emplace_back(r * std::cos(t), r * std::sin(t), h * static_cast<double>(j) / static_cast<double>(nv - 1));
   }
   const BSplineSheet s(nu, nv, std::move(pts));
   EXPECT_NEAR(s.area(), 0.5 * std::numbers::pi * r * h, 1e-4);

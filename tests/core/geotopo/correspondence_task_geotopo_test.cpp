@@ -27,8 +27,8 @@ TEST(CorrespondenceTaskGeoTopo, RecordMatchesCorrespond) {
 TEST(CorrespondenceTaskGeoTopo, BadInputComesBackAsAFailedRecord) {
   StructureGraph empty;
   empty.name = "nothing";
-  const workers::CorrespondenceRecord r = workers::run_correspondence_task({TaskId(8), ShapeId(0), ShapeId(1)}, empty,
-                                                                          testing::simple_chair(), {});
+  const workers::CorrespondenceRecord r =
+      workers::run_correspondence_task({TaskId(8), ShapeId(0), ShapeId(1)}, empty, testing::simple_chair(), {});
   EXPECT_FALSE(r.ok);
   EXPECT_NE(r.error.find("nothing"), std::string::npos) << r.error;
 }

@@ -1,0 +1,56 @@
+#!/usr/bin/env bash
+# SPDX-License-Identifier: GPL-3.0-or-later
+# The static checks CI runs (ctest label `lint`, so deploy/test.sh runs them):
+#   deploy/lint.sh format   [BUILD]   every source formatted by .clang-format (clang-format 14)
+#   deploy/lint.sh layering [BUILD]   includes point one way (deploy/check_layering.py)
+#   deploy/lint.sh tidy     [BUILD]   the .clang-tidy profile over the storage, workers, scheduler
+#                                     and engine translation units (they include every core header;
+#                                     core's own .cpp files, Eigen- and CGAL-heavy, take too long
+#                                     for CI: `deploy/lint.sh tidy-all` checks them too)
+#   deploy/lint.sh all      [BUILD]
+# BUILD (default build/) must hold compile_commands.json for tidy. Non-zero on any finding.
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+what="${1:-all}"
+build="${2:-${TOPOMORPH_BUILD_DIR:-$root/build}}"
+cd "$root"
+
+sources() { find core storage workers scheduler engine proto tests -name '*.h' -o -name '*.cpp' | sort; }
+
+run_format() {
+  local bad
+  bad=$(sources | xargs clang-format --dry-run --Werror 2>&1 | grep -E '^[^ ].*: error:' | cut -d: -f1 | sort -u || true)
+  if [ -n "$bad" ]; then
+    echo "lint format: not formatted (run clang-format -i on them):"
+    echo "$bad"
+    return 1
+  fi
+  echo "lint format: every source formatted"
+}
+
+run_tidy() {
+  local files
+  if [ "$1" = all ]; then
+    files=$(find core storage workers scheduler engine -name '*.cpp' | sort)
+  else
+    files=$(find storage workers scheduler engine -name '*.cpp' | sort)
+  fi
+  [ -f "$build/compile_commands.json" ] || { echo "lint tidy: $build/compile_commands.json missing (configure first)"; return 1; }
+  # -Wno-unknown-warning-option: the build's GCC-only warning flags mean nothing to clang.
+  if ! echo "$files" | xargs -P "$(nproc)" -n 4 clang-tidy-14 -p "$build" --quiet --extra-arg=-Wno-unknown-warning-option \
+      >"$build/clang-tidy.log" 2>&1; then
+    grep -E '^/.*(warning|error):' "$build/clang-tidy.log" | sort -u
+    echo "lint tidy: findings above (full log: $build/clang-tidy.log)"
+    return 1
+  fi
+  echo "lint tidy: $(echo "$files" | wc -l) translation units clean"
+}
+
+case "$what" in
+  format) run_format ;;
+  layering) python3 deploy/check_layering.py ;;
+  tidy) run_tidy subset ;;
+  tidy-all) run_tidy all ;;
+  all) run_format && python3 deploy/check_layering.py && run_tidy subset ;;
+  *) echo "usage: deploy/lint.sh format|layering|tidy|tidy-all|all [BUILD]" >&2; exit 64 ;;
+esac
