@@ -7,6 +7,7 @@ add_library(topomorph_storage STATIC
   labels_io.cpp
   native_graph.cpp
   obj_io.cpp
+  mesh_io.cpp off_io.cpp ply_io.cpp
   shape_io.cpp
   text_parse.cpp
   topoblender_xml.cpp
