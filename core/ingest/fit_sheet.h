@@ -1,0 +1,35 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// topomorph: a clamped bicubic B-spline sheet fitted over a part's mid-surface (thesis §4.4.1: "a
+// quadrilateral patch that best fits the boundary ... for a bi-cubic B-spline fitting").
+#pragma once
+
+#include <cstddef>
+#include <vector>
+
+#include "core/geometry/bspline_sheet.h"
+
+namespace topomorph {
+
+struct FitSheetOptions {
+  std::size_t min_controls = 4;  ///< per direction (the authors' sheets are 4×4 to 8×8), ≥ 4
+  std::size_t max_controls = 8;  ///< per direction, ≥ min_controls
+  /// Target distance between controls, metres: a side of length L gets round(L / spacing) controls
+  /// within [min, max]; ≤ 0 gives min_controls.
+  double control_spacing = 0.0;
+  /// Weight of the second-difference penalty (along u and along v) relative to the data term.
+  double smoothing = 1e-3;
+};
+
+/// Fits a sheet to the surface samples of a plate-like part (N × 3, metres; both faces sampled
+/// alike, e.g. vertices plus area-proportional samples). The principal plane of the samples is the
+/// parameter plane: u runs along the longest principal axis, v along the second. A quadrilateral is
+/// fitted to the outline (the samples extreme along the four diagonals of the outline's box), each
+/// sample gets (u, v) by inverting the quad's bilinear map (samples up to 0.3 outside are clamped
+/// onto its border, so rounded outlines bulge the border; farther ones are dropped), and the controls
+/// minimise Σ |S(u_k, v_k) − p_k|² + λ·(second differences): with both faces sampled equally the
+/// least-squares surface is their middle, the mid-surface. Controls are u-major (as the XML).
+/// Works for sheets that are height fields over their principal plane (bent less than ~90°).
+/// \pre samples has ≥ 4 finite points spanning a plane (throws InvalidInput).
+[[nodiscard]] BSplineSheet fit_sheet(const std::vector<Vec3>& samples, const FitSheetOptions& options = {});
+
+}  // namespace topomorph
