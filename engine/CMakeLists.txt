@@ -3,6 +3,7 @@
 add_library(topomorph_engine STATIC
   cli/allpairs_command.cpp cli/bench_allpairs_command.cpp cli/store_command.cpp
   cli/bench_correspond_command.cpp
+  cli/bench_ingest_command.cpp
   cli/command.cpp
   cli/convert_command.cpp
   cli/correspond_command.cpp cli/correspondence_runs.cpp cli/evaluate_command.cpp
@@ -10,6 +11,7 @@ add_library(topomorph_engine STATIC
   cli/geotopo_flags.cpp
   cli/generate_command.cpp
   cli/info_command.cpp
+  cli/ingest_command.cpp
   cli/validate_command.cpp
   cli/version.cpp)
 target_compile_definitions(topomorph_engine PRIVATE TOPOMORPH_VERSION="${PROJECT_VERSION}")

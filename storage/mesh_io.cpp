@@ -44,6 +44,27 @@ std::vector<PartMesh> read_mesh_parts(const std::filesystem::path& path) {
                     "'");
 }
 
+std::vector<PartMesh> read_part_meshes(const std::filesystem::path& input) {
+  std::error_code ec;
+  if (!std::filesystem::exists(input, ec)) throw MissingInput(input.string() + ": does not exist");
+  if (!std::filesystem::is_directory(input, ec)) return read_mesh_parts(input);
+  std::vector<std::filesystem::path> files;
+  for (const auto& entry : std::filesystem::directory_iterator(input, ec))
+    if (entry.is_regular_file(ec) && is_mesh_file(entry.path())) files.push_back(entry.path());
+  if (ec) throw MissingInput(input.string() + ": cannot list the folder: " + ec.message());
+  std::sort(files.begin(), files.end());
+  if (files.empty()) throw FormatError(input.string() + ": no part meshes (.obj, .ply or .off files) in the folder");
+  std::vector<PartMesh> parts;
+  for (const auto& file : files) {
+    const std::string stem = file.stem().string();
+    for (const PartMesh& p : parts)
+      if (p.name == stem)
+        throw FormatError(input.string() + ": two mesh files for part '" + stem + "' (" + p.source + ", " + file.string() + ")");
+    parts.push_back({stem, file.string(), read_mesh(file)});
+  }
+  return parts;
+}
+
 void write_mesh(const TriangleMesh& mesh, const std::filesystem::path& path) {
   const std::string ext = lower_extension(path);
   if (ext == ".obj")

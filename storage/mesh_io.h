@@ -23,6 +23,13 @@ namespace topomorph::storage {
 /// named by its stem. \throw MissingInput, FormatError (also for .off and unknown extensions).
 [[nodiscard]] std::vector<PartMesh> read_mesh_parts(const std::filesystem::path& path);
 
+/// The part meshes of one segmented shape: a folder holding one mesh file per part (.obj, .ply,
+/// .off directly inside it, in file-name order; the stem is the part name, the source the file
+/// path), or one OBJ / PLY file whose groups are the parts (read_mesh_parts).
+/// \throw MissingInput  `input` does not exist
+/// \throw FormatError   a malformed file, a folder without mesh files, or two files of one stem
+[[nodiscard]] std::vector<PartMesh> read_part_meshes(const std::filesystem::path& input);
+
 /// Writes a mesh by extension (.obj text or .ply binary), atomically.
 /// \throw CannotCreate for another extension or an uncreatable file; IoError when writing fails.
 void write_mesh(const TriangleMesh& mesh, const std::filesystem::path& path);

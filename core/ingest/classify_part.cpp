@@ -51,7 +51,8 @@ PartShapeMeasure measure_cross_sections(const std::vector<Vec3>& samples, const 
   const std::size_t k = std::max<std::size_t>(options.stations, 3);
   const std::vector<Vec3> station = resample_path(path, k);
   std::vector<Vec3> tangent(k);
-  for (std::size_t i = 0; i < k; ++i) tangent[i] = (station[std::min(i + 1, k - 1)] - station[i == 0 ? 0 : i - 1]).normalized();
+  // Tangents over ±2 stations: a noisy path must not tilt the cutting planes.
+  for (std::size_t i = 0; i < k; ++i) tangent[i] = (station[std::min(i + 2, k - 1)] - station[i < 2 ? 0 : i - 2]).normalized();
   std::vector<std::vector<Vec3>> section(k);
   for (const Vec3& s : samples) {
     std::size_t best = 0;
@@ -106,6 +107,17 @@ PartShapeMeasure measure_cross_sections(const std::vector<Vec3>& samples, const 
   m.aspect = median(aspects);
   m.width = median(widths);
   m.thickness = median(thicknesses);
+  return m;
+}
+
+PartShapeMeasure measure_principal_extents(const std::vector<Vec3>& samples) {
+  PartShapeMeasure m;
+  if (samples.empty()) return m;
+  const Vec3 e = principal_extents(samples);
+  m.width = e[1];
+  m.thickness = e[2];
+  m.aspect = e[2] > 0.0 ? e[1] / e[2] : std::numeric_limits<double>::infinity();
+  m.sections = 1;
   return m;
 }
 

@@ -34,6 +34,11 @@ struct PartShapeMeasure {
 [[nodiscard]] PartShapeMeasure measure_cross_sections(const std::vector<Vec3>& samples, const CurvePath& path,
                                                       const ClassifyPartOptions& options = {});
 
+/// The same measure from the samples' principal extents (width = second, thickness = third, one
+/// section): the cross-section of a straight part, and the measure used with the principal-axis
+/// path, whose axis is arbitrary in a near-square plate (a diagonal cut would halve its width).
+[[nodiscard]] PartShapeMeasure measure_principal_extents(const std::vector<Vec3>& samples);
+
 /// Sheet when measure.aspect ≥ options.sheet_aspect, else curve.
 [[nodiscard]] PartKind classify_part(const PartShapeMeasure& measure, const ClassifyPartOptions& options = {});
 

@@ -200,7 +200,8 @@ CurvePath principal_axis_path(const std::vector<Vec3>& samples, std::size_t slab
     lo = std::min(lo, t);
     hi = std::max(hi, t);
   }
-  slabs = std::max<std::size_t>(slabs, 2);
+  // About 40 samples per slab at least, so each centroid is a fair middle.
+  slabs = std::clamp<std::size_t>(std::min(slabs, samples.size() / 40), 4, std::max<std::size_t>(slabs, 4));
   std::vector<Vec3> sum(slabs, Vec3::Zero());
   std::vector<std::size_t> count(slabs, 0);
   const double span = hi - lo;
@@ -214,6 +215,14 @@ CurvePath principal_axis_path(const std::vector<Vec3>& samples, std::size_t slab
   for (std::size_t k = 0; k < slabs; ++k)
     if (count[k] > 0) path.points.push_back(sum[k] / static_cast<double>(count[k]));
   if (path.points.size() == 1) path.points.push_back(path.points.front());
+  // Sparse slabs put their centroids off the middle by chance: two passes of 3-point averaging
+  // (ends kept) take the zig-zag out while a real bend stays.
+  for (int pass = 0; pass < 2; ++pass) {
+    std::vector<Vec3> smooth = path.points;
+    for (std::size_t k = 1; k + 1 < path.points.size(); ++k)
+      smooth[k] = (path.points[k - 1] + 2.0 * path.points[k] + path.points[k + 1]) / 4.0;
+    path.points = std::move(smooth);
+  }
   // The end slabs' centroids sit half a slab inside the tips: move them out onto the extremes.
   path.points.front() += (lo - (path.points.front() - centroid).dot(axis)) * axis;
   path.points.back() += (hi - (path.points.back() - centroid).dot(axis)) * axis;

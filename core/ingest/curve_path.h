@@ -33,8 +33,9 @@ struct CurvePath {
 [[nodiscard]] std::optional<CurvePath> skeleton_path(const CurveSkeleton& skeleton);
 
 /// The fallback path for meshes the skeleton cannot take (open, non-manifold, too coarse): the
-/// samples cut into `slabs` equal slabs across their principal axis, one point per non-empty slab
-/// (the slab's centroid), the first and last moved out to the extreme samples along the axis.
+/// samples cut into equal slabs across their principal axis (`slabs`, fewer when there are under 40
+/// samples a slab, at least 4), one point per non-empty slab (its centroid, then smoothed by two
+/// passes of 1-2-1 averaging), the first and last moved out to the extreme samples along the axis.
 /// Straight and gently bent parts only. \pre samples is non-empty.
 [[nodiscard]] CurvePath principal_axis_path(const std::vector<Vec3>& samples, std::size_t slabs = 16);
 

@@ -19,7 +19,7 @@ struct DetectGroupsOptions {
   /// the other's samples (both ways) is at most this fraction of the shape's diagonal.
   double match_tolerance = 0.01;
   /// Angle tolerance for equal angular steps of a rotation group, degrees.
-  double angle_tolerance_deg = 4.0;
+  double angle_tolerance_deg = 2.0;
   /// Relative tolerance for equal radii (rotation) and equal steps (translation).
   double spacing_tolerance = 0.08;
   std::size_t match_samples = 64;  ///< samples per part in the matching test

@@ -129,7 +129,8 @@ IngestResult ingest_shape(const std::string& name, const std::vector<PartMesh>& 
     extend_path_ends(*path, s);
     orient(*path);
     report.path_length = path_length(*path);
-    report.measure = measure_cross_sections(s, *path, options.classify);
+    report.measure = report.path == PathMethod::PrincipalAxis ? measure_principal_extents(s)
+                                                              : measure_cross_sections(s, *path, options.classify);
     report.kind = classify_part(report.measure, options.classify);
 
     Part part;

@@ -72,7 +72,8 @@ struct IngestResult {
 ///    the mesh is closed and manifold and the skeleton spans at least half of the part's longest
 ///    extent; otherwise — open, non-manifold or coarse meshes (an 8-vertex box contracts to a
 ///    point) — the principal-axis slab path; then lengthens the ends to the part's tips;
-/// 3. classifies it by its cross-sections along that path (classify_part);
+/// 3. classifies it by its cross-sections along that path (classify_part; with the principal-axis
+///    path, by the principal extents);
 /// 4. fits a curve to the path (fit_curve) or a sheet over the samples (fit_sheet, controls spaced
 ///    sheet_spacing × the shape's diagonal).
 /// Then contacts (detect_contacts) and symmetry groups (detect_groups) over all parts.

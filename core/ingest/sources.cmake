@@ -10,5 +10,6 @@ list(APPEND core_sources
   ingest/detect_groups.cpp
   ingest/fit_curve.cpp
   ingest/fit_sheet.cpp
+  ingest/ingest_agreement.cpp
   ingest/ingest_shape.cpp
   ingest/mesh_check.cpp)

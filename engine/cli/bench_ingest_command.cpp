@@ -1,0 +1,305 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// topomorph: `topomorph bench ingest [COLLECTION]` — ingestion measured against known abstractions:
+// every shape of a labelled collection (or one generated in memory) is ingested from its part meshes
+// alone and compared with its own graph (part kinds, contacts, groups, curve / sheet distance), the
+// time per shape and per part is measured on one thread, and GeoTopo's fine / coarse P / R over all
+// ordered pairs within each category is computed on the original and on the ingested graphs. With
+// --chair-pair, the authors' CB1_CB2 pair is measured the same way against their correspondence.txt.
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <nlohmann/json.hpp>
+
+#include "core/common/errors.h"
+#include "core/evaluation/ground_truth.h"
+#include "core/evaluation/precision_recall.h"
+#include "core/geotopo/correspond.h"
+#include "core/ingest/ingest_agreement.h"
+#include "core/ingest/ingest_shape.h"
+#include "core/synthetic/collection.h"
+#include "engine/cli/command.h"
+#include "engine/cli/correspondence_runs.h"
+#include "engine/cli/exit_codes.h"
+#include "scheduler/local_executor.h"
+#include "scheduler/progress.h"
+#include "storage/correspondence_txt.h"
+#include "storage/labelled_collection.h"
+#include "storage/mesh_io.h"
+#include "storage/shape_io.h"
+
+namespace topomorph::engine {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::ordered_json;
+
+struct BenchIngestOptions {
+  std::string collection;  ///< a labelled collection folder; empty = generate in memory
+  std::string category = "all";
+  std::size_t count = 15;  ///< generated shapes per category
+  std::uint64_t seed = 2026;
+  std::size_t threads = 0;  ///< for the GeoTopo runs; ingestion is timed on one thread
+  bool no_geotopo = false;
+  bool no_skeleton = false;
+  std::string chair_pair;  ///< the authors' CB1_CB2 folder, measured when given
+};
+
+// Part meshes of a graph, named by part id: what ingestion gets to see.
+std::vector<PartMesh> meshes_of(const StructureGraph& g) {
+  std::vector<PartMesh> out;
+  for (const Part& p : g.parts) {
+    if (!p.mesh) throw InvalidInput("shape '" + g.name + "': part '" + p.name + "' has no mesh to ingest");
+    out.push_back({p.name, g.name + "/" + p.name, *p.mesh});
+  }
+  return out;
+}
+
+// Labels of the ingested graph, by part name from the original's.
+PartLabels labels_by_name(const StructureGraph& ingested, const StructureGraph& original, const PartLabels& labels) {
+  PartLabels out(ingested.part_count());
+  for (PartId p : ingested.parts.ids()) out[p] = labels[original.part_id(ingested.parts[p].name)];
+  return out;
+}
+
+ordered_json agreement_json(const IngestAgreement& a) {
+  return {{"parts", a.parts},
+          {"kind_agreement", a.kind_rate()},
+          {"curves", a.curves},
+          {"curves_agree", a.curves_agree},
+          {"sheets", a.sheets},
+          {"sheets_agree", a.sheets_agree},
+          {"contact_precision", a.contact_precision()},
+          {"contact_recall", a.contact_recall()},
+          {"contacts", {{"predicted", a.contacts_predicted}, {"truth", a.contacts_truth}, {"correct", a.contacts_correct}}},
+          {"group_precision", a.group_precision()},
+          {"group_recall", a.group_recall()},
+          {"groups",
+           {{"predicted", a.groups_predicted},
+            {"truth", a.groups_truth},
+            {"found", a.groups_found},
+            {"same_kind", a.groups_same_kind}}},
+          {"curve_distance", a.mean_curve_distance()},
+          {"sheet_distance", a.mean_sheet_distance()}};
+}
+
+std::string agreement_row(const std::string& name, const IngestAgreement& a) {
+  return fmt::format("{:<12} {:>5} {:>6.3f} {:>5}/{:<5} {:>5}/{:<5} {:>6.3f} {:>6.3f} {:>6.3f} {:>6.3f} {:>8.4f} {:>8.4f}\n",
+                     name, a.parts, a.kind_rate(), a.curves_agree, a.curves, a.sheets_agree, a.sheets, a.contact_precision(),
+                     a.contact_recall(), a.group_precision(), a.group_recall(), a.mean_curve_distance(), a.mean_sheet_distance());
+}
+
+const char* kAgreementHead = "category     parts  kinds curves      sheets      cont P cont R grp P  grp R  curve d  sheet d\n";
+
+struct ShapeRun {
+  storage::LabelledShape ingested;
+  IngestAgreement agreement;
+  double seconds = 0.0;
+  std::size_t fallbacks = 0;
+};
+
+int run_bench_ingest(const BenchIngestOptions& o, const GlobalOptions& global) {
+  IngestOptions options;
+  options.use_skeleton = !o.no_skeleton;
+  ordered_json report;
+
+  // The authors' pair first: it is small and its figures are the headline.
+  if (!o.chair_pair.empty()) {
+    const fs::path dir = o.chair_pair;
+    const StructureGraph source = storage::read_shape(dir / "Source" / "SimpleChair1.xml");
+    const StructureGraph target = storage::read_shape(dir / "Target" / "shortChair01.xml");
+    const auto t0 = std::chrono::steady_clock::now();
+    const IngestResult s = ingest_shape(source.name, storage::read_part_meshes(dir / "Source" / "meshes"), options);
+    const IngestResult t = ingest_shape(target.name, storage::read_part_meshes(dir / "Target" / "meshes"), options);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const IngestAgreement as = compare_to_reference(s.graph, source), at = compare_to_reference(t.graph, target);
+    const auto truth_names = storage::read_correspondence_txt(dir / "correspondence.txt");
+    ordered_json pair;
+    pair["seconds"] = seconds;
+    pair["source"] = agreement_json(as);
+    pair["target"] = agreement_json(at);
+    std::string text = fmt::format("authors' chair pair {} ({} + {} parts ingested in {:.3f} s)\n", dir.string(),
+                                   s.graph.part_count(), t.graph.part_count(), seconds);
+    text += std::string("shape        ") + (kAgreementHead + 13);
+    text += agreement_row("source", as) + agreement_row("target", at);
+    if (!o.no_geotopo) {
+      for (const auto& [label, a, b] :
+           {std::tuple{"authors' graphs", &source, &target}, std::tuple{"ingested graphs", &s.graph, &t.graph}}) {
+        const GeoTopoResult r = correspond(*a, *b);
+        const Correspondence truth = resolve_names(truth_names, *a, *b);
+        const PairScore score = score_pairs(r.correspondence.pairs(), ground_truth_pairs(truth));
+        pair[label] = {
+            {"precision", score.precision}, {"recall", score.recall}, {"predicted", score.predicted}, {"truth", score.truth}};
+        text += fmt::format("GeoTopo on the {}: P {:.3f} R {:.3f} ({} of {} correspondence.txt pairs, {} predicted)\n", label,
+                            score.precision, score.recall, score.correct, score.truth, score.predicted);
+      }
+    }
+    report["chair_pair"] = pair;
+    if (!global.json) std::cout << text << "\n";
+  }
+
+  // The labelled collection: read, or generated in memory with its meshes.
+  std::vector<storage::LabelledShape> originals;
+  if (!o.collection.empty()) {
+    originals = storage::read_labelled_collection(o.collection);
+  } else {
+    CollectionSpec spec;
+    if (o.category != "all") {
+      const auto c = parse_category(o.category);
+      if (!c) throw InvalidInput("--category: '" + o.category + "' is not chair, table, bed, velocipede, airplane or all");
+      spec.categories = {*c};
+    }
+    spec.count = o.count;
+    spec.seed = o.seed;
+    for (CollectionShape& s : generate_collection(spec))
+      originals.push_back(
+          {to_string(s.category), fs::path(s.name + ".xml"), std::move(s.shape.graph), std::move(s.shape.labels)});
+  }
+  if (originals.empty()) throw FormatError("bench ingest: no shapes");
+
+  std::vector<ShapeRun> runs(originals.size());
+  scheduler::ProgressReporter progress(originals.size(), 0,
+                                       {.is_tty = scheduler::ProgressReporter::stderr_is_tty(), .quiet = global.json});
+  for (std::size_t i = 0; i < originals.size(); ++i) {  // one thread: the per-shape time is a one-core figure
+    const StructureGraph& g = originals[i].graph;
+    const std::vector<PartMesh> parts = meshes_of(g);
+    const auto start = std::chrono::steady_clock::now();
+    IngestResult r = ingest_shape(g.name, parts, options);
+    runs[i].seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    for (const PartReport& p : r.parts) runs[i].fallbacks += p.path == PathMethod::PrincipalAxis ? 1 : 0;
+    runs[i].agreement = compare_to_reference(r.graph, g);
+    runs[i].ingested = {originals[i].category, originals[i].file, std::move(r.graph), {}};
+    runs[i].ingested.labels = labels_by_name(runs[i].ingested.graph, g, originals[i].labels);
+    progress.update(i + 1);
+  }
+  progress.finish();
+
+  // Per category: agreement pooled over shapes, times.
+  std::vector<std::string> categories;
+  std::map<std::string, IngestAgreement> pooled;
+  std::map<std::string, std::vector<double>> shape_ms, part_ms;
+  std::map<std::string, std::size_t> parts_of, fallbacks_of;
+  IngestAgreement all;
+  std::vector<double> all_shape_ms, all_part_ms, twelve_ms;
+  for (const ShapeRun& r : runs) {
+    const std::string& c = r.ingested.category;
+    if (!pooled.count(c)) categories.push_back(c);
+    pooled[c].add(r.agreement);
+    all.add(r.agreement);
+    const double ms = 1000.0 * r.seconds;
+    const std::size_t n = r.ingested.graph.part_count();
+    shape_ms[c].push_back(ms);
+    part_ms[c].push_back(ms / static_cast<double>(n));
+    parts_of[c] += n;
+    fallbacks_of[c] += r.fallbacks;
+    all_shape_ms.push_back(ms);
+    all_part_ms.push_back(ms / static_cast<double>(n));
+    if (n >= 10 && n <= 14) twelve_ms.push_back(ms);
+  }
+
+  std::string text =
+      fmt::format("{} shapes ingested from their part meshes alone; agreement with their own graphs\n", runs.size());
+  text += kAgreementHead;
+  ordered_json cats = ordered_json::array();
+  for (const std::string& c : categories) {
+    text += agreement_row(c, pooled[c]);
+    ordered_json row = agreement_json(pooled[c]);
+    row["category"] = c;
+    row["shape_ms_median"] = scheduler::percentile(shape_ms[c], 50);
+    row["shape_ms_p90"] = scheduler::percentile(shape_ms[c], 90);
+    row["part_ms_median"] = scheduler::percentile(part_ms[c], 50);
+    row["parts"] = parts_of[c];
+    row["principal_axis_fallbacks"] = fallbacks_of[c];
+    cats.push_back(row);
+  }
+  text += agreement_row("all", all);
+  text += "\ntime on one thread      shape median   shape p90   part median   fallback paths\n";
+  for (const std::string& c : categories)
+    text +=
+        fmt::format("{:<22} {:>10.1f} ms {:>8.1f} ms {:>10.2f} ms {:>8}/{}\n", c, scheduler::percentile(shape_ms[c], 50),
+                    scheduler::percentile(shape_ms[c], 90), scheduler::percentile(part_ms[c], 50), fallbacks_of[c], parts_of[c]);
+  text += fmt::format("{:<22} {:>10.1f} ms {:>8.1f} ms {:>10.2f} ms\n", "all", scheduler::percentile(all_shape_ms, 50),
+                      scheduler::percentile(all_shape_ms, 90), scheduler::percentile(all_part_ms, 50));
+  text += fmt::format("10-14 part shapes: {} of them, median {:.1f} ms, max {:.1f} ms\n", twelve_ms.size(),
+                      scheduler::percentile(twelve_ms, 50), scheduler::percentile(twelve_ms, 100));
+  report["categories"] = cats;
+  report["all"] = agreement_json(all);
+  report["shape_ms_median"] = scheduler::percentile(all_shape_ms, 50);
+  report["part_ms_median"] = scheduler::percentile(all_part_ms, 50);
+  report["twelve_part_ms_median"] = scheduler::percentile(twelve_ms, 50);
+  report["twelve_part_ms_max"] = scheduler::percentile(twelve_ms, 100);
+
+  if (!o.no_geotopo) {
+    std::vector<storage::LabelledShape> ingested;
+    for (ShapeRun& r : runs) ingested.push_back(r.ingested);
+    const auto tasks = pairs_within_categories(originals);
+    spdlog::info("bench ingest: GeoTopo on {} ordered pairs, original and ingested graphs", tasks.size());
+    const workers::CorrespondenceParameters parameters;
+    ordered_json geo = ordered_json::array();
+    EvaluationTable tables[2];
+    for (int k = 0; k < 2; ++k) {
+      const auto& shapes = k == 0 ? originals : ingested;
+      const auto records = run_tasks(shapes, tasks, parameters, o.threads);
+      std::vector<ScoredPair> scored;
+      for (std::size_t t = 0; t < tasks.size(); ++t) {
+        const auto& s = shapes[tasks[t].source.index()];
+        const auto& d = shapes[tasks[t].target.index()];
+        if (!records[t].ok) spdlog::warn("{}", records[t].error);
+        scored.push_back(
+            score(s, d, records[t].ok ? records[t].correspondence.pairs() : std::vector<PartPair>{}, !records[t].ok));
+      }
+      tables[k] = tabulate(scored);
+    }
+    text += "\nGeoTopo P / R over ordered pairs within each category: original graphs vs ingested\n";
+    text +=
+        "category      pairs  orig fine P  fine R  ingest fine P  fine R  loss P   loss R  | orig coarse P R  ingest coarse P "
+        "R\n";
+    const auto row = [&](const CategoryScore& a, const CategoryScore& b) {
+      text += fmt::format(
+          "{:<12} {:>6}  {:>11.3f} {:>7.3f} {:>14.3f} {:>7.3f} {:>7.3f} {:>7.3f}  | {:>7.3f} {:>6.3f} {:>10.3f} {:>6.3f}\n",
+          a.category, a.pairs, a.fine.precision, a.fine.recall, b.fine.precision, b.fine.recall,
+          a.fine.precision - b.fine.precision, a.fine.recall - b.fine.recall, a.coarse.precision, a.coarse.recall,
+          b.coarse.precision, b.coarse.recall);
+      geo.push_back(
+          {{"category", a.category},
+           {"pairs", a.pairs},
+           {"original", {{"fine", {a.fine.precision, a.fine.recall}}, {"coarse", {a.coarse.precision, a.coarse.recall}}}},
+           {"ingested", {{"fine", {b.fine.precision, b.fine.recall}}, {"coarse", {b.coarse.precision, b.coarse.recall}}}},
+           {"failed", b.failed}});
+    };
+    for (std::size_t c = 0; c < tables[0].categories.size(); ++c) row(tables[0].categories[c], tables[1].categories[c]);
+    row(tables[0].mean, tables[1].mean);
+    report["geotopo"] = geo;
+  }
+  if (global.json)
+    std::cout << report.dump() << "\n";
+  else
+    std::cout << text;
+  return kExitOk;
+}
+
+}  // namespace
+
+void add_bench_ingest_command(CLI::App& bench, const GlobalOptions& global, CommandAction& action) {
+  auto o = std::make_shared<BenchIngestOptions>();
+  CLI::App* cmd =
+      bench.add_subcommand("ingest", "Ingest shapes from their part meshes; agreement with their graphs, time, GeoTopo P/R loss");
+  cmd->add_option("collection", o->collection, "A labelled collection (topomorph generate); default: generate one in memory");
+  cmd->add_option("--category", o->category, "Generated categories: chair, table, bed, velocipede, airplane or all")
+      ->capture_default_str();
+  cmd->add_option("--count", o->count, "Generated shapes per category")->capture_default_str()->check(CLI::Range(1, 1000));
+  cmd->add_option("--seed", o->seed, "Generator seed")->capture_default_str();
+  cmd->add_option("--threads", o->threads, "Threads for the GeoTopo runs (ingestion is timed on one)")->capture_default_str();
+  cmd->add_flag("--no-geotopo", o->no_geotopo, "Skip the GeoTopo P/R comparison");
+  cmd->add_flag("--no-skeleton", o->no_skeleton, "Principal-axis paths only (no mean-curvature-flow skeleton)");
+  cmd->add_option("--chair-pair", o->chair_pair,
+                  "Also measure the authors' CB1_CB2 folder (its meshes, XML and correspondence.txt)");
+  cmd->footer(examples({"topomorph bench ingest --chair-pair ../shared/data/topoblend-CB1_CB2",
+                        "topomorph bench ingest --count 15 --seed 7 --threads 2", "topomorph bench ingest bench/ --no-geotopo"}));
+  cmd->callback([o, &global, &action] { action = [o, &global] { return run_bench_ingest(*o, global); }; });
+}
+
+}  // namespace topomorph::engine
