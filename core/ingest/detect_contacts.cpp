@@ -68,7 +68,13 @@ std::vector<Contact> detect_contacts(const StructureGraph& graph, const IdVector
     return (p.array() >= b.min().array() - margin).all() && (p.array() <= b.max().array() + margin).all();
   };
 
-  std::vector<Contact> out;
+  struct Place {
+    std::size_t i = 0, j = 0;
+    std::vector<Vec3> points;
+    Vec3 centre = Vec3::Zero();
+    bool keep = true;
+  };
+  std::vector<Place> found;
   const std::size_t n = graph.part_count();
   for (std::size_t i = 0; i < n; ++i) {
     for (std::size_t j = i + 1; j < n; ++j) {
@@ -91,9 +97,9 @@ std::vector<Contact> detect_contacts(const StructureGraph& graph, const IdVector
         std::erase_if(places, [&](const std::vector<Vec3>& place) {
           for (std::size_t k = 0; k < n; ++k) {
             if (k == i || k == j) continue;
-            if (std::all_of(place.begin(), place.end(),
-                            [&](const Vec3& p) { return near_box(box[k], p, 0.0) && proximity[k].contains(p); }))
-              return true;
+            const auto inside = std::count_if(
+                place.begin(), place.end(), [&](const Vec3& p) { return near_box(box[k], p, 0.0) && proximity[k].contains(p); });
+            if (static_cast<std::size_t>(inside) == place.size()) return true;
           }
           return false;
         });
@@ -112,14 +118,57 @@ std::vector<Contact> detect_contacts(const StructureGraph& graph, const IdVector
         return std::tie(px.z(), px.x(), px.y()) < std::tie(py.z(), py.x(), py.y());
       });
 
+      for (auto& place : places) {
+        const Vec3 centre = std::accumulate(place.begin(), place.end(), Vec3(Vec3::Zero())) / static_cast<double>(place.size());
+        found.push_back({i, j, std::move(place), centre, true});
+      }
+    }
+  }
+
+  // Joints of three or more parts: when sibling parts A and B and a third part C all touch at one
+  // place, an A–B touch smaller than both A–C and B–C is two attached parts brushing each other at
+  // their common support (star feet at the post, spokes at the hub, a frame's bars at a corner
+  // leg): dropped.
+  if (options.reduce_joints) {
+    const double near = options.split_distance * tol;
+    const auto touch_near = [&](std::size_t x, std::size_t y, const Vec3& at, std::size_t more_than) {
+      for (const Place& q : found)
+        if (((q.i == x && q.j == y) || (q.i == y && q.j == x)) && (q.centre - at).norm() <= near && q.points.size() > more_than)
+          return true;
+      return false;
+    };
+    // Siblings: meshes of about the same area and size (the members of a repeated structure).
+    std::vector<double> area, size;
+    for (const PartId p : graph.parts.ids()) {
+      area.push_back(graph.parts[p].mesh->area());
+      size.push_back((box[p.index()].max() - box[p.index()].min()).norm());
+    }
+    const auto siblings = [&](std::size_t x, std::size_t y) {
+      return std::abs(area[x] - area[y]) <= 0.1 * std::max(area[x], area[y]) &&
+             std::abs(size[x] - size[y]) <= 0.1 * std::max(size[x], size[y]);
+    };
+    for (Place& p : found)
+      for (std::size_t k = 0; k < n && p.keep && siblings(p.i, p.j); ++k)
+        if (k != p.i && k != p.j && touch_near(p.i, k, p.centre, p.points.size()) &&
+            touch_near(p.j, k, p.centre, p.points.size()))
+          p.keep = false;
+  }
+
+  std::vector<Contact> out;
+  for (const Place& found_place : found) {
+    if (!found_place.keep) continue;
+    {
+      const std::size_t i = found_place.i, j = found_place.j;
+      const PartId a(i), b(j);
       const Part& pa = graph.parts[a];
       const Part& pb = graph.parts[b];
-      for (const auto& place : places) {
+      {
+        const std::vector<Vec3>& place = found_place.points;
         Contact c;
         c.name = pa.name + " : " + pb.name;
         c.a = a;
         c.b = b;
-        const Vec3 centre = std::accumulate(place.begin(), place.end(), Vec3(Vec3::Zero())) / static_cast<double>(place.size());
+        const Vec3 centre = found_place.centre;
         bool line = false;
         Vec3 axis = Vec3::UnitX();
         double lo = 0.0, hi = 0.0;

@@ -27,12 +27,18 @@ struct DetectContactsOptions {
   /// Drop a touching place that lies entirely inside a third part (spokes crossing inside a hub
   /// touch each other but are joined through the hub).
   bool drop_hidden = true;
+  /// At a joint of three or more parts, drop the touch of two siblings (meshes within 10% in area
+  /// and size) that is smaller than each one's touch with a third part there (see detect_contacts).
+  bool reduce_joints = true;
 };
 
 /// Contacts between every two parts whose meshes come within the tolerance. Each touching place
 /// (samples of either part within the tolerance of, or inside, the other's mesh, split into places
 /// by single linkage at split_distance tolerances) becomes one contact named "A : B" (a = the lower
-/// part id). Its coordinates are the closest points of each part's abstraction to the place's
+/// part id) — except places entirely inside a third part (drop_hidden) and, at a joint of sibling
+/// parts A, B and a third part C (places within split_distance tolerances of each other), an A–B
+/// place with fewer samples than both the A–C and the B–C place (reduce_joints: star feet brushing
+/// each other at their post). Its coordinates are the closest points of each part's abstraction to the place's
 /// centre; LINE contacts (sheet–sheet seams) carry line_points coordinates per side along the seam.
 /// Contacts are ordered by (a, b), then by the place's lowest sample.
 /// \param graph    parts with abstractions and meshes (Part::mesh set, ≥ 1 face each)

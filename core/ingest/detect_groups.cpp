@@ -224,28 +224,8 @@ std::vector<SymmetryGroup> detect_groups(const StructureGraph& graph, const IdVe
     return out;
   };
 
-  // Repeated structures: a whole class first, then the members of a class that touch one part.
-  for (const auto& [key, members] : classes) {
-    if (members.size() < 3) continue;
-    std::vector<std::vector<PartId>> candidates{members};
-    for (PartId hub : graph.parts.ids()) {
-      const std::vector<PartId> touching = graph.neighbours(hub);
-      std::vector<PartId> around;
-      for (PartId p : members)
-        if (std::find(touching.begin(), touching.end(), p) != touching.end()) around.push_back(p);
-      if (around.size() >= 3 && around.size() < members.size()) candidates.push_back(around);
-    }
-    for (const auto& candidate : candidates) {
-      const std::vector<PartId> set = free_of(candidate);
-      if (set.size() < 3 || set.size() != candidate.size()) continue;
-      if (auto r = as_rotation(m, set, options); !r.empty())
-        take(r);
-      else if (auto t = as_translation(m, set, options); !t.empty())
-        take(t);
-    }
-  }
-
-  // Reflection pairs among what is left, on the most shared mirror plane first.
+  // Mirror candidates: every congruent pair that a plane maps onto each other; the plane most of
+  // them share is the shape's own mirror plane.
   struct Pair {
     PartId a, b;
     Vec3 point, normal;
@@ -274,6 +254,42 @@ std::vector<SymmetryGroup> detect_groups(const StructureGraph& graph, const IdVe
     if (x.support != y.support) return x.support > y.support;
     return x.error < y.error;
   });
+  const Pair* global = nullptr;
+  for (const Pair& p : pairs)
+    if (p.support >= 2 && (global == nullptr || p.support > global->support)) global = &p;
+  const auto symmetric_under = [&](const Pair& plane, const std::vector<PartId>& set) {
+    const Affine3 mirror = reflection(plane.point, plane.normal);
+    for (PartId p : set) {
+      const Vec3 image = mirror * m.facts(p).centre;
+      if (std::none_of(set.begin(), set.end(), [&](PartId q) { return (m.facts(q).centre - image).norm() <= m.tolerance(); }))
+        return false;
+    }
+    return true;
+  };
+
+  // Repeated structures: a whole class first, then the members of a class that touch one part. A
+  // row (translation) counts only when the shape's mirror plane maps it onto itself (bars across
+  // a chair's back); rows beside the plane (a six-legged bed's legs) pair up across it instead.
+  for (const auto& [key, members] : classes) {
+    if (members.size() < 3) continue;
+    std::vector<std::vector<PartId>> candidates{members};
+    for (PartId hub : graph.parts.ids()) {
+      const std::vector<PartId> touching = graph.neighbours(hub);
+      std::vector<PartId> around;
+      for (PartId p : members)
+        if (std::find(touching.begin(), touching.end(), p) != touching.end()) around.push_back(p);
+      if (around.size() >= 3 && around.size() < members.size()) candidates.push_back(around);
+    }
+    for (const auto& candidate : candidates) {
+      const std::vector<PartId> set = free_of(candidate);
+      if (set.size() < 3 || set.size() != candidate.size()) continue;
+      if (auto r = as_rotation(m, set, options); !r.empty())
+        take(r);
+      else if (auto t = as_translation(m, set, options); !t.empty() && (!global || symmetric_under(*global, t)))
+        take(t);
+    }
+  }
+
   for (const Pair& p : pairs)
     if (!used[p.a.index()] && !used[p.b.index()]) take({p.a, p.b});
 

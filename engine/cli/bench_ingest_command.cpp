@@ -45,6 +45,7 @@ struct BenchIngestOptions {
   std::size_t threads = 0;  ///< for the GeoTopo runs; ingestion is timed on one thread
   bool no_geotopo = false;
   bool no_skeleton = false;
+  double contact_tolerance = IngestOptions{}.contacts.tolerance;
   std::string chair_pair;  ///< the authors' CB1_CB2 folder, measured when given
 };
 
@@ -99,11 +100,14 @@ struct ShapeRun {
   IngestAgreement agreement;
   double seconds = 0.0;
   std::size_t fallbacks = 0;
+  std::size_t loose = 0;  ///< parts the ingested graph leaves unconnected
 };
 
 int run_bench_ingest(const BenchIngestOptions& o, const GlobalOptions& global) {
   IngestOptions options;
   options.use_skeleton = !o.no_skeleton;
+  options.contacts.tolerance = o.contact_tolerance;
+  options.allow_disconnected = true;  // a loose part is counted (issues), not fatal to the run
   ordered_json report;
 
   // The authors' pair first: it is small and its figures are the headline.
@@ -170,6 +174,7 @@ int run_bench_ingest(const BenchIngestOptions& o, const GlobalOptions& global) {
     IngestResult r = ingest_shape(g.name, parts, options);
     runs[i].seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     for (const PartReport& p : r.parts) runs[i].fallbacks += p.path == PathMethod::PrincipalAxis ? 1 : 0;
+    runs[i].loose = r.issues.size();
     runs[i].agreement = compare_to_reference(r.graph, g);
     runs[i].ingested = {originals[i].category, originals[i].file, std::move(r.graph), {}};
     runs[i].ingested.labels = labels_by_name(runs[i].ingested.graph, g, originals[i].labels);
@@ -181,7 +186,7 @@ int run_bench_ingest(const BenchIngestOptions& o, const GlobalOptions& global) {
   std::vector<std::string> categories;
   std::map<std::string, IngestAgreement> pooled;
   std::map<std::string, std::vector<double>> shape_ms, part_ms;
-  std::map<std::string, std::size_t> parts_of, fallbacks_of;
+  std::map<std::string, std::size_t> parts_of, fallbacks_of, loose_of;
   IngestAgreement all;
   std::vector<double> all_shape_ms, all_part_ms, twelve_ms;
   for (const ShapeRun& r : runs) {
@@ -195,6 +200,7 @@ int run_bench_ingest(const BenchIngestOptions& o, const GlobalOptions& global) {
     part_ms[c].push_back(ms / static_cast<double>(n));
     parts_of[c] += n;
     fallbacks_of[c] += r.fallbacks;
+    loose_of[c] += r.loose;
     all_shape_ms.push_back(ms);
     all_part_ms.push_back(ms / static_cast<double>(n));
     if (n >= 10 && n <= 14) twelve_ms.push_back(ms);
@@ -213,14 +219,15 @@ int run_bench_ingest(const BenchIngestOptions& o, const GlobalOptions& global) {
     row["part_ms_median"] = scheduler::percentile(part_ms[c], 50);
     row["parts"] = parts_of[c];
     row["principal_axis_fallbacks"] = fallbacks_of[c];
+    row["loose_parts"] = loose_of[c];
     cats.push_back(row);
   }
   text += agreement_row("all", all);
-  text += "\ntime on one thread      shape median   shape p90   part median   fallback paths\n";
+  text += "\ntime on one thread      shape median   shape p90   part median   fallback paths  loose parts\n";
   for (const std::string& c : categories)
-    text +=
-        fmt::format("{:<22} {:>10.1f} ms {:>8.1f} ms {:>10.2f} ms {:>8}/{}\n", c, scheduler::percentile(shape_ms[c], 50),
-                    scheduler::percentile(shape_ms[c], 90), scheduler::percentile(part_ms[c], 50), fallbacks_of[c], parts_of[c]);
+    text += fmt::format("{:<22} {:>10.1f} ms {:>8.1f} ms {:>10.2f} ms {:>8}/{:<6} {:>6}\n", c,
+                        scheduler::percentile(shape_ms[c], 50), scheduler::percentile(shape_ms[c], 90),
+                        scheduler::percentile(part_ms[c], 50), fallbacks_of[c], parts_of[c], loose_of[c]);
   text += fmt::format("{:<22} {:>10.1f} ms {:>8.1f} ms {:>10.2f} ms\n", "all", scheduler::percentile(all_shape_ms, 50),
                       scheduler::percentile(all_shape_ms, 90), scheduler::percentile(all_part_ms, 50));
   text += fmt::format("10-14 part shapes: {} of them, median {:.1f} ms, max {:.1f} ms\n", twelve_ms.size(),
@@ -295,6 +302,9 @@ void add_bench_ingest_command(CLI::App& bench, const GlobalOptions& global, Comm
   cmd->add_option("--threads", o->threads, "Threads for the GeoTopo runs (ingestion is timed on one)")->capture_default_str();
   cmd->add_flag("--no-geotopo", o->no_geotopo, "Skip the GeoTopo P/R comparison");
   cmd->add_flag("--no-skeleton", o->no_skeleton, "Principal-axis paths only (no mean-curvature-flow skeleton)");
+  cmd->add_option("--contact-tolerance", o->contact_tolerance, "Parts touch within this fraction of the shape's diagonal")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 0.2));
   cmd->add_option("--chair-pair", o->chair_pair,
                   "Also measure the authors' CB1_CB2 folder (its meshes, XML and correspondence.txt)");
   cmd->footer(examples({"topomorph bench ingest --chair-pair ../shared/data/topoblend-CB1_CB2",
