@@ -92,7 +92,14 @@ std::vector<Contact> detect_contacts(const StructureGraph& graph, const IdVector
         }
       }
       if (touching.empty()) continue;
-      std::vector<std::vector<Vec3>> places = clusters_of(touching, options.split_distance * tol);
+      // Linked within split_distance tolerances, or three sample spacings where samples are sparser
+      // (a long seam sampled every few centimetres stays one place).
+      const auto spacing = [&](std::size_t k) {
+        return std::sqrt(graph.parts[PartId(k)].mesh->area() /
+                         static_cast<double>(std::max<std::size_t>(samples[PartId(k)].size(), 1)));
+      };
+      const double link = std::max(options.split_distance * tol, 3.0 * std::max(spacing(i), spacing(j)));
+      std::vector<std::vector<Vec3>> places = clusters_of(touching, link);
       if (options.drop_hidden && n > 2) {
         std::erase_if(places, [&](const std::vector<Vec3>& place) {
           for (std::size_t k = 0; k < n; ++k) {
@@ -123,35 +130,6 @@ std::vector<Contact> detect_contacts(const StructureGraph& graph, const IdVector
         found.push_back({i, j, std::move(place), centre, true});
       }
     }
-  }
-
-  // Joints of three or more parts: when sibling parts A and B and a third part C all touch at one
-  // place, an A–B touch smaller than both A–C and B–C is two attached parts brushing each other at
-  // their common support (star feet at the post, spokes at the hub, a frame's bars at a corner
-  // leg): dropped.
-  if (options.reduce_joints) {
-    const double near = options.split_distance * tol;
-    const auto touch_near = [&](std::size_t x, std::size_t y, const Vec3& at, std::size_t more_than) {
-      for (const Place& q : found)
-        if (((q.i == x && q.j == y) || (q.i == y && q.j == x)) && (q.centre - at).norm() <= near && q.points.size() > more_than)
-          return true;
-      return false;
-    };
-    // Siblings: meshes of about the same area and size (the members of a repeated structure).
-    std::vector<double> area, size;
-    for (const PartId p : graph.parts.ids()) {
-      area.push_back(graph.parts[p].mesh->area());
-      size.push_back((box[p.index()].max() - box[p.index()].min()).norm());
-    }
-    const auto siblings = [&](std::size_t x, std::size_t y) {
-      return std::abs(area[x] - area[y]) <= 0.1 * std::max(area[x], area[y]) &&
-             std::abs(size[x] - size[y]) <= 0.1 * std::max(size[x], size[y]);
-    };
-    for (Place& p : found)
-      for (std::size_t k = 0; k < n && p.keep && siblings(p.i, p.j); ++k)
-        if (k != p.i && k != p.j && touch_near(p.i, k, p.centre, p.points.size()) &&
-            touch_near(p.j, k, p.centre, p.points.size()))
-          p.keep = false;
   }
 
   std::vector<Contact> out;
@@ -204,6 +182,34 @@ std::vector<Contact> detect_contacts(const StructureGraph& graph, const IdVector
     }
   }
   return out;
+}
+
+void drop_sibling_joints(StructureGraph& graph, double diagonal, const DetectContactsOptions& options) {
+  const double near = options.split_distance * options.tolerance * diagonal;
+  const auto where = [&](const Contact& c) -> Vec3 {
+    const Vec3 pa = graph.parts[c.a].point(c.middle_a().u, c.middle_a().v);
+    const Vec3 pb = graph.parts[c.b].point(c.middle_b().u, c.middle_b().v);
+    return 0.5 * (pa + pb);
+  };
+  const auto at_end = [&](PartId p, const PartCoord& at) { return graph.parts[p].is_curve() && (at.u < 0.15 || at.u > 0.85); };
+  std::vector<bool> drop(graph.contacts.size(), false);
+  for (const ContactId id : graph.contacts.ids()) {
+    const Contact& c = graph.contacts[id];
+    const auto ga = graph.group_of(c.a), gb = graph.group_of(c.b);
+    if (!ga || ga != gb || !at_end(c.a, c.middle_a()) || !at_end(c.b, c.middle_b())) continue;
+    const Vec3 joint = where(c);
+    const auto touches_near = [&](PartId x, PartId k) {
+      for (const Contact& o : graph.contacts)
+        if (o.touches(x) && o.other(x) == k && (where(o) - joint).norm() <= near) return true;
+      return false;
+    };
+    for (const PartId k : graph.parts.ids())
+      if (k != c.a && k != c.b && touches_near(c.a, k) && touches_near(c.b, k)) drop[id.index()] = true;
+  }
+  IdVector<ContactId, Contact> kept;
+  for (const ContactId id : graph.contacts.ids())
+    if (!drop[id.index()]) kept.push_back(graph.contacts[id]);
+  graph.contacts = std::move(kept);
 }
 
 }  // namespace topomorph

@@ -231,6 +231,8 @@ std::vector<SymmetryGroup> detect_groups(const StructureGraph& graph, const IdVe
     Vec3 point, normal;
     double error = 0.0;
     std::size_t support = 0;
+    double separation = 0.0;    // distance between the two centres
+    double plane_spread = 0.0;  // Σ separation over the pairs sharing this pair's plane
   };
   std::vector<Pair> pairs;
   for (const auto& [key, members] : classes) {
@@ -250,8 +252,20 @@ std::vector<SymmetryGroup> detect_groups(const StructureGraph& graph, const IdVe
       if (std::abs(p.normal.dot(q.normal)) > std::cos(options.angle_tolerance_deg * std::numbers::pi / 180.0) &&
           std::abs((p.point - q.point).dot(p.normal)) <= m.tolerance())
         ++p.support;
+  // Most shared plane first; on a tie (a table symmetric both ways), the plane whose pairs lie
+  // farther apart (across a table's long side); then the better match.
+  for (Pair& p : pairs) p.separation = (m.facts(p.a).centre - m.facts(p.b).centre).norm();
+  for (Pair& p : pairs) {
+    double total = 0.0;
+    for (const Pair& q : pairs)
+      if (std::abs(p.normal.dot(q.normal)) > std::cos(options.angle_tolerance_deg * std::numbers::pi / 180.0) &&
+          std::abs((p.point - q.point).dot(p.normal)) <= m.tolerance())
+        total += q.separation;
+    p.plane_spread = total;
+  }
   std::stable_sort(pairs.begin(), pairs.end(), [](const Pair& x, const Pair& y) {
     if (x.support != y.support) return x.support > y.support;
+    if (std::abs(x.plane_spread - y.plane_spread) > 1e-9) return x.plane_spread > y.plane_spread;
     return x.error < y.error;
   });
   const Pair* global = nullptr;

@@ -33,7 +33,9 @@ struct DetectGroupsOptions {
 /// whose centres are evenly spaced on a line with translated copies is a translation group (bars,
 /// slats). The remaining congruent parts pair up as reflections: every pair that a mirror plane
 /// maps onto each other is a candidate, and pairs on the plane that most candidates share (the
-/// shape's own mirror plane) are taken first, then the best-matching others. Members are ordered
+/// shape's own mirror plane; on a tie, the plane whose pairs lie farther apart) are taken first,
+/// then the best-matching others. A row counts as a translation group only when that mirror plane
+/// maps it onto itself (bars across a chair's back), so rows beside the plane pair up across it. Members are ordered
 /// by angle (rotation), along the line (translation), or by id; groups by their first member.
 /// \param graph    parts with abstractions and meshes, contacts already detected
 /// \param samples  per part, points on its surface, metres

@@ -156,6 +156,7 @@ IngestResult ingest_shape(const std::string& name, const std::vector<PartMesh>& 
     result.graph.contacts.push_back(std::move(c));
   for (SymmetryGroup& g : detect_groups(result.graph, samples, diagonal, options.groups))
     result.graph.groups.push_back(std::move(g));
+  if (options.contacts.reduce_joints) drop_sibling_joints(result.graph, diagonal, options.contacts);
 
   // Connectivity: every part must be in the largest piece (ties: the piece with the lowest id).
   const auto pieces = result.graph.connected_components();

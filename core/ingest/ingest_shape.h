@@ -76,7 +76,8 @@ struct IngestResult {
 ///    path, by the principal extents);
 /// 4. fits a curve to the path (fit_curve) or a sheet over the samples (fit_sheet, controls spaced
 ///    sheet_spacing × the shape's diagonal).
-/// Then contacts (detect_contacts) and symmetry groups (detect_groups) over all parts.
+/// Then contacts (detect_contacts) and symmetry groups (detect_groups) over all parts, and the
+/// contacts of group members brushing each other at a common support dropped (drop_sibling_joints).
 /// \param name   the shape's name (graph.name)
 /// \param parts  ≥ 1 named meshes; names must be unique and non-empty
 /// \throw InvalidInput naming the part and its source: no parts, an empty, non-finite or degenerate

@@ -1,0 +1,252 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Each per-part decision of ingestion on hand-made meshes: mesh checks, middle paths, sheet or
+// curve, curve and sheet fits, contacts, symmetry groups.
+#include <gtest/gtest.h>
+
+#include "core/common/errors.h"
+#include "core/geometry/cgal/mesh_proximity.h"
+#include "core/geometry/cgal/skeletonize.h"
+#include "core/ingest/classify_part.h"
+#include "core/ingest/curve_path.h"
+#include "core/ingest/fit_curve.h"
+#include "core/ingest/fit_sheet.h"
+#include "core/ingest/ingest_shape.h"
+#include "core/ingest/mesh_check.h"
+#include "tests/core/ingest/ingest_builders.h"
+
+namespace topomorph {
+namespace {
+
+using namespace topomorph::testing;
+
+TEST(MeshCheck, TellsClosedFromOpenAndUnusableMeshes) {
+  const MeshCheck box = check_mesh(box_mesh({0, 0, 0}, {1, 1, 1}));
+  EXPECT_TRUE(box.is_closed_manifold());
+  EXPECT_NEAR(box.area, 6.0, 1e-12);
+  TriangleMesh open = box_mesh({0, 0, 0}, {1, 1, 1});
+  open.faces.pop_back();
+  EXPECT_FALSE(check_mesh(open).is_closed_manifold());
+  EXPECT_EQ(check_mesh(open).border_edges, 3u);
+  EXPECT_FALSE(unusable_reason(check_mesh(open)));
+
+  EXPECT_EQ(*unusable_reason(check_mesh(TriangleMesh{})), "has no vertices");
+  TriangleMesh points;
+  points.vertices = {{0, 0, 0}, {1, 0, 0}};
+  EXPECT_NE(unusable_reason(check_mesh(points))->find("no faces"), std::string::npos);
+  TriangleMesh flat;
+  flat.vertices = {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}};
+  flat.faces = {{0, 1, 2}};
+  EXPECT_NE(unusable_reason(check_mesh(flat))->find("degenerate"), std::string::npos);
+  TriangleMesh nan = box_mesh({0, 0, 0}, {1, 1, 1});
+  nan.vertices[3].x() = std::nan("");
+  EXPECT_NE(unusable_reason(check_mesh(nan))->find("non-finite"), std::string::npos);
+  TriangleMesh dangling = box_mesh({0, 0, 0}, {1, 1, 1});
+  dangling.faces.push_back({0, 1, 42});
+  EXPECT_NE(unusable_reason(check_mesh(dangling))->find("missing vertex"), std::string::npos);
+}
+
+TEST(CurvePath, SkeletonOfATubeRunsItsLengthAndOfARingIsALoop) {
+  const TriangleMesh rod = rod_mesh({0, 0, 0}, {0, 0, 0.5}, 0.02);
+  const auto path = skeleton_path(skeletonize(rod));
+  ASSERT_TRUE(path);
+  EXPECT_FALSE(path->closed);
+  EXPECT_GT(path_length(*path), 0.35);  // contracted about one radius short at each end
+  CurvePath extended = *path;
+  extend_path_ends(extended, sample_surface(rod, 400));
+  EXPECT_NEAR(path_length(extended), 0.5, 0.02);  // lengthened back to the caps
+
+  const auto loop = skeleton_path(skeletonize(torus_mesh({0, 0, 0.4}, 0.3, 0.02)));
+  ASSERT_TRUE(loop);
+  EXPECT_TRUE(loop->closed);
+  EXPECT_NEAR(path_length(*loop), 2 * std::numbers::pi * 0.3, 0.15);
+  EXPECT_LT(loop->points.front().z(), 0.12);  // starts at the lowest point
+}
+
+TEST(CurvePath, CoarseBoxesContractToAPointSoThePrincipalAxisPathTakesOver) {
+  const TriangleMesh leg = box_mesh({0, 0, 0}, {0.036, 0.036, 0.5});
+  const auto skeleton_route = skeleton_path(skeletonize(leg));
+  EXPECT_TRUE(!skeleton_route || path_length(*skeleton_route) < 0.25);  // why the fallback exists
+  const CurvePath axis = principal_axis_path(sample_surface(leg, 400));
+  EXPECT_NEAR(path_length(axis), 0.5, 0.01);
+  EXPECT_NEAR(axis.points.front().z(), 0.0, 1e-3);
+  EXPECT_THROW((void)skeletonize(TriangleMesh{}), InvalidInput);
+  TriangleMesh open = leg;
+  open.faces.pop_back();
+  EXPECT_THROW((void)skeletonize(open), InvalidInput);
+}
+
+TEST(ClassifyPart, TubesAndBarsAreCurvesAndPlatesAreSheets) {
+  IngestOptions o;
+  const auto kind_of = [&](TriangleMesh mesh) { return ingest_shape("one", {named("p", std::move(mesh))}, o).parts.front(); };
+  EXPECT_EQ(kind_of(rod_mesh({0, 0, 0}, {0.4, 0.1, 0.3}, 0.015)).kind, PartKind::Curve);
+  EXPECT_EQ(kind_of(box_mesh({0, 0, 0}, {0.036, 0.036, 0.5})).kind, PartKind::Curve);
+  EXPECT_EQ(kind_of(box_mesh({0, 0, 0}, {0.7, 0.07, 0.13})).kind, PartKind::Curve);  // the authors' flat bars: aspect 1.9
+  EXPECT_EQ(kind_of(ring_mesh({0, 0, 0.4}, 0.3, 0.02)).kind, PartKind::Curve);       // a rim is a bent tube, not a disc
+  const PartReport torus = kind_of(torus_mesh({0, 0, 0.4}, 0.3, 0.02));
+  EXPECT_EQ(torus.kind, PartKind::Curve);
+  EXPECT_EQ(torus.path, PathMethod::SkeletonLoop);
+  const PartReport plate = kind_of(slab_mesh({0, 0, 0.5}, {0.5, 0, 0}, {0, 0.45, 0}, 0.03));
+  EXPECT_EQ(plate.kind, PartKind::Sheet);
+  EXPECT_GT(plate.measure.aspect, 10.0);
+  EXPECT_EQ(kind_of(box_mesh({0, 0, 0}, {0.6, 0.4, 0.05})).kind, PartKind::Sheet);
+  EXPECT_EQ(kind_of(slab_mesh({0, 0, 0.5}, {0.4, 0, 0}, {0, 0, 0.08}, 0.015)).kind, PartKind::Sheet);  // a back slat
+  // The threshold is the documented option.
+  o.classify.sheet_aspect = 20.0;
+  EXPECT_EQ(kind_of(box_mesh({0, 0, 0}, {0.6, 0.4, 0.05})).kind, PartKind::Curve);
+}
+
+TEST(FitCurve, ReproducesALineAndACircleWithThirtyControls) {
+  CurvePath line{{{0, 0, 0}, {0.3, 0, 0.4}, {0.6, 0, 0.8}}, false};
+  const BSplineCurve c = fit_curve(line);
+  EXPECT_EQ(c.control_count(), 30u);
+  EXPECT_LT((c.point(0) - Vec3(0, 0, 0)).norm(), 1e-3);  // the smoothing pulls the ends by < 0.1 mm
+  EXPECT_LT((c.point(1) - Vec3(0.6, 0, 0.8)).norm(), 1e-3);
+  EXPECT_LT((c.point(0.5) - Vec3(0.3, 0, 0.4)).norm(), 1e-6);
+  EXPECT_NEAR(c.length(), 1.0, 1e-3);
+
+  CurvePath circle;
+  circle.closed = true;
+  for (int k = 0; k <= 64; ++k)
+    circle.points.emplace_back(std::cos(k * std::numbers::pi / 32), std::sin(k * std::numbers::pi / 32), 0);
+  const BSplineCurve ring = fit_curve(circle, {.controls = 24});
+  EXPECT_LT((ring.point(0) - ring.point(1)).norm(), 1e-12);
+  for (int k = 0; k < 20; ++k) EXPECT_NEAR(ring.point(k / 20.0).norm(), 1.0, 2e-3);
+  EXPECT_THROW((void)fit_curve(CurvePath{{{1, 1, 1}, {1, 1, 1}}, false}), InvalidInput);
+  EXPECT_THROW((void)fit_curve(line, {.controls = 3}), InvalidInput);
+}
+
+TEST(FitSheet, FindsTheMidSurfaceOfAPlateAndItsOutline) {
+  const TriangleMesh plate = slab_mesh({-0.3, -0.2, 0.5}, {0.6, 0, 0}, {0, 0.4, 0}, 0.04);
+  const BSplineSheet s = fit_sheet(sample_surface(plate, 800), {.control_spacing = 0.12});
+  EXPECT_EQ(s.count_u(), 5u);                                       // 0.6 m / 0.12 m
+  EXPECT_EQ(s.count_v(), 4u);                                       // 0.4 / 0.12 = 3.3, at least 4
+  for (const Vec3& p : s.sample(6)) EXPECT_NEAR(p.z(), 0.5, 4e-3);  // the middle of the 4 cm plate's faces
+  // u runs along the longer side; the corners sit at the plate's corners.
+  const Vec3 corners[4] = {s.point(0, 0), s.point(1, 0), s.point(1, 1), s.point(0, 1)};
+  double x_span = 0, y_span = 0;
+  for (const Vec3& c : corners) {
+    x_span = std::max(x_span, std::abs(c.x()));
+    y_span = std::max(y_span, std::abs(c.y()));
+  }
+  EXPECT_NEAR(x_span, 0.3, 0.03);
+  EXPECT_NEAR(y_span, 0.2, 0.03);
+  EXPECT_GT(std::abs((s.point(1, 0.5) - s.point(0, 0.5)).x()), 0.5);
+  EXPECT_THROW((void)fit_sheet({{0, 0, 0}, {1, 0, 0}, {2, 0, 0}, {3, 0, 0}}), InvalidInput);
+}
+
+TEST(MeshProximity, ClosestPointsAndInsideTests) {
+  const MeshProximity box(box_mesh({0, 0, 0}, {1, 1, 1}));
+  const ClosestPoint c = box.closest({0.5, 0.5, 1.5});
+  EXPECT_NEAR(c.distance, 0.5, 1e-12);
+  EXPECT_NEAR(c.point.z(), 1.0, 1e-12);
+  EXPECT_TRUE(box.contains({0.5, 0.5, 0.5}));
+  EXPECT_TRUE(box.contains({0.5, 0.5, 0.999}));
+  EXPECT_FALSE(box.contains({0.5, 0.5, 1.001}));
+  EXPECT_FALSE(box.contains({2, 0.5, 0.5}));
+  EXPECT_THROW(MeshProximity(TriangleMesh{}), InvalidInput);
+}
+
+TEST(DetectContacts, TouchingPartsGetContactsAtTheirJointAndApartPartsNone) {
+  const IngestResult r = ingest_shape("table", small_table());
+  const StructureGraph& g = r.graph;
+  ASSERT_EQ(g.contacts.size(), 4u);  // each leg on the top; the legs do not touch each other
+  for (const Contact& c : g.contacts) {
+    EXPECT_EQ(g.parts[c.a].name, "top");
+    EXPECT_EQ(c.kind, ContactKind::Point);
+    const Part& leg = g.parts[c.b];
+    // Closest points on both abstractions: the leg's top end and the sheet right above it.
+    EXPECT_GT(leg.point(c.middle_b().u, 0).z(), 0.65);
+    EXPECT_LT((g.parts[c.a].point(c.middle_a().u, c.middle_a().v) - leg.point(c.middle_b().u, 0)).norm(), 0.05);
+  }
+  // A runner touching a seat at both of its ends: two contacts between one pair.
+  const BSplineCurve runner = polyline_curve({{0.2, -0.2, 0.45}, {0.2, -0.22, 0}, {0.2, 0.22, 0}, {0.2, 0.2, 0.45}}, 10);
+  const IngestResult sled = ingest_shape("sled", {named("seat", slab_mesh({-0.25, -0.25, 0.45}, {0.5, 0, 0}, {0, 0.5, 0}, 0.03)),
+                                                  named("runner", tube_mesh(runner, {.radius = 0.015}))});
+  EXPECT_EQ(sled.graph.contacts.size(), 2u);
+  // A panel standing on a seat: a sheet–sheet seam is a LINE contact along the edge.
+  const IngestResult chair =
+      ingest_shape("panel", {named("seat", slab_mesh({-0.25, -0.25, 0.45}, {0.5, 0, 0}, {0, 0.5, 0}, 0.03)),
+                             named("back", slab_mesh({-0.24, 0.22, 0.45}, {0.48, 0, 0}, {0, 0, 0.4}, 0.02))});
+  ASSERT_EQ(chair.graph.contacts.size(), 1u);
+  EXPECT_EQ(chair.graph.contacts[ContactId(0)].kind, ContactKind::Line);
+  EXPECT_EQ(chair.graph.contacts[ContactId(0)].coords_a.size(), 5u);
+}
+
+TEST(DetectContacts, ToleranceIsRelativeToTheShapeSize) {
+  std::vector<PartMesh> parts = {named("a", box_mesh({0, 0, 0}, {0.1, 0.1, 1})),
+                                 named("b", box_mesh({0.104, 0, 0}, {0.2, 0.1, 1}))};
+  IngestOptions o;
+  o.allow_disconnected = true;
+  EXPECT_EQ(ingest_shape("gap", parts, o).graph.contacts.size(), 1u);  // 4 mm gap < 0.005 × 1.02 m
+  o.contacts.tolerance = 0.002;
+  const IngestResult apart = ingest_shape("gap", parts, o);
+  EXPECT_TRUE(apart.graph.contacts.empty());
+  ASSERT_EQ(apart.issues.size(), 1u);  // the second piece is named
+  EXPECT_NE(apart.issues[0].text().find("'b'"), std::string::npos);
+}
+
+std::vector<std::string> group_names(const StructureGraph& g, const SymmetryGroup& grp) {
+  std::vector<std::string> out;
+  for (PartId p : grp.members) out.push_back(g.parts[p].name);
+  return out;
+}
+
+TEST(DetectGroups, RectangleLegsPairAcrossTheMirrorPlaneAndSquareOnesRotate) {
+  const IngestResult r = ingest_shape("table", small_table());
+  ASSERT_EQ(r.graph.groups.size(), 2u);
+  for (const SymmetryGroup& g : r.graph.groups) {
+    EXPECT_EQ(g.kind, SymmetryKind::Reflection);
+    EXPECT_NEAR(std::abs(g.generator.normal.x()), 1.0, 1e-3);  // left ↔ right: front pair and back pair
+  }
+  EXPECT_EQ(group_names(r.graph, r.graph.groups[GroupId(0)]), (std::vector<std::string>{"leg_fl", "leg_fr"}));
+
+  std::vector<PartMesh> square = {named("top", slab_mesh({-0.3, -0.3, 0.7}, {0.6, 0, 0}, {0, 0.6, 0}, 0.04))};
+  for (int k = 0; k < 4; ++k) {
+    const double a = std::numbers::pi / 4 + k * std::numbers::pi / 2;
+    square.push_back(named("leg" + std::to_string(k), rod_mesh({0.35 * std::cos(a), 0.35 * std::sin(a), 0},
+                                                               {0.35 * std::cos(a), 0.35 * std::sin(a), 0.7}, 0.02)));
+  }
+  const IngestResult sq = ingest_shape("square", square);
+  ASSERT_EQ(sq.graph.groups.size(), 1u);
+  EXPECT_EQ(sq.graph.groups[GroupId(0)].kind, SymmetryKind::Rotation);
+  EXPECT_EQ(sq.graph.groups[GroupId(0)].members.size(), 4u);
+  EXPECT_NEAR(sq.graph.groups[GroupId(0)].generator.axis.z(), 1.0, 1e-3);
+}
+
+TEST(DetectGroups, StarFeetRotateAndARowOfBarsTranslates) {
+  // Five feet around a post.
+  std::vector<PartMesh> star = {named("post", rod_mesh({0, 0, 0.1}, {0, 0, 0.5}, 0.03))};
+  for (int k = 0; k < 5; ++k) {
+    const double a = 0.3 + 2 * std::numbers::pi * k / 5;
+    star.push_back(named("foot" + std::to_string(k), rod_mesh({0, 0, 0.1}, {0.3 * std::cos(a), 0.3 * std::sin(a), 0.02}, 0.015)));
+  }
+  const IngestResult s = ingest_shape("star", star);
+  ASSERT_EQ(s.graph.groups.size(), 1u);
+  EXPECT_EQ(s.graph.groups[GroupId(0)].kind, SymmetryKind::Rotation);
+  EXPECT_EQ(s.graph.groups[GroupId(0)].members.size(), 5u);
+  EXPECT_EQ(s.graph.contacts.size(), 5u);  // feet brushing each other at the post are not contacts
+
+  // Four vertical bars between a seat and a rail, across the mirror plane x = 0.
+  std::vector<PartMesh> back = {named("seat", slab_mesh({-0.25, -0.25, 0.45}, {0.5, 0, 0}, {0, 0.5, 0}, 0.03)),
+                                named("rail", rod_mesh({-0.25, 0.2, 0.9}, {0.25, 0.2, 0.9}, 0.015))};
+  for (int k = 0; k < 4; ++k) {
+    const double x = -0.18 + 0.12 * k;
+    back.push_back(named("bar" + std::to_string(k), rod_mesh({x, 0.2, 0.45}, {x, 0.2, 0.9}, 0.008)));
+  }
+  const IngestResult b = ingest_shape("back", back);
+  ASSERT_EQ(b.graph.groups.size(), 1u);
+  EXPECT_EQ(b.graph.groups[GroupId(0)].kind, SymmetryKind::Translation);
+  EXPECT_EQ(group_names(b.graph, b.graph.groups[GroupId(0)]), (std::vector<std::string>{"bar0", "bar1", "bar2", "bar3"}));
+  EXPECT_NEAR(b.graph.groups[GroupId(0)].generator.translation.norm(), 0.12, 2e-3);
+}
+
+TEST(DetectGroups, MirroredButDifferentPartsStayUngrouped) {
+  // Two legs of different lengths are not a pair.
+  const IngestResult r = ingest_shape("odd", {named("top", slab_mesh({-0.4, -0.25, 0.7}, {0.8, 0, 0}, {0, 0.5, 0}, 0.04)),
+                                              named("long", rod_mesh({0.3, 0, 0}, {0.3, 0, 0.7}, 0.02)),
+                                              named("short", rod_mesh({-0.3, 0, 0.35}, {-0.3, 0, 0.7}, 0.02))});
+  EXPECT_TRUE(r.graph.groups.empty());
+}
+
+}  // namespace
+}  // namespace topomorph
