@@ -12,6 +12,7 @@
 #include <set>
 
 #include "core/common/errors.h"
+#include "core/geometry/cgal/mesh_proximity.h"
 #include "core/geometry/frames.h"
 
 namespace topomorph {
@@ -43,22 +44,16 @@ PartFacts facts_of(const Part& part, const std::vector<Vec3>& samples, std::size
   return f;
 }
 
-double mean_nearest(const std::vector<Vec3>& from, const std::vector<Vec3>& to) {
-  double sum = 0.0;
-  for (const Vec3& p : from) {
-    double best = std::numeric_limits<double>::infinity();
-    for (const Vec3& q : to) best = std::min(best, (p - q).squaredNorm());
-    sum += std::sqrt(best);
-  }
-  return sum / static_cast<double>(from.size());
-}
-
 class Matcher {
  public:
   Matcher(const StructureGraph& graph, const IdVector<PartId, std::vector<Vec3>>& samples, double diagonal,
           const DetectGroupsOptions& o)
-      : graph_(graph), samples_(samples), o_(o), tol_(o.match_tolerance * diagonal) {
-    for (PartId p : graph.parts.ids()) facts_.push_back(facts_of(graph.parts[p], samples[p], o.match_samples));
+      : graph_(graph), o_(o), tol_(o.match_tolerance * diagonal) {
+    for (PartId p : graph.parts.ids()) {
+      facts_.push_back(facts_of(graph.parts[p], samples[p], o.match_samples));
+      TOPOMORPH_CHECK(graph.parts[p].mesh.has_value(), "detect_groups: part '" + graph.parts[p].name + "' has no mesh");
+      surface_.emplace_back(*graph.parts[p].mesh);
+    }
   }
 
   [[nodiscard]] const PartFacts& facts(PartId p) const { return facts_[p.index()]; }
@@ -74,20 +69,22 @@ class Matcher {
     return std::abs(fa.area - fb.area) <= o_.size_tolerance * std::max(fa.area, fb.area);
   }
 
-  // Mean distance, both ways, between part a moved by `map` and part b.
+  // Mean distance, both ways, between part a moved by `map` and part b: samples of each to the other's
+  // surface (not to its samples, which lie centimetres apart on a large panel).
   [[nodiscard]] double mismatch(PartId a, PartId b, const Affine3& map) const {
-    std::vector<Vec3> moved_few, moved_all;
-    for (const Vec3& p : facts(a).few) moved_few.push_back(map * p);
-    for (const Vec3& p : samples_[a]) moved_all.push_back(map * p);
-    return 0.5 * (mean_nearest(moved_few, samples_[b]) + mean_nearest(facts(b).few, moved_all));
+    const Affine3 back = map.inverse();
+    double sum = 0.0;
+    for (const Vec3& p : facts(a).few) sum += surface_[b.index()].closest(map * p).distance;
+    for (const Vec3& p : facts(b).few) sum += surface_[a.index()].closest(back * p).distance;
+    return sum / static_cast<double>(facts(a).few.size() + facts(b).few.size());
   }
 
  private:
   const StructureGraph& graph_;
-  const IdVector<PartId, std::vector<Vec3>>& samples_;
   DetectGroupsOptions o_;
   double tol_;
   std::vector<PartFacts> facts_;
+  std::vector<MeshProximity> surface_;
 };
 
 Affine3 reflection(const Vec3& point, const Vec3& normal) {
@@ -231,8 +228,6 @@ std::vector<SymmetryGroup> detect_groups(const StructureGraph& graph, const IdVe
     Vec3 point, normal;
     double error = 0.0;
     std::size_t support = 0;
-    double separation = 0.0;    // distance between the two centres
-    double plane_spread = 0.0;  // Σ separation over the pairs sharing this pair's plane
   };
   std::vector<Pair> pairs;
   for (const auto& [key, members] : classes) {
@@ -252,20 +247,11 @@ std::vector<SymmetryGroup> detect_groups(const StructureGraph& graph, const IdVe
       if (std::abs(p.normal.dot(q.normal)) > std::cos(options.angle_tolerance_deg * std::numbers::pi / 180.0) &&
           std::abs((p.point - q.point).dot(p.normal)) <= m.tolerance())
         ++p.support;
-  // Most shared plane first; on a tie (a table symmetric both ways), the plane whose pairs lie
-  // farther apart (across a table's long side); then the better match.
-  for (Pair& p : pairs) p.separation = (m.facts(p.a).centre - m.facts(p.b).centre).norm();
-  for (Pair& p : pairs) {
-    double total = 0.0;
-    for (const Pair& q : pairs)
-      if (std::abs(p.normal.dot(q.normal)) > std::cos(options.angle_tolerance_deg * std::numbers::pi / 180.0) &&
-          std::abs((p.point - q.point).dot(p.normal)) <= m.tolerance())
-        total += q.separation;
-    p.plane_spread = total;
-  }
+  // Most shared plane first; on a tie (a table or a bed symmetric both ways), the plane across x,
+  // the left-right axis of the authors' data and of the benchmark; then the better match.
   std::stable_sort(pairs.begin(), pairs.end(), [](const Pair& x, const Pair& y) {
     if (x.support != y.support) return x.support > y.support;
-    if (std::abs(x.plane_spread - y.plane_spread) > 1e-9) return x.plane_spread > y.plane_spread;
+    if (std::abs(std::abs(x.normal.x()) - std::abs(y.normal.x())) > 0.5) return std::abs(x.normal.x()) > std::abs(y.normal.x());
     return x.error < y.error;
   });
   const Pair* global = nullptr;
@@ -304,8 +290,11 @@ std::vector<SymmetryGroup> detect_groups(const StructureGraph& graph, const IdVe
     }
   }
 
+  // A mirror match no other pair shares (a stem and a seat post that happen to mirror each other)
+  // is a coincidence, not a symmetry of the shape — unless no plane is shared at all.
+  const std::size_t shared = pairs.empty() ? 1 : std::min<std::size_t>(2, pairs.front().support);
   for (const Pair& p : pairs)
-    if (!used[p.a.index()] && !used[p.b.index()]) take({p.a, p.b});
+    if (p.support >= shared && !used[p.a.index()] && !used[p.b.index()]) take({p.a, p.b});
 
   std::sort(member_sets.begin(), member_sets.end(), [](const auto& x, const auto& y) {
     return *std::min_element(x.begin(), x.end()) < *std::min_element(y.begin(), y.end());

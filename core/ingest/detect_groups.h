@@ -15,8 +15,8 @@ struct DetectGroupsOptions {
   /// Two parts are congruent candidates when their principal extents and areas differ by at most
   /// this fraction (plus the matching tolerance for thin extents).
   double size_tolerance = 0.1;
-  /// A transform maps one part onto another when the mean distance between the moved samples and
-  /// the other's samples (both ways) is at most this fraction of the shape's diagonal.
+  /// A transform maps one part onto another when the mean distance from the moved samples to the
+  /// other's surface (both ways) is at most this fraction of the shape's diagonal.
   double match_tolerance = 0.01;
   /// Angle tolerance for equal angular steps of a rotation group, degrees.
   double angle_tolerance_deg = 2.0;
@@ -33,13 +33,14 @@ struct DetectGroupsOptions {
 /// whose centres are evenly spaced on a line with translated copies is a translation group (bars,
 /// slats). The remaining congruent parts pair up as reflections: every pair that a mirror plane
 /// maps onto each other is a candidate, and pairs on the plane that most candidates share (the
-/// shape's own mirror plane; on a tie, the plane whose pairs lie farther apart) are taken first,
-/// then the best-matching others. A row counts as a translation group only when that mirror plane
-/// maps it onto itself (bars across a chair's back), so rows beside the plane pair up across it. Members are ordered
-/// by angle (rotation), along the line (translation), or by id; groups by their first member.
-/// \param graph    parts with abstractions and meshes, contacts already detected
-/// \param samples  per part, points on its surface, metres
-/// \param diagonal the shape's bounding-box diagonal, metres (> 0)
+/// shape's own mirror plane; on a tie, the plane across x, the left-right axis of the authors' data
+/// and of the benchmark) are taken first,
+/// then the best-matching others; a pair whose plane no other candidate shares is left out when
+/// some plane is shared (a coincidence, not a symmetry of the shape). A row counts as a translation group only when that mirror
+/// plane maps it onto itself (bars across a chair's back), so rows beside the plane pair up across it. Members are ordered by
+/// angle (rotation), along the line (translation), or by id; groups by their first member. \param graph    parts with
+/// abstractions and meshes, contacts already detected \param samples  per part, points on its surface, metres \param diagonal the
+/// shape's bounding-box diagonal, metres (> 0)
 [[nodiscard]] std::vector<SymmetryGroup> detect_groups(const StructureGraph& graph,
                                                        const IdVector<PartId, std::vector<Vec3>>& samples, double diagonal,
                                                        const DetectGroupsOptions& options = {});
