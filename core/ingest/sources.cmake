@@ -3,6 +3,7 @@
 # The two CGAL firewall files cost ~40 s each to compile; nothing else here includes CGAL.
 list(APPEND core_sources
   geometry/cgal/mesh_proximity.cpp
+  geometry/cgal/ordered_arena.cpp
   geometry/cgal/skeletonize.cpp
   ingest/classify_part.cpp
   ingest/curve_path.cpp

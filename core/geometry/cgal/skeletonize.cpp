@@ -6,10 +6,22 @@
 #endif
 #include "core/geometry/cgal/skeletonize.h"
 
-#include <CGAL/Mean_curvature_flow_skeletonization.h>
+#include <CGAL/Exact_predicates_exact_constructions_kernel.h>
 #include <CGAL/Simple_cartesian.h>
 #include <CGAL/Surface_mesh.h>
 #include <CGAL/boost/graph/helpers.h>
+
+// The skeletonization's Polyhedron_3 and Delaunay triangulation allocate in address order
+// (ordered_arena.h says why). Only the containers declared below take the allocator as their
+// default: the number types included above (Gmpq, shared by every CGAL file) keep std::allocator.
+#include "core/geometry/cgal/ordered_arena.h"
+#if defined(CGAL_POLYHEDRON_3_H) || defined(CGAL_HALFEDGEDS_DEFAULT_H) || defined(CGAL_IN_PLACE_LIST_H) || \
+    defined(CGAL_COMPACT_CONTAINER_H)
+#error "the skeletonization's containers must be declared after CGAL_ALLOCATOR is redefined"
+#endif
+#undef CGAL_ALLOCATOR
+#define CGAL_ALLOCATOR(T) topomorph::cgal_support::OrderedAllocator<T>
+#include <CGAL/Mean_curvature_flow_skeletonization.h>
 
 #include <string>
 
@@ -24,9 +36,8 @@ using Skeletonization = CGAL::Mean_curvature_flow_skeletonization<Mesh>;
 using Skeleton = Skeletonization::Skeleton;
 }  // namespace
 
-CurveSkeleton skeletonize(const TriangleMesh& input, const SkeletonizeOptions& options) {
-  TOPOMORPH_CHECK(input.faces.size() >= 4,
-                  "skeletonize: a closed mesh needs at least 4 faces, this one has " + std::to_string(input.faces.size()));
+namespace {
+CurveSkeleton skeletonize_in_arena(const TriangleMesh& input, const SkeletonizeOptions& options) {
   Mesh mesh;
   std::vector<Mesh::Vertex_index> vertex;
   vertex.reserve(input.vertices.size());
@@ -77,6 +88,22 @@ CurveSkeleton skeletonize(const TriangleMesh& input, const SkeletonizeOptions& o
     out.edges.push_back(
         {static_cast<std::uint32_t>(boost::source(*e, skeleton)), static_cast<std::uint32_t>(boost::target(*e, skeleton))});
   return out;
+}
+}  // namespace
+
+CurveSkeleton skeletonize(const TriangleMesh& input, const SkeletonizeOptions& options) {
+  TOPOMORPH_CHECK(input.faces.size() >= 4,
+                  "skeletonize: a closed mesh needs at least 4 faces, this one has " + std::to_string(input.faces.size()));
+  // Address space only; a 10^5-face part touches a few hundred MiB over its whole contraction.
+  constexpr std::size_t kArenaReserve = std::size_t{64} << 30;
+  cgal_support::OrderedArena arena(kArenaReserve);
+  try {
+    const cgal_support::ArenaScope scope(arena);
+    return skeletonize_in_arena(input, options);
+  } catch (const std::bad_alloc&) {
+    throw InvalidInput("skeletonize: the mesh needs more than " + std::to_string(kArenaReserve >> 30) +
+                       " GiB of working memory (" + std::to_string(input.faces.size()) + " faces)");
+  }
 }
 
 }  // namespace topomorph

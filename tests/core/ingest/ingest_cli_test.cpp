@@ -2,6 +2,9 @@
 // `topomorph ingest` through the real binary: outputs, the collection mode, exit codes.
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <iterator>
+
 #include "storage/obj_io.h"
 #include "storage/ply_io.h"
 #include "storage/shape_io.h"
@@ -100,6 +103,36 @@ TEST(IngestCli, CollectionModeIngestsEveryShapeAndReportsFailures) {
   EXPECT_EQ(partial.exit_code, 65);  // one bad shape fails the run, the others are still written
   EXPECT_TRUE(std::filesystem::exists(dir / "graphs2" / "table_a.xml"));
   EXPECT_NE(partial.err.find("broken"), std::string::npos) << partial.err;
+}
+
+std::string file_bytes(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// The CGAL skeleton orders its work by element address; with malloc, a part skeletonized on a
+// thread that had done other work first came out ~1e-4 m apart, so graphs depended on threads.
+TEST(IngestCli, CollectionBytesDoNotDependOnTheThreadCount) {
+  TempDir dir;
+  const CommandResult generated =
+      run_command(topomorph_binary().string() + " generate --category chair --count 3 --seed 5 --out " + (dir / "gen").string());
+  ASSERT_EQ(generated.exit_code, 0) << generated.err;
+  const std::filesystem::path meshes = dir / "gen" / "chair" / "meshes";
+  for (const char* run : {"one", "two", "two_again"}) {
+    const std::string threads = std::string(run) == "one" ? "1" : "2";
+    const CommandResult r =
+        ingest(meshes.string() + " --collection --format json --threads " + threads + " --out " + (dir / run).string());
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+  }
+  std::size_t compared = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir / "one")) {
+    if (entry.path().extension() != ".json") continue;
+    const std::string one = file_bytes(entry.path());
+    EXPECT_EQ(one, file_bytes(dir / "two" / entry.path().filename())) << entry.path().filename();
+    EXPECT_EQ(one, file_bytes(dir / "two_again" / entry.path().filename())) << entry.path().filename();
+    ++compared;
+  }
+  EXPECT_EQ(compared, 3u);
 }
 
 TEST(IngestCli, TheAuthorsSourceChairFromItsMeshes) {
