@@ -17,6 +17,12 @@ echo
 echo "== the default benchmark collection (topomorph generate, seed 2026) in $build/demo/benchmark"
 "$topomorph" generate --category all --count 15 --seed 2026 --out "$build/demo/benchmark"
 
+# Mesh ingestion (issue 16; README "Mesh ingestion"): one shape rebuilt from its part meshes alone
+# (curves / sheets, contacts and symmetry groups found from the meshes); it prints its summary.
+echo
+echo "== a structure graph from part meshes alone (topomorph ingest chair_000's meshes)"
+"$topomorph" ingest "$build/demo/benchmark/chair/meshes/chair_000" --out "$build/demo/ingested/chair_000.xml"
+
 # Precision/recall of the baseline and of GeoTopo over all ordered pairs within each category
 # (thesis Table 3.3 layout; README "Benchmark"): the baseline is the row GeoTopo must beat.
 echo
