@@ -24,6 +24,25 @@ std::vector<PartPair> compose_correspondences(const std::vector<PartPair>& ab, c
   return out;
 }
 
+bool chooses_bridge(double direct_distance, const BridgePath& bridge, const TransitiveOptions& options) {
+  TOPOMORPH_CHECK(options.path_ratio >= 0.0, "transitive_correspondence: path_ratio must be ≥ 0");
+  TOPOMORPH_CHECK(options.poor_distance >= 0.0, "transitive_correspondence: poor_distance must be ≥ 0");
+  if (!bridge.found()) return false;
+  return std::isnan(direct_distance) ||
+         (direct_distance >= options.poor_distance && bridge.cost < options.path_ratio * direct_distance);
+}
+
+std::vector<PartPair> compose_along(const BridgePath& path, const CorrespondenceLookup& lookup) {
+  if (!path.found()) return {};
+  const std::vector<std::size_t>& shapes = path.shapes;
+  std::vector<PartPair> composed = lookup(shapes[0], shapes[1]);
+  for (std::size_t k = 1; k + 1 < shapes.size(); ++k)
+    composed = compose_correspondences(composed, lookup(shapes[k], shapes[k + 1]));
+  std::sort(composed.begin(), composed.end());
+  composed.erase(std::unique(composed.begin(), composed.end()), composed.end());
+  return composed;
+}
+
 TransitiveCorrespondence transitive_correspondence(const DistanceMatrix& d, const BridgeGraph& graph, std::size_t source,
                                                    std::size_t target, const CorrespondenceLookup& lookup,
                                                    const TransitiveOptions& options) {
@@ -36,22 +55,14 @@ TransitiveCorrespondence transitive_correspondence(const DistanceMatrix& d, cons
   out.target = target;
   out.bridge = find_bridge(graph, source, target, options.max_hops);
   out.direct_distance = d(source, target);
-  const bool missing = std::isnan(out.direct_distance);
-  if (!missing) {
+  if (!std::isnan(out.direct_distance)) {
     std::vector<PartPair> direct = lookup(source, target);
     std::sort(direct.begin(), direct.end());
     direct.erase(std::unique(direct.begin(), direct.end()), direct.end());
     out.direct = std::move(direct);
   }
-  if (!out.bridge.found()) return out;
-  const std::vector<std::size_t>& path = out.bridge.shapes;
-  out.composed = lookup(path[0], path[1]);
-  for (std::size_t k = 1; k + 1 < path.size(); ++k)
-    out.composed = compose_correspondences(out.composed, lookup(path[k], path[k + 1]));
-  std::sort(out.composed.begin(), out.composed.end());
-  out.composed.erase(std::unique(out.composed.begin(), out.composed.end()), out.composed.end());
-  out.is_transitive =
-      missing || (out.direct_distance >= options.poor_distance && out.bridge.cost < options.path_ratio * out.direct_distance);
+  out.composed = compose_along(out.bridge, lookup);
+  out.is_transitive = chooses_bridge(out.direct_distance, out.bridge, options);
   return out;
 }
 

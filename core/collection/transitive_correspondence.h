@@ -33,6 +33,16 @@ struct TransitiveOptions {
   double poor_distance = 0.0;
 };
 
+/// The rule of `options` for one pair: true when the composed correspondence along `bridge` is
+/// chosen over the direct one of distance `direct_distance` (NaN = the pair is missing: any bridge
+/// is taken). False when no bridge was found.
+/// \throw InvalidInput when path_ratio < 0 or poor_distance < 0
+[[nodiscard]] bool chooses_bridge(double direct_distance, const BridgePath& bridge, const TransitiveOptions& options = {});
+
+/// The stored correspondences composed hop by hop along `path` (compose_correspondences), sorted and
+/// unique; empty when the path is empty. The lookup is called once per hop.
+[[nodiscard]] std::vector<PartPair> compose_along(const BridgePath& path, const CorrespondenceLookup& lookup);
+
 /// A pair's direct and transitive correspondence.
 struct TransitiveCorrespondence {
   std::size_t source = 0, target = 0;

@@ -103,6 +103,20 @@ TEST(TransitiveCorrespondence, KeepsTheDirectCorrespondenceUnderTheRule) {
   EXPECT_THROW((void)transitive_correspondence(DistanceMatrix(3), graph, 0, 2, std::ref(c.store)), InvalidInput);
 }
 
+TEST(TransitiveCorrespondence, RuleAndCompositionWorkOnAKnownBridge) {
+  BridgeCase c;
+  const BridgePath bridge{{0, 1, 2}, 0.3};
+  EXPECT_TRUE(chooses_bridge(0.9, bridge));
+  EXPECT_FALSE(chooses_bridge(0.2, bridge));
+  EXPECT_TRUE(chooses_bridge(std::numeric_limits<double>::quiet_NaN(), bridge));
+  EXPECT_FALSE(chooses_bridge(0.9, BridgePath{}));
+  EXPECT_FALSE(chooses_bridge(0.9, bridge, {.poor_distance = 1.0}));
+  EXPECT_THROW((void)chooses_bridge(0.9, bridge, {.poor_distance = -1.0}), InvalidInput);
+  EXPECT_EQ(compose_along(bridge, std::ref(c.store)), pairs({{0, 1}, {1, 0}, {2, 3}, {3, 2}}));
+  EXPECT_EQ(c.store.lookups, 2u);
+  EXPECT_TRUE(compose_along(BridgePath{}, std::ref(c.store)).empty());
+}
+
 TEST(TransitiveCorrespondence, AMissingDirectPairTakesTheBridge) {
   BridgeCase c;
   c.d.set_symmetric(0, 2, std::numeric_limits<double>::quiet_NaN());
