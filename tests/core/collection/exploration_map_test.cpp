@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 
 #include "core/common/errors.h"
@@ -64,6 +65,22 @@ TEST(ExplorationMap, KeepsDelaunayEdgesOfSimilarShapes) {
   ASSERT_EQ(near.edges.size(), 4u);  // only the spokes to the centre (√2 each); the sides are 2
   for (const MapEdge& e : near.edges) EXPECT_EQ(e.b, 4u);
   EXPECT_THROW((void)exploration_map(d, {.max_edge_distance = -1.0}), InvalidInput);
+}
+
+TEST(ExplorationMap, QuantileThresholdIsRelativeToTheTriangulation) {
+  // Eight edges: four spokes of √2 and four sides of 2. The upper median (index 4 of 8) is a side, so
+  // q = 0.5 keeps all; q = 0.4 (index 3) is a spoke, so only the spokes stay.
+  const DistanceMatrix d = testing::planar_distances({{0, 0}, {2, 0}, {2, 2}, {0, 2}, {1, 1}});
+  const ExplorationMap median = exploration_map(d, {.max_edge_quantile = 0.5});
+  EXPECT_EQ(median.edges.size(), 8u);
+  EXPECT_NEAR(median.edge_threshold, 2.0, 1e-12);
+  const ExplorationMap low = exploration_map(d, {.max_edge_quantile = 0.4});
+  EXPECT_EQ(low.edges.size(), 4u);
+  EXPECT_NEAR(low.edge_threshold, std::sqrt(2.0), 1e-12);
+  // The absolute threshold still applies when it is the lower one.
+  EXPECT_EQ(exploration_map(d, {.max_edge_distance = 1.0, .max_edge_quantile = 0.5}).edges.size(), 0u);
+  EXPECT_EQ(exploration_map(d).edge_threshold, std::numeric_limits<double>::infinity());
+  EXPECT_THROW((void)exploration_map(d, {.max_edge_quantile = 1.5}), InvalidInput);
 }
 
 }  // namespace
