@@ -2,6 +2,7 @@
 # Collection analyses over stored results (issue 12); paths relative to core/.
 list(APPEND core_sources
   collection/bridge_paths.cpp
+  collection/bridges_from.cpp
   collection/classical_mds.cpp
   collection/collection_distance.cpp
   collection/distance_matrix.cpp
@@ -9,6 +10,7 @@ list(APPEND core_sources
   collection/k_medoids.cpp
   collection/medoids.cpp
   collection/nearest_shapes.cpp
+  collection/pair_similarity.cpp
   collection/part_class_scores.cpp
   collection/part_clusters.cpp
   collection/part_graph.cpp
