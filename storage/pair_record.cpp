@@ -2,6 +2,7 @@
 // topomorph: the bytes of an all-pairs record.
 #include "storage/pair_record.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/common/byte_codec.h"
@@ -99,6 +100,17 @@ PairRecord decode_pair_record(std::string_view bytes) {
   }
   rd.expect_done();
   return r;
+}
+
+std::vector<PartPair> correspondence_pairs(const PairRecord& record) {
+  std::vector<PartPair> out;
+  out.reserve(record.part_pairs.size());
+  for (const schema::PartPairRow& row : record.part_pairs)
+    if (row.source_part != schema::kNoPart && row.target_part != schema::kNoPart)
+      out.emplace_back(PartId(row.source_part), PartId(row.target_part));
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
 }
 
 PairRecord failed_pair_record(std::uint32_t source, std::uint32_t target, std::string error) {

@@ -9,6 +9,7 @@
 #include <string_view>
 #include <vector>
 
+#include "core/evaluation/ground_truth.h"
 #include "storage/result_schema.h"
 
 namespace topomorph::storage {
@@ -36,6 +37,11 @@ struct PairRecord {
 [[nodiscard]] std::string encode_pair_record(const PairRecord& record);
 /// Inverse of encode_pair_record. \throw FormatError naming the problem (truncated, unknown format)
 [[nodiscard]] PairRecord decode_pair_record(std::string_view bytes);
+
+/// The (part of source, part of target) pairs of a record's correspondence — Correspondence::pairs()
+/// of the matches it was stored from: every part pair row with a part on both sides, sorted and
+/// unique (a failed pair has none).
+[[nodiscard]] std::vector<PartPair> correspondence_pairs(const PairRecord& record);
 
 /// The record of a failed pair with its message.
 [[nodiscard]] PairRecord failed_pair_record(std::uint32_t source, std::uint32_t target, std::string error);

@@ -458,4 +458,71 @@ std::optional<PairRecord> StoreReader::pair(std::uint32_t i, std::uint32_t j) co
   return out;
 }
 
+std::vector<PairRecord> StoreReader::row_pairs(std::uint32_t i) const {
+  const Impl& s = *impl_;
+  s.check_ids(i, i);
+  std::vector<PairRecord> from_results, from_batches;
+  std::shared_lock lock(s.mutex);
+  if (!s.overlay.empty())
+    for (std::uint32_t j = i + 1; j < s.n; ++j)
+      if (const auto it = s.overlay.find(pair_index(i, j, s.n)); it != s.overlay.end())
+        from_batches.push_back(decode_pair_record(s.batch(s.overlay_batches[it->second.batch])->record(it->second.row)));
+  if (s.results) {
+    const ResultsFile& r = *s.results;
+    const std::uint64_t first = r.row_offsets[i], count = r.row_offsets[i + 1] - first;
+    if (count > 0) {
+      std::lock_guard h5(s.h5_mutex);
+      const auto pt = detail::pair_row_type(), ppt = detail::part_pair_row_type(), ut = detail::unmatched_row_type();
+      std::vector<schema::PairRow> rows(count);
+      r.pairs.read_rows(pt.get(), rows.data(), first, count);
+      // The row's CSR ranges follow each other (consolidation writes them in pair order).
+      const std::uint64_t pp_first = rows.front().part_pair_begin, um_first = rows.front().unmatched_begin;
+      const std::uint64_t pp_end = rows.back().part_pair_begin + rows.back().part_pair_count;
+      const std::uint64_t um_end = rows.back().unmatched_begin + rows.back().unmatched_count;
+      if (pp_end < pp_first || um_end < um_first)
+        throw StoreError(
+            fmt::format("{}: correspondence rows of source {} out of order", (s.dir / schema::kResultsFile).string(), i));
+      std::vector<schema::PartPairRow> part_pairs(pp_end - pp_first);
+      r.part_pairs.read_rows(ppt.get(), part_pairs.data(), pp_first, part_pairs.size());
+      std::vector<schema::UnmatchedRow> unmatched(um_end - um_first);
+      r.unmatched.read_rows(ut.get(), unmatched.data(), um_first, unmatched.size());
+      const auto et = detail::error_row_type();
+      for (std::uint64_t k = 0; k < count; ++k) {
+        const schema::PairRow& pr = rows[k];
+        if (pr.source != i || pr.target <= i || pr.target >= s.n || pr.part_pair_begin < pp_first ||
+            pr.part_pair_begin + pr.part_pair_count > pp_end || pr.unmatched_begin < um_first ||
+            pr.unmatched_begin + pr.unmatched_count > um_end)
+          throw StoreError(fmt::format("{}: row {} does not belong to source {} or its ranges are out of bounds",
+                                       (s.dir / schema::kResultsFile).string(), first + k, i));
+        const auto pp = part_pairs.begin() + static_cast<std::ptrdiff_t>(pr.part_pair_begin - pp_first);
+        const auto um = unmatched.begin() + static_cast<std::ptrdiff_t>(pr.unmatched_begin - um_first);
+        PairRecord out = record_from_rows(pr, {pp, pp + pr.part_pair_count}, {um, um + pr.unmatched_count});
+        if (!out.ok) {
+          const auto it = std::lower_bound(r.error_rows.begin(), r.error_rows.end(), first + k);
+          if (it != r.error_rows.end() && *it == first + k) {
+            schema::ErrorRow e;
+            r.errors.read_rows(et.get(), &e, static_cast<std::size_t>(it - r.error_rows.begin()), 1);
+            out.error.assign(e.message, strnlen(e.message, sizeof e.message));
+          }
+        }
+        from_results.push_back(std::move(out));
+      }
+    }
+  }
+  if (from_batches.empty()) return from_results;
+  // A pair lives in results.h5 or in a newer batch; the batch wins as in pair().
+  std::vector<PairRecord> merged;
+  merged.reserve(from_results.size() + from_batches.size());
+  std::size_t a = 0, b = 0;
+  while (a < from_results.size() || b < from_batches.size()) {
+    if (b == from_batches.size() || (a < from_results.size() && from_results[a].target < from_batches[b].target)) {
+      merged.push_back(std::move(from_results[a++]));
+    } else {
+      if (a < from_results.size() && from_results[a].target == from_batches[b].target) ++a;
+      merged.push_back(std::move(from_batches[b++]));
+    }
+  }
+  return merged;
+}
+
 }  // namespace topomorph::storage

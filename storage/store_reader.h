@@ -79,6 +79,11 @@ class StoreReader {
   /// The record of pair (i, j) in either order (stored as i < j), or nullopt when not computed.
   /// O(1) lookups plus the pair's own rows. \throw NotFound for unknown ids, StoreError when damaged
   [[nodiscard]] std::optional<PairRecord> pair(std::uint32_t i, std::uint32_t j) const;
+  /// Every computed pair (i, j) with j > i, ascending j: row i of the canonical pair order, the same
+  /// records pair() gives. What analyses stream a store by: from results.h5 one read of the row's
+  /// pair rows and one of each of its CSR ranges (O(row) memory), plus the row's pairs in newer
+  /// batches. \throw NotFound for an unknown id, StoreError when damaged
+  [[nodiscard]] std::vector<PairRecord> row_pairs(std::uint32_t i) const;
 
  private:
   struct Impl;

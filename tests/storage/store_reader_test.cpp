@@ -94,6 +94,66 @@ TEST(StoreReader, AnswersFromBatchesBeforeConsolidationAndFromResultsAfter) {
             static_cast<std::uint64_t>(std::count_if(all.begin(), all.end(), [](const PairRecord& r) { return !r.ok; })));
 }
 
+/// row_pairs(i) is pair(i, j) for every computed j > i, in ascending j.
+void expect_rows(const StoreReader& reader, std::uint32_t n) {
+  for (std::uint32_t i = 0; i < n; ++i) {
+    std::vector<PairRecord> want;
+    for (std::uint32_t j = i + 1; j < n; ++j)
+      if (auto r = reader.pair(i, j)) want.push_back(std::move(*r));
+    EXPECT_EQ(reader.row_pairs(i), want) << "row " << i;
+  }
+}
+
+TEST(StoreReader, RowPairsEqualThePairLookupsFromResultsAndBatches) {
+  const TempDir tmp;
+  const fs::path dir = tmp / "rows";
+  const std::uint32_t n = 9;
+  auto store = AllPairsStore::open(dir, manifest(n), false);
+  const auto all = fixture_pairs(n);
+  // Batches only; then a partial results.h5 with newer batches over it (including pairs inside
+  // rows results.h5 has begun); then everything consolidated.
+  store.commit_records({all.begin(), all.begin() + 5});
+  store.commit_records({all.begin() + 20, all.begin() + 23});
+  expect_rows(*StoreReader::open(dir), n);
+  store.consolidate({});
+  store.commit_records({all.begin() + 5, all.begin() + 11});
+  store.commit_records({all.begin() + 30, all.end()});
+  {
+    const auto reader = StoreReader::open(dir);
+    EXPECT_EQ(reader->overlay_batches(), 2u);
+    expect_rows(*reader, n);
+    // Failed pairs keep their message from either source.
+    bool failed_seen = false;
+    for (std::uint32_t i = 0; i < n; ++i)
+      for (const PairRecord& r : reader->row_pairs(i))
+        if (!r.ok) {
+          failed_seen = true;
+          EXPECT_EQ(r.error, "pair failed on purpose");
+        }
+    EXPECT_TRUE(failed_seen);
+    EXPECT_THROW((void)reader->row_pairs(n), NotFound);
+  }
+  store.commit_records({all.begin() + 11, all.begin() + 20});
+  store.commit_records({all.begin() + 23, all.begin() + 30});
+  store.consolidate({});
+  const auto reader = StoreReader::open(dir);
+  EXPECT_EQ(reader->overlay_batches(), 0u);
+  expect_rows(*reader, n);
+  EXPECT_TRUE(reader->row_pairs(n - 1).empty());
+}
+
+TEST(PairRecord, CorrespondencePairsLeaveOutEmptySidesAndRepeats) {
+  PairRecord r = fixture_pair(0, 1);
+  r.part_pairs.push_back(r.part_pairs.front());
+  r.part_pairs.push_back(
+      {3, schema::kNoPart, 2, static_cast<std::uint8_t>(schema::MatchKind::ToNothing), 0, 0, schema::kNoPiece});
+  r.part_pairs.push_back(
+      {4, 5, schema::kNoPart, static_cast<std::uint8_t>(schema::MatchKind::ToNothing), 0, 0, schema::kNoPiece});
+  EXPECT_EQ(correspondence_pairs(r),
+            (std::vector<PartPair>{{PartId(0), PartId(1)}, {PartId(1), PartId(2)}, {PartId(2), PartId(3)}}));
+  EXPECT_TRUE(correspondence_pairs(fixture_pair(0, 4)).empty());  // failed
+}
+
 TEST(StoreReader, ARunStillWritingShowsWholeCommittedBatchesOnly) {
   const TempDir tmp;
   const fs::path dir = tmp / "live";
