@@ -30,7 +30,12 @@ add_library(topomorph_storage STATIC
   pair_record.cpp
   store_check.cpp
   store_info.cpp
-  store_reader.cpp)
+  store_labels.cpp
+  store_reader.cpp
+  # the analysis run of a store
+  analysis_check.cpp
+  analysis_manifest.cpp
+  analysis_store.cpp)
 add_library(topomorph::storage ALIAS topomorph_storage)
 target_link_libraries(topomorph_storage
   PUBLIC topomorph::core

@@ -32,14 +32,14 @@ H5Id plist(hid_t cls) { return H5Id(H5Pcreate(cls), H5Pclose); }
 // so two runs writing the same content produce the same bytes.
 void no_times(hid_t pl) { H5Pset_obj_track_times(pl, 0); }
 
+}  // namespace
+
 H5Id fixed_string_type(std::size_t length) {
   H5Id t(H5Tcopy(H5T_C_S1), H5Tclose);
   H5Tset_size(t.get(), std::max<std::size_t>(length, 1));
   H5Tset_strpad(t.get(), H5T_STR_NULLPAD);
   return t;
 }
-
-}  // namespace
 
 void H5File::fail(const std::string& what) const { throw StoreError(path_.string() + ": " + what); }
 

@@ -152,6 +152,9 @@ class RowWriter {
   std::vector<char> buffer_;
 };
 
+/// A fixed-length, null-padded string type of `length` bytes (at least 1).
+[[nodiscard]] H5Id fixed_string_type(std::size_t length);
+
 /// Compound types of the schema rows (memory layout == file layout, packed).
 [[nodiscard]] H5Id pair_row_type();
 [[nodiscard]] H5Id part_pair_row_type();

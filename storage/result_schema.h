@@ -153,4 +153,175 @@ struct ErrorRow {
 };
 #pragma pack(pop)
 
+// ==== the analysis run: RESULTS/analysis/ ========================================================
+// `topomorph analyze RESULTS` writes the collection analyses of a store into its sub-folder
+// analysis/, a run folder of the BatchLog mechanism (batch_log.h) that commits no batches:
+//   analysis/manifest.json   which analyses, every parameter, the all-pairs run it was computed from
+//   analysis/analysis.h5     the analyses, written under a temporary name and published (journaled hash)
+//   analysis/journal.log     one `publish analysis.h5 BYTES HASH` line per run
+//   analysis/batches/        empty (the mechanism's folder)
+// A rerun replaces analysis.h5 atomically (rename) and appends its publish line; readers verify the
+// file against the last one before HDF5 parses it. analysis.h5 carries manifest.json's text as its
+// root attribute `manifest_json`, so the file alone is authoritative: manifest.json is its copy,
+// rewritten right after the publish (store check reports a copy left behind by a stopped rerun).
+
+/// Bumped whenever a name, type or meaning of the analysis layout changes (independent of
+/// kVersion: results.h5 is untouched by analyses). 1: first release.
+inline constexpr int kAnalysisVersion = 1;
+inline constexpr const char* kAnalysisFormatName = "topomorph-analysis";
+inline constexpr const char* kRunAnalysis = "analysis";
+inline constexpr const char* kAnalysisDir = "analysis";      ///< sub-folder of RESULTS/
+inline constexpr const char* kAnalysisFile = "analysis.h5";  ///< in RESULTS/analysis/
+/// manifest.json keys (and JSON root attribute of analysis.h5): the canonical "key=value" lines of
+/// every analysis parameter, sorted by key (storage/run_parameters.h), and the analyses run.
+inline constexpr const char* kAnalysisParameters = "parameters";
+inline constexpr const char* kAnalysisList = "analyses";
+/// Analysis names, as `analyses` lists them (and `topomorph analyze` flags select them).
+inline constexpr const char* kAnalysisMedoids = "medoids";        ///< /medoids: set, category and cluster medoids, k-medoids
+inline constexpr const char* kAnalysisClusters = "clusters";      ///< /clusters: shape clusters
+inline constexpr const char* kAnalysisParts = "parts";            ///< /parts: co-analysis part classes
+inline constexpr const char* kAnalysisEmbedding = "embedding";    ///< /embedding: the exploration map
+inline constexpr const char* kAnalysisTransitive = "transitive";  ///< /transitive: transitive correspondences
+
+// ---- root attributes of analysis.h5 (besides kAttrFormat, kAttrVersion, kAttrFingerprint,
+// kAttrMethod, kAttrSeed, kAttrShapeCount, kAttrPairCount, kAttrToolVersion, kAttrHdf5Version) ----
+inline constexpr const char* kAttrAllPairsRun = "allpairs_run_fingerprint";  ///< the store's run (16 hex digits)
+/// The journaled hash of the results.h5 the analysis read (empty when it read batches only).
+inline constexpr const char* kAttrSourceResultsHash = "source_results_hash";
+inline constexpr const char* kAttrSourcePairs = "source_pairs";        ///< committed pairs the analysis saw
+inline constexpr const char* kAttrDistanceName = "distance";           ///< collection distance of /distance/matrix
+inline constexpr const char* kAttrAnalyses = "analyses";               ///< the analyses run, comma-separated, sorted
+inline constexpr const char* kAttrManifestJson = "manifest_json";      ///< manifest.json's text, byte for byte
+inline constexpr const char* kAttrCategorySource = "category_source";  ///< none | collection.json | folders
+inline constexpr const char* kAttrHasPartLabels = "has_part_labels";   ///< 1 when every shape's .labels were read
+
+// ---- groups and datasets of analysis.h5 ---------------------------------------------------------
+/// Index into /categories/names, or kNoCategory.
+inline constexpr std::uint32_t kNoCategory = 0xffffffffu;
+inline constexpr const char* kAnShapesGroup = "/shapes";
+inline constexpr const char* kAnShapeNames = "/shapes/names";        ///< n fixed strings, as results.h5
+inline constexpr const char* kAnShapeCategory = "/shapes/category";  ///< n uint32 into /categories/names
+inline constexpr const char* kAnCategoriesGroup = "/categories";
+inline constexpr const char* kAnCategoryNames = "/categories/names";  ///< C fixed strings, ascending
+
+inline constexpr const char* kAnDistanceGroup = "/distance";  ///< attributes: distance, uncovered_weight, coverage
+/// matrix[i][j] = matrix[j][i]: the collection distance of the pair; NaN = not computed or failed; diagonal 0.
+inline constexpr const char* kAnDistanceMatrix = "/distance/matrix";
+/// uncovered_share[i][j]: share of shape i's structure samples that pair (i, j)'s correspondence leaves
+/// without a counterpart (core/collection/uncovered_share.h); NaN = no correspondence; diagonal 0.
+inline constexpr const char* kAnUncoveredShare = "/distance/uncovered_share";
+inline constexpr const char* kAttrUncoveredWeight = "uncovered_weight";
+inline constexpr const char* kAttrCoverage = "coverage";
+/// RetrievalRow per (distance, category) when categories are known (0 rows otherwise); attribute k.
+inline constexpr const char* kAnRetrievalGroup = "/retrieval";
+inline constexpr const char* kAnRetrievalScores = "/retrieval/scores";
+
+inline constexpr const char* kAnMedoidsGroup = "/medoids";
+inline constexpr const char* kAnMedoidSets = "/medoids/sets";           ///< MedoidRow: whole set, categories, clusters
+inline constexpr const char* kAnKMedoids = "/medoids/k_medoids";        ///< k uint32 shape ids, ascending
+inline constexpr const char* kAnKAssignment = "/medoids/k_assignment";  ///< n uint32 into /medoids/k_medoids
+inline constexpr const char* kAnClustersGroup = "/clusters";            ///< attributes: count, silhouette, cut
+inline constexpr const char* kAnClusterOfShape = "/clusters/cluster";   ///< n uint32, clusters numbered by smallest member
+inline constexpr const char* kAnDendrogram = "/clusters/dendrogram";    ///< DendrogramRow × (n − 1), SciPy linkage order
+inline constexpr const char* kAnSilhouettes = "/clusters/silhouette_by_count";  ///< SilhouetteRow per cluster count tried
+inline constexpr const char* kAnPartsGroup = "/parts";
+/// n + 1 uint64: part p of shape s is node shape_offsets[s] + p of /parts/class.
+inline constexpr const char* kAnPartShapeOffsets = "/parts/shape_offsets";
+inline constexpr const char* kAnPartClass = "/parts/class";             ///< uint32 per (shape, part): its part class
+inline constexpr const char* kAnPartSets = "/parts/sets";               ///< PartSetRow per co-analysed set
+inline constexpr const char* kAnPartScores = "/parts/scores";           ///< PartScoreRow per category (labels known; else 0 rows)
+inline constexpr const char* kAnEmbeddingGroup = "/embedding";          ///< attributes: stress, eigenvalues, edge_threshold, ...
+inline constexpr const char* kAnEmbeddingPoints = "/embedding/points";  ///< float64 n × 2, distance units
+inline constexpr const char* kAnEmbeddingEdges = "/embedding/edges";    ///< MapEdgeRow, ascending (a, b)
+inline constexpr const char* kAnEmbeddingRepresentative = "/embedding/representative";  ///< n uint32
+inline constexpr const char* kAnTransitiveGroup = "/transitive";        ///< attributes: counts and the rule's parameters
+inline constexpr const char* kAnTransitivePairs = "/transitive/pairs";  ///< TransitiveRow per chosen pair, by (source, target)
+inline constexpr const char* kAnTransitiveRowOffsets = "/transitive/row_offsets";  ///< n + 1 uint64: rows of source i
+inline constexpr const char* kAnTransitivePaths = "/transitive/path_shapes";       ///< uint32, CSR by row (hops + 1 each)
+inline constexpr const char* kAnTransitivePartPairs = "/transitive/part_pairs";    ///< ComposedPairRow, CSR by row
+inline constexpr const char* kAnTransitiveScores = "/transitive/scores";  ///< TransitiveScoreRow (labels known; else 0 rows)
+
+/// Kinds of a medoid row.
+enum class MedoidSet : std::uint8_t {
+  All = 0,       ///< the whole collection; group 0
+  Category = 1,  ///< one category; group = category index
+  Cluster = 2,   ///< one shape cluster; group = cluster id
+};
+
+inline constexpr std::size_t kDistanceNameLength = 16;
+
+#pragma pack(push, 1)
+struct RetrievalRow {
+  char distance[kDistanceNameLength] = {};  ///< energy | mean-energy | covered
+  std::uint32_t category = kNoCategory;     ///< kNoCategory = every query ("all")
+  std::uint32_t queries = 0;
+  double nearest_accuracy = 0;  ///< share of queries whose nearest other shape has their category (1-NN)
+  double precision_at_k = 0;    ///< mean share of the k nearest that have the query's category (P@k)
+};
+struct MedoidRow {
+  std::uint8_t set = 0;     ///< MedoidSet
+  std::uint32_t group = 0;  ///< category index or cluster id (0 for the whole set)
+  std::uint32_t shape = 0;  ///< the medoid
+  std::uint32_t members = 0;
+  std::uint32_t missing = 0;  ///< missing pairs inside the sum (counted as the largest finite distance)
+  double distance_sum = 0;    ///< Σ over the other members of the distance to the medoid
+};
+struct DendrogramRow {
+  std::uint32_t a = 0, b = 0;  ///< merged clusters (< n: shapes; n + t: merge t), a < b
+  double height = 0;           ///< average-linkage distance of the merge
+  std::uint32_t size = 0;      ///< shapes in the merged cluster
+};
+struct SilhouetteRow {
+  std::uint32_t count = 0;
+  double silhouette = 0;  ///< mean silhouette width of the cut into `count` clusters
+};
+struct PartSetRow {
+  std::uint32_t category = kNoCategory;  ///< the set's category, or kNoCategory for the whole collection
+  std::uint32_t shapes = 0;
+  std::uint64_t pairs = 0;        ///< pair correspondences added to its part graph
+  std::uint64_t part_pairs = 0;   ///< part pairs streamed into it
+  std::uint64_t links = 0;        ///< links kept
+  std::uint32_t class_begin = 0;  ///< its classes are [class_begin, class_begin + classes)
+  std::uint32_t classes = 0;
+  std::uint32_t iterations = 0;  ///< Markov clustering iterations
+  std::uint8_t converged = 0;
+};
+struct PartScoreRow {
+  std::uint32_t category = kNoCategory;  ///< kNoCategory = the mean row (categories weigh the same)
+  std::uint64_t pairs = 0;               ///< ordered shape pairs scored
+  double precision = 0;                  ///< coarse precision of the correspondence the classes imply (Table 3.2)
+  double recall = 0;
+};
+struct MapEdgeRow {
+  std::uint32_t a = 0, b = 0;  ///< a < b
+  double distance = 0;         ///< the pair's collection distance
+};
+struct TransitiveRow {
+  std::uint32_t source = 0, target = 0;  ///< source < target
+  std::uint8_t hops = 0;                 ///< bridge path length: path_shapes holds hops + 1 shapes from source to target
+  double direct_distance = 0;            ///< the pair's collection distance; NaN = missing
+  double cost = 0;                       ///< Σ of the path's collection distances
+  std::uint64_t path_begin = 0;          ///< into /transitive/path_shapes
+  std::uint64_t part_pair_begin = 0;     ///< into /transitive/part_pairs
+  std::uint32_t part_pair_count = 0;
+};
+struct ComposedPairRow {
+  std::uint32_t source_part = 0;  ///< part of the row's source shape
+  std::uint32_t target_part = 0;  ///< part of the row's target shape
+};
+/// Fine precision / recall (thesis §3.6.2) over the same-category pairs of one category (or all of
+/// them: kNoCategory), of the direct and of the transitive correspondence.
+struct TransitiveScoreRow {
+  std::uint32_t category = kNoCategory;
+  std::uint32_t pairs = 0;                                       ///< same-category pairs
+  std::uint32_t chosen = 0;                                      ///< of which the rule chose the transitive correspondence
+  std::uint32_t better = 0;                                      ///< chosen pairs whose fine P + R rose
+  std::uint32_t worse = 0;                                       ///< chosen pairs whose fine P + R fell
+  double chosen_direct_precision = 0, chosen_direct_recall = 0;  ///< on the chosen pairs, direct
+  double chosen_transitive_precision = 0, chosen_transitive_recall = 0;  ///< on the chosen pairs, transitive
+  double all_direct_precision = 0, all_direct_recall = 0;                ///< every pair, direct
+  double all_chosen_precision = 0, all_chosen_recall = 0;                ///< every pair, the rule's choice
+};
+#pragma pack(pop)
+
 }  // namespace topomorph::storage::schema

@@ -11,6 +11,7 @@
 #include "core/common/errors.h"
 #include "core/common/pair_index.h"
 #include "storage/allpairs_manifest.h"
+#include "storage/analysis_check.h"
 #include "storage/batch_file.h"
 #include "storage/batch_log.h"
 #include "storage/durable_file.h"
@@ -277,6 +278,11 @@ StoreCheck check_store(const fs::path& dir) {
       check.problems.push_back(std::string(name) + ": " + err.what());
     }
   }
+  // The analysis run, when the store has one.
+  AnalysisCheck analysis = check_analysis(dir);
+  check.analysis_checked = analysis.present;
+  check.problems.insert(check.problems.end(), analysis.problems.begin(), analysis.problems.end());
+  check.notes.insert(check.notes.end(), analysis.notes.begin(), analysis.notes.end());
   return check;
 }
 

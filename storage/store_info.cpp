@@ -3,6 +3,7 @@
 #include "storage/store_info.h"
 
 #include "core/common/errors.h"
+#include "storage/analysis_store.h"
 #include "storage/batch_log.h"
 #include "storage/durable_file.h"
 #include "storage/hdf5_file.h"
@@ -40,6 +41,18 @@ StoreInfo read_store_info(const fs::path& dir) {
     info.timing = RunTiming{t.read_attr_f64("/", schema::kAttrWallSeconds),
                             static_cast<std::uint32_t>(t.read_attr_u64("/", schema::kAttrRanks)),
                             static_cast<std::uint32_t>(t.read_attr_u64("/", schema::kAttrThreads))};
+  }
+  // The analysis run: served only when analysis.h5 is the file its journal published.
+  if (fs::exists(dir / schema::kAnalysisDir, ec)) {
+    try {
+      const auto analysis = AnalysisReader::open(dir);
+      info.analysis = analysis->manifest();
+      const JournalEntry* results = info.has_results ? last_publish(journal, schema::kResultsFile) : nullptr;
+      info.analysis_stale = info.analysis->source_pairs != info.pairs_committed ||
+                            info.analysis->source_results_hash != (results != nullptr ? results->hash : "");
+    } catch (const Error& e) {
+      info.analysis_problem = e.what();
+    }
   }
   return info;
 }

@@ -11,6 +11,7 @@
 
 #include "storage/allpairs_manifest.h"
 #include "storage/allpairs_store.h"
+#include "storage/analysis_manifest.h"
 
 namespace topomorph::storage {
 
@@ -26,6 +27,10 @@ struct StoreInfo {
   std::string results_problem;            ///< why results.h5 is not served (absent, damaged); empty when it is
   std::vector<std::string> lost_batches;  ///< journaled batches missing or damaged (a resume recomputes them)
   std::optional<RunTiming> timing;
+  /// The analysis run (analysis.h5 verified against its journal), when the store has one.
+  std::optional<AnalysisManifest> analysis;
+  std::string analysis_problem;  ///< why the analysis folder cannot be served; empty when served or absent
+  bool analysis_stale = false;   ///< computed from fewer pairs or an earlier results.h5 than served now
 };
 
 /// \throw MissingInput when `dir` holds no store; StoreError when its manifest or journal is
