@@ -40,6 +40,7 @@ int main(int argc, char** argv) {
   add_generate_command(app, global, action);
   add_allpairs_command(app, global, action);
   add_store_command(app, global, action);
+  add_analyze_command(app, global, action);
   add_correspond_command(app, global, action);
   add_evaluate_command(app, global, action);
   // Benchmarks print figures (percentiles, rates, peak memory); each adds itself under `bench`.

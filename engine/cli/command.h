@@ -24,6 +24,7 @@ void add_convert_command(CLI::App& app, const GlobalOptions& global, CommandActi
 void add_generate_command(CLI::App& app, const GlobalOptions& global, CommandAction& action);
 void add_allpairs_command(CLI::App& app, const GlobalOptions& global, CommandAction& action);
 void add_store_command(CLI::App& app, const GlobalOptions& global, CommandAction& action);
+void add_analyze_command(CLI::App& app, const GlobalOptions& global, CommandAction& action);
 void add_bench_allpairs_command(CLI::App& bench, const GlobalOptions& global, CommandAction& action);
 void add_correspond_command(CLI::App& app, const GlobalOptions& global, CommandAction& action);
 void add_evaluate_command(CLI::App& app, const GlobalOptions& global, CommandAction& action);
