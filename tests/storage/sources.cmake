@@ -1,4 +1,5 @@
 list(APPEND storage_test_sources
+  storage/analysis_store_test.cpp
   storage/batch_log_test.cpp
   storage/malformed_input_test.cpp
   storage/result_store_parameters_test.cpp
