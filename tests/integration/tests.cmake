@@ -9,3 +9,9 @@ topomorph_add_test_binary(topomorph_integration_tests LABEL mpi
   SOURCES integration/allpairs_process_test.cpp
   LIBS topomorph::storage nlohmann_json::nlohmann_json)
 add_dependencies(topomorph_integration_tests topomorph)
+
+# `topomorph analyze` on real stores: real allpairs and analyze processes, h5ls / h5dump, store check.
+topomorph_add_test_binary(topomorph_analyze_tests LABEL fast
+  SOURCES integration/analyze_process_test.cpp
+  LIBS topomorph::storage nlohmann_json::nlohmann_json)
+add_dependencies(topomorph_analyze_tests topomorph)
