@@ -46,3 +46,10 @@ echo "== nearest neighbours by GeoTopo distance"
 "$topomorph" store nearest "$store" chair_000 table_000 bed_000 velocipede_000 airplane_000 -k 3
 echo
 "$topomorph" store info "$store"
+
+# The collection analyses (issue 12; README "Collection analyses"): the ranking of every collection
+# distance, the medoid of each category, k-medoids, shape clusters, co-analysis part classes, the
+# exploration map and transitive correspondences, written into $store/analysis/ (rerun: replaced).
+echo
+echo "== collection analyses of the store (topomorph analyze): medoids per category and the other figures"
+"$topomorph" analyze "$store"

@@ -2,7 +2,8 @@
 # engine: the CLI (and later the gRPC server); glue only, no algorithms.
 add_library(topomorph_engine STATIC
   cli/allpairs_command.cpp cli/bench_allpairs_command.cpp cli/store_command.cpp
-  cli/analysis_run.cpp cli/analyze_command.cpp cli/store_distances.cpp
+  cli/analysis_run.cpp cli/analysis_scale.cpp cli/analyze_command.cpp cli/bench_analyze_command.cpp
+  cli/store_distances.cpp
   cli/bench_correspond_command.cpp
   cli/command.cpp
   cli/convert_command.cpp

@@ -48,6 +48,7 @@ int main(int argc, char** argv) {
   bench->require_subcommand(1);
   add_bench_correspond_command(*bench, global, action);
   add_bench_allpairs_command(*bench, global, action);
+  add_bench_analyze_command(*bench, global, action);
   (void)bench;
 
   try {

@@ -29,6 +29,7 @@ void add_bench_allpairs_command(CLI::App& bench, const GlobalOptions& global, Co
 void add_correspond_command(CLI::App& app, const GlobalOptions& global, CommandAction& action);
 void add_evaluate_command(CLI::App& app, const GlobalOptions& global, CommandAction& action);
 void add_bench_correspond_command(CLI::App& bench, const GlobalOptions& global, CommandAction& action);
+void add_bench_analyze_command(CLI::App& bench, const GlobalOptions& global, CommandAction& action);
 
 /// The footer of a subcommand's --help: its examples, one per line.
 [[nodiscard]] std::string examples(std::initializer_list<const char*> lines);

@@ -9,4 +9,4 @@ include(geotopo_bench.cmake OPTIONAL)
 
 # Collection analyses (issue 12): quality study on generated collections and speed at n = 2,000.
 add_executable(topomorph_analyze_bench analyze_bench.cpp analyze_inputs.cpp)
-target_link_libraries(topomorph_analyze_bench PRIVATE topomorph::core topomorph::warnings)
+target_link_libraries(topomorph_analyze_bench PRIVATE topomorph_engine topomorph::warnings)

@@ -11,19 +11,13 @@
 //   topomorph_analyze_bench scale [--shapes 2000]
 //       Time and peak memory of every analysis on a synthetic collection of n shapes: each step runs
 //       in a forked child whose peak RSS is reported (the input alone is measured first), twice, and
-//       the result digests of the two runs are compared.
-#include <sys/resource.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
+//       the result digests of the two runs are compared (the study of `topomorph bench analyze`,
+//       engine/cli/analysis_scale.h).
 #include <algorithm>
-#include <array>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <functional>
 #include <map>
 #include <numeric>
 #include <string>
@@ -34,6 +28,7 @@
 #include "core/collection/exploration_map.h"
 #include "core/collection/k_medoids.h"
 #include "core/collection/medoids.h"
+#include "core/collection/pair_similarity.h"
 #include "core/collection/part_class_scores.h"
 #include "core/collection/part_clusters.h"
 #include "core/collection/part_graph.h"
@@ -41,9 +36,8 @@
 #include "core/collection/shape_clusters.h"
 #include "core/collection/transitive_correspondence.h"
 #include "core/collection/uncovered_share.h"
-#include "core/common/rng.h"
 #include "core/evaluation/precision_recall.h"
-#include "core/geometry/cgal/delaunay_2.h"
+#include "engine/cli/analysis_scale.h"
 #include "tests/bench/analyze_inputs.h"
 
 namespace topomorph::bench {
@@ -147,12 +141,8 @@ void print_medoids_and_map(const CollectionInputs& in, std::uint64_t seed) {
   for (const Medoid& m : group_medoids(d, sc.cluster)) std::printf(" %s(%zu)", in.shapes[m.shape].name.c_str(), m.members);
   std::printf("\n");
   // The map keeps Delaunay edges up to the median distance of the triangulation's edges.
-  const ExplorationMap all_edges = exploration_map(d);
-  std::vector<double> lengths;
-  for (const MapEdge& e : all_edges.edges) lengths.push_back(e.distance);
-  std::nth_element(lengths.begin(), lengths.begin() + static_cast<std::ptrdiff_t>(lengths.size() / 2), lengths.end());
-  const double threshold = lengths[lengths.size() / 2];
-  const ExplorationMap map = exploration_map(d, {.max_edge_distance = threshold});
+  const ExplorationMap map = exploration_map(d, {.max_edge_quantile = 0.5});
+  const double threshold = map.edge_threshold;
   std::size_t same = 0;
   for (const MapEdge& e : map.edges) same += categories[e.a] == categories[e.b] ? 1 : 0;
   std::printf(
@@ -237,17 +227,12 @@ CategoryScore co_analysis(const CollectionInputs& in, Category category, const s
     labels.push_back(in.shapes[i].shape.labels);
     categories.emplace_back(to_string(category));
   }
-  // Pair weights: similarity exp(−d / median d) of the two shapes within the set.
-  std::vector<double> within;
-  for (std::size_t a : members)
-    for (std::size_t b : members)
-      if (a < b) within.push_back(d(a, b));
-  std::nth_element(within.begin(), within.begin() + static_cast<std::ptrdiff_t>(within.size() / 2), within.end());
-  const double scale = std::max(within[within.size() / 2], 1e-12);
+  // Pair weights: the similarity exp(−d / median d) of the two shapes within the set.
+  const PairSimilarity similarity = pair_similarity(d, members);
   PartGraphBuilder builder(part_counts);
   for (const PairInputs& p : pairs) {
     if (local[p.source] == in.shapes.size() || local[p.target] == in.shapes.size()) continue;
-    const double w = o.weighted_links ? std::exp(-d(p.source, p.target) / scale) : 1.0;
+    const double w = o.weighted_links ? similarity(d(p.source, p.target)) : 1.0;
     builder.add_pair(local[p.source], local[p.target], p.pairs, w);
   }
   const PartGraph graph = builder.build();
@@ -301,256 +286,6 @@ int run_quality(const QualityOptions& o) {
   return 0;
 }
 
-// ================================================================================================
-// Speed and memory at scale
-// ================================================================================================
-
-// A synthetic collection: n shapes drawn from 12 structural types (Gaussian clusters in 6-D).
-constexpr std::size_t kDims = 6;
-std::vector<std::array<double, kDims>> synthetic_points(std::size_t n, std::uint64_t seed) {
-  Rng rng(seed);
-  constexpr std::size_t types = 12;
-  std::vector<std::array<double, kDims>> centre(types), point(n);
-  for (auto& c : centre)
-    for (double& x : c) x = rng.uniform(-1.0, 1.0);
-  for (std::size_t i = 0; i < n; ++i)
-    for (std::size_t k = 0; k < kDims; ++k) point[i][k] = centre[i % types][k] + 0.15 * rng.normal();
-  return point;
-}
-
-double euclidean(const std::array<double, kDims>& a, const std::array<double, kDims>& b) {
-  double s = 0.0;
-  for (std::size_t k = 0; k < kDims; ++k) s += (a[k] - b[k]) * (a[k] - b[k]);
-  return std::sqrt(s);
-}
-
-// Its distances: Euclidean with 10% multiplicative noise (so not exactly Euclidean), 0.1% missing.
-DistanceMatrix synthetic_matrix(std::size_t n, std::uint64_t seed) {
-  const auto point = synthetic_points(n, seed);
-  Rng rng(seed + 1);
-  DistanceMatrix d(n);
-  for (std::size_t i = 0; i < n; ++i)
-    for (std::size_t j = i + 1; j < n; ++j) {
-      const double v = rng.chance(0.001) ? std::numeric_limits<double>::quiet_NaN()
-                                         : euclidean(point[i], point[j]) * (1.0 + 0.1 * rng.uniform());
-      d.set_symmetric(i, j, v);
-    }
-  return d;
-}
-
-// Its correspondence stream, generated pair by pair and never stored: every shape has 12 parts of 6
-// latent classes (two parts per class); each part is matched to one of the two parts of its class in
-// the other shape, and one part pair in ten to a random part instead. The pair's weight is the
-// shapes' similarity exp(−d / 0.5).
-template <typename Sink>
-void synthetic_stream(std::size_t n, std::uint64_t seed, Sink&& sink) {
-  const auto point = synthetic_points(n, seed);
-  Rng rng(seed + 2);
-  std::vector<PartPair> pairs;
-  for (std::size_t i = 0; i < n; ++i)
-    for (std::size_t j = i + 1; j < n; ++j) {
-      pairs.clear();
-      for (std::uint32_t c = 0; c < 6; ++c)
-        for (std::uint32_t a = 0; a < 2; ++a) {
-          const std::uint32_t b = rng.chance(0.1) ? static_cast<std::uint32_t>(rng.uniform_int(0, 11))
-                                                  : 2 * c + static_cast<std::uint32_t>(rng.uniform_int(0, 1));
-          pairs.emplace_back(PartId(2 * c + a), PartId(b));
-        }
-      sink(i, j, pairs, std::exp(-euclidean(point[i], point[j]) / 0.5));
-    }
-}
-
-std::uint64_t digest(const std::vector<double>& values) {
-  std::uint64_t h = 0x9e3779b97f4a7c15ULL;
-  for (double v : values) {
-    std::uint64_t bits = 0;
-    std::memcpy(&bits, &v, sizeof bits);
-    h = mix64(h ^ bits);
-  }
-  return h;
-}
-
-std::uint64_t digest(const std::vector<std::size_t>& values) {
-  std::uint64_t h = 0x51ed270b27a2d3a1ULL;
-  for (std::size_t v : values) h = mix64(h ^ v);
-  return h;
-}
-
-struct StepReport {
-  double seconds = 0.0;
-  long peak_kib = 0;
-  std::uint64_t digest = 0;
-  std::string note;
-};
-
-// Runs `step` in a forked child (fresh address space, so its peak RSS is the step's) and reads back
-// its time, digest and note through a pipe and its peak RSS through wait4.
-StepReport run_in_child(const std::function<std::pair<std::uint64_t, std::string>()>& step) {
-  std::fflush(stdout);  // lines printed so far appear now, and never twice
-  int fds[2];
-  if (pipe(fds) != 0) std::abort();
-  const pid_t pid = fork();
-  if (pid == 0) {
-    close(fds[0]);
-    const auto t0 = std::chrono::steady_clock::now();
-    const auto [h, note] = step();
-    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    char buffer[512];
-    const int len = std::snprintf(buffer, sizeof buffer, "%.6f %llu %s", s, static_cast<unsigned long long>(h), note.c_str());
-    if (write(fds[1], buffer, static_cast<std::size_t>(len)) != len) _exit(2);
-    _exit(0);
-  }
-  close(fds[1]);
-  std::string text;
-  char buffer[512];
-  for (ssize_t got; (got = read(fds[0], buffer, sizeof buffer)) > 0;) text.append(buffer, static_cast<std::size_t>(got));
-  close(fds[0]);
-  int status = 0;
-  rusage usage{};
-  wait4(pid, &status, 0, &usage);
-  StepReport r;
-  unsigned long long h = 0;
-  int consumed = 0;
-  std::sscanf(text.c_str(), "%lf %llu %n", &r.seconds, &h, &consumed);
-  r.digest = h;
-  r.note = text.substr(static_cast<std::size_t>(consumed));
-  r.peak_kib = usage.ru_maxrss;
-  return r;
-}
-
-int run_scale(std::size_t n, const MarkovClusteringOptions& mcl, std::size_t links_per_part, bool parts_only) {
-  constexpr std::uint64_t kSeed = 12;
-  std::printf("## Scale: n = %zu shapes (%zu pairs), one core, each step in a fresh process, run twice\n", n, n * (n - 1) / 2);
-  std::printf("%-40s %9s %9s %10s  %-18s %s\n", "step", "time (s)", "input (s)", "peak MiB", "digest (run 1 = 2)", "result");
-  using Step = std::function<std::pair<std::uint64_t, std::string>(const DistanceMatrix&)>;
-  const std::vector<std::pair<std::string, Step>> steps = {
-      {"input matrix (digest only)",
-       [](const DistanceMatrix& d) {
-         return std::pair{digest(d.values()), std::string("n × n doubles")};
-       }},
-      {"medoid of the whole set",
-       [](const DistanceMatrix& d) {
-         std::vector<std::size_t> all(d.size());
-         std::iota(all.begin(), all.end(), std::size_t{0});
-         const Medoid m = medoid(d, all);
-         return std::pair{digest(std::vector<std::size_t>{m.shape}), "shape " + std::to_string(m.shape)};
-       }},
-      {"medoids of 12 labelled groups",
-       [](const DistanceMatrix& d) {
-         std::vector<std::size_t> group(d.size());
-         for (std::size_t i = 0; i < d.size(); ++i) group[i] = i % 12;
-         std::vector<std::size_t> out;
-         for (const Medoid& m : group_medoids(d, group)) out.push_back(m.shape);
-         return std::pair{digest(out), std::to_string(out.size()) + " medoids"};
-       }},
-      {"k-medoids k = 12 (FastPAM1)",
-       [](const DistanceMatrix& d) {
-         const KMedoidsResult r = k_medoids(d, {.k = 12});
-         return std::pair{digest(r.assignment), std::to_string(r.swaps) + " swaps, cost " + std::to_string(r.cost)};
-       }},
-      {"MDS (2-D) + Kruskal stress-1",
-       [](const DistanceMatrix& d) {
-         const MdsResult r = embed_mds(d);
-         std::vector<double> flat;
-         for (const Vec2& p : r.points) flat.insert(flat.end(), {p.x(), p.y()});
-         const double stress = kruskal_stress(d, r.points);
-         return std::pair{digest(flat), std::to_string(r.products) + " products, stress " + std::to_string(stress)};
-       }},
-      {"exploration map (MDS + Delaunay)",
-       [](const DistanceMatrix& d) {
-         const ExplorationMap m = exploration_map(d);
-         std::vector<std::size_t> flat;
-         for (const MapEdge& e : m.edges) flat.insert(flat.end(), {e.a, e.b});
-         return std::pair{digest(flat), std::to_string(m.delaunay_edge_count) + " Delaunay edges"};
-       }},
-      {"shape clusters (avg link + silhouette)",
-       [](const DistanceMatrix& d) {
-         const ShapeClusters c = cluster_shapes(d);
-         return std::pair{digest(c.cluster), std::to_string(c.count) + " clusters, silhouette " + std::to_string(c.silhouette)};
-       }},
-      {"bridge graph + 1000 bridge paths",
-       [](const DistanceMatrix& d) {
-         const BridgeGraph g(d);
-         std::vector<std::size_t> flat;
-         Rng rng(3);
-         for (int q = 0; q < 1000; ++q) {
-           const auto a = static_cast<std::size_t>(rng.uniform_int(0, static_cast<int>(d.size()) - 1));
-           auto c = static_cast<std::size_t>(rng.uniform_int(0, static_cast<int>(d.size()) - 2));
-           if (c >= a) ++c;
-           const BridgePath p = find_bridge(g, a, c, 3);
-           flat.insert(flat.end(), p.shapes.begin(), p.shapes.end());
-         }
-         return std::pair{digest(flat), std::to_string(flat.size()) + " path shapes"};
-       }},
-  };
-  for (const auto& [name, step] : steps) {
-    if (parts_only) break;
-    StepReport runs[2];
-    for (auto& r : runs) {
-      r = run_in_child([&, n]() {
-        const auto s0 = std::chrono::steady_clock::now();
-        const DistanceMatrix d = synthetic_matrix(n, kSeed);
-        const double build = std::chrono::duration<double>(std::chrono::steady_clock::now() - s0).count();
-        const auto s1 = std::chrono::steady_clock::now();
-        auto [h, note] = step(d);
-        const double run = std::chrono::duration<double>(std::chrono::steady_clock::now() - s1).count();
-        return std::pair{h, std::to_string(run) + " " + std::to_string(build) + " " + note};
-      });
-    }
-    double run_s = 0, build_s = 0;
-    int consumed = 0;
-    std::sscanf(runs[0].note.c_str(), "%lf %lf %n", &run_s, &build_s, &consumed);
-    const std::string note = runs[0].note.substr(static_cast<std::size_t>(consumed));
-    std::printf("%-40s %9.3f %9.3f %10.1f  %016llx %s  %s\n", name.c_str(), run_s, build_s,
-                static_cast<double>(runs[0].peak_kib) / 1024.0, static_cast<unsigned long long>(runs[0].digest),
-                runs[0].digest == runs[1].digest ? "same" : "DIFFER", note.c_str());
-  }
-  // Part clustering: the stream is generated pair by pair inside the child and never stored.
-  StepReport runs[2];
-  for (auto& r : runs)
-    r = run_in_child([n, mcl, links_per_part]() {
-      PartGraphBuilder builder(std::vector<std::size_t>(n, 12), {.links_per_part = links_per_part});
-      const auto s0 = std::chrono::steady_clock::now();
-      synthetic_stream(n, kSeed, [&](std::size_t i, std::size_t j, const std::vector<PartPair>& pairs, double weight) {
-        builder.add_pair(i, j, pairs, weight);
-      });
-      const double build = std::chrono::duration<double>(std::chrono::steady_clock::now() - s0).count();
-      const std::size_t streamed = builder.links_streamed();
-      const PartGraph g = builder.build();
-      const auto s1 = std::chrono::steady_clock::now();
-      const PartClusters c = cluster_parts(g, mcl);
-      const double mcl_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - s1).count();
-      // Latent class of node = (part / 2); purity of the classes found.
-      std::map<std::size_t, std::map<std::size_t, std::size_t>> counts;
-      for (std::size_t v = 0; v < g.node_count(); ++v) ++counts[c.cluster[v]][g.part_of(v).index() / 2];
-      std::size_t majority = 0;
-      for (const auto& [k, by] : counts) {
-        std::size_t best = 0;
-        for (const auto& [cls, cnt] : by) best = std::max(best, cnt);
-        majority += best;
-      }
-      char note[256];
-      std::snprintf(note, sizeof note,
-                    "%.6f %.6f %zu part pairs streamed, %zu links kept, %zu classes, %zu iterations, purity %.3f", mcl_seconds,
-                    build, streamed, g.link_count(), c.count, c.iterations,
-                    static_cast<double>(majority) / static_cast<double>(g.node_count()));
-      return std::pair{digest(c.cluster), std::string(note)};
-    });
-  double mcl_s = 0, build_s = 0;
-  int consumed = 0;
-  std::sscanf(runs[0].note.c_str(), "%lf %lf %n", &mcl_s, &build_s, &consumed);
-  std::printf("%-40s %9.3f %9.3f %10.1f  %016llx %s  %s\n", "part clustering (MCL) of the graph", mcl_s, build_s,
-              static_cast<double>(runs[0].peak_kib) / 1024.0, static_cast<unsigned long long>(runs[0].digest),
-              runs[0].digest == runs[1].digest ? "same" : "DIFFER",
-              runs[0].note.substr(static_cast<std::size_t>(consumed)).c_str());
-  std::printf(
-      "(input (s): building the synthetic matrix, or for part clustering streaming %zu pairs into the builder; peak MiB includes "
-      "the "
-      "input)\n",
-      n * (n - 1) / 2);
-  return 0;
-}
-
 std::vector<std::uint64_t> parse_seeds(const char* text) {
   std::vector<std::uint64_t> out;
   for (const char* p = text; *p != '\0';) {
@@ -576,24 +311,30 @@ int main(int argc, char** argv) {
     return 64;
   }
   if (std::strcmp(argv[1], "scale") == 0) {
-    std::size_t n = 2000, links = topomorph::PartGraphOptions{}.links_per_part;
-    topomorph::MarkovClusteringOptions mcl;
-    bool parts_only = false;
+    // The study itself is shared with `topomorph bench analyze` (engine/cli/analysis_scale.h).
+    topomorph::engine::AnalysisScaleOptions scale;
     for (int i = 2; i < argc; ++i) {
       if (std::strcmp(argv[i], "--parts-only") == 0)
-        parts_only = true;
+        scale.parts_only = true;
       else if (i + 1 == argc)
         break;
       else if (std::strcmp(argv[i], "--shapes") == 0)
-        n = static_cast<std::size_t>(std::atol(argv[++i]));
+        scale.shapes = static_cast<std::size_t>(std::atol(argv[++i]));
       else if (std::strcmp(argv[i], "--inflation") == 0)
-        mcl.inflation = std::atof(argv[++i]);
+        scale.mcl.inflation = std::atof(argv[++i]);
       else if (std::strcmp(argv[i], "--links") == 0)
-        links = static_cast<std::size_t>(std::atol(argv[++i]));
+        scale.links_per_part = static_cast<std::size_t>(std::atol(argv[++i]));
       else if (std::strcmp(argv[i], "--max-entries") == 0)
-        mcl.max_entries = static_cast<std::size_t>(std::atol(argv[++i]));
+        scale.mcl.max_entries = static_cast<std::size_t>(std::atol(argv[++i]));
     }
-    return run_scale(n, mcl, links, parts_only);
+    std::printf("%s", topomorph::engine::scale_table_header(scale).c_str());
+    bool same = true;
+    (void)topomorph::engine::run_analysis_scale(scale, [&](const topomorph::engine::ScaleStep& step) {
+      std::printf("%s", topomorph::engine::scale_table_line(step).c_str());
+      std::fflush(stdout);
+      same = same && step.repeatable;
+    });
+    return same ? 0 : 1;
   }
   QualityOptions o;
   for (int i = 2; i < argc; ++i) {

@@ -286,5 +286,29 @@ TEST_F(AnalyzeProcess, PartialStoreIsAnalysedThenReportedStaleOnceItGrows) {
   EXPECT_EQ(bytes(store), bytes(reference()));
 }
 
+// `topomorph bench analyze` on a small workload: every analysis the issue names is measured (time,
+// peak memory of its own process), each repeats its result digest on the second run, and the store
+// study runs `analyze` end to end on the workload's store.
+TEST(BenchAnalyze, MeasuresEveryAnalysisTwiceWithRepeatedDigests) {
+  const TempDir work("topomorph-bench-analyze");
+  const auto r = run_command(bin() + " --json bench analyze --shapes 40 --store --work " + q(work.path()));
+  ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
+  const json j = json::parse(r.out);
+  EXPECT_EQ(j["shapes"], 40);
+  std::map<std::string, json> steps;
+  for (const json& s : j["steps"]) steps[s["step"].get<std::string>()] = s;
+  for (const char* name : {"medoid of the whole set", "k-medoids k = 12 (FastPAM1)", "MDS (2-D) + Kruskal stress-1",
+                           "part clustering (MCL) of the graph", "topomorph analyze (every analysis)"}) {
+    ASSERT_EQ(steps.count(name), 1U) << name << "\n" << r.out;
+    EXPECT_TRUE(steps[name]["repeatable"].get<bool>()) << name;
+    EXPECT_GT(steps[name]["peak_mib"].get<double>(), 0.0) << name;
+  }
+  const fs::path store = work.path() / "scale-store-40";
+  EXPECT_EQ(run_command(bin() + " store check " + q(store)).exit_code, 0);
+  EXPECT_TRUE(fs::exists(store / "analysis" / "analysis.h5"));
+  // Fewer than 3 shapes is a usage error.
+  EXPECT_EQ(run_command(bin() + " bench analyze --shapes 2").exit_code, 64);
+}
+
 }  // namespace
 }  // namespace topomorph
