@@ -10,7 +10,7 @@ namespace topomorph::engine {
 
 /// Flags that apply to every subcommand.
 struct GlobalOptions {
-  bool json = false;             ///< machine-readable data on stdout
+  bool json = false;  ///< machine-readable data on stdout
   std::string log_level = "info";
 };
 
@@ -30,6 +30,8 @@ void add_correspond_command(CLI::App& app, const GlobalOptions& global, CommandA
 void add_evaluate_command(CLI::App& app, const GlobalOptions& global, CommandAction& action);
 void add_bench_correspond_command(CLI::App& bench, const GlobalOptions& global, CommandAction& action);
 void add_bench_analyze_command(CLI::App& bench, const GlobalOptions& global, CommandAction& action);
+void add_ingest_command(CLI::App& app, const GlobalOptions& global, CommandAction& action);
+void add_bench_ingest_command(CLI::App& bench, const GlobalOptions& global, CommandAction& action);
 
 /// The footer of a subcommand's --help: its examples, one per line.
 [[nodiscard]] std::string examples(std::initializer_list<const char*> lines);
