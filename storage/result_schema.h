@@ -288,7 +288,7 @@ struct PartSetRow {
 };
 struct PartScoreRow {
   std::uint32_t category = kNoCategory;  ///< kNoCategory = the mean row (categories weigh the same)
-  std::uint64_t pairs = 0;               ///< ordered shape pairs scored
+  std::uint64_t pairs = 0;               ///< unordered same-category shape pairs scored
   double precision = 0;                  ///< coarse precision of the correspondence the classes imply (Table 3.2)
   double recall = 0;
 };
