@@ -13,6 +13,7 @@ include(collection/sources.cmake OPTIONAL)
 include(blend/sources.cmake OPTIONAL)
 include(blend/reconstruction_sources.cmake OPTIONAL)
 include(ingest/sources.cmake OPTIONAL)
+include(render/sources.cmake OPTIONAL)
 
 add_library(topomorph_core STATIC ${core_sources})
 add_library(topomorph::core ALIAS topomorph_core)

@@ -14,6 +14,7 @@ packages=(
   libspdlog-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev nlohmann-json3-dev libpugixml-dev libxxhash-dev
+  libcairo2-dev
   python3 procps
   clang-format clang-tidy
 )

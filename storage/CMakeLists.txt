@@ -2,6 +2,7 @@
 # storage: every byte on disk — shape formats, labels, predictions and the HDF5 result store.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 
 add_library(topomorph_storage STATIC
   # shape and label formats
@@ -18,6 +19,8 @@ add_library(topomorph_storage STATIC
   shape_io.cpp
   text_parse.cpp
   topoblender_xml.cpp
+  # pictures (Cairo stays in this one file)
+  cairo_canvas.cpp
   # files and the run mechanism shared by every run kind
   batch_file.cpp
   batch_log.cpp
@@ -37,4 +40,4 @@ add_library(topomorph_storage STATIC
 add_library(topomorph::storage ALIAS topomorph_storage)
 target_link_libraries(topomorph_storage
   PUBLIC topomorph::core
-  PRIVATE pugixml::pugixml nlohmann_json::nlohmann_json HDF5::HDF5 fmt::fmt PkgConfig::XXHASH)
+  PRIVATE pugixml::pugixml nlohmann_json::nlohmann_json HDF5::HDF5 fmt::fmt PkgConfig::XXHASH PkgConfig::CAIRO)

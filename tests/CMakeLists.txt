@@ -52,6 +52,7 @@ include(core/blend/tests.cmake OPTIONAL)
 include(core/blend/reconstruction_tests.cmake OPTIONAL)
 include(core/collection/tests.cmake OPTIONAL)
 include(core/ingest/tests.cmake OPTIONAL)
+include(render/tests.cmake OPTIONAL)
 include(integration/tests.cmake OPTIONAL)
 
 # Static checks (deploy/lint.sh): formatting, include direction, the clang-tidy profile.

@@ -1,0 +1,275 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// topomorph: `topomorph render` — pictures (PNG, SVG or PDF by the output's extension) of a shape,
+// of a correspondence between two shapes, and of a store's distance matrix.
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "core/collection/distance_matrix.h"
+#include "core/common/errors.h"
+#include "core/geotopo/correspond.h"
+#include "core/render/pictures.h"
+#include "core/synthetic/collection.h"
+#include "engine/cli/command.h"
+#include "engine/cli/exit_codes.h"
+#include "engine/cli/geotopo_flags.h"
+#include "storage/cairo_canvas.h"
+#include "storage/correspondence_json.h"
+#include "storage/shape_io.h"
+#include "storage/store_reader.h"
+
+namespace topomorph::engine {
+namespace {
+
+struct RenderOptions {
+  std::string out;
+  std::string view = "iso";
+  std::vector<int> size;  ///< W H, empty = the layout's default
+  bool labels = false;
+};
+
+struct ShapeRenderOptions {
+  RenderOptions common;
+  std::string shape;
+};
+
+struct CorrespondenceRenderOptions {
+  RenderOptions common;
+  std::vector<std::string> shapes;  ///< SRC TGT
+  std::string from;                 ///< a correspondence JSON; empty = run GeoTopo
+  GeoTopoOptions geotopo;
+};
+
+struct HeatmapRenderOptions {
+  RenderOptions common;
+  std::string store;
+};
+
+/// Meshes are drawn when present; a shape whose meshes are missing is drawn from its curves and sheets.
+storage::ReadShapeOptions picture_read_options() { return {.load_meshes = true, .require_meshes = false}; }
+
+ShapeDrawingOptions drawing_options(const RenderOptions& o) {
+  return {.view = parse_view(o.view).value_or(View::Iso), .has_labels = o.labels};
+}
+
+void set_size(const RenderOptions& o, int& width, int& height) {
+  if (o.size.size() == 2) {
+    width = o.size[0];
+    height = o.size[1];
+  }
+}
+
+void report_written(const GlobalOptions& global, const std::string& what, const std::string& out, const DrawList& list) {
+  if (global.json)
+    std::cout << nlohmann::ordered_json{{"picture", what}, {"out", out}, {"width", list.width}, {"height", list.height}}.dump(2)
+              << "\n";
+  else
+    std::cout << fmt::format("wrote {} ({} × {} px): {}\n", out, list.width, list.height, what);
+}
+
+int run_shape(const ShapeRenderOptions& o, const GlobalOptions& global) {
+  const StructureGraph graph = storage::read_shape(o.shape, picture_read_options());
+  ShapePictureOptions options{.drawing = drawing_options(o.common)};
+  set_size(o.common, options.width, options.height);
+  const DrawList list = shape_picture(graph, options);
+  storage::write_picture(list, o.common.out);
+  report_written(global, fmt::format("{} ({} parts, {} view)", graph.name, graph.part_count(), o.common.view), o.common.out,
+                 list);
+  return kExitOk;
+}
+
+/// The document's pairs as one match per pair; the picture joins shared parts into split / merge
+/// matches (join_shared_parts), so split members share one colour.
+Correspondence correspondence_of(const std::vector<PartPair>& pairs) {
+  Correspondence c;
+  for (const auto& [s, t] : pairs) c.matches.push_back(PartMatch{.source = {s}, .target = {t}, .origin = MatchOrigin::Given});
+  return c;
+}
+
+std::string extra_member(const storage::CorrespondenceDocument& d, const std::string& name) {
+  for (const auto& [key, value] : d.extra)
+    if (key == name) {
+      const auto j = nlohmann::json::parse(value);
+      return j.is_string() ? j.get<std::string>() : j.dump();
+    }
+  return {};
+}
+
+int run_correspondence(const CorrespondenceRenderOptions& o, const GlobalOptions& global) {
+  const StructureGraph source = storage::read_shape(o.shapes[0], picture_read_options());
+  const StructureGraph target = storage::read_shape(o.shapes[1], picture_read_options());
+  Correspondence correspondence;
+  std::vector<std::string> caption;
+  if (!o.from.empty()) {
+    const auto document = storage::read_correspondence_json(o.from);
+    if (document.error) throw InvalidInput(o.from + ": the method failed on this pair: " + *document.error);
+    correspondence = correspondence_of(storage::resolve_pairs(document, source, target, o.from));
+    const std::string direction = extra_member(document, "direction");
+    caption.push_back(fmt::format("{} correspondence from {}: energy {:.4f}{}", document.method, o.from, document.energy,
+                                  direction.empty() ? "" : ", direction " + direction));
+  } else {
+    const GeoTopoResult r = correspond(source, target, o.geotopo);
+    correspondence = r.correspondence;
+    caption.push_back(fmt::format("GeoTopo energy {:.4f} (Ed {:.4f}, Ec {:.4f}, Es {:.4f}); forward {:.4f}, backward {:.4f}",
+                                  r.energy, r.terms.deformation, r.terms.connectivity, r.terms.split, r.energy_forward,
+                                  r.energy_backward));
+    caption.push_back(fmt::format("direction {} ({} searched onto {}){}", r.reversed ? "backward" : "forward",
+                                  r.reversed ? target.name : source.name, r.reversed ? source.name : target.name,
+                                  r.turned ? ", target turned 180°" : ""));
+  }
+  CorrespondencePictureOptions options{.drawing = drawing_options(o.common), .caption = caption};
+  set_size(o.common, options.width, options.height);
+  const DrawList list = correspondence_picture(source, target, correspondence, options);
+  storage::write_picture(list, o.common.out);
+
+  const auto names = [](const StructureGraph& g, const std::vector<PartId>& ids) {
+    std::vector<std::string> out;
+    for (const PartId p : ids) out.push_back(g.parts[p].name);
+    return out;
+  };
+  const auto lost_source = names(source, unmatched_source(correspondence, source));
+  const auto lost_target = names(target, unmatched_target(correspondence, target));
+  if (global.json) {
+    std::cout << nlohmann::ordered_json{{"picture", "correspondence"},
+                                        {"out", o.common.out},
+                                        {"source", source.name},
+                                        {"target", target.name},
+                                        {"matches", join_shared_parts(correspondence).matches.size()},
+                                        {"unmatched_source", lost_source},
+                                        {"unmatched_target", lost_target},
+                                        {"caption", caption}}
+                     .dump(2)
+              << "\n";
+  } else {
+    report_written(global,
+                   fmt::format("{} → {}, {} matches", source.name, target.name, join_shared_parts(correspondence).matches.size()),
+                   o.common.out, list);
+    std::cout << fmt::format("unmatched source: {}\nunmatched target: {}\n",
+                             lost_source.empty() ? "-" : fmt::format("{}", fmt::join(lost_source, " ")),
+                             lost_target.empty() ? "-" : fmt::format("{}", fmt::join(lost_target, " ")));
+    for (const auto& line : caption) std::cout << line << "\n";
+  }
+  return kExitOk;
+}
+
+/// The shapes' categories when the store knows them: the folder each shape was read from
+/// (DIR/<category>/<name>.xml, a labelled collection) or, failing that, a generated collection's
+/// name prefix ("chair_003"). Empty when neither names a category for every shape, or when every
+/// shape would be its own group (or all one).
+std::vector<std::string> known_categories(const storage::AllPairsManifest& m) {
+  const auto usable = [&](const std::vector<std::string>& groups) {
+    if (groups.size() != m.shapes.size()) return false;
+    const std::set<std::string> distinct(groups.begin(), groups.end());
+    return distinct.size() >= 2 && distinct.size() < groups.size() && !distinct.contains("");
+  };
+  std::vector<std::string> folders;
+  std::vector<std::string> prefixes;
+  for (const auto& s : m.shapes) {
+    folders.push_back(std::filesystem::path(s.source_path).parent_path().filename().string());
+    const std::string prefix = s.name.substr(0, s.name.rfind('_'));
+    prefixes.push_back(s.name.find('_') != std::string::npos && parse_category(prefix) ? prefix : "");
+  }
+  if (usable(folders)) return folders;
+  if (usable(prefixes)) return prefixes;
+  return {};
+}
+
+int run_heatmap(const HeatmapRenderOptions& o, const GlobalOptions& global) {
+  const auto reader = storage::StoreReader::open(o.store);
+  if (reader->pairs_committed() == 0)
+    throw NotFound("store " + o.store + " has no computed pairs yet (run `topomorph allpairs` into it first)");
+  const std::uint32_t n = reader->shape_count();
+  std::vector<double> values(static_cast<std::size_t>(n) * n);
+  for (std::uint32_t i = 0; i < n; ++i) {
+    const auto row = reader->distance_row(i);
+    std::copy(row.begin(), row.end(), values.begin() + static_cast<std::ptrdiff_t>(i) * n);
+  }
+  const DistanceMatrix d(n, std::move(values));
+  HeatmapPictureOptions options;
+  set_size(o.common, options.width, options.height);
+  const auto& manifest = reader->manifest();
+  for (const auto& s : manifest.shapes) options.names.push_back(s.name);
+  options.groups = known_categories(manifest);
+  const char* ordering = options.groups.empty() ? "cluster" : "category";
+  options.title = fmt::format("correspondence distances: {} shapes, {} pairs of {}, method {}, ordered by {}", n,
+                              reader->pairs_committed(), reader->pair_total(), manifest.method, ordering);
+  const DrawList list = heatmap_picture(d, heatmap_order(d, options.groups), options);
+  storage::write_picture(list, o.common.out);
+  report_written(global, fmt::format("distance heatmap of {} shapes ordered by {}", n, ordering), o.common.out, list);
+  return kExitOk;
+}
+
+void add_common_flags(CLI::App* cmd, RenderOptions& o, bool has_view, bool out_required = true) {
+  CLI::Option* out = cmd->add_option("--out", o.out, "Output picture: .png, .svg or .pdf");
+  if (out_required) out->required();
+  cmd->add_option("--size", o.size, "Picture size W H in pixels")->expected(2)->check(CLI::Range(64, 16384));
+  if (!has_view) return;
+  cmd->add_option("--view", o.view, "iso, front, side or top")
+      ->check(CLI::IsMember({"iso", "front", "side", "top"}))
+      ->capture_default_str();
+  cmd->add_flag("--labels", o.labels, "Label each part with its id");
+}
+
+void check_out(const RenderOptions& o, const char* command) {
+  if (!storage::image_format_for(o.out))
+    throw CLI::ValidationError(command, "--out " + o.out + ": unknown picture extension (expected .png, .svg or .pdf)");
+}
+
+}  // namespace
+
+void add_render_command(CLI::App& app, const GlobalOptions& global, CommandAction& action) {
+  CLI::App* render =
+      app.add_subcommand("render", "Pictures (PNG, SVG or PDF) of a shape, a correspondence or a store's distance matrix");
+  render->require_subcommand(0, 1);
+
+  auto shape = std::make_shared<ShapeRenderOptions>();
+  render->add_option("shape", shape->shape, "Shape file (.xml or .json)");
+  add_common_flags(render, shape->common, true, false);
+  render->footer(examples({"topomorph render ../shared/data/topoblend-CB1_CB2/Source/SimpleChair1.xml --out chair.png --labels",
+                           "topomorph render SHAPE.json --view front --size 512 512 --out shape.svg",
+                           "topomorph render correspondence SRC.xml TGT.xml --out pair.png",
+                           "topomorph render heatmap RESULTS --out distances.png"}));
+
+  auto pair = std::make_shared<CorrespondenceRenderOptions>();
+  CLI::App* corr = render->add_subcommand(
+      "correspondence", "Two shapes side by side, each match in one colour on both sides, unmatched parts grey and listed");
+  corr->add_option("shapes", pair->shapes, "SRC TGT shape files")->expected(2)->required();
+  corr->add_option("--from", pair->from, "A correspondence JSON (topomorph --json correspond); default: run GeoTopo");
+  add_common_flags(corr, pair->common, true);
+  add_geotopo_flags(corr, pair->geotopo);
+  corr->footer(
+      examples({"topomorph render correspondence ../shared/data/topoblend-CB1_CB2/Source/SimpleChair1.xml "
+                "../shared/data/topoblend-CB1_CB2/Target/shortChair01.xml --out pair.png",
+                "topomorph render correspondence SRC.xml TGT.xml --from pred.json --out pair.svg"}));
+  corr->callback([pair, &global, &action] {
+    check_out(pair->common, "render correspondence");
+    action = [pair, &global] { return run_correspondence(*pair, global); };
+  });
+
+  auto heat = std::make_shared<HeatmapRenderOptions>();
+  CLI::App* heatmap =
+      render->add_subcommand("heatmap", "A store's distance matrix ordered by category (or cluster), with a colour bar");
+  heatmap->add_option("store", heat->store, "Result store folder (topomorph allpairs --out)")->required();
+  add_common_flags(heatmap, heat->common, false);
+  heatmap->callback([heat, &global, &action] {
+    check_out(heat->common, "render heatmap");
+    action = [heat, &global] { return run_heatmap(*heat, global); };
+  });
+
+  render->callback([render, shape, &global, &action] {
+    if (!render->get_subcommands().empty()) return;  // a picture kind was chosen; it set the action
+    if (shape->shape.empty())
+      throw CLI::ValidationError("render", "expected SHAPE (or: correspondence SRC TGT, heatmap RESULTS)");
+    if (shape->common.out.empty()) throw CLI::ValidationError("render", "--out is required");
+    check_out(shape->common, "render");
+    action = [shape, &global] { return run_shape(*shape, global); };
+  });
+}
+
+}  // namespace topomorph::engine

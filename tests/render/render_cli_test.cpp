@@ -1,0 +1,123 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// `topomorph render` run as a user would: pictures written, deterministic bytes, clear errors with
+// sysexits codes on bad input.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "storage/cairo_canvas.h"
+#include "tests/support/shared_data.h"
+#include "tests/support/temp_dir.h"
+
+namespace topomorph {
+namespace {
+
+using namespace topomorph::testing;
+
+CommandResult topomorph(const std::string& args) { return run_command("'" + topomorph_binary().string() + "' " + args); }
+
+std::string quoted(const std::filesystem::path& p) { return "'" + p.string() + "'"; }
+
+std::string sample() { return quoted(source_dir() / "deploy" / "samples" / "bar_stool.json"); }
+
+std::string read_bytes(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+double foreground_share(const storage::RgbImage& image) {
+  std::size_t count = 0;
+  for (std::size_t k = 0; k + 2 < image.rgb.size(); k += 3)
+    count += (image.rgb[k] > 250 && image.rgb[k + 1] > 250 && image.rgb[k + 2] > 250) ? 0 : 1;
+  return static_cast<double>(count) / (static_cast<double>(image.width) * image.height);
+}
+
+TEST(RenderCli, ShapeToPngSvgAndPdfWithTheSameBytesTwice) {
+  const TempDir tmp;
+  for (const char* ext : {"png", "svg", "pdf"}) {
+    const auto out = tmp / (std::string("stool.") + ext);
+    const auto r = topomorph("render " + sample() + " --labels --view front --size 300 200 --out " + quoted(out));
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.out.find("300 × 200"), std::string::npos) << r.out;
+    ASSERT_TRUE(std::filesystem::exists(out)) << ext;
+  }
+  const auto again = tmp / "again.png";
+  ASSERT_EQ(topomorph("render " + sample() + " --labels --view front --size 300 200 --out " + quoted(again)).exit_code, 0);
+  EXPECT_EQ(read_bytes(tmp / "stool.png"), read_bytes(again));
+  const auto again_svg = tmp / "again.svg";
+  ASSERT_EQ(topomorph("render " + sample() + " --labels --view front --size 300 200 --out " + quoted(again_svg)).exit_code, 0);
+  EXPECT_EQ(read_bytes(tmp / "stool.svg"), read_bytes(again_svg));
+  const auto image = storage::decode_png(read_bytes(tmp / "stool.png"), "stool.png");
+  EXPECT_EQ(image.width, 300);
+  EXPECT_EQ(image.height, 200);
+  EXPECT_GT(foreground_share(image), 0.05);
+}
+
+TEST(RenderCli, BadInputGetsAClearMessageAndASysexitsCode) {
+  const TempDir tmp;
+  const auto missing = topomorph("render " + quoted(tmp / "nope.json") + " --out " + quoted(tmp / "x.png"));
+  EXPECT_EQ(missing.exit_code, 66) << missing.err;
+  EXPECT_NE(missing.err.find("nope.json"), std::string::npos) << missing.err;
+  const auto extension = topomorph("render " + sample() + " --out " + quoted(tmp / "x.jpg"));
+  EXPECT_EQ(extension.exit_code, 64);
+  EXPECT_NE(extension.err.find("x.jpg"), std::string::npos) << extension.err;
+  EXPECT_EQ(topomorph("render " + sample()).exit_code, 64);  // no --out
+  const auto no_store = topomorph("render heatmap " + quoted(tmp / "nostore") + " --out " + quoted(tmp / "h.png"));
+  EXPECT_EQ(no_store.exit_code, 66) << no_store.err;
+  EXPECT_FALSE(std::filesystem::exists(tmp / "x.png"));
+  EXPECT_FALSE(std::filesystem::exists(tmp / "h.png"));
+}
+
+TEST(RenderCli, CorrespondenceFromAFileAndComputed) {
+  const TempDir tmp;
+  const std::string stool = sample();
+  // A correspondence JSON naming an unknown part is refused, naming it.
+  write_text(tmp / "bad.json", R"({"source": "bar_stool", "target": "bar_stool", "method": "baseline", "energy": 0.5,
+    "pairs": [["no_such_part", "seat"]], "unmatched_source": [], "unmatched_target": [], "seconds": 0})");
+  const auto bad = topomorph("render correspondence " + stool + " " + stool + " --from " + quoted(tmp / "bad.json") + " --out " +
+                             quoted(tmp / "bad.png"));
+  EXPECT_EQ(bad.exit_code, 65) << bad.err;
+  EXPECT_NE(bad.err.find("no_such_part"), std::string::npos) << bad.err;
+
+  const auto computed = topomorph("--json render correspondence " + stool + " " + stool + " --out " + quoted(tmp / "pair.png"));
+  ASSERT_EQ(computed.exit_code, 0) << computed.err;
+  const auto doc = nlohmann::json::parse(computed.out);
+  EXPECT_GT(doc["matches"].get<int>(), 0);
+  EXPECT_NE(doc["caption"][0].get<std::string>().find("GeoTopo energy"), std::string::npos);
+  const auto image = storage::decode_png(read_bytes(tmp / "pair.png"), "pair.png");
+  EXPECT_EQ(image.width, 1400);
+  EXPECT_GT(foreground_share(image), 0.03);
+
+  // The prediction `correspond --json` prints renders from the file too.
+  const auto predicted = topomorph("--json correspond --method baseline " + stool + " " + stool);
+  ASSERT_EQ(predicted.exit_code, 0) << predicted.err;
+  write_text(tmp / "pred.json", predicted.out);
+  const auto from_file = topomorph("render correspondence " + stool + " " + stool + " --from " + quoted(tmp / "pred.json") +
+                                   " --out " + quoted(tmp / "pred.svg"));
+  ASSERT_EQ(from_file.exit_code, 0) << from_file.err;
+  EXPECT_NE(from_file.out.find("baseline correspondence"), std::string::npos) << from_file.out;
+}
+
+TEST(RenderCli, HeatmapOfAStoreOrderedByCategory) {
+  const TempDir tmp;
+  for (const char* category : {"chair", "table"}) {
+    const auto g =
+        topomorph(std::string("generate --category ") + category + " --count 3 --out " + quoted(tmp / "gen" / category));
+    ASSERT_EQ(g.exit_code, 0) << g.err;
+  }
+  const auto run = topomorph("allpairs --method baseline " + quoted(tmp / "gen") + " --out " + quoted(tmp / "store"));
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const auto r = topomorph("render heatmap " + quoted(tmp / "store") + " --size 600 500 --out " + quoted(tmp / "heat.png"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("ordered by category"), std::string::npos) << r.out;
+  const auto image = storage::decode_png(read_bytes(tmp / "heat.png"), "heat.png");
+  EXPECT_EQ(image.width, 600);
+  EXPECT_GT(foreground_share(image), 0.2);
+}
+
+}  // namespace
+}  // namespace topomorph
