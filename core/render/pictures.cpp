@@ -249,7 +249,10 @@ DrawList heatmap_picture(const DistanceMatrix& d, const std::vector<std::size_t>
   } else {
     list.items.emplace_back(text(bar_x + 24.0, top + 0.5 * side, "no values", 12.0));
   }
-  list.items.emplace_back(text(0.5 * w, 24.0, options.title, kTitleSize, TextAnchor::Middle, true));
+  // A long title shrinks to fit the width rather than being cut at the edges.
+  const double title_size =
+      std::min(kTitleSize, (w - 20.0) / (kCharAdvance * static_cast<double>(std::max<std::size_t>(1, options.title.size()))));
+  list.items.emplace_back(text(0.5 * w, 24.0, options.title, title_size, TextAnchor::Middle, true));
   return list;
 }
 

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -45,6 +46,13 @@ StructureGraph generated_shape_with(std::size_t parts) {
   throw NotFound(fmt::format("bench render: no generated shape with {} parts among the first 200 per category", parts));
 }
 
+/// CPU seconds this process has used: on a shared machine, steadier than wall time.
+double cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
 double percentile(std::vector<double> v, double q) {
   std::sort(v.begin(), v.end());
   return v[std::min(v.size() - 1, static_cast<std::size_t>(q * static_cast<double>(v.size())))];
@@ -59,14 +67,17 @@ int run(const BenchRenderOptions& o, const GlobalOptions& global) {
   const ShapePictureOptions options{.width = o.size[0], .height = o.size[1]};
   std::vector<double> draw_ms;
   std::vector<double> total_ms;
+  std::vector<double> cpu_ms;
   std::size_t bytes = 0;
   std::size_t items = 0;
   for (std::size_t k = 0; k < o.repeat; ++k) {
+    const double cpu_start = cpu_seconds();
     const auto start = std::chrono::steady_clock::now();
     const DrawList list = shape_picture(graph, options);
     const auto drawn = std::chrono::steady_clock::now();
     bytes = storage::paint(list, format).size();
     const auto end = std::chrono::steady_clock::now();
+    cpu_ms.push_back(1e3 * (cpu_seconds() - cpu_start));
     items = list.items.size();
     draw_ms.push_back(std::chrono::duration<double, std::milli>(drawn - start).count());
     total_ms.push_back(std::chrono::duration<double, std::milli>(end - start).count());
@@ -82,15 +93,16 @@ int run(const BenchRenderOptions& o, const GlobalOptions& global) {
                                         {"bytes", bytes},
                                         {"draw_list_ms_median", percentile(draw_ms, 0.5)},
                                         {"total_ms_median", percentile(total_ms, 0.5)},
-                                        {"total_ms_p90", percentile(total_ms, 0.9)}}
+                                        {"total_ms_p90", percentile(total_ms, 0.9)},
+                                        {"cpu_ms_median", percentile(cpu_ms, 0.5)}}
                      .dump(2)
               << "\n";
   } else {
     std::cout << fmt::format(
         "bench render: {} ({} parts) at {} × {} px, {} × {}: {} draw items, {} bytes\n"
-        "  draw list  median {:.2f} ms\n  draw + {}  median {:.2f} ms, p90 {:.2f} ms\n",
+        "  draw list  median {:.2f} ms\n  draw + {}  median {:.2f} ms, p90 {:.2f} ms (wall); median {:.2f} ms CPU\n",
         graph.name, graph.part_count(), o.size[0], o.size[1], o.repeat, o.format, items, bytes, percentile(draw_ms, 0.5),
-        o.format, percentile(total_ms, 0.5), percentile(total_ms, 0.9));
+        o.format, percentile(total_ms, 0.5), percentile(total_ms, 0.9), percentile(cpu_ms, 0.5));
   }
   return kExitOk;
 }
