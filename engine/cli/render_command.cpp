@@ -4,6 +4,8 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
+#include <chrono>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -19,8 +21,11 @@
 #include "engine/cli/command.h"
 #include "engine/cli/exit_codes.h"
 #include "engine/cli/geotopo_flags.h"
+#include "scheduler/local_executor.h"
+#include "scheduler/progress.h"
 #include "storage/cairo_canvas.h"
 #include "storage/correspondence_json.h"
+#include "storage/native_graph.h"
 #include "storage/shape_io.h"
 #include "storage/store_reader.h"
 
@@ -44,6 +49,13 @@ struct CorrespondenceRenderOptions {
   std::vector<std::string> shapes;  ///< SRC TGT
   std::string from;                 ///< a correspondence JSON; empty = run GeoTopo
   GeoTopoOptions geotopo;
+};
+
+struct ThumbnailRenderOptions {
+  RenderOptions common;  ///< common.out is the folder
+  std::string store;
+  std::size_t threads = 0;
+  bool quiet = false;
 };
 
 struct HeatmapRenderOptions {
@@ -205,8 +217,49 @@ int run_heatmap(const HeatmapRenderOptions& o, const GlobalOptions& global) {
   return kExitOk;
 }
 
+/// One PNG per store shape, OUT/<name>.png, drawn on `threads` workers in chunks; the progress line
+/// is drawn between chunks by this thread. Every file depends on its shape alone, so the output is
+/// byte-identical at any thread count.
+int run_thumbnails(const ThumbnailRenderOptions& o, const GlobalOptions& global) {
+  const auto manifest = storage::read_allpairs_manifest(o.store);
+  const std::filesystem::path out_dir = o.common.out;
+  std::error_code ec;
+  std::filesystem::create_directories(out_dir, ec);
+  if (ec) throw CannotCreate("thumbnails: cannot create " + out_dir.string() + ": " + ec.message());
+  ShapePictureOptions options{.width = 256, .height = 256, .drawing = drawing_options(o.common)};
+  set_size(o.common, options.width, options.height);
+  const scheduler::LocalExecutor executor(o.threads);
+  const std::size_t n = manifest.shapes.size();
+  scheduler::ProgressReporter progress(
+      n, 0, {.is_tty = scheduler::ProgressReporter::stderr_is_tty(), .quiet = o.quiet || global.json, .unit = "thumbnails"});
+  const auto start = std::chrono::steady_clock::now();
+  const std::size_t chunk = 8 * executor.threads();
+  for (std::size_t first = 0; first < n; first += chunk) {
+    const std::size_t count = std::min(chunk, n - first);
+    executor.for_each_index(count, [&](std::size_t k) {
+      const auto& shape = manifest.shapes[first + k];
+      const StructureGraph graph = storage::parse_native_graph(shape.graph_json, shape.name);
+      storage::write_picture(shape_picture(graph, options), out_dir / (shape.name + ".png"));
+    });
+    progress.update(first + count);
+  }
+  progress.finish();
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (global.json)
+    std::cout << nlohmann::ordered_json{{"thumbnails", n},
+                                        {"out", o.common.out},
+                                        {"threads", executor.threads()},
+                                        {"seconds", seconds}}
+                     .dump(2)
+              << "\n";
+  else
+    std::cout << fmt::format("wrote {} thumbnails ({} × {} px) to {} in {:.1f} s on {} threads\n", n, options.width,
+                             options.height, o.common.out, seconds, executor.threads());
+  return kExitOk;
+}
+
 void add_common_flags(CLI::App* cmd, RenderOptions& o, bool has_view, bool out_required = true) {
-  CLI::Option* out = cmd->add_option("--out", o.out, "Output picture: .png, .svg or .pdf");
+  CLI::Option* out = cmd->add_option("--out", o.out, "Output picture: .png, .svg or .pdf (thumbnails: the folder)");
   if (out_required) out->required();
   cmd->add_option("--size", o.size, "Picture size W H in pixels")->expected(2)->check(CLI::Range(64, 16384));
   if (!has_view) return;
@@ -261,6 +314,15 @@ void add_render_command(CLI::App& app, const GlobalOptions& global, CommandActio
     check_out(heat->common, "render heatmap");
     action = [heat, &global] { return run_heatmap(*heat, global); };
   });
+
+  auto thumbs = std::make_shared<ThumbnailRenderOptions>();
+  CLI::App* thumbnails = render->add_subcommand("thumbnails", "One PNG per shape of a store, OUT/<name>.png, drawn in parallel");
+  thumbnails->add_option("store", thumbs->store, "Result store folder (topomorph allpairs --out)")->required();
+  add_common_flags(thumbnails, thumbs->common, true);
+  thumbnails->add_option("--threads", thumbs->threads, "Worker threads (0 = every core)")->capture_default_str();
+  thumbnails->add_flag("--quiet", thumbs->quiet, "No progress line");
+  thumbnails->footer(examples({"topomorph render thumbnails RESULTS --out thumbs --size 192 192"}));
+  thumbnails->callback([thumbs, &global, &action] { action = [thumbs, &global] { return run_thumbnails(*thumbs, global); }; });
 
   render->callback([render, shape, &global, &action] {
     if (!render->get_subcommands().empty()) return;  // a picture kind was chosen; it set the action

@@ -117,6 +117,19 @@ TEST(RenderCli, HeatmapOfAStoreOrderedByCategory) {
   const auto image = storage::decode_png(read_bytes(tmp / "heat.png"), "heat.png");
   EXPECT_EQ(image.width, 600);
   EXPECT_GT(foreground_share(image), 0.2);
+
+  // Thumbnails of every store shape: the same bytes at 1 and 2 threads.
+  for (const char* threads : {"1", "2"}) {
+    const auto t = topomorph(std::string("render thumbnails ") + quoted(tmp / "store") + " --size 96 96 --quiet --threads " +
+                             threads + " --out " + quoted(tmp / (std::string("thumbs") + threads)));
+    ASSERT_EQ(t.exit_code, 0) << t.err;
+    EXPECT_NE(t.out.find("wrote 6 thumbnails"), std::string::npos) << t.out;
+  }
+  for (const char* name : {"chair_000.png", "chair_002.png", "table_001.png"}) {
+    const std::string one = read_bytes(tmp / "thumbs1" / name);
+    EXPECT_EQ(one, read_bytes(tmp / "thumbs2" / name)) << name;
+    EXPECT_GT(foreground_share(storage::decode_png(one, name)), 0.05) << name;
+  }
 }
 
 }  // namespace
