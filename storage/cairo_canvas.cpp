@@ -100,11 +100,11 @@ void paint_onto(cairo_t* cr, const DrawList& list) {
 /// id="surfaceN" (and its #surfaceN references) in order of first appearance makes the bytes
 /// depend on the picture alone.
 std::string renumber_svg_surfaces(const std::string& svg) {
-  static const std::regex kSurface("surface([0-9]+)");
+  static const std::regex surface_id("surface([0-9]+)");
   std::string out;
   out.reserve(svg.size());
   std::vector<std::string> seen;
-  auto begin = std::sregex_iterator(svg.begin(), svg.end(), kSurface);
+  auto begin = std::sregex_iterator(svg.begin(), svg.end(), surface_id);
   std::size_t last = 0;
   for (auto it = begin; it != std::sregex_iterator(); ++it) {
     const auto& m = *it;
