@@ -9,7 +9,9 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
+#include <ctime>
 #include <memory>
 #include <regex>
 #include <type_traits>
@@ -119,6 +121,22 @@ std::string renumber_svg_surfaces(const std::string& svg) {
   return out;
 }
 
+/// The PDF creation date from SOURCE_DATE_EPOCH (the reproducible-builds convention: seconds since
+/// 1970 UTC) as Cairo's ISO 8601 text, or nullopt when unset or not a plain non-negative integer.
+std::optional<std::string> pdf_creation_date() {
+  const char* epoch = std::getenv("SOURCE_DATE_EPOCH");
+  if (epoch == nullptr || *epoch == '\0') return std::nullopt;
+  char* end = nullptr;
+  const long long seconds = std::strtoll(epoch, &end, 10);
+  if (*end != '\0' || seconds < 0) return std::nullopt;
+  const auto t = static_cast<std::time_t>(seconds);
+  std::tm utc{};
+  if (gmtime_r(&t, &utc) == nullptr) return std::nullopt;
+  char text[32];
+  if (std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", &utc) == 0) return std::nullopt;
+  return std::string(text);
+}
+
 }  // namespace
 
 std::optional<ImageFormat> image_format_for(const std::filesystem::path& path) {
@@ -146,6 +164,8 @@ std::string paint(const DrawList& list, ImageFormat format) {
       surface.reset(cairo_pdf_surface_create_for_stream(append_bytes, &bytes, list.width, list.height));
       cairo_pdf_surface_restrict_to_version(surface.get(), CAIRO_PDF_VERSION_1_5);
       cairo_pdf_surface_set_metadata(surface.get(), CAIRO_PDF_METADATA_CREATOR, "topomorph");
+      if (const auto date = pdf_creation_date())
+        cairo_pdf_surface_set_metadata(surface.get(), CAIRO_PDF_METADATA_CREATE_DATE, date->c_str());
       break;
   }
   check_status(cairo_surface_status(surface.get()), "creating the surface");

@@ -24,7 +24,8 @@ enum class ImageFormat { Png, Svg, Pdf };
 /// Text uses the "sans-serif" face that fontconfig resolves (DejaVu Sans on Debian).
 /// Deterministic: the same list gives the same PNG and SVG bytes, in one process or across runs
 /// (SVG element ids are renumbered from 1 per document; Cairo counts surfaces process-wide). PDF
-/// bytes carry Cairo's creation date, so they differ from run to run.
+/// bytes carry a creation date: the current time, or SOURCE_DATE_EPOCH (seconds since 1970 UTC)
+/// when that environment variable is set, which makes PDF bytes repeatable too.
 /// \throw InvalidInput when the list's size is not positive or a polygon has < 3 points;
 ///        IoError when Cairo fails (out of memory, no font)
 [[nodiscard]] std::string paint(const DrawList& list, ImageFormat format);

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <pugixml.hpp>
 
 #include "core/common/errors.h"
@@ -101,10 +102,16 @@ TEST(CairoCanvas, SvgIsWellFormedAndSized) {
   EXPECT_GT(doc.select_nodes("//path").size(), 100u);
 }
 
-TEST(CairoCanvas, PdfHasItsSignature) {
-  const std::string pdf = storage::paint(shape_picture(testing::simple_table(), {.width = 100, .height = 100}), ImageFormat::Pdf);
+TEST(CairoCanvas, PdfHasItsSignatureAndRepeatsUnderSourceDateEpoch) {
+  const DrawList list = shape_picture(testing::simple_table(), {.width = 100, .height = 100});
+  ::setenv("SOURCE_DATE_EPOCH", "1700000000", 1);
+  const std::string pdf = storage::paint(list, ImageFormat::Pdf);
+  const std::string again = storage::paint(list, ImageFormat::Pdf);
+  ::unsetenv("SOURCE_DATE_EPOCH");
   EXPECT_EQ(pdf.substr(0, 5), "%PDF-");
   EXPECT_NE(pdf.find("%%EOF"), std::string::npos);
+  EXPECT_NE(pdf.find("20231114221320"), std::string::npos);  // 1700000000 s in UTC as the creation date
+  EXPECT_EQ(pdf, again);
 }
 
 TEST(CairoCanvas, WritesByExtensionAndRefusesOthers) {
