@@ -32,6 +32,8 @@ void add_bench_correspond_command(CLI::App& bench, const GlobalOptions& global, 
 void add_bench_analyze_command(CLI::App& bench, const GlobalOptions& global, CommandAction& action);
 void add_ingest_command(CLI::App& app, const GlobalOptions& global, CommandAction& action);
 void add_bench_ingest_command(CLI::App& bench, const GlobalOptions& global, CommandAction& action);
+void add_render_command(CLI::App& app, const GlobalOptions& global, CommandAction& action);
+void add_bench_render_command(CLI::App& bench, const GlobalOptions& global, CommandAction& action);
 
 /// The footer of a subcommand's --help: its examples, one per line.
 [[nodiscard]] std::string examples(std::initializer_list<const char*> lines);
