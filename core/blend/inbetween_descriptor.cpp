@@ -1,0 +1,80 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// topomorph: a shape descriptor of in-betweens.
+#include "core/blend/inbetween_descriptor.h"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+
+namespace topomorph {
+
+InBetweenDescriptor describe_shape(const StructureGraph& graph) {
+  InBetweenDescriptor out;
+  const double diagonal = std::max(graph.bounding_box().diagonal().norm(), 1e-12);
+  const double h = diagonal / 40.0;
+  std::vector<Vec3> points;
+  for (const Part& p : graph.parts) {
+    if (p.is_curve()) {
+      const double length = p.curve().length();
+      const auto e = static_cast<std::size_t>(std::clamp(std::lround(length / h) + 1, 3L, 24L));
+      for (const Vec3& x : p.curve().sample(e)) points.push_back(x);
+    } else {
+      const double side = std::sqrt(std::max(p.sheet().area(), 0.0));
+      const auto e = static_cast<std::size_t>(std::clamp(std::lround(side / h) + 1, 2L, 8L));
+      for (const Vec3& x : p.sheet().sample(e)) points.push_back(x);
+    }
+  }
+  std::vector<double> d;
+  d.reserve(points.size() * (points.size() - 1) / 2);
+  double largest = 0.0;
+  for (std::size_t i = 0; i < points.size(); ++i)
+    for (std::size_t j = i + 1; j < points.size(); ++j) {
+      d.push_back((points[i] - points[j]).norm());
+      largest = std::max(largest, d.back());
+    }
+  if (!d.empty() && largest > 0.0) {
+    const double bins = static_cast<double>(out.d2.size());
+    for (double x : d) {
+      const auto b = static_cast<std::size_t>(std::min(bins - 1.0, std::floor(x / largest * bins)));
+      out.d2[b] += 1.0f;
+    }
+    for (float& v : out.d2) v /= static_cast<float>(d.size());
+  }
+
+  const auto n = static_cast<Eigen::Index>(graph.part_count());
+  Eigen::MatrixXd a = Eigen::MatrixXd::Zero(n, n);
+  for (const Contact& c : graph.contacts) {
+    if (c.a == c.b) continue;
+    a(static_cast<Eigen::Index>(c.a.index()), static_cast<Eigen::Index>(c.b.index())) = 1.0;
+    a(static_cast<Eigen::Index>(c.b.index()), static_cast<Eigen::Index>(c.a.index())) = 1.0;
+  }
+  const Eigen::VectorXd degree = a.rowwise().sum();
+  Eigen::MatrixXd l = Eigen::MatrixXd::Zero(n, n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    if (degree(i) > 0) l(i, i) = 1.0;
+    for (Eigen::Index j = 0; j < n; ++j)
+      if (a(i, j) > 0) l(i, j) -= 1.0 / std::sqrt(degree(i) * degree(j));
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(l, Eigen::EigenvaluesOnly);
+  Eigen::VectorXd lambda = eig.eigenvalues();  // ascending
+  const std::size_t q = out.spectrum.size();
+  for (std::size_t k = 0; k < q; ++k) {
+    const double pos = n > 1 ? static_cast<double>(k) / static_cast<double>(q - 1) * static_cast<double>(n - 1) : 0.0;
+    const auto lo = static_cast<Eigen::Index>(std::floor(pos));
+    const Eigen::Index hi = std::min<Eigen::Index>(lo + 1, n - 1);
+    const double w = pos - static_cast<double>(lo);
+    out.spectrum[k] = static_cast<float>(std::clamp((1.0 - w) * lambda(lo) + w * lambda(hi), 0.0, 2.0));
+  }
+  return out;
+}
+
+double descriptor_distance(const InBetweenDescriptor& a, const InBetweenDescriptor& b, const DescriptorOptions& options) {
+  double geometry = 0.0, spectral = 0.0;
+  for (std::size_t i = 0; i < a.d2.size(); ++i) geometry += std::abs(static_cast<double>(a.d2[i]) - b.d2[i]);
+  for (std::size_t i = 0; i < a.spectrum.size(); ++i) spectral += std::abs(static_cast<double>(a.spectrum[i]) - b.spectrum[i]);
+  geometry *= 0.5;
+  spectral /= 2.0 * static_cast<double>(a.spectrum.size());
+  return options.geometry_weight * geometry + options.spectral_weight * spectral;
+}
+
+}  // namespace topomorph

@@ -1,0 +1,39 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// topomorph: a shape descriptor of in-betweens for choosing distinct ones (thesis §4.4.7: geometry
+// plus a spectral graph descriptor [117]).
+#pragma once
+
+#include <array>
+
+#include "core/graph/structure_graph.h"
+
+namespace topomorph {
+
+/// Two descriptors of one graph:
+/// - `d2`: the D2 shape distribution (Osada et al. 2002) of the abstraction: the histogram of the
+///   distances between all pairs of sample points, divided by the largest, in 32 bins summing to 1.
+///   Samples are spread by extent (about one per 1/40 of the box diagonal along curves, over sheets),
+///   so it is scale- and rotation-invariant and indifferent to how parts are split.
+/// - `spectrum`: the eigenvalues of the contact graph's normalised Laplacian I − D^−½ A D^−½ (values
+///   in [0, 2]; isolated parts contribute 0), sorted, resampled to 16 quantiles so graphs of any size
+///   compare (the spectral graph dissimilarity of the code's GraphDissimilarity, in quantile form).
+struct InBetweenDescriptor {
+  std::array<float, 32> d2{};
+  std::array<float, 16> spectrum{};
+  bool operator==(const InBetweenDescriptor&) const = default;
+};
+
+/// Weights of the two parts of the distance.
+struct DescriptorOptions {
+  double geometry_weight = 0.5;
+  double spectral_weight = 0.5;
+};
+
+/// The descriptor of a graph. \pre the graph has parts.
+[[nodiscard]] InBetweenDescriptor describe_shape(const StructureGraph& graph);
+
+/// geometry_weight · ½ L1(d2) + spectral_weight · ½ mean |Δ quantile|; each part lies in [0, 1].
+[[nodiscard]] double descriptor_distance(const InBetweenDescriptor& a, const InBetweenDescriptor& b,
+                                         const DescriptorOptions& options = {});
+
+}  // namespace topomorph

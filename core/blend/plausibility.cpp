@@ -1,0 +1,151 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// topomorph: the implausibility filters.
+#include "core/blend/plausibility.h"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <numeric>
+
+namespace topomorph {
+
+double PlausibilityScores::score() const { return std::min({global_score(), group_score(), contact_score()}); }
+
+namespace detail {
+namespace {
+
+Vec3 mirror(const Vec3& x, const Vec3& n, const Vec3& p) { return x - 2.0 * (x - p).dot(n) * n; }
+
+Vec3 mean_of(std::span<const Vec3> p) {
+  Vec3 c = Vec3::Zero();
+  for (const Vec3& x : p) c += x;
+  return p.empty() ? c : Vec3(c / static_cast<double>(p.size()));
+}
+
+double symmetric_hausdorff(std::span<const Vec3> qa, std::span<const Vec3> ra, std::span<const Vec3> qb,
+                           std::span<const Vec3> rb) {
+  return std::max(directed_hausdorff(qa, rb), directed_hausdorff(qb, ra));
+}
+
+}  // namespace
+
+double directed_hausdorff(std::span<const Vec3> queries, std::span<const Vec3> references, double stop_above) {
+  // Early exit in the inner loop: once a query is closer to some reference than the current maximum,
+  // it cannot raise the maximum (Taha & Hanbury 2015's EARLYBREAK).
+  double worst2 = 0.0;
+  const double stop2 = stop_above * stop_above;
+  for (const Vec3& q : queries) {
+    double best2 = std::numeric_limits<double>::infinity();
+    for (const Vec3& r : references) {
+      const double d2 = (q - r).squaredNorm();
+      if (d2 < best2) {
+        best2 = d2;
+        if (best2 <= worst2) break;
+      }
+    }
+    if (best2 > worst2) {
+      worst2 = best2;
+      if (worst2 > stop2) break;
+    }
+  }
+  return std::sqrt(worst2);
+}
+
+double mirror_deviation(std::span<const Vec3> queries, std::span<const Vec3> references, const Vec3& normal, const Vec3& point) {
+  double worst2 = 0.0;
+  for (const Vec3& q0 : queries) {
+    const Vec3 q = mirror(q0, normal, point);  // |m(q) − r| = |q − m(r)|: mirror the query instead
+    double best2 = std::numeric_limits<double>::infinity();
+    for (const Vec3& r : references) {
+      const double d2 = (q - r).squaredNorm();
+      if (d2 < best2) {
+        best2 = d2;
+        if (best2 <= worst2) break;
+      }
+    }
+    worst2 = std::max(worst2, best2);
+  }
+  return std::sqrt(worst2);
+}
+
+MirrorPlane best_vertical_mirror(std::span<const Vec3> queries, std::span<const Vec3> references) {
+  MirrorPlane best;
+  best.point = mean_of(references);
+  best.point.z() = 0.0;
+  best.deviation = std::numeric_limits<double>::infinity();
+  const auto normal_at = [](double degrees) {
+    const double a = degrees * std::numbers::pi / 180.0;
+    return Vec3(std::cos(a), std::sin(a), 0.0);
+  };
+  double best_angle = 0.0;
+  for (int k = 0; k < 60; ++k) {
+    const double angle = 3.0 * k;
+    const double d = mirror_deviation(queries, references, normal_at(angle), best.point);
+    if (d < best.deviation) {
+      best.deviation = d;
+      best_angle = angle;
+    }
+  }
+  const double coarse = best_angle;
+  for (int k = -12; k <= 12; ++k) {
+    const double angle = coarse + 0.25 * k;
+    const double d = mirror_deviation(queries, references, normal_at(angle), best.point);
+    if (d < best.deviation) {
+      best.deviation = d;
+      best_angle = angle;
+    }
+  }
+  best.normal = normal_at(best_angle);
+  return best;
+}
+
+double reflection_deviation(std::span<const Vec3> qa, std::span<const Vec3> ra, std::span<const Vec3> qb,
+                            std::span<const Vec3> rb) {
+  const Vec3 ba = mean_of(ra), bb = mean_of(rb);
+  const Vec3 d = ba - bb;
+  // Members that (nearly) coincide are symmetric about any plane through them, but their bisector
+  // plane is then arbitrary: their distance to each other is the deviation in that case.
+  const double together = symmetric_hausdorff(qa, ra, qb, rb);
+  if (d.norm() < 1e-9) return together;
+  const Vec3 n = d.normalized(), p = 0.5 * (ba + bb);
+  return std::min(together, std::max(mirror_deviation(qa, rb, n, p), mirror_deviation(qb, ra, n, p)));
+}
+
+double rotation_deviation(const std::vector<std::span<const Vec3>>& queries, const std::vector<std::span<const Vec3>>& refs) {
+  const std::size_t n = refs.size();
+  std::vector<Vec3> bary(n);
+  Vec3 c = Vec3::Zero();
+  for (std::size_t i = 0; i < n; ++i) {
+    bary[i] = mean_of(refs[i]);
+    c += bary[i];
+  }
+  c /= static_cast<double>(n);
+  Mat3 cov = Mat3::Zero();
+  for (const Vec3& b : bary) cov += (b - c) * (b - c).transpose();
+  const Eigen::SelfAdjointEigenSolver<Mat3> pca(cov);
+  const Vec3 axis = pca.eigenvectors().col(0).normalized();
+  const Vec3 e1 = pca.eigenvectors().col(2).normalized();
+  const Vec3 e2 = axis.cross(e1);
+  std::vector<std::size_t> order(n);
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::vector<double> angle(n);
+  for (std::size_t i = 0; i < n; ++i) angle[i] = std::atan2((bary[i] - c).dot(e2), (bary[i] - c).dot(e1));
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return angle[a] < angle[b]; });
+  const Mat3 r = Eigen::AngleAxisd(2.0 * std::numbers::pi / static_cast<double>(n), axis).toRotationMatrix();
+  double worst = 0.0;
+  std::vector<Vec3> turned_q, turned_r;
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::size_t i = order[k], j = order[(k + 1) % n];
+    turned_q.clear();
+    turned_r.clear();
+    for (const Vec3& x : queries[i]) turned_q.push_back(c + r * (x - c));
+    for (const Vec3& x : refs[i]) turned_r.push_back(c + r * (x - c));
+    worst = std::max(worst, symmetric_hausdorff(turned_q, turned_r, queries[j], refs[j]));
+  }
+  return worst;
+}
+
+}  // namespace detail
+}  // namespace topomorph

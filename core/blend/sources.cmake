@@ -1,0 +1,18 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Topology-varying blending (thesis chapter 4, issue 10); paths relative to core/.
+list(APPEND core_sources
+  blend/augmented_graph.cpp
+  blend/blend_evaluator.cpp
+  blend/blend_frame.cpp
+  blend/blend_op.cpp
+  blend/blend_order.cpp
+  blend/blend_plan.cpp
+  blend/geometry_util.cpp
+  blend/inbetween.cpp
+  blend/inbetween_descriptor.cpp
+  blend/part_alignment.cpp
+  blend/part_morph.cpp
+  blend/plausibility.cpp
+  blend/seed_region.cpp
+  blend/spline_fit.cpp
+  blend/structure_path.cpp)
