@@ -6,13 +6,18 @@ list(APPEND core_sources
   blend/blend_frame.cpp
   blend/blend_op.cpp
   blend/blend_order.cpp
+  blend/blend_path.cpp
   blend/blend_plan.cpp
   blend/geometry_util.cpp
   blend/inbetween.cpp
   blend/inbetween_descriptor.cpp
   blend/part_alignment.cpp
+  blend/part_blend.cpp
   blend/part_morph.cpp
   blend/plausibility.cpp
+  blend/recursive_blend.cpp
+  blend/sample_blend_paths.cpp
   blend/seed_region.cpp
+  blend/select_distinct.cpp
   blend/spline_fit.cpp
   blend/structure_path.cpp)
