@@ -444,23 +444,60 @@ AugmentedGraph build_augmented_graph(const StructureGraph& source, const Structu
   for (int pass = 0; pass < 2; ++pass) {
     const bool source_side = pass == 0;
     const StructureGraph& graph = source_side ? source : target;
-    for (const Contact& c : graph.contacts) {
-      const bool curve_a = graph.parts[c.a].is_curve(), curve_b = graph.parts[c.b].is_curve();
+    const auto add_contact = [&](const Contact& c, BlendNodeId na, BlendNodeId nb) {
+      const AugmentedNode& A = g.nodes[na];
+      const AugmentedNode& B = g.nodes[nb];
+      EdgeSide side;
+      side.present = true;
+      side.is_input_contact = true;
+      side.kind = c.kind;
+      side.on_a = c.coords_a;
+      side.on_b = c.coords_b;
+      side.common_a = to_common(A, source_side, c.middle_a(), graph.parts[c.a].is_curve());
+      side.common_b = to_common(B, source_side, c.middle_b(), graph.parts[c.b].is_curve());
+      side.delta = graph.parts[c.b].point(c.middle_b().u, c.middle_b().v) - graph.parts[c.a].point(c.middle_a().u, c.middle_a().v);
+      add_side(source_side, na, nb, std::move(side));
+    };
+    std::vector<bool> carried(g.nodes.size(), false);
+    for (const Contact& c : graph.contacts)
       for (const auto& [na, nb] : carriers.carriers(source_side, graph, c)) {
         if (na == nb) continue;
-        const AugmentedNode& A = g.nodes[na];
-        const AugmentedNode& B = g.nodes[nb];
-        EdgeSide side;
-        side.present = true;
-        side.is_input_contact = true;
-        side.kind = c.kind;
-        side.on_a = c.coords_a;
-        side.on_b = c.coords_b;
-        side.common_a = to_common(A, source_side, c.middle_a(), curve_a);
-        side.common_b = to_common(B, source_side, c.middle_b(), curve_b);
-        side.delta =
-            graph.parts[c.b].point(c.middle_b().u, c.middle_b().v) - graph.parts[c.a].point(c.middle_a().u, c.middle_a().v);
-        add_side(source_side, na, nb, std::move(side));
+        add_contact(c, na, nb);
+        carried[na.index()] = carried[nb.index()] = true;
+      }
+    // A piece no contact of its whole went to (a clone on this side of nothing it touches in the
+    // other input) still takes the whole's contact nearest its counterpart, so it stays attached.
+    for (const BlendFamily& f : g.families) {
+      if (f.is_split != source_side) continue;
+      const PartId whole_part = source_side ? g.nodes[f.whole].source_part : g.nodes[f.whole].target_part;
+      for (BlendNodeId piece : f.pieces) {
+        if (carried[piece.index()]) continue;
+        const AugmentedNode& pn = g.nodes[piece];
+        const StructureGraph& other_graph = source_side ? target : source;
+        const Vec3 there = other_graph.parts[source_side ? pn.target_part : pn.source_part].centre();
+        const Contact* best = nullptr;
+        double best_d = std::numeric_limits<double>::infinity();
+        for (const Contact& c : graph.contacts) {
+          if (!c.touches(whole_part)) continue;
+          const bool on_a = c.a == whole_part;
+          const PartCoord at = on_a ? c.middle_a() : c.middle_b();
+          const double d = (graph.parts[whole_part].point(at.u, at.v) - there).squaredNorm();
+          if (d < best_d) {
+            best_d = d;
+            best = &c;
+          }
+        }
+        if (!best) continue;
+        const bool on_a = best->a == whole_part;
+        const PartId other_part = on_a ? best->b : best->a;
+        const BlendNodeId other = source_side ? g.node_of_source_part[other_part] : [&] {
+          for (BlendNodeId x : g.nodes_of_target_part[other_part])
+            if (g.nodes[x].role != NodeRole::MergePiece) return x;
+          return g.nodes_of_target_part[other_part].front();
+        }();
+        if (other == piece) continue;
+        if (on_a) add_contact(*best, piece, other);
+        else add_contact(*best, other, piece);
       }
     }
   }

@@ -3,6 +3,7 @@
 #include "core/blend/blend_evaluator.h"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -73,6 +74,7 @@ BlendEvaluator::BlendEvaluator(const BlendPlan& plan, const BlendOrder& order, B
   const std::size_t n = plan.graph().nodes.size();
   lt_.assign(n, 0.0);
   mode_.assign(n, NodeMode::Absent);
+  ghost_.assign(n, 0);
   geometry_.resize(n);
   for (BlendNodeId id : plan.graph().nodes.ids()) geometry_[id.index()].controls.reserve(plan.max_controls(id));
   placed_.assign(n, 0);
@@ -120,10 +122,12 @@ void BlendEvaluator::set_times(double t) {
         break;
     }
     mode_[id.index()] = m;
+    ghost_[id.index()] = node.role == NodeRole::Shrink && m == NodeMode::Absent ? 1 : 0;
   }
 }
 
 bool BlendEvaluator::floating(BlendNodeId n) const {
+  if (ghost_[n.index()]) return true;
   const NodeRole r = plan_.graph().nodes[n].role;
   return mode_[n.index()] == NodeMode::Blend && (r == NodeRole::Grow || r == NodeRole::Shrink);
 }
@@ -141,7 +145,7 @@ void BlendEvaluator::intrinsic(BlendNodeId n) {
     load_geometry(*node.after, g.controls, g.count_u, g.count_v);
     return;
   }
-  const double lt = lt_[n.index()];
+  const double lt = ghost_[n.index()] ? 1.0 : lt_[n.index()];
   if (is_blended_role(node.role)) {
     load_geometry(node.pair->source, g.controls, g.count_u, g.count_v);
     morph_controls(*plan_.morph_of(n), lt, g.controls);
@@ -200,6 +204,30 @@ bool BlendEvaluator::active(BlendEdgeId eid) const {
   return false;
 }
 
+bool BlendEvaluator::hang_edge(BlendEdgeId eid, BlendNodeId* floating_end) const {
+  const AugmentedEdge& e = plan_.graph().edges[eid];
+  const bool fa = floating(e.a), fb = floating(e.b);
+  if (fa == fb) return false;
+  const BlendNodeId f = fa ? e.a : e.b;
+  if (!present(e.other(f)) || !(present(f) || ghost_[f.index()])) return false;
+  const bool shrink = plan_.graph().nodes[f].role == NodeRole::Shrink;
+  if (!(shrink ? e.source.present : e.target.present)) return false;
+  if (floating_end) *floating_end = f;
+  return true;
+}
+
+PartCoord BlendEvaluator::hang_coord(BlendEdgeId eid, BlendNodeId n) const {
+  const AugmentedEdge& e = plan_.graph().edges[eid];
+  const BlendNodeId f = floating(e.a) ? e.a : e.b;
+  const bool source_side = plan_.graph().nodes[f].role == NodeRole::Shrink;
+  const EdgeSide& side = source_side ? e.source : e.target;
+  const bool on_a = e.a == n;
+  if (n == f) return on_a ? side.common_a : side.common_b;
+  const NodeMode m = mode_[n.index()];
+  if ((source_side && m == NodeMode::Before) || (!source_side && m == NodeMode::After)) return middle(on_a ? side.on_a : side.on_b);
+  return from_common(n, on_a ? side.common_a : side.common_b);
+}
+
 PartCoord BlendEvaluator::coord(BlendEdgeId eid, BlendNodeId n) const {
   const AugmentedEdge& e = plan_.graph().edges[eid];
   const bool on_a = e.a == n;
@@ -225,7 +253,9 @@ Vec3 BlendEvaluator::delta(BlendEdgeId eid) const {
   const AugmentedEdge& e = plan_.graph().edges[eid];
   if (e.life == EdgeLife::SourceOnly) return e.source.delta;
   if (e.life == EdgeLife::TargetOnly) return e.target.delta;
-  const double alpha = 0.5 * (lt_[e.a.index()] + lt_[e.b.index()]);
+  // The offset moves with the first of the two ends to move (the code's blendDeltas follows the
+  // unfinished end): once either end reached its target shape, the pair is placed as in the target.
+  const double alpha = std::max(lt_[e.a.index()], lt_[e.b.index()]);
   return (1.0 - alpha) * e.source.delta + alpha * e.target.delta;
 }
 
@@ -262,7 +292,8 @@ void BlendEvaluator::rebuild_schedule() {
   const std::size_t n = g.nodes.size();
   schedule_.clear();
   std::vector<std::uint8_t> visited(n, 0);
-  const auto bfs_from = [&](std::vector<BlendNodeId>& frontier) {
+  hanging_.assign(n, 0);
+  const auto bfs_from = [&](std::vector<BlendNodeId>& frontier, std::uint8_t hanging) {
     for (std::size_t head = 0; head < frontier.size(); ++head) {
       const BlendNodeId x = frontier[head];
       neighbours_.clear();
@@ -290,50 +321,138 @@ void BlendEvaluator::rebuild_schedule() {
       for (BlendNodeId y : neighbours_) {
         if (visited[y.index()] || floating(y)) continue;
         visited[y.index()] = 1;
-        schedule_.push_back({y, false});
+        hanging_[y.index()] = hanging;
+        schedule_.push_back({y, false, hanging != 0});
         frontier.push_back(y);
       }
     }
   };
+  const auto add_root = [&](BlendNodeId x) {
+    visited[x.index()] = 1;
+    schedule_.push_back({x, true, false});
+  };
+  bool any_not_source = false, any_not_target = false;
+  for (BlendNodeId x : g.nodes.ids()) {
+    if (!present(x)) continue;
+    any_not_source = any_not_source || mode_[x.index()] != NodeMode::Before;
+    any_not_target = any_not_target || mode_[x.index()] != NodeMode::After;
+  }
+  const bool mixed = any_not_source && any_not_target;
   frontier_.clear();
   if (anchor_ == BlendAnchor::Pinned) {
     for (BlendNodeId x : plan_.root_preference()) {
       if (!present(x) || floating(x) || scheduled_[plan_.op_of(x)]) continue;
-      visited[x.index()] = 1;
-      schedule_.push_back({x, true});
+      add_root(x);
       frontier_.push_back(x);
     }
-    bfs_from(frontier_);
+    bfs_from(frontier_, 0);
   }
-  for (BlendNodeId x : plan_.root_preference()) {
-    if (!present(x) || floating(x) || visited[x.index()]) continue;
-    visited[x.index()] = 1;
-    schedule_.push_back({x, true});
-    frontier_.clear();
-    frontier_.push_back(x);
-    bfs_from(frontier_);
-  }
-  // Null nodes after the structure, each once its seed part is placed (chains resolve in passes).
-  for (bool progress = true; progress;) {
-    progress = false;
-    for (BlendNodeId x : g.nodes.ids()) {
-      if (!floating(x) || visited[x.index()]) continue;
-      const NullSeed* seed = plan_.seed_of(x);
-      if (seed->kind == SeedKind::OnePoint && present(seed->seed) && !visited[seed->seed.index()]) continue;
-      visited[x.index()] = 1;
-      schedule_.push_back({x, false});
-      progress = true;
+  // The structure from its roots; growing / shrinking parts once their seed is placed; parts
+  // reachable only through such a part hang from it; a new root only when nothing else is left.
+  for (;;) {
+    bool progress = true;
+    while (progress) {
+      progress = false;
+      for (BlendNodeId x : g.nodes.ids()) {
+        if (!floating(x) || visited[x.index()]) continue;
+        const NullSeed* seed = plan_.seed_of(x);
+        if (seed->kind == SeedKind::OnePoint && (!present(seed->seed) || !visited[seed->seed.index()])) continue;
+        visited[x.index()] = 1;
+        schedule_.push_back({x, false, false});
+        progress = true;
+      }
+      for (BlendNodeId x : plan_.root_preference()) {
+        if (!present(x) || floating(x) || visited[x.index()]) continue;
+        bool hangs = false;
+        for (BlendEdgeId e : plan_.edges_of(x)) {
+          BlendNodeId f;
+          // A finished shrink holds only parts still on their way (never a part in its target state,
+          // so t = 1 is the target).
+          if (hang_edge(e, &f) && visited[f.index()] && (present(f) || mode_[x.index()] != NodeMode::After)) hangs = true;
+        }
+        if (!hangs) continue;
+        visited[x.index()] = 1;
+        hanging_[x.index()] = 1;
+        schedule_.push_back({x, false, true});
+        frontier_.clear();
+        frontier_.push_back(x);
+        bfs_from(frontier_, 1);
+        progress = true;
+      }
     }
+    // A part set cut off mid-blend (its neighbours on one input are not there yet, or no longer)
+    // stays attached through its edges of either input to the placed structure. Only mid-blend:
+    // when every part is in its source (or every part in its target) state, separate components keep
+    // their own placement, so t = 0 and t = 1 stay exact for inputs of several components.
+    bool attached = false;
+    for (BlendNodeId x : plan_.root_preference()) {
+      if (!present(x) || floating(x) || visited[x.index()]) continue;
+      bool reaches_placed = false;
+      for (BlendEdgeId e : plan_.edges_of(x)) {
+        const BlendNodeId y = g.edges[e].other(x);
+        reaches_placed = reaches_placed || (present(y) && !floating(y) && visited[y.index()] && !active(e));
+      }
+      if (!reaches_placed) continue;
+      if (!mixed) continue;
+      visited[x.index()] = 1;
+      hanging_[x.index()] = 2;
+      schedule_.push_back({x, false, true});
+      frontier_.clear();
+      frontier_.push_back(x);
+      bfs_from(frontier_, 2);
+      attached = true;
+      break;
+    }
+    if (attached) continue;
+    BlendNodeId root;
+    for (BlendNodeId x : plan_.root_preference())
+      if (present(x) && !floating(x) && !visited[x.index()]) {
+        root = x;
+        break;
+      }
+    if (!root.is_valid()) break;
+    add_root(root);
+    frontier_.clear();
+    frontier_.push_back(root);
+    bfs_from(frontier_, 0);
   }
   for (BlendNodeId x : g.nodes.ids())
-    if (floating(x) && !visited[x.index()]) schedule_.push_back({x, false});
+    if (floating(x) && !visited[x.index()]) schedule_.push_back({x, false, false});
 }
 
 void BlendEvaluator::constrain(BlendNodeId n) {
   const AugmentedGraph& g = plan_.graph();
   constraints_.clear();
   for (BlendEdgeId e : plan_.edges_of(n)) {
-    if (!active(e)) continue;
+    BlendNodeId f;
+    if (hanging_[n.index()] && hang_edge(e, &f) && placed_[f.index()]) {
+      const AugmentedEdge& edge = g.edges[e];
+      const EdgeSide& side = g.nodes[f].role == NodeRole::Shrink ? edge.source : edge.target;
+      const PartCoord own_at = hang_coord(e, n);
+      const Vec3 there = point(f, hang_coord(e, f));
+      constraints_.push_back({point(n, own_at), edge.b == n ? Vec3(there + side.delta) : Vec3(there - side.delta), own_at});
+      continue;
+    }
+    if (!active(e)) {
+      // A cut-off part set holds on through an edge of the input whose state it is nearer to.
+      const AugmentedEdge& edge = g.edges[e];
+      const BlendNodeId other = edge.other(n);
+      if (!hanging_[n.index()] || !present(other) || floating(other) || !placed_[other.index()] || hanging_[other.index()] == 2) continue;
+      const NodeMode m = mode_[n.index()];
+      const bool towards_target = m == NodeMode::After || (m == NodeMode::Blend && lt_[n.index()] >= 0.5);
+      const bool use_target = towards_target ? edge.target.present : !edge.source.present;
+      const EdgeSide& side = use_target ? edge.target : edge.source;
+      const auto side_coord = [&](BlendNodeId x) {
+        const bool on_a = edge.a == x;
+        const NodeMode mx = mode_[x.index()];
+        if ((!use_target && mx == NodeMode::Before) || (use_target && mx == NodeMode::After)) return middle(on_a ? side.on_a : side.on_b);
+        return from_common(x, on_a ? side.common_a : side.common_b);
+      };
+      const PartCoord own_at = side_coord(n);
+      const Vec3 there = point(other, side_coord(other));
+      constraints_.push_back({point(n, own_at), edge.b == n ? Vec3(there + side.delta) : Vec3(there - side.delta), own_at});
+      continue;
+    }
     const AugmentedEdge& edge = g.edges[e];
     const BlendNodeId other = edge.other(n);
     if (!placed_[other.index()]) continue;
@@ -368,6 +487,17 @@ void BlendEvaluator::constrain(BlendNodeId n) {
         apply(n, *map);
         return;
       }
+      // Out of the scale range: the same fit with the scale clamped, centred between the handles
+      // (both contacts off by the same amount instead of a pure translation).
+      const Vec3 v = b.now - a.now, w = b.wanted - a.wanted;
+      if (v.norm() > 1e-9 && w.norm() > 1e-9) {
+        const double scale = std::clamp(w.norm() / v.norm(), o.relink_min_scale, o.relink_max_scale);
+        Affine3 map = Affine3::Identity();
+        map.linear() = scale * minimal_rotation(v.normalized(), w.normalized());
+        map.translation() = 0.5 * (a.wanted + b.wanted) - map.linear() * (0.5 * (a.now + b.now));
+        apply(n, map);
+        return;
+      }
     }
   }
   Vec3 mean = Vec3::Zero();
@@ -378,7 +508,7 @@ void BlendEvaluator::constrain(BlendNodeId n) {
 void BlendEvaluator::place_null(BlendNodeId n) {
   const AugmentedNode& node = plan_.graph().nodes[n];
   const NullSeed* seed = plan_.seed_of(n);
-  const double lt = lt_[n.index()];
+  const double lt = ghost_[n.index()] ? 1.0 : lt_[n.index()];
   const double growth = node.role == NodeRole::Grow ? lt : 1.0 - lt;
   if (seed->kind == SeedKind::OnePoint) {
     if (!present(seed->seed)) return;  // the seed part is gone (a dependency the plan had to drop)
@@ -440,7 +570,7 @@ void BlendEvaluator::anchor_floor() {
 void BlendEvaluator::evaluate(double t) {
   set_times(t);
   for (BlendNodeId id : plan_.graph().nodes.ids())
-    if (present(id)) intrinsic(id);
+    if (present(id) || ghost_[id.index()]) intrinsic(id);
   relink();
   if (anchor_ == BlendAnchor::Floor) anchor_floor();
 }
@@ -615,6 +745,7 @@ InBetween BlendEvaluator::emit(const PlausibilityScores& scores) const {
     c.name = g.nodes[a].name + " : " + g.nodes[b].name;
     c.a = part_of[a.index()];
     c.b = part_of[b.index()];
+    assert(c.a.is_valid() && c.b.is_valid() && "a contact joins two present nodes");
     c.kind = kind;
     for (PartCoord& x : ca) x = clamp_coord(x);
     for (PartCoord& x : cb) x = clamp_coord(x);
@@ -636,6 +767,19 @@ InBetween BlendEvaluator::emit(const PlausibilityScores& scores) const {
       add_contact(edge.a, edge.b, {coord(e, edge.a)}, {coord(e, edge.b)}, ContactKind::Point);
     }
   }
+  // Parts hanging from a growing / shrinking part touch it.
+  for (BlendEdgeId e : g.edges.ids()) {
+    BlendNodeId f;
+    if (!hang_edge(e, &f)) continue;
+    const AugmentedEdge& edge = g.edges[e];
+    const BlendNodeId s = edge.other(f);
+    if (!hanging_[s.index()]) continue;
+    if (present(f)) {
+      add_contact(edge.a, edge.b, {hang_coord(e, edge.a)}, {hang_coord(e, edge.b)}, ContactKind::Point);
+    } else if (const NullSeed* seed = plan_.seed_of(f); seed->kind == SeedKind::OnePoint && present(seed->seed) && seed->seed != s) {
+      add_contact(s, seed->seed, {hang_coord(e, s)}, {from_common(seed->seed, seed->seed_at)}, ContactKind::Point);  // where f collapsed
+    }
+  }
   // Contacts of sliding crossings and of growing / shrinking parts with their seeds.
   for (std::size_t k = 0; k < plan_.crossings().size(); ++k) {
     const CrossingContact& cc = plan_.crossings()[k];
@@ -651,7 +795,7 @@ InBetween BlendEvaluator::emit(const PlausibilityScores& scores) const {
       add_contact(cc.owner, nearest.node, {own_at}, {from_common(nearest.node, nearest.at)}, ContactKind::Point);
   }
   for (BlendNodeId id : g.nodes.ids()) {
-    if (!floating(id)) continue;
+    if (!floating(id) || !present(id)) continue;
     const NullSeed* seed = plan_.seed_of(id);
     const double lt = lt_[id.index()];
     const double growth = g.nodes[id].role == NodeRole::Grow ? lt : 1.0 - lt;

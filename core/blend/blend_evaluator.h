@@ -46,6 +46,7 @@ class BlendEvaluator {
   struct Step {
     BlendNodeId node;
     bool fixed = false;
+    bool hanging = false;  // reached only through a growing / shrinking part: hangs from it
   };
 
   void set_times(double t);
@@ -61,6 +62,10 @@ class BlendEvaluator {
   [[nodiscard]] bool present(BlendNodeId n) const { return mode_[n.index()] != NodeMode::Absent; }
   [[nodiscard]] bool floating(BlendNodeId n) const;
   [[nodiscard]] bool active(BlendEdgeId e) const;
+  /// An edge of a growing / shrinking node on its own side, to a present solid node: what a part
+  /// reached only through that node hangs from.
+  [[nodiscard]] bool hang_edge(BlendEdgeId e, BlendNodeId* floating_end) const;
+  [[nodiscard]] PartCoord hang_coord(BlendEdgeId e, BlendNodeId n) const;
   [[nodiscard]] PartCoord from_common(BlendNodeId n, PartCoord c) const;
   [[nodiscard]] PartCoord coord(BlendEdgeId e, BlendNodeId n) const;
   [[nodiscard]] Vec3 delta(BlendEdgeId e) const;
@@ -80,6 +85,10 @@ class BlendEvaluator {
   std::vector<NodeMode> mode_;  // per node
   std::vector<NodeGeometry> geometry_;
   std::vector<std::uint8_t> placed_;
+  std::vector<std::uint8_t> hanging_;  // per node, from the schedule
+  // Per node: a finished Shrink node kept as a point at its seed (not emitted), which parts that hung
+  // from it keep hanging from while they have not reached their target state.
+  std::vector<std::uint8_t> ghost_;
   std::vector<std::uint8_t> phase_key_, schedule_key_;
   std::vector<Step> schedule_;
   std::vector<Constraint> constraints_;

@@ -27,11 +27,12 @@ struct BlendPlanOptions {
   /// the target is only translated onto the source's bottom centre.
   bool align_turns = true;
   /// Relinking (thesis §4.4.5 "Structure preservation"): two handles closer than this in parameter
-  /// space, or a fitted scale outside [min, max], fall back to translating by the mean (the code's
-  /// deformTwoHandles: 0.25; here 0.2 as GeoTopo's propagation).
+  /// space fall back to translating by the mean (the code's deformTwoHandles: 0.25; here 0.2 as
+  /// GeoTopo's propagation); a fitted scale outside [min, max] is clamped, the part centred between
+  /// its two contacts.
   double relink_min_parameter_gap = 0.2;
-  double relink_min_scale = 0.5;
-  double relink_max_scale = 2.0;
+  double relink_min_scale = 0.25;
+  double relink_max_scale = 4.0;
   StructurePathOptions paths{};
   /// Hard thresholds of the implausibility filters (thesis §4.4.6).
   PlausibilityThresholds thresholds{};

@@ -10,17 +10,33 @@ namespace topomorph {
 
 InBetweenDescriptor describe_shape(const StructureGraph& graph) {
   InBetweenDescriptor out;
-  const double diagonal = std::max(graph.bounding_box().diagonal().norm(), 1e-12);
-  const double h = diagonal / 40.0;
-  std::vector<Vec3> points;
+  // Extents from the control polygons (upper bounds of the true lengths, enough to spread samples):
+  // a curve's polygon length, a sheet's corner-parallelogram side; about kBudget samples in all.
+  constexpr double kBudget = 96.0;
+  std::vector<double> extent;
+  double total = 0.0;
   for (const Part& p : graph.parts) {
+    const std::vector<Vec3>& c = p.controls();
+    double e = 0.0;
     if (p.is_curve()) {
-      const double length = p.curve().length();
-      const auto e = static_cast<std::size_t>(std::clamp(std::lround(length / h) + 1, 3L, 24L));
+      for (std::size_t i = 1; i < c.size(); ++i) e += (c[i] - c[i - 1]).norm();
+    } else {
+      const BSplineSheet& s = p.sheet();
+      const Vec3 du = s.control(s.count_u() - 1, 0) - s.control(0, 0), dv = s.control(0, s.count_v() - 1) - s.control(0, 0);
+      e = std::sqrt(du.cross(dv).norm());
+    }
+    extent.push_back(e);
+    total += p.is_curve() ? e : 2.0 * e;  // a sheet of side e takes about (e/h)² ≈ 2e/h of the budget here
+  }
+  const double h = std::max(total / kBudget, 1e-12);
+  std::vector<Vec3> points;
+  for (std::size_t k = 0; k < graph.part_count(); ++k) {
+    const Part& p = graph.parts[PartId(k)];
+    if (p.is_curve()) {
+      const auto e = static_cast<std::size_t>(std::clamp(std::lround(extent[k] / h) + 1, 2L, 12L));
       for (const Vec3& x : p.curve().sample(e)) points.push_back(x);
     } else {
-      const double side = std::sqrt(std::max(p.sheet().area(), 0.0));
-      const auto e = static_cast<std::size_t>(std::clamp(std::lround(side / h) + 1, 2L, 8L));
+      const auto e = static_cast<std::size_t>(std::clamp(std::lround(std::sqrt(2.0 * extent[k] / h)) + 1, 2L, 6L));
       for (const Vec3& x : p.sheet().sample(e)) points.push_back(x);
     }
   }
@@ -29,16 +45,17 @@ InBetweenDescriptor describe_shape(const StructureGraph& graph) {
   double largest = 0.0;
   for (std::size_t i = 0; i < points.size(); ++i)
     for (std::size_t j = i + 1; j < points.size(); ++j) {
-      d.push_back((points[i] - points[j]).norm());
+      d.push_back((points[i] - points[j]).squaredNorm());
       largest = std::max(largest, d.back());
     }
   if (!d.empty() && largest > 0.0) {
     const double bins = static_cast<double>(out.d2.size());
+    const double scale = 1.0 / std::sqrt(largest);
+    const float weight = 1.0f / static_cast<float>(d.size());
     for (double x : d) {
-      const auto b = static_cast<std::size_t>(std::min(bins - 1.0, std::floor(x / largest * bins)));
-      out.d2[b] += 1.0f;
+      const auto b = static_cast<std::size_t>(std::min(bins - 1.0, std::sqrt(x) * scale * bins));
+      out.d2[b] += weight;
     }
-    for (float& v : out.d2) v /= static_cast<float>(d.size());
   }
 
   const auto n = static_cast<Eigen::Index>(graph.part_count());

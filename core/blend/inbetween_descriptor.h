@@ -12,7 +12,8 @@ namespace topomorph {
 /// Two descriptors of one graph:
 /// - `d2`: the D2 shape distribution (Osada et al. 2002) of the abstraction: the histogram of the
 ///   distances between all pairs of sample points, divided by the largest, in 32 bins summing to 1.
-///   Samples are spread by extent (about one per 1/40 of the box diagonal along curves, over sheets),
+///   About 96 samples are spread by extent (a curve's control-polygon length, a sheet's corner
+///   parallelogram; 2-12 per curve, 2×2-6×6 per sheet),
 ///   so it is scale- and rotation-invariant and indifferent to how parts are split.
 /// - `spectrum`: the eigenvalues of the contact graph's normalised Laplacian I − D^−½ A D^−½ (values
 ///   in [0, 2]; isolated parts contribute 0), sorted, resampled to 16 quantiles so graphs of any size

@@ -122,21 +122,13 @@ std::vector<NullSeed> find_null_seeds(const AugmentedGraph& graph, const Structu
   std::vector<bool> morph_nodes(graph.nodes.size(), false);
   for (BlendNodeId n : graph.nodes.ids()) morph_nodes[n.index()] = graph.nodes[n].role == NodeRole::Morph;
 
-  std::vector<NullSeed> seeds;
-  // Symmetric choice: the seed node chosen by the first member of each (side, group).
-  std::map<std::pair<bool, GroupId>, BlendNodeId> first_choice;
-  for (BlendNodeId n : graph.nodes.ids()) {
+  // Every null node's contacts on its own side.
+  const auto candidates_of = [&](BlendNodeId n) {
     const AugmentedNode& node = graph.nodes[n];
-    if (node.role != NodeRole::Grow && node.role != NodeRole::Shrink) continue;
     const bool grow = node.role == NodeRole::Grow;
     const bool source_side = !grow;
     const StructureGraph& input = source_side ? source : target;
-    const PartId own_part = source_side ? node.source_part : node.target_part;
-    const PartGeometry& own = source_side ? *node.before : *node.after;
-    const Vec3 own_centre = detail::control_centroid(detail::controls_of(own));
-    const double own_diagonal = detail::diagonal(detail::controls_of(own));
-
-    std::vector<Candidate> candidates;
+    std::vector<Candidate> out;
     for (BlendEdgeId eid : graph.edges_of(n)) {
       const AugmentedEdge& e = graph.edges[eid];
       const EdgeSide& side = source_side ? e.source : e.target;
@@ -153,8 +145,87 @@ std::vector<NullSeed> find_null_seeds(const AugmentedGraph& graph, const Structu
       c.availability = availability(other.role);
       const PartId other_part = source_side ? other.source_part : other.target_part;
       if (other_part.is_valid()) c.group = input.group_of(other_part);
-      candidates.push_back(c);
+      out.push_back(c);
     }
+    return out;
+  };
+  // Seeds form a forest towards the structure: null nodes touching a non-null node (anchors) seed on
+  // it; the others on a null neighbour one step nearer an anchor; a set of null nodes touching no
+  // other node (a sub-assembly missing on one side) grows from its most connected member, in place.
+  const std::size_t count = graph.nodes.size();
+  std::vector<std::vector<Candidate>> cands(count);
+  constexpr std::size_t kUnreached = static_cast<std::size_t>(-1);
+  std::vector<std::size_t> depth(count, kUnreached);
+  std::vector<bool> free_root(count, false);
+  std::vector<BlendNodeId> queue;
+  for (BlendNodeId n : graph.nodes.ids()) {
+    const NodeRole r = graph.nodes[n].role;
+    if (r != NodeRole::Grow && r != NodeRole::Shrink) continue;
+    cands[n.index()] = candidates_of(n);
+    for (const Candidate& c : cands[n.index()])
+      if (c.availability < 2 && depth[n.index()] == kUnreached) {
+        depth[n.index()] = 0;
+        queue.push_back(n);
+      }
+  }
+  const auto spread = [&]() {
+    for (std::size_t head = 0; head < queue.size(); ++head) {
+      const BlendNodeId x = queue[head];
+      for (BlendNodeId y : graph.nodes.ids()) {
+        if (depth[y.index()] != kUnreached || cands[y.index()].empty()) continue;
+        for (const Candidate& c : cands[y.index()])
+          if (c.other == x) {
+            depth[y.index()] = depth[x.index()] + 1;
+            queue.push_back(y);
+            break;
+          }
+      }
+    }
+  };
+  spread();
+  for (BlendNodeId n : graph.nodes.ids()) {
+    const NodeRole r = graph.nodes[n].role;
+    if ((r != NodeRole::Grow && r != NodeRole::Shrink) || depth[n.index()] != kUnreached) continue;
+    // An unanchored set: its member with the most contacts (then the lowest id) is the free root.
+    std::vector<BlendNodeId> members{n};
+    std::vector<bool> seen(count, false);
+    seen[n.index()] = true;
+    for (std::size_t head = 0; head < members.size(); ++head)
+      for (const Candidate& c : cands[members[head].index()])
+        if (!seen[c.other.index()]) {
+          seen[c.other.index()] = true;
+          members.push_back(c.other);
+        }
+    BlendNodeId root = n;
+    for (BlendNodeId m : members)
+      if (cands[m.index()].size() > cands[root.index()].size() || (cands[m.index()].size() == cands[root.index()].size() && m < root))
+        root = m;
+    free_root[root.index()] = true;
+    depth[root.index()] = 0;
+    queue.assign(1, root);
+    spread();
+  }
+
+  std::vector<NullSeed> seeds;
+  // Symmetric choice: the seed node chosen by the first member of each (side, group).
+  std::map<std::pair<bool, GroupId>, BlendNodeId> first_choice;
+  for (BlendNodeId n : graph.nodes.ids()) {
+    const AugmentedNode& node = graph.nodes[n];
+    if (node.role != NodeRole::Grow && node.role != NodeRole::Shrink) continue;
+    const bool grow = node.role == NodeRole::Grow;
+    const bool source_side = !grow;
+    const StructureGraph& input = source_side ? source : target;
+    const PartId own_part = source_side ? node.source_part : node.target_part;
+    const PartGeometry& own = source_side ? *node.before : *node.after;
+    const Vec3 own_centre = detail::control_centroid(detail::controls_of(own));
+    const double own_diagonal = detail::diagonal(detail::controls_of(own));
+
+    std::vector<Candidate> candidates;
+    if (!free_root[n.index()])
+      for (const Candidate& c : cands[n.index()]) {
+        const bool towards = depth[n.index()] == 0 ? c.availability < 2 : depth[c.other.index()] + 1 == depth[n.index()];
+        if (towards) candidates.push_back(c);
+      }
 
     NullSeed seed;
     seed.node = n;
@@ -236,6 +307,34 @@ std::vector<NullSeed> find_null_seeds(const AugmentedGraph& graph, const Structu
         if (pp.is_valid()) preferred_group = input.group_of(pp);
       }
     }
+    // Reach: how much of the structure lies beyond each neighbour once the part (and the unmatched
+    // members of its symmetry group, which move with it) is gone. Seeding on the larger side lets the
+    // rest keep hanging together while the part grows or shrinks (a seat tube shrinks into the frame,
+    // not into the saddle post).
+    std::vector<bool> removed(input.part_count(), false);
+    removed[own_part.index()] = true;
+    if (own_group)
+      for (PartId m : input.groups[*own_group].members) {
+        const BlendNodeId holder = source_side ? graph.node_of_source_part[m] : graph.nodes_of_target_part[m].front();
+        if (graph.nodes[holder].role == node.role) removed[m.index()] = true;
+      }
+    std::vector<std::size_t> root(input.part_count());
+    for (std::size_t k = 0; k < root.size(); ++k) root[k] = k;
+    const auto find = [&root](std::size_t x) {
+      while (root[x] != x) x = root[x] = root[root[x]];
+      return x;
+    };
+    for (const Contact& ct : input.contacts)
+      if (!removed[ct.a.index()] && !removed[ct.b.index()]) root[find(ct.a.index())] = find(ct.b.index());
+    std::vector<std::size_t> size(input.part_count(), 0);
+    for (std::size_t k = 0; k < root.size(); ++k)
+      if (!removed[k]) ++size[find(k)];
+    const auto reach = [&](const Candidate& c) -> long {
+      const AugmentedNode& other = graph.nodes[c.other];
+      const PartId part = source_side ? other.source_part : other.target_part;
+      if (!part.is_valid() || removed[part.index()]) return 0;
+      return static_cast<long>(size[find(part.index())]);
+    };
     const auto key = [&](const Candidate& c) {
       int symmetric = 2;
       if (preferred_group && c.group == preferred_group)
@@ -243,8 +342,8 @@ std::vector<NullSeed> find_null_seeds(const AugmentedGraph& graph, const Structu
       else if (preferred && c.other == *preferred)
         symmetric = 1;
       const Vec3 centre = detail::control_centroid(detail::controls_of(side_geometry(graph.nodes[c.other], source_side)));
-      return std::make_tuple(symmetric, c.availability, -static_cast<long>(degree[c.other.index()]), (centre - own_centre).norm(),
-                             c.other.value);
+      return std::make_tuple(-reach(c), symmetric, c.availability, -static_cast<long>(degree[c.other.index()]),
+                             (centre - own_centre).norm(), c.other.value);
     };
     std::size_t best = 0;
     for (std::size_t i = 1; i < candidates.size(); ++i)

@@ -44,7 +44,11 @@ struct NullSeed {
   Vec3 seed_position = Vec3::Zero();         ///< where the part is collapsed, on its side's geometry, metres
 };
 
-/// Seeds of every Grow and Shrink node (thesis §4.4.3), in node order. A node with one neighbour
+/// Seeds of every Grow and Shrink node (thesis §4.4.3), in node order. Seeds form a forest pointing
+/// at the rest of the structure: a null node touching other nodes seeds on those; a null node touching
+/// only null nodes seeds on one a step nearer such an anchor; a set of null nodes touching nothing else
+/// (a sub-assembly missing on one side) grows in place from its most connected member (Free). Among the
+/// allowed neighbours: a node with one neighbour
 /// on its side gets a OnePoint seed on it, the seed region found by natural continuation: the point
 /// of the neighbour closest to the tangent ray leaving the null part at its contact (for contacts at
 /// the part's boundary; interior contacts and continuations landing farther than half the part's
@@ -53,8 +57,9 @@ struct NullSeed {
 /// of the group's centroid to the part's) gives TwoHandles over its two members whose contacts are
 /// farthest apart: the structure path between the two contacts, whose middle is the central joint
 /// (on the part joining them, or where they meet), drives both ends; when no path over Morph nodes
-/// exists, or no group qualifies, a OnePoint seed on the best neighbour (Morph nodes first, then
-/// higher valence, then nearer centroid). Members of one symmetry group choose symmetrically: later
+/// exists, or no group qualifies, a OnePoint seed on the best neighbour: the one leading to the
+/// largest part of the structure once the null part (and the unmatched members of its group) is
+/// removed, then Morph nodes first, higher valence, nearer centroid. Members of one symmetry group choose symmetrically: later
 /// members prefer a neighbour in the group of the first member's seed. `source` and `target` are the
 /// input graphs, the target in the blend frame.
 [[nodiscard]] std::vector<NullSeed> find_null_seeds(const AugmentedGraph& graph, const StructureGraph& source,

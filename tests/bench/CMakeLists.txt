@@ -6,3 +6,4 @@ target_link_libraries(topomorph_geometry_bench PRIVATE topomorph_test_support to
 
 # Further benchmark programs, each in its own bench file list.
 include(geotopo_bench.cmake OPTIONAL)
+include(blend_bench.cmake OPTIONAL)
