@@ -15,6 +15,10 @@
 namespace topomorph {
 namespace {
 
+// An augmented edge side is added only where the two parts come within this fraction of ℓ (the
+// part-connection threshold of thesis §4.4.6).
+constexpr double kAugmentationGap = 0.05;
+
 // One match as blended: 1 → 1, 1 → m (clone or cut) or k → 1.
 struct ResolvedMatch {
   std::vector<PartId> source;
@@ -508,6 +512,7 @@ AugmentedGraph build_augmented_graph(const StructureGraph& source, const Structu
     const AugmentedNode& node = g.nodes[n];
     return node.pair.has_value() && (source_side ? node.role != NodeRole::Grow : node.role != NodeRole::Shrink);
   };
+  const double scale = 0.5 * (source.bounding_box().diagonal().norm() + target.bounding_box().diagonal().norm());
   // The kind of the input part a node holds on one side (how its input coordinates are read).
   const auto input_is_curve = [&](BlendNodeId n, bool source_side) {
     const AugmentedNode& node = g.nodes[n];
@@ -542,6 +547,9 @@ AugmentedGraph build_augmented_graph(const StructureGraph& source, const Structu
       side.on_a = {to_input(A, fill_source, side.common_a, input_is_curve(edge.a, fill_source))};
       side.on_b = {to_input(B, fill_source, side.common_b, input_is_curve(edge.b, fill_source))};
       side.delta = detail::point_at(gb, side.common_b) - detail::point_at(ga, side.common_a);
+      // Only parts that (nearly) touch on that side are connected there: a fabricated contact across
+      // a gap would pull them apart or together as soon as either moved.
+      if (!siblings && side.delta.norm() > kAugmentationGap * scale) continue;
       lacking = std::move(side);
     }
     edge.life = edge.source.present && edge.target.present ? EdgeLife::Shared

@@ -141,7 +141,8 @@ struct AugmentedGraph {
 ///   node pair connected on both sides is one Shared edge. Augmentation (thesis
 ///   §4.4.4): Ĝ gains the target's edges of split pieces ({split, original}, {split, split}), Ĝ′
 ///   the source's edges of merge pieces, with coordinates at the closest points of the two parts on
-///   the side that lacked the edge. {null, null} and null ↔ seed connections are the plan's seeds.
+///   the side that lacked the edge, when those are within 0.05ℓ (ℓ the mean box diagonal: parts
+///   apart on that side are not connected there). {null, null} and null ↔ seed connections are the plan's seeds.
 /// - Crossings: on a Morph node, a SourceOnly edge to a Morph node and a TargetOnly edge to another
 ///   Morph node are paired by the distance of their coordinates on the owner (greedy).
 ///

@@ -2,6 +2,7 @@
 // topomorph: evaluation of one order of one plan (thesis §4.4.5).
 #include "core/blend/blend_evaluator.h"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cassert>
 #include <cmath>
@@ -16,6 +17,8 @@ namespace topomorph::detail {
 namespace {
 
 constexpr double kTiny = 1e-12;
+// A relinked part counts as touching a neighbour within this fraction of ℓ.
+constexpr double kTouch = 0.01;
 
 PartCoord lerp(PartCoord a, PartCoord b, double t) { return {(1.0 - t) * a.u + t * b.u, (1.0 - t) * a.v + t * b.v}; }
 
@@ -235,10 +238,16 @@ PartCoord BlendEvaluator::coord(BlendEdgeId eid, BlendNodeId n) const {
   const auto input = [&](const EdgeSide& s) { return middle(on_a ? s.on_a : s.on_b); };
   const NodeMode m = mode_[n.index()];
   switch (e.life) {
-    case EdgeLife::Shared:
-      if (m == NodeMode::Before) return input(e.source);
-      if (m == NodeMode::After) return input(e.target);
-      return lerp(common(e.source), common(e.target), lt_[n.index()]);
+    case EdgeLife::Shared: {
+      // Where the other part attaches on this one moves with the other part's op: a part that has
+      // not moved yet stays where it was attached on its neighbour's new shape (the same relative
+      // place), and slides to its target place while it moves (thesis §4.4.5: contact positions
+      // interpolated along the parts).
+      const double w = lt_[e.other(n).index()];
+      if (w <= 0.0 && m == NodeMode::Before) return input(e.source);
+      if (w >= 1.0 && m == NodeMode::After) return input(e.target);
+      return from_common(n, lerp(common(e.source), common(e.target), w));
+    }
     case EdgeLife::SourceOnly:
       if (m == NodeMode::Before) return input(e.source);
       return from_common(n, common(e.source));
@@ -476,6 +485,22 @@ void BlendEvaluator::constrain(BlendNodeId n) {
     constraints_.push_back({point(n, own_at), there + (1.0 - lt) * ds + lt * dt, own_at});
   }
   if (constraints_.empty()) return;
+  fit_constraints(n);
+  // A part whose fit leaves it touching none of its placed neighbours (inconsistent contacts) is
+  // moved onto the one it misses least, so the structure stays connected.
+  double best = std::numeric_limits<double>::infinity();
+  Vec3 shift = Vec3::Zero();
+  for (const Constraint& k : constraints_) {
+    const Vec3 miss = k.wanted - point(n, k.at);
+    if (miss.squaredNorm() < best) {
+      best = miss.squaredNorm();
+      shift = miss;
+    }
+  }
+  if (std::sqrt(best) > kTouch * plan_.scale()) translate(n, shift);
+}
+
+void BlendEvaluator::fit_constraints(BlendNodeId n) {
   const BlendPlanOptions& o = plan_.options();
   if (constraints_.size() == 2) {
     const Constraint& a = constraints_[0];
@@ -483,7 +508,10 @@ void BlendEvaluator::constrain(BlendNodeId n) {
     const bool curve = geometry_[n.index()].count_v == 1;
     const double gap = curve ? std::abs(a.at.u - b.at.u) : std::hypot(a.at.u - b.at.u, a.at.v - b.at.v);
     if (gap >= o.relink_min_parameter_gap) {
-      if (const auto map = similarity(a.now, b.now, a.wanted, b.wanted, o.relink_min_scale, o.relink_max_scale)) {
+      const double size = diagonal(geometry_[n.index()].controls);
+      const double max_scale = size > 1e-12 ? std::min(o.relink_max_scale, 1.25 * plan_.max_extent(n) / size) : o.relink_max_scale;
+      const double min_scale = std::min(o.relink_min_scale, max_scale);
+      if (const auto map = similarity(a.now, b.now, a.wanted, b.wanted, min_scale, max_scale)) {
         apply(n, *map);
         return;
       }
@@ -491,13 +519,35 @@ void BlendEvaluator::constrain(BlendNodeId n) {
       // (both contacts off by the same amount instead of a pure translation).
       const Vec3 v = b.now - a.now, w = b.wanted - a.wanted;
       if (v.norm() > 1e-9 && w.norm() > 1e-9) {
-        const double scale = std::clamp(w.norm() / v.norm(), o.relink_min_scale, o.relink_max_scale);
+        const double scale = std::clamp(w.norm() / v.norm(), min_scale, max_scale);
         Affine3 map = Affine3::Identity();
         map.linear() = scale * minimal_rotation(v.normalized(), w.normalized());
         map.translation() = 0.5 * (a.wanted + b.wanted) - map.linear() * (0.5 * (a.now + b.now));
         apply(n, map);
         return;
       }
+    }
+  }
+  if (constraints_.size() >= 3) {
+    // Three or more contacts: the least-squares similarity of all of them (Umeyama 1991). Its
+    // translation takes the centroid of the part's contact points onto the centroid of where they
+    // belong (the thesis' "translate the part's center towards the centroid of the contact points"),
+    // and its rotation and scale (bounded as for two handles) close what a translation cannot.
+    Eigen::Matrix3Xd from(3, static_cast<Eigen::Index>(constraints_.size())), to(3, static_cast<Eigen::Index>(constraints_.size()));
+    for (std::size_t k = 0; k < constraints_.size(); ++k) {
+      from.col(static_cast<Eigen::Index>(k)) = constraints_[k].now;
+      to.col(static_cast<Eigen::Index>(k)) = constraints_[k].wanted;
+    }
+    const Eigen::Matrix4d m = Eigen::umeyama(from, to, true);
+    const double scale = std::cbrt(std::abs(m.topLeftCorner<3, 3>().determinant()));
+    const double size = diagonal(geometry_[n.index()].controls);
+    const double max_scale = size > 1e-12 ? std::min(o.relink_max_scale, 1.25 * plan_.max_extent(n) / size) : o.relink_max_scale;
+    if (m.allFinite() && scale >= std::min(o.relink_min_scale, max_scale) && scale <= max_scale) {
+      Affine3 map = Affine3::Identity();
+      map.linear() = m.topLeftCorner<3, 3>();
+      map.translation() = m.topRightCorner<3, 1>();
+      apply(n, map);
+      return;
     }
   }
   Vec3 mean = Vec3::Zero();

@@ -54,6 +54,7 @@ class BlendEvaluator {
   void rebuild_schedule();
   void relink();
   void constrain(BlendNodeId n);
+  void fit_constraints(BlendNodeId n);
   void place_null(BlendNodeId n);
   void anchor_floor();
   void translate(BlendNodeId n, const Vec3& d);

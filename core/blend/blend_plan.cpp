@@ -160,6 +160,7 @@ BlendPlan::BlendPlan(const StructureGraph& source, const StructureGraph& target,
   source_curve_.resize(n, 1);
   target_curve_.resize(n, 1);
   max_controls_.resize(n, 0);
+  max_extent_.resize(n, 0.0);
   for (BlendNodeId id : graph_.nodes.ids()) {
     const AugmentedNode& node = graph_.nodes[id];
     if (node.source_part.is_valid()) source_curve_[id] = source_.parts[node.source_part].is_curve() ? 1 : 0;
@@ -169,6 +170,10 @@ BlendPlan::BlendPlan(const StructureGraph& source, const StructureGraph& target,
     if (node.after) m = std::max(m, controls_in(*node.after));
     if (node.pair) m = std::max({m, controls_in(node.pair->source), controls_in(node.pair->target)});
     max_controls_[id] = m;
+    double extent = 0.0;
+    if (node.before) extent = std::max(extent, detail::diagonal(detail::controls_of(*node.before)));
+    if (node.after) extent = std::max(extent, detail::diagonal(detail::controls_of(*node.after)));
+    max_extent_[id] = extent;
   }
 
   scale_ = 0.5 * (source_.bounding_box().diagonal().norm() + target_.bounding_box().diagonal().norm());

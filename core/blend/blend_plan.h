@@ -29,7 +29,7 @@ struct BlendPlanOptions {
   /// Relinking (thesis §4.4.5 "Structure preservation"): two handles closer than this in parameter
   /// space fall back to translating by the mean (the code's deformTwoHandles: 0.25; here 0.2 as
   /// GeoTopo's propagation); a fitted scale outside [min, max] is clamped, the part centred between
-  /// its two contacts.
+  /// its two contacts; the scale never makes a part larger than 1.25 × its larger input size.
   double relink_min_parameter_gap = 0.2;
   double relink_min_scale = 0.25;
   double relink_max_scale = 4.0;
@@ -108,6 +108,9 @@ class BlendPlan {
   [[nodiscard]] bool target_input_is_curve(BlendNodeId n) const { return target_curve_[n] != 0; }
   /// Largest control count a node takes in any state (scratch sizing).
   [[nodiscard]] std::size_t max_controls(BlendNodeId n) const { return max_controls_[n]; }
+  /// Largest control-box diagonal a node has in its input states (metres): relinking never scales
+  /// a part beyond 1.25 times it.
+  [[nodiscard]] double max_extent(BlendNodeId n) const { return max_extent_[n]; }
 
   /// ℓ: mean bounding-box diagonal of source and target (metres).
   [[nodiscard]] double scale() const { return scale_; }
@@ -146,6 +149,7 @@ class BlendPlan {
   IdVector<BlendNodeId, std::vector<BlendEdgeId>> edges_of_;
   IdVector<BlendNodeId, std::uint8_t> source_curve_, target_curve_;
   IdVector<BlendNodeId, std::size_t> max_controls_;
+  IdVector<BlendNodeId, double> max_extent_;
   double scale_ = 1.0;
   double source_floor_ = 0.0, target_floor_ = 0.0;
   GlobalSymmetryReference global_symmetry_;
