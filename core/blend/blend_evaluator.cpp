@@ -427,6 +427,8 @@ void BlendEvaluator::rebuild_schedule() {
   }
   for (BlendNodeId x : g.nodes.ids())
     if (floating(x) && !visited[x.index()]) schedule_.push_back({x, false, false});
+  rank_in_schedule_.assign(n, n);
+  for (std::size_t k = 0; k < schedule_.size(); ++k) rank_in_schedule_[schedule_[k].node.index()] = k;
 }
 
 void BlendEvaluator::constrain(BlendNodeId n) {
@@ -439,7 +441,8 @@ void BlendEvaluator::constrain(BlendNodeId n) {
       const EdgeSide& side = g.nodes[f].role == NodeRole::Shrink ? edge.source : edge.target;
       const PartCoord own_at = hang_coord(e, n);
       const Vec3 there = point(f, hang_coord(e, f));
-      constraints_.push_back({point(n, own_at), edge.b == n ? Vec3(there + side.delta) : Vec3(there - side.delta), own_at});
+      constraints_.push_back({point(n, own_at), edge.b == n ? Vec3(there + side.delta) : Vec3(there - side.delta), own_at,
+                              rank_in_schedule_[f.index()] < rank_in_schedule_[n.index()]});
       continue;
     }
     if (!active(e)) {
@@ -459,7 +462,8 @@ void BlendEvaluator::constrain(BlendNodeId n) {
       };
       const PartCoord own_at = side_coord(n);
       const Vec3 there = point(other, side_coord(other));
-      constraints_.push_back({point(n, own_at), edge.b == n ? Vec3(there + side.delta) : Vec3(there - side.delta), own_at});
+      constraints_.push_back({point(n, own_at), edge.b == n ? Vec3(there + side.delta) : Vec3(there - side.delta), own_at,
+                              rank_in_schedule_[other.index()] < rank_in_schedule_[n.index()]});
       continue;
     }
     const AugmentedEdge& edge = g.edges[e];
@@ -468,7 +472,8 @@ void BlendEvaluator::constrain(BlendNodeId n) {
     const PartCoord own_at = coord(e, n);
     const Vec3 there = point(other, coord(e, other));
     const Vec3 d = delta(e);
-    constraints_.push_back({point(n, own_at), edge.b == n ? Vec3(there + d) : Vec3(there - d), own_at});
+    constraints_.push_back({point(n, own_at), edge.b == n ? Vec3(there + d) : Vec3(there - d), own_at,
+                            rank_in_schedule_[other.index()] < rank_in_schedule_[n.index()]});
   }
   int c = -1;
   if (crossing_owner_sliding(n, &c)) {
@@ -486,11 +491,14 @@ void BlendEvaluator::constrain(BlendNodeId n) {
   }
   if (constraints_.empty()) return;
   fit_constraints(n);
-  // A part whose fit leaves it touching none of its placed neighbours (inconsistent contacts) is
-  // moved onto the one it misses least, so the structure stays connected.
+  // A part whose fit leaves it touching none of the parts placed before it (inconsistent contacts)
+  // is moved onto the one it misses least, so the structure stays connected (a tree of touches).
+  bool any_earlier = false;
+  for (const Constraint& k : constraints_) any_earlier = any_earlier || k.earlier;
   double best = std::numeric_limits<double>::infinity();
   Vec3 shift = Vec3::Zero();
   for (const Constraint& k : constraints_) {
+    if (any_earlier && !k.earlier) continue;
     const Vec3 miss = k.wanted - point(n, k.at);
     if (miss.squaredNorm() < best) {
       best = miss.squaredNorm();
@@ -601,6 +609,17 @@ void BlendEvaluator::relink() {
     }
     placed_[s.node.index()] = 1;
   }
+  // Further sweeps in the same order, each part now fitted to all its neighbours (also those placed
+  // after it): contacts closing a cycle of the structure (two posts and a rail on a seat) are
+  // relaxed instead of left to the last part placed.
+  for (std::size_t sweep = 1; sweep < plan_.options().relink_sweeps; ++sweep)
+    for (const Step& s : schedule_) {
+      if (s.fixed) continue;
+      if (floating(s.node))
+        place_null(s.node);
+      else
+        constrain(s.node);
+    }
 }
 
 void BlendEvaluator::anchor_floor() {

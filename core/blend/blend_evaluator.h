@@ -42,6 +42,7 @@ class BlendEvaluator {
     Vec3 now;
     Vec3 wanted;
     PartCoord at;
+    bool earlier = true;  // from a part placed before this one in the relink order
   };
   struct Step {
     BlendNodeId node;
@@ -87,6 +88,7 @@ class BlendEvaluator {
   std::vector<NodeGeometry> geometry_;
   std::vector<std::uint8_t> placed_;
   std::vector<std::uint8_t> hanging_;  // per node, from the schedule
+  std::vector<std::size_t> rank_in_schedule_;  // per node, its position in schedule_
   // Per node: a finished Shrink node kept as a point at its seed (not emitted), which parts that hung
   // from it keep hanging from while they have not reached their target state.
   std::vector<std::uint8_t> ghost_;

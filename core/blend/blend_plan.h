@@ -31,6 +31,9 @@ struct BlendPlanOptions {
   /// GeoTopo's propagation); a fitted scale outside [min, max] is clamped, the part centred between
   /// its two contacts; the scale never makes a part larger than 1.25 × its larger input size.
   double relink_min_parameter_gap = 0.2;
+  /// Relinking sweeps: the first places each part from the parts placed before it (the thesis'
+  /// order); each further one refits every part to all its neighbours.
+  std::size_t relink_sweeps = 2;
   double relink_min_scale = 0.25;
   double relink_max_scale = 4.0;
   StructurePathOptions paths{};
