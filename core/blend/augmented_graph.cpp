@@ -459,7 +459,8 @@ AugmentedGraph build_augmented_graph(const StructureGraph& source, const Structu
       side.on_b = c.coords_b;
       side.common_a = to_common(A, source_side, c.middle_a(), graph.parts[c.a].is_curve());
       side.common_b = to_common(B, source_side, c.middle_b(), graph.parts[c.b].is_curve());
-      side.delta = graph.parts[c.b].point(c.middle_b().u, c.middle_b().v) - graph.parts[c.a].point(c.middle_a().u, c.middle_a().v);
+      side.delta =
+          graph.parts[c.b].point(c.middle_b().u, c.middle_b().v) - graph.parts[c.a].point(c.middle_a().u, c.middle_a().v);
       add_side(source_side, na, nb, std::move(side));
     };
     std::vector<bool> carried(g.nodes.size(), false);
@@ -500,8 +501,10 @@ AugmentedGraph build_augmented_graph(const StructureGraph& source, const Structu
           return g.nodes_of_target_part[other_part].front();
         }();
         if (other == piece) continue;
-        if (on_a) add_contact(*best, piece, other);
-        else add_contact(*best, other, piece);
+        if (on_a)
+          add_contact(*best, piece, other);
+        else
+          add_contact(*best, other, piece);
       }
     }
   }

@@ -227,7 +227,8 @@ PartCoord BlendEvaluator::hang_coord(BlendEdgeId eid, BlendNodeId n) const {
   const bool on_a = e.a == n;
   if (n == f) return on_a ? side.common_a : side.common_b;
   const NodeMode m = mode_[n.index()];
-  if ((source_side && m == NodeMode::Before) || (!source_side && m == NodeMode::After)) return middle(on_a ? side.on_a : side.on_b);
+  if ((source_side && m == NodeMode::Before) || (!source_side && m == NodeMode::After))
+    return middle(on_a ? side.on_a : side.on_b);
   return from_common(n, on_a ? side.common_a : side.common_b);
 }
 
@@ -358,6 +359,15 @@ void BlendEvaluator::rebuild_schedule() {
   }
   // The structure from its roots; growing / shrinking parts once their seed is placed; parts
   // reachable only through such a part hang from it; a new root only when nothing else is left.
+  if (anchor_ != BlendAnchor::Pinned)
+    for (BlendNodeId x : plan_.root_preference())
+      if (present(x) && !floating(x)) {
+        add_root(x);
+        frontier_.clear();
+        frontier_.push_back(x);
+        bfs_from(frontier_, 0);
+        break;
+      }
   for (;;) {
     bool progress = true;
     while (progress) {
@@ -449,7 +459,8 @@ void BlendEvaluator::constrain(BlendNodeId n) {
       // A cut-off part set holds on through an edge of the input whose state it is nearer to.
       const AugmentedEdge& edge = g.edges[e];
       const BlendNodeId other = edge.other(n);
-      if (!hanging_[n.index()] || !present(other) || floating(other) || !placed_[other.index()] || hanging_[other.index()] == 2) continue;
+      if (!hanging_[n.index()] || !present(other) || floating(other) || !placed_[other.index()] || hanging_[other.index()] == 2)
+        continue;
       const NodeMode m = mode_[n.index()];
       const bool towards_target = m == NodeMode::After || (m == NodeMode::Blend && lt_[n.index()] >= 0.5);
       const bool use_target = towards_target ? edge.target.present : !edge.source.present;
@@ -457,7 +468,8 @@ void BlendEvaluator::constrain(BlendNodeId n) {
       const auto side_coord = [&](BlendNodeId x) {
         const bool on_a = edge.a == x;
         const NodeMode mx = mode_[x.index()];
-        if ((!use_target && mx == NodeMode::Before) || (use_target && mx == NodeMode::After)) return middle(on_a ? side.on_a : side.on_b);
+        if ((!use_target && mx == NodeMode::Before) || (use_target && mx == NodeMode::After))
+          return middle(on_a ? side.on_a : side.on_b);
         return from_common(x, on_a ? side.common_a : side.common_b);
       };
       const PartCoord own_at = side_coord(n);
@@ -517,7 +529,8 @@ void BlendEvaluator::fit_constraints(BlendNodeId n) {
     const double gap = curve ? std::abs(a.at.u - b.at.u) : std::hypot(a.at.u - b.at.u, a.at.v - b.at.v);
     if (gap >= o.relink_min_parameter_gap) {
       const double size = diagonal(geometry_[n.index()].controls);
-      const double max_scale = size > 1e-12 ? std::min(o.relink_max_scale, 1.25 * plan_.max_extent(n) / size) : o.relink_max_scale;
+      const double max_scale =
+          size > 1e-12 ? std::min(o.relink_max_scale, 1.25 * plan_.max_extent(n) / size) : o.relink_max_scale;
       const double min_scale = std::min(o.relink_min_scale, max_scale);
       if (const auto map = similarity(a.now, b.now, a.wanted, b.wanted, min_scale, max_scale)) {
         apply(n, *map);
@@ -541,7 +554,8 @@ void BlendEvaluator::fit_constraints(BlendNodeId n) {
     // translation takes the centroid of the part's contact points onto the centroid of where they
     // belong (the thesis' "translate the part's center towards the centroid of the contact points"),
     // and its rotation and scale (bounded as for two handles) close what a translation cannot.
-    Eigen::Matrix3Xd from(3, static_cast<Eigen::Index>(constraints_.size())), to(3, static_cast<Eigen::Index>(constraints_.size()));
+    Eigen::Matrix3Xd from(3, static_cast<Eigen::Index>(constraints_.size())),
+        to(3, static_cast<Eigen::Index>(constraints_.size()));
     for (std::size_t k = 0; k < constraints_.size(); ++k) {
       from.col(static_cast<Eigen::Index>(k)) = constraints_[k].now;
       to.col(static_cast<Eigen::Index>(k)) = constraints_[k].wanted;
@@ -845,8 +859,10 @@ InBetween BlendEvaluator::emit(const PlausibilityScores& scores) const {
     if (!hanging_[s.index()]) continue;
     if (present(f)) {
       add_contact(edge.a, edge.b, {hang_coord(e, edge.a)}, {hang_coord(e, edge.b)}, ContactKind::Point);
-    } else if (const NullSeed* seed = plan_.seed_of(f); seed->kind == SeedKind::OnePoint && present(seed->seed) && seed->seed != s) {
-      add_contact(s, seed->seed, {hang_coord(e, s)}, {from_common(seed->seed, seed->seed_at)}, ContactKind::Point);  // where f collapsed
+    } else if (const NullSeed* seed = plan_.seed_of(f);
+               seed->kind == SeedKind::OnePoint && present(seed->seed) && seed->seed != s) {
+      add_contact(s, seed->seed, {hang_coord(e, s)}, {from_common(seed->seed, seed->seed_at)},
+                  ContactKind::Point);  // where f collapsed
     }
   }
   // Contacts of sliding crossings and of growing / shrinking parts with their seeds.

@@ -87,7 +87,7 @@ class BlendEvaluator {
   std::vector<NodeMode> mode_;  // per node
   std::vector<NodeGeometry> geometry_;
   std::vector<std::uint8_t> placed_;
-  std::vector<std::uint8_t> hanging_;  // per node, from the schedule
+  std::vector<std::uint8_t> hanging_;          // per node, from the schedule
   std::vector<std::size_t> rank_in_schedule_;  // per node, its position in schedule_
   // Per node: a finished Shrink node kept as a point at its seed (not emitted), which parts that hung
   // from it keep hanging from while they have not reached their target state.

@@ -39,7 +39,7 @@ BlendPath blend_path(const BlendPlan& plan, const BlendOrder& order, std::size_t
     InBetween ib = evaluator.emit(scores);
     ib.path = path_index;
     ib.index = j;
-    if (keep) ib.descriptor = describe_shape(ib.graph);
+    if (keep && options.describe) ib.descriptor = describe_shape(ib.graph);
     path.inbetweens.push_back(std::move(ib));
   }
   if (path.sampled > 0) {

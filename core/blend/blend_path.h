@@ -14,11 +14,14 @@ namespace topomorph {
 
 /// How paths are sampled (thesis §4.4.5, §4.4.7: 20 paths per batch, b* in-betweens each, k distinct).
 struct BlendOptions {
-  std::size_t paths = 20;          ///< N paths per pair (path 0 default, 1 reversed, the rest random)
-  std::size_t inbetweens = 20;     ///< b* in-betweens per path, at t = (j + 1) / (b* + 1); may exceed the op count
-  std::size_t distinct = 4;        ///< k distinct in-betweens per pair (k-medoids); 0 = none
-  bool filter = true;              ///< drop in-betweens the hard thresholds reject (thesis §4.4.6)
-  bool keep_rejected = false;      ///< keep rejected in-betweens (marked by their scores) instead of dropping them
+  std::size_t paths = 20;       ///< N paths per pair (path 0 default, 1 reversed, the rest random)
+  std::size_t inbetweens = 20;  ///< b* in-betweens per path, at t = (j + 1) / (b* + 1); may exceed the op count
+  std::size_t distinct = 4;     ///< k distinct in-betweens per pair (k-medoids); 0 = none
+  bool filter = true;           ///< drop in-betweens the hard thresholds reject (thesis §4.4.6)
+  bool keep_rejected = false;   ///< keep rejected in-betweens (marked by their scores) instead of dropping them
+  /// Compute the descriptor of each kept in-between in blend_path (a worker spreading the distinct
+  /// selection's work); otherwise select_distinct_inbetweens computes the missing ones.
+  bool describe = false;
   DescriptorOptions descriptor{};  ///< distance of the distinct selection
   BlendPlanOptions plan{};         ///< used when sample_blend_paths prepares the plan itself
 };
@@ -40,7 +43,8 @@ struct BlendPath {
 };
 
 /// Samples one path of a prepared pair: its order (path_order(plan, path_index, path_seed)), b*
-/// in-betweens, each filtered and scored; kept in-betweens get their descriptor. The result depends
+/// in-betweens, each filtered and scored (kept ones get their descriptor with options.describe). The
+/// result depends
 /// only on (plan, path_index, path_seed, options), never on other paths, so a scheduler may run the
 /// paths of a pair anywhere. Thread-safe (the plan is only read).
 /// Cost: about b* × (parts × controls + filter samples²); ~1-10 ms for 12-24 parts with b* = 20.

@@ -242,6 +242,16 @@ BlendPlan::BlendPlan(const StructureGraph& source, const StructureGraph& target,
                              other.groups[*other_groups.begin()].members.size() == g.members.size();
       const bool clones = other_parts.size() == 1;
       check.persists = !other_missing && (one_group || clones);
+      std::vector<std::vector<Vec3>> q, r;
+      for (PartId p : g.members) {
+        const Part& part = input.parts[p];
+        q.push_back(detail::sample(part.geometry, part.is_curve() ? kFilterQueryCurve : kFilterQuerySheet));
+        r.push_back(detail::sample(part.geometry, part.is_curve() ? kFilterReferenceCurve : kFilterReferenceSheet));
+      }
+      const std::vector<std::span<const Vec3>> qs(q.begin(), q.end()), rs(r.begin(), r.end());
+      const double d = reflection ? detail::reflection_deviation(qs[0], rs[0], qs[1], rs[1]) : detail::rotation_deviation(qs, rs);
+      check.input_deviation = d / scale_;
+      if (check.input_deviation > options_.thresholds.group_symmetry) continue;
       group_checks_.push_back(std::move(check));
     }
   }

@@ -56,6 +56,9 @@ struct GroupCheck {
   /// The members' counterparts on the other input are symmetric too (one group there, or clones of
   /// one part), so the symmetry is also required mid-op when all members share one local time.
   bool persists = false;
+  /// The deviation the group has in its own input, in units of ℓ (checks are kept only for groups
+  /// symmetric there within PlausibilityThresholds::group_symmetry, so the inputs always pass).
+  double input_deviation = 0.0;
 };
 
 /// The per-pair preparation of a blend (thesis §4.4.1-4.4.6): the target in the blend frame, the

@@ -50,7 +50,7 @@ struct InBetween {
   std::vector<Affine3> placement;
   IdVector<BlendNodeId, double> local_t;  ///< every node's local time (its op's), present or not
   PlausibilityScores scores;
-  std::optional<InBetweenDescriptor> descriptor;  ///< set for kept in-betweens of sampled paths
+  std::optional<InBetweenDescriptor> descriptor;  ///< set for kept in-betweens when BlendOptions::describe
 };
 
 /// The in-between of `order` at global time t (thesis §4.4.5): every op at its local time

@@ -133,18 +133,26 @@ double rotation_deviation(const std::vector<std::span<const Vec3>>& queries, con
   std::vector<double> angle(n);
   for (std::size_t i = 0; i < n; ++i) angle[i] = std::atan2((bary[i] - c).dot(e2), (bary[i] - c).dot(e1));
   std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return angle[a] < angle[b]; });
-  const Mat3 r = Eigen::AngleAxisd(2.0 * std::numbers::pi / static_cast<double>(n), axis).toRotationMatrix();
-  double worst = 0.0;
+  // The turn by k/n of a full turn taking each member onto the k-th next: k = 1 for a regular
+  // arrangement, k = n/2 for a rectangle of four legs (symmetric under a half turn only). The best k
+  // is the group's re-estimated rotation.
+  double best = std::numeric_limits<double>::infinity();
   std::vector<Vec3> turned_q, turned_r;
-  for (std::size_t k = 0; k < n; ++k) {
-    const std::size_t i = order[k], j = order[(k + 1) % n];
-    turned_q.clear();
-    turned_r.clear();
-    for (const Vec3& x : queries[i]) turned_q.push_back(c + r * (x - c));
-    for (const Vec3& x : refs[i]) turned_r.push_back(c + r * (x - c));
-    worst = std::max(worst, symmetric_hausdorff(turned_q, turned_r, queries[j], refs[j]));
+  for (std::size_t k = 1; k <= n / 2; ++k) {
+    const Mat3 r =
+        Eigen::AngleAxisd(2.0 * std::numbers::pi * static_cast<double>(k) / static_cast<double>(n), axis).toRotationMatrix();
+    double worst = 0.0;
+    for (std::size_t m = 0; m < n && worst < best; ++m) {
+      const std::size_t i = order[m], j = order[(m + k) % n];
+      turned_q.clear();
+      turned_r.clear();
+      for (const Vec3& x : queries[i]) turned_q.push_back(c + r * (x - c));
+      for (const Vec3& x : refs[i]) turned_r.push_back(c + r * (x - c));
+      worst = std::max(worst, symmetric_hausdorff(turned_q, turned_r, queries[j], refs[j]));
+    }
+    best = std::min(best, worst);
   }
-  return worst;
+  return best;
 }
 
 }  // namespace detail

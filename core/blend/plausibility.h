@@ -72,7 +72,8 @@ namespace detail {
 
 /// Rotation group of ≥ 3 members: the axis through the centroid of the barycentres, normal to their
 /// best-fit plane; members ordered by angle about it; the worst symmetric Hausdorff distance between a
-/// member turned by 2π/n and the next. Metres.
+/// member turned by 2πk/n and the k-th next, for the best k ≤ n/2 (k = 1 for a regular arrangement,
+/// a half turn for four legs on a rectangle). Metres.
 [[nodiscard]] double rotation_deviation(const std::vector<std::span<const Vec3>>& queries,
                                         const std::vector<std::span<const Vec3>>& refs);
 

@@ -198,7 +198,8 @@ std::vector<NullSeed> find_null_seeds(const AugmentedGraph& graph, const Structu
         }
     BlendNodeId root = n;
     for (BlendNodeId m : members)
-      if (cands[m.index()].size() > cands[root.index()].size() || (cands[m.index()].size() == cands[root.index()].size() && m < root))
+      if (cands[m.index()].size() > cands[root.index()].size() ||
+          (cands[m.index()].size() == cands[root.index()].size() && m < root))
         root = m;
     free_root[root.index()] = true;
     depth[root.index()] = 0;

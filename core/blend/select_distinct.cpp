@@ -90,18 +90,19 @@ MedoidsResult k_medoids(const std::vector<double>& d, std::size_t n, std::size_t
 std::vector<InBetweenRef> select_distinct_inbetweens(const std::vector<BlendPath>& paths, std::size_t k,
                                                      const DescriptorOptions& options) {
   std::vector<InBetweenRef> items;
-  std::vector<const InBetweenDescriptor*> descriptors;
+  std::vector<InBetweenDescriptor> descriptors;
   for (std::size_t p = 0; p < paths.size(); ++p)
-    for (std::size_t i = 0; i < paths[p].inbetweens.size(); ++i)
-      if (const auto& d = paths[p].inbetweens[i].descriptor) {
-        items.push_back({p, i});
-        descriptors.push_back(&*d);
-      }
+    for (std::size_t i = 0; i < paths[p].inbetweens.size(); ++i) {
+      const InBetween& ib = paths[p].inbetweens[i];
+      if (!ib.scores.is_plausible()) continue;
+      items.push_back({p, i});
+      descriptors.push_back(ib.descriptor ? *ib.descriptor : describe_shape(ib.graph));
+    }
   const std::size_t n = items.size();
   std::vector<double> distances(n * n, 0.0);
   for (std::size_t i = 0; i < n; ++i)
     for (std::size_t j = i + 1; j < n; ++j)
-      distances[i * n + j] = distances[j * n + i] = descriptor_distance(*descriptors[i], *descriptors[j], options);
+      distances[i * n + j] = distances[j * n + i] = descriptor_distance(descriptors[i], descriptors[j], options);
   const MedoidsResult medoids = k_medoids(distances, n, k);
   std::vector<InBetweenRef> out;
   for (std::size_t m : medoids.medoids) out.push_back(items[m]);

@@ -32,7 +32,8 @@ struct InBetweenRef {
   bool operator==(const InBetweenRef&) const = default;
 };
 
-/// The k distinct in-betweens among the kept ones of `paths` (those with a descriptor): k-medoids under
+/// The k distinct in-betweens among the kept ones of `paths` (those whose scores pass; descriptors are
+/// computed for those that have none): k-medoids under
 /// descriptor_distance (D2 geometry + normalised-Laplacian spectrum, weights in `options`). Returns the
 /// medoids ordered by (path, index); fewer when fewer in-betweens are kept.
 [[nodiscard]] std::vector<InBetweenRef> select_distinct_inbetweens(const std::vector<BlendPath>& paths, std::size_t k,

@@ -54,8 +54,10 @@ std::size_t touching_components(const StructureGraph& g, double tolerance) {
     } else {
       const BSplineSheet& s = p.sheet();
       double su = 0.0, sv = 0.0;
-      for (std::size_t a = 1; a < s.count_u(); ++a) su = std::max(su, (s.control(a, 0) - s.control(a - 1, 0)).norm() * static_cast<double>(s.count_u() - 1));
-      for (std::size_t b = 1; b < s.count_v(); ++b) sv = std::max(sv, (s.control(0, b) - s.control(0, b - 1)).norm() * static_cast<double>(s.count_v() - 1));
+      for (std::size_t a = 1; a < s.count_u(); ++a)
+        su = std::max(su, (s.control(a, 0) - s.control(a - 1, 0)).norm() * static_cast<double>(s.count_u() - 1));
+      for (std::size_t b = 1; b < s.count_v(); ++b)
+        sv = std::max(sv, (s.control(0, b) - s.control(0, b - 1)).norm() * static_cast<double>(s.count_v() - 1));
       span = std::max(su, sv);
     }
     const auto e = static_cast<std::size_t>(std::clamp(std::ceil(span / std::max(tolerance, 1e-12)) + 1.0, 5.0, 64.0));
@@ -125,11 +127,12 @@ struct Tally {
 double pct(std::size_t a, std::size_t b) { return b ? 100.0 * static_cast<double>(a) / static_cast<double>(b) : 0.0; }
 
 void print_row(const std::string& name, const Tally& t) {
-  std::printf("%-11s %5zu %6zu %7zu | %6.2f %6.2f %6.2f %5zu | %6.2f %6.2f %6.2f %6.2f | %6.2f %6.2f %6.2f %6.2f %5.1f\n", name.c_str(),
-              t.pairs, t.paths, t.inbetweens, pct(t.blown, t.inbetweens), pct(t.nonfinite, t.inbetweens), pct(t.detached, t.inbetweens),
-              t.invalid, pct(t.rej_global, t.inbetweens), pct(t.rej_group, t.inbetweens), pct(t.rej_contact, t.inbetweens),
-              pct(t.rej_any, t.inbetweens), pct(t.paths_blown, t.paths), pct(t.paths_detached, t.paths), pct(t.paths_rejected, t.paths),
-              pct(t.paths_all_rejected, t.paths), t.paths ? static_cast<double>(t.path_kept_total) / static_cast<double>(t.paths) : 0.0);
+  std::printf("%-11s %5zu %6zu %7zu | %6.2f %6.2f %6.2f %5zu | %6.2f %6.2f %6.2f %6.2f | %6.2f %6.2f %6.2f %6.2f %5.1f\n",
+              name.c_str(), t.pairs, t.paths, t.inbetweens, pct(t.blown, t.inbetweens), pct(t.nonfinite, t.inbetweens),
+              pct(t.detached, t.inbetweens), t.invalid, pct(t.rej_global, t.inbetweens), pct(t.rej_group, t.inbetweens),
+              pct(t.rej_contact, t.inbetweens), pct(t.rej_any, t.inbetweens), pct(t.paths_blown, t.paths),
+              pct(t.paths_detached, t.paths), pct(t.paths_rejected, t.paths), pct(t.paths_all_rejected, t.paths),
+              t.paths ? static_cast<double>(t.path_kept_total) / static_cast<double>(t.paths) : 0.0);
 }
 
 struct Pair {
@@ -149,16 +152,26 @@ int main(int argc, char** argv) {
   std::size_t worst = 0;
   std::vector<std::string> positional;
   for (int i = 1; i < argc; ++i) {
-    if (std::strcmp(argv[i], "--nearest") == 0 && i + 1 < argc) nearest = static_cast<std::size_t>(std::atoi(argv[++i]));
-    else if (std::strcmp(argv[i], "--paths") == 0 && i + 1 < argc) options.paths = static_cast<std::size_t>(std::atoi(argv[++i]));
-    else if (std::strcmp(argv[i], "--inbetweens") == 0 && i + 1 < argc) options.inbetweens = static_cast<std::size_t>(std::atoi(argv[++i]));
-    else if (std::strcmp(argv[i], "--category") == 0 && i + 1 < argc) only_category = argv[++i];
-    else if (std::strcmp(argv[i], "--touch") == 0 && i + 1 < argc) touch = std::atof(argv[++i]);
-    else if (std::strcmp(argv[i], "--worst") == 0 && i + 1 < argc) worst = static_cast<std::size_t>(std::atoi(argv[++i]));
-    else if (std::strcmp(argv[i], "--no-speed") == 0) speed = false;
-    else if (std::strcmp(argv[i], "--speed-only") == 0) quality = false;
-    else if (std::strcmp(argv[i], "--exact") == 0) spec.shape.exact = true;
-    else positional.emplace_back(argv[i]);
+    if (std::strcmp(argv[i], "--nearest") == 0 && i + 1 < argc)
+      nearest = static_cast<std::size_t>(std::atoi(argv[++i]));
+    else if (std::strcmp(argv[i], "--paths") == 0 && i + 1 < argc)
+      options.paths = static_cast<std::size_t>(std::atoi(argv[++i]));
+    else if (std::strcmp(argv[i], "--inbetweens") == 0 && i + 1 < argc)
+      options.inbetweens = static_cast<std::size_t>(std::atoi(argv[++i]));
+    else if (std::strcmp(argv[i], "--category") == 0 && i + 1 < argc)
+      only_category = argv[++i];
+    else if (std::strcmp(argv[i], "--touch") == 0 && i + 1 < argc)
+      touch = std::atof(argv[++i]);
+    else if (std::strcmp(argv[i], "--worst") == 0 && i + 1 < argc)
+      worst = static_cast<std::size_t>(std::atoi(argv[++i]));
+    else if (std::strcmp(argv[i], "--no-speed") == 0)
+      speed = false;
+    else if (std::strcmp(argv[i], "--speed-only") == 0)
+      quality = false;
+    else if (std::strcmp(argv[i], "--exact") == 0)
+      spec.shape.exact = true;
+    else
+      positional.emplace_back(argv[i]);
   }
   if (!positional.empty()) spec.count = static_cast<std::size_t>(std::atoi(positional[0].c_str()));
   if (positional.size() > 1) spec.seed = static_cast<std::uint64_t>(std::atoll(positional[1].c_str()));
@@ -199,10 +212,12 @@ int main(int argc, char** argv) {
       pairs.push_back({i, ordered[k].second, results[k].correspondence});
     }
   }
-  std::printf("benchmark: %zu shapes per category, seed %llu, %zu GeoTopo pairs in %.1f s; %zu blend pairs (each shape with its %zu nearest)\n",
-              spec.count, static_cast<unsigned long long>(spec.seed), ordered.size(), seconds_since(t_corr), pairs.size(), nearest);
-  std::printf("blend: %zu paths x %zu in-betweens per pair; detached = more components than either input at %.3f l\n", options.paths,
-              options.inbetweens, touch);
+  std::printf(
+      "benchmark: %zu shapes per category, seed %llu, %zu GeoTopo pairs in %.1f s; %zu blend pairs (each shape with its %zu "
+      "nearest)\n",
+      spec.count, static_cast<unsigned long long>(spec.seed), ordered.size(), seconds_since(t_corr), pairs.size(), nearest);
+  std::printf("blend: %zu paths x %zu in-betweens per pair; detached = more components than either input at %.3f l\n",
+              options.paths, options.inbetweens, touch);
 
   if (quality) {
     BlendOptions all = options;
@@ -227,7 +242,8 @@ int main(int argc, char** argv) {
           const double ell = plan->scale();
           const std::size_t inputs =
               std::max(touching_components(plan->source(), touch * ell), touching_components(plan->target(), touch * ell));
-          const double limit = 1.5 * std::max(plan->source().bounding_box().diagonal().norm(), plan->target().bounding_box().diagonal().norm());
+          const double limit =
+              1.5 * std::max(plan->source().bounding_box().diagonal().norm(), plan->target().bounding_box().diagonal().norm());
           Tally& tally = pair_tally[k];
           tally.pairs = 1;
           for (std::size_t p = 0; p < options.paths; ++p) {
@@ -265,13 +281,15 @@ int main(int argc, char** argv) {
             if (worst > 0)
               pair_worst[k].emplace_back(static_cast<double>(t.detached + t.rej_any) + 0.001 * static_cast<double>(p),
                                          shapes[pr.source].name + " -> " + shapes[pr.target].name + " path " + std::to_string(p) +
-                                             ": detached " + std::to_string(t.detached) + ", rejected " + std::to_string(t.rej_any) +
-                                             " (global " + std::to_string(t.rej_global) + ", group " + std::to_string(t.rej_group) +
-                                             ", contact " + std::to_string(t.rej_contact) + ") of " + std::to_string(t.inbetweens));
+                                             ": detached " + std::to_string(t.detached) + ", rejected " +
+                                             std::to_string(t.rej_any) + " (global " + std::to_string(t.rej_global) + ", group " +
+                                             std::to_string(t.rej_group) + ", contact " + std::to_string(t.rej_contact) +
+                                             ") of " + std::to_string(t.inbetweens));
           }
         } catch (const std::exception& e) {
           ++failures;
-          std::fprintf(stderr, "pair %s -> %s failed: %s\n", shapes[pr.source].name.c_str(), shapes[pr.target].name.c_str(), e.what());
+          std::fprintf(stderr, "pair %s -> %s failed: %s\n", shapes[pr.source].name.c_str(), shapes[pr.target].name.c_str(),
+                       e.what());
         }
       });
     });
@@ -280,10 +298,12 @@ int main(int argc, char** argv) {
       for (std::size_t p = 0; p < options.paths; ++p) per_path[p].add(pair_path_tally[k][p]);
       for (auto& w : pair_worst[k]) worst_paths.push_back(std::move(w));
     }
-    std::printf("\nplausibility (%% of in-betweens; path columns: %% of paths with any such in-between), %.1f s, %zu failed pairs\n",
-                seconds_since(t_q), failures.load());
-    std::printf("%-11s %5s %6s %7s | %6s %6s %6s %5s | %6s %6s %6s %6s | %6s %6s %6s %6s %5s\n", "category", "pairs", "paths", "inbetw",
-                "blown", "nonfin", "detach", "inval", "r.glob", "r.grp", "r.cont", "r.any", "p.blow", "p.det", "p.rej", "p.all", "kept");
+    std::printf(
+        "\nplausibility (%% of in-betweens; path columns: %% of paths with any such in-between), %.1f s, %zu failed pairs\n",
+        seconds_since(t_q), failures.load());
+    std::printf("%-11s %5s %6s %7s | %6s %6s %6s %5s | %6s %6s %6s %6s | %6s %6s %6s %6s %5s\n", "category", "pairs", "paths",
+                "inbetw", "blown", "nonfin", "detach", "inval", "r.glob", "r.grp", "r.cont", "r.any", "p.blow", "p.det", "p.rej",
+                "p.all", "kept");
     Tally pooled;
     for (const Category c : spec.categories) {
       const auto it = per_category.find(to_string(c));
@@ -306,7 +326,8 @@ int main(int argc, char** argv) {
     // descriptors) on pairs whose two shapes have 12-24 parts each.
     std::vector<std::size_t> mid;
     for (std::size_t k = 0; k < pairs.size(); ++k) {
-      const std::size_t a = shapes[pairs[k].source].shape.graph.part_count(), b = shapes[pairs[k].target].shape.graph.part_count();
+      const std::size_t a = shapes[pairs[k].source].shape.graph.part_count(),
+                        b = shapes[pairs[k].target].shape.graph.part_count();
       if (a >= 12 && a <= 24 && b >= 12 && b <= 24) mid.push_back(k);
     }
     std::vector<std::shared_ptr<const BlendPlan>> plans(mid.size());
@@ -351,8 +372,8 @@ int main(int argc, char** argv) {
           });
         });
         const double s = seconds_since(t0);
-        std::printf("  %d thread%s: %.1f paths/s (%.1f per thread)\n", threads, threads > 1 ? "s" : "", static_cast<double>(units) / s,
-                    static_cast<double>(units) / s / threads);
+        std::printf("  %d thread%s: %.1f paths/s (%.1f per thread)\n", threads, threads > 1 ? "s" : "",
+                    static_cast<double>(units) / s, static_cast<double>(units) / s / threads);
       }
     }
   }

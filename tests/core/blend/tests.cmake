@@ -1,0 +1,7 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Blending core tests (issue 10); paths relative to tests/.
+topomorph_add_test_binary(topomorph_blend_tests LABEL fast
+  SOURCES
+    core/blend/blend_fixtures.cpp
+    core/blend/inbetween_test.cpp
+  LIBS topomorph::core topomorph::storage)
