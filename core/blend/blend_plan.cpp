@@ -142,15 +142,19 @@ BlendPlan::BlendPlan(const StructureGraph& source, const StructureGraph& target,
     crossing_paths_.push_back(std::move(*path));
   }
 
-  // Relink roots: blended nodes with the most edges, sheets, then the largest.
+  // Relink roots: blended nodes first; then parts in no symmetry group (they lie on the mirror plane
+  // of a symmetric shape, so the breadth-first placement spreads symmetrically from them); then the
+  // most edges, sheets, the largest.
   root_preference_ = graph_.nodes.ids();
   const auto root_key = [&](BlendNodeId id) {
     const AugmentedNode& node = graph_.nodes[id];
     const bool null_node = node.role == NodeRole::Grow || node.role == NodeRole::Shrink;
+    const bool grouped = (node.source_part.is_valid() && source_.group_of(node.source_part)) ||
+                         (node.target_part.is_valid() && target_.group_of(node.target_part));
     const bool sheet = (node.before && !detail::is_curve(*node.before)) || (node.after && !detail::is_curve(*node.after));
     const PartGeometry& g = node.before ? *node.before : *node.after;
-    return std::make_tuple(null_node, -static_cast<long>(edges_of_[id].size()), !sheet, -detail::diagonal(detail::controls_of(g)),
-                           id.value);
+    return std::make_tuple(null_node, grouped, -static_cast<long>(edges_of_[id].size()), !sheet,
+                           -detail::diagonal(detail::controls_of(g)), id.value);
   };
   std::sort(root_preference_.begin(), root_preference_.end(),
             [&](BlendNodeId a, BlendNodeId b) { return root_key(a) < root_key(b); });

@@ -104,7 +104,8 @@ class BlendPlan {
   [[nodiscard]] const std::vector<StructurePath>& crossing_paths() const { return crossing_paths_; }
   /// Index into crossings() of the crossing an edge belongs to, or −1.
   [[nodiscard]] int crossing_of(BlendEdgeId e) const { return crossing_of_edge_[e]; }
-  /// Nodes from the best to the worst relink root (blended roles first, then more edges, sheets, size).
+  /// Nodes from the best to the worst relink root (blended roles first, then parts in no symmetry
+  /// group, more edges, sheets, size).
   [[nodiscard]] const std::vector<BlendNodeId>& root_preference() const { return root_preference_; }
   [[nodiscard]] std::size_t root_rank(BlendNodeId n) const { return root_rank_[n]; }
   /// Per node, the edges touching it.
