@@ -279,6 +279,12 @@ Vec3 BlendEvaluator::path_point(const StructurePath& path, double s, NodePoint* 
   const std::size_t j = std::min(i + 1, path.points.size() - 1);
   const NodePoint& a = path.points[i];
   const NodePoint& b = path.points[j];
+  if (a.node == b.node) {
+    // Along one part: the point at the interpolated coordinate, on its surface.
+    const NodePoint on{a.node, lerp(a.at, b.at, w)};
+    if (nearest) *nearest = on;
+    return point(on.node, from_common(on.node, on.at));
+  }
   const Vec3 pa = point(a.node, from_common(a.node, a.at));
   const Vec3 pb = point(b.node, from_common(b.node, b.at));
   if (nearest) *nearest = w < 0.5 ? a : b;

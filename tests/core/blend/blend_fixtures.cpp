@@ -7,6 +7,18 @@
 #include "tests/support/graph_builders.h"
 
 namespace topomorph::testing {
+namespace {
+
+// The parameter of a straight post's point at height z (clamped cubic parameters are not arc
+// length, so contacts are placed by projection, as the generators snap them).
+double u_at(const Vec3& bottom, const Vec3& top, const Vec3& p) { return line_curve(bottom, top).closest_parameter(p); }
+
+PartCoord uv_at(const BSplineSheet& sheet, const Vec3& p) {
+  const Vec2 uv = sheet.closest_parameter(p);
+  return {uv.x(), uv.y()};
+}
+
+}  // namespace
 
 PartMatch named_match(const StructureGraph& source, const StructureGraph& target, const std::vector<std::string>& s,
                       const std::vector<std::string>& t, SplitForm split, std::vector<std::uint16_t> pieces) {
@@ -29,13 +41,14 @@ Correspondence match_by_name(const StructureGraph& source, const StructureGraph&
 StructureGraph fixture_table(const std::string& name, bool stretcher, double leg_height, double top_width) {
   GraphBuilder b(name);
   const double hw = top_width / 2.0, hd = 0.4;
-  b.add_sheet("top", flat_sheet({-hw, -hd, leg_height}, {top_width, 0, 0}, {0, 2 * hd, 0}));
+  const BSplineSheet top = flat_sheet({-hw, -hd, leg_height}, {top_width, 0, 0}, {0, 2 * hd, 0});
+  b.add_sheet("top", top);
   const char* legs[4] = {"leg_a", "leg_b", "leg_c", "leg_d"};
   const double x = hw - 0.05, y = hd - 0.05;
   const Vec3 feet[4] = {{-x, -y, 0}, {x, -y, 0}, {x, y, 0}, {-x, y, 0}};
   for (int i = 0; i < 4; ++i) {
     b.add_curve(legs[i], line_curve(feet[i], feet[i] + Vec3(0, 0, leg_height)));
-    b.add_contact("top", legs[i], {(feet[i].x() + hw) / top_width, (feet[i].y() + hd) / (2 * hd)}, {1.0, 0.0});
+    b.add_contact("top", legs[i], uv_at(top, feet[i] + Vec3(0, 0, leg_height)), {1.0, 0.0});
   }
   if (stretcher) {
     const double z = 0.5 * leg_height;
@@ -61,22 +74,24 @@ BlendPair shrink_pair() {
 
 StructureGraph fixture_back(const std::string& name, int bars, bool rail) {
   GraphBuilder b(name);
-  b.add_sheet("seat", flat_sheet({-0.25, -0.25, 0.45}, {0.5, 0, 0}, {0, 0.5, 0}));
+  const BSplineSheet seat = flat_sheet({-0.25, -0.25, 0.45}, {0.5, 0, 0}, {0, 0.5, 0});
+  b.add_sheet("seat", seat);
   b.add_curve("post_l", line_curve({-0.2, 0.2, 0.45}, {-0.2, 0.2, 0.95}));
   b.add_curve("post_r", line_curve({0.2, 0.2, 0.45}, {0.2, 0.2, 0.95}));
-  b.add_contact("seat", "post_l", {0.1, 0.9}, {0.0, 0.0});
-  b.add_contact("seat", "post_r", {0.9, 0.9}, {0.0, 0.0});
+  b.add_contact("seat", "post_l", uv_at(seat, {-0.2, 0.2, 0.45}), {0.0, 0.0});
+  b.add_contact("seat", "post_r", uv_at(seat, {0.2, 0.2, 0.45}), {0.0, 0.0});
   if (bars == 0) {
     b.add_sheet("panel", flat_sheet({-0.2, 0.2, 0.55}, {0.4, 0, 0}, {0, 0, 0.35}));
-    b.add_contact("panel", "post_l", {0.0, 0.5}, {0.45, 0.0});
-    b.add_contact("panel", "post_r", {1.0, 0.5}, {0.45, 0.0});
+    const double u = u_at({-0.2, 0.2, 0.45}, {-0.2, 0.2, 0.95}, {-0.2, 0.2, 0.725});
+    b.add_contact("panel", "post_l", {0.0, 0.5}, {u, 0.0});
+    b.add_contact("panel", "post_r", {1.0, 0.5}, {u, 0.0});
   } else {
     std::vector<std::string> names;
     for (int k = 0; k < bars; ++k) {
       const double z = 0.6 + 0.25 * k / std::max(1, bars - 1);
       const std::string bar = "bar_" + std::to_string(k);
       b.add_curve(bar, line_curve({-0.2, 0.2, z}, {0.2, 0.2, z}));
-      const double u = (z - 0.45) / 0.5;
+      const double u = u_at({-0.2, 0.2, 0.45}, {-0.2, 0.2, 0.95}, {-0.2, 0.2, z});
       b.add_contact("post_l", bar, {u, 0.0}, {0.0, 0.0});
       b.add_contact("post_r", bar, {u, 0.0}, {1.0, 0.0});
       names.push_back(bar);
@@ -104,8 +119,9 @@ StructureGraph fixture_cut_source() {
   b.add_curve("post_l", line_curve({-0.4, 0, 0}, {-0.4, 0, 1}));
   b.add_curve("post_r", line_curve({0.4, 0, 0}, {0.4, 0, 1}));
   b.add_curve("bar", line_curve({-0.4, 0, 0.5}, {0.4, 0, 0.5}, 9));
-  b.add_contact("post_l", "bar", {0.5, 0.0}, {0.0, 0.0});
-  b.add_contact("post_r", "bar", {0.5, 0.0}, {1.0, 0.0});
+  const double u = u_at({0, 0, 0}, {0, 0, 1}, {0, 0, 0.5});
+  b.add_contact("post_l", "bar", {u, 0.0}, {0.0, 0.0});
+  b.add_contact("post_r", "bar", {u, 0.0}, {1.0, 0.0});
   b.add_group({"post_l", "post_r"});
   return b.build();
 }
@@ -117,10 +133,11 @@ StructureGraph fixture_cut_target() {
   b.add_curve("post_m", line_curve({0, 0, 0}, {0, 0, 1}));
   b.add_curve("bar_l", line_curve({-0.4, 0, 0.6}, {0, 0, 0.6}));
   b.add_curve("bar_r", line_curve({0, 0, 0.6}, {0.4, 0, 0.6}));
-  b.add_contact("post_l", "bar_l", {0.6, 0.0}, {0.0, 0.0});
-  b.add_contact("post_m", "bar_l", {0.6, 0.0}, {1.0, 0.0});
-  b.add_contact("post_m", "bar_r", {0.6, 0.0}, {0.0, 0.0});
-  b.add_contact("post_r", "bar_r", {0.6, 0.0}, {1.0, 0.0});
+  const double u = u_at({0, 0, 0}, {0, 0, 1}, {0, 0, 0.6});
+  b.add_contact("post_l", "bar_l", {u, 0.0}, {0.0, 0.0});
+  b.add_contact("post_m", "bar_l", {u, 0.0}, {1.0, 0.0});
+  b.add_contact("post_m", "bar_r", {u, 0.0}, {0.0, 0.0});
+  b.add_contact("post_r", "bar_r", {u, 0.0}, {1.0, 0.0});
   b.add_group({"post_l", "post_r"});
   return b.build();
 }
@@ -139,17 +156,19 @@ BlendPair merge_pair() {
   s.add_curve("post_r", line_curve({0.4, 0, 0}, {0.4, 0, 1}));
   s.add_curve("low", line_curve({-0.4, 0, 0.3}, {0.4, 0, 0.3}));
   s.add_curve("high", line_curve({-0.4, 0, 0.7}, {0.4, 0, 0.7}));
-  s.add_contact("post_l", "low", {0.3, 0.0}, {0.0, 0.0});
-  s.add_contact("post_r", "low", {0.3, 0.0}, {1.0, 0.0});
-  s.add_contact("post_l", "high", {0.7, 0.0}, {0.0, 0.0});
-  s.add_contact("post_r", "high", {0.7, 0.0}, {1.0, 0.0});
+  const double u3 = u_at({0, 0, 0}, {0, 0, 1}, {0, 0, 0.3}), u7 = u_at({0, 0, 0}, {0, 0, 1}, {0, 0, 0.7});
+  const double u5 = u_at({0, 0, 0}, {0, 0, 1}, {0, 0, 0.5});
+  s.add_contact("post_l", "low", {u3, 0.0}, {0.0, 0.0});
+  s.add_contact("post_r", "low", {u3, 0.0}, {1.0, 0.0});
+  s.add_contact("post_l", "high", {u7, 0.0}, {0.0, 0.0});
+  s.add_contact("post_r", "high", {u7, 0.0}, {1.0, 0.0});
   s.add_group({"post_l", "post_r"});
   GraphBuilder t("one_stretcher");
   t.add_curve("post_l", line_curve({-0.4, 0, 0}, {-0.4, 0, 1}));
   t.add_curve("post_r", line_curve({0.4, 0, 0}, {0.4, 0, 1}));
   t.add_curve("middle", line_curve({-0.4, 0, 0.5}, {0.4, 0, 0.5}));
-  t.add_contact("post_l", "middle", {0.5, 0.0}, {0.0, 0.0});
-  t.add_contact("post_r", "middle", {0.5, 0.0}, {1.0, 0.0});
+  t.add_contact("post_l", "middle", {u5, 0.0}, {0.0, 0.0});
+  t.add_contact("post_r", "middle", {u5, 0.0}, {1.0, 0.0});
   t.add_group({"post_l", "post_r"});
   BlendPair p{s.build(), t.build(), {}};
   p.correspondence = match_by_name(p.source, p.target);

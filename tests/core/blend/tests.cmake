@@ -2,6 +2,9 @@
 # Blending core tests (issue 10); paths relative to tests/.
 topomorph_add_test_binary(topomorph_blend_tests LABEL fast
   SOURCES
+    core/blend/augmented_graph_test.cpp
     core/blend/blend_fixtures.cpp
+    core/blend/blend_ops_test.cpp
     core/blend/inbetween_test.cpp
+    core/blend/part_alignment_test.cpp
   LIBS topomorph::core topomorph::storage)
