@@ -1,0 +1,68 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Distinct in-betweens (thesis §4.4.7): k-medoids over a D2 + spectral descriptor.
+#include <gtest/gtest.h>
+
+#include "core/blend/inbetween_descriptor.h"
+#include "core/blend/sample_blend_paths.h"
+#include "core/blend/select_distinct.h"
+#include "core/common/errors.h"
+#include "tests/core/blend/blend_fixtures.h"
+#include "tests/support/graph_builders.h"
+
+namespace topomorph {
+namespace {
+
+TEST(KMedoids, FindsOneMedoidPerCluster) {
+  const std::vector<double> x{0.0, 0.1, 0.2, 5.0, 5.1, 5.3, 10.0, 10.2};
+  const std::size_t n = x.size();
+  std::vector<double> d(n * n);
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = 0; j < n; ++j) d[i * n + j] = std::abs(x[i] - x[j]);
+  const MedoidsResult r = k_medoids(d, n, 3);
+  std::vector<std::size_t> m = r.medoids;
+  std::sort(m.begin(), m.end());
+  EXPECT_EQ(m, (std::vector<std::size_t>{1, 4, 6}));  // the middle of each cluster (ties to the lower index)
+  EXPECT_NEAR(r.cost, 0.1 + 0.1 + 0.1 + 0.2 + 0.2, 1e-12);
+  for (std::size_t i = 0; i < n; ++i) EXPECT_EQ(x[r.medoids[r.assignment[i]]] < 2.0, x[i] < 2.0);
+  EXPECT_EQ(k_medoids(d, n, 20).medoids.size(), n);  // k clamped to n
+  EXPECT_THROW((void)k_medoids(std::vector<double>(3, 0.0), 2, 1), InvalidInput);
+}
+
+TEST(InBetweenDescriptor, SeparatesShapeAndStructureAndIgnoresScale) {
+  const StructureGraph table = testing::simple_table();
+  const StructureGraph chair = testing::simple_chair();
+  StructureGraph big = table;
+  Affine3 scale = Affine3::Identity();
+  scale.scale(2.5);
+  big.transform(scale);
+  const InBetweenDescriptor a = describe_shape(table), b = describe_shape(big), c = describe_shape(chair);
+  EXPECT_LT(descriptor_distance(a, b), 1e-6);
+  EXPECT_GT(descriptor_distance(a, c), 0.05);
+  float total = 0.0f;
+  for (float v : a.d2) total += v;
+  EXPECT_NEAR(total, 1.0f, 1e-5f);
+  // A disconnected graph has a zero eigenvalue per component in its spectrum.
+  const InBetweenDescriptor apart = describe_shape(testing::disconnected_graph());
+  EXPECT_FLOAT_EQ(apart.spectrum.front(), 0.0f);
+}
+
+TEST(SelectDistinct, PicksKKeptInBetweensOfThePair) {
+  const testing::BlendPair pair = testing::split_clone_pair();
+  const BlendResult r = sample_blend_paths(pair.source, pair.target, pair.correspondence,
+                                           BlendOptions{.paths = 6, .inbetweens = 8, .distinct = 3}, 11);
+  ASSERT_EQ(r.distinct.size(), 3u);
+  for (const InBetweenRef& ref : r.distinct) {
+    ASSERT_LT(ref.path, r.paths.size());
+    ASSERT_LT(ref.index, r.paths[ref.path].inbetweens.size());
+    EXPECT_TRUE(r.paths[ref.path].inbetweens[ref.index].scores.is_plausible());
+  }
+  EXPECT_EQ(r.distinct, select_distinct_inbetweens(r.paths, 3));
+  // Three distinct shapes: no two medoids are the same in-between, nor identical graphs.
+  for (std::size_t i = 0; i < r.distinct.size(); ++i)
+    for (std::size_t j = i + 1; j < r.distinct.size(); ++j)
+      EXPECT_FALSE(r.paths[r.distinct[i].path].inbetweens[r.distinct[i].index].graph ==
+                   r.paths[r.distinct[j].path].inbetweens[r.distinct[j].index].graph);
+}
+
+}  // namespace
+}  // namespace topomorph
