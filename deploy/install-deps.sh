@@ -13,8 +13,9 @@ packages=(
   libgrpc++-dev libgrpc-dev protobuf-compiler-grpc protobuf-compiler libprotobuf-dev
   libspdlog-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  libcli11-dev nlohmann-json3-dev libpugixml-dev
+  libcli11-dev nlohmann-json3-dev libpugixml-dev libxxhash-dev
   python3 procps
+  clang-format clang-tidy
 )
 
 missing=()

@@ -29,7 +29,7 @@ topomorph_add_test_binary(topomorph_core_tests LABEL fast SOURCES ${core_test_so
 
 set(storage_test_sources)
 include(storage/sources.cmake)
-topomorph_add_test_binary(topomorph_storage_tests LABEL fast SOURCES ${storage_test_sources} LIBS topomorph::storage)
+topomorph_add_test_binary(topomorph_storage_tests LABEL fast SOURCES ${storage_test_sources} LIBS topomorph::storage nlohmann_json::nlohmann_json)
 
 set(workers_test_sources)
 include(workers/sources.cmake)
@@ -53,6 +53,12 @@ include(core/blend/reconstruction_tests.cmake OPTIONAL)
 include(core/collection/tests.cmake OPTIONAL)
 include(core/ingest/tests.cmake OPTIONAL)
 include(integration/tests.cmake OPTIONAL)
+
+# Static checks (deploy/lint.sh): formatting, include direction, the clang-tidy profile.
+foreach(check format layering tidy)
+  add_test(NAME lint.${check} COMMAND bash ${PROJECT_SOURCE_DIR}/deploy/lint.sh ${check} ${CMAKE_BINARY_DIR})
+  set_tests_properties(lint.${check} PROPERTIES LABELS lint TIMEOUT 1200)
+endforeach()
 
 if(TOPOMORPH_BUILD_BENCHMARKS)
   add_subdirectory(bench)

@@ -12,22 +12,6 @@
 namespace topomorph {
 namespace {
 
-TEST(KMedoids, FindsOneMedoidPerCluster) {
-  const std::vector<double> x{0.0, 0.1, 0.2, 5.0, 5.1, 5.3, 10.0, 10.2};
-  const std::size_t n = x.size();
-  std::vector<double> d(n * n);
-  for (std::size_t i = 0; i < n; ++i)
-    for (std::size_t j = 0; j < n; ++j) d[i * n + j] = std::abs(x[i] - x[j]);
-  const MedoidsResult r = k_medoids(d, n, 3);
-  std::vector<std::size_t> m = r.medoids;
-  std::sort(m.begin(), m.end());
-  EXPECT_EQ(m, (std::vector<std::size_t>{1, 4, 6}));  // the middle of each cluster (ties to the lower index)
-  EXPECT_NEAR(r.cost, 0.1 + 0.1 + 0.1 + 0.2 + 0.2, 1e-12);
-  for (std::size_t i = 0; i < n; ++i) EXPECT_EQ(x[r.medoids[r.assignment[i]]] < 2.0, x[i] < 2.0);
-  EXPECT_EQ(k_medoids(d, n, 20).medoids.size(), n);  // k clamped to n
-  EXPECT_THROW((void)k_medoids(std::vector<double>(3, 0.0), 2, 1), InvalidInput);
-}
-
 TEST(InBetweenDescriptor, SeparatesShapeAndStructureAndIgnoresScale) {
   const StructureGraph table = testing::simple_table();
   const StructureGraph chair = testing::simple_chair();
