@@ -2,6 +2,7 @@
 # engine: the CLI (and later the gRPC server); glue only, no algorithms.
 add_library(topomorph_engine STATIC
   cli/allpairs_command.cpp cli/bench_allpairs_command.cpp cli/store_command.cpp
+  cli/bench_blend_command.cpp cli/blend_bench.cpp cli/blend_command.cpp
   cli/bench_correspond_command.cpp
   cli/bench_ingest_command.cpp
   cli/command.cpp

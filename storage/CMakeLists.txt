@@ -5,6 +5,7 @@ pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
 
 add_library(topomorph_storage STATIC
   # shape and label formats
+  blend_provenance.cpp
   correspondence_json.cpp
   correspondence_txt.cpp
   labelled_collection.cpp
@@ -27,9 +28,12 @@ add_library(topomorph_storage STATIC
   hdf5_library.cpp
   run_journal.cpp
   run_parameters.cpp
-  # the all-pairs run and the store's readers
+  # the all-pairs and blend runs and the store's readers
   allpairs_manifest.cpp
   allpairs_store.cpp
+  blend_reader.cpp
+  blend_record.cpp
+  blend_store.cpp
   pair_record.cpp
   store_check.cpp
   store_info.cpp

@@ -90,6 +90,68 @@ inline constexpr const char* kAttrWallSeconds = "wall_seconds";
 inline constexpr const char* kAttrRanks = "ranks";
 inline constexpr const char* kAttrThreads = "threads_per_rank";
 
+// ---- blend runs (storage/blend_store.h): RUN/manifest.json, batches/, journal.log, blends.h5 ------
+inline constexpr const char* kRunBlend = "blend";
+inline constexpr int kBlendVersion = 1;
+inline constexpr const char* kBlendFormatName = "topomorph-blends";
+inline constexpr const char* kBlendsFile = "blends.h5";  ///< the consolidated, deterministic file
+// blends.h5 root attributes (besides kAttrFormat, kAttrVersion, kAttrSeed, kAttrToolVersion,
+// kAttrHdf5Version, kAttrParameters): the pair, the run's size and completeness.
+inline constexpr const char* kAttrSourceName = "source_name";
+inline constexpr const char* kAttrTargetName = "target_name";
+inline constexpr const char* kAttrCorrespondenceOrigin = "correspondence_origin";  ///< "geotopo" or the file
+inline constexpr const char* kAttrRunFingerprintRoot = "run_fingerprint";
+inline constexpr const char* kAttrPathCount = "path_count";
+inline constexpr const char* kAttrInBetweensPerPath = "inbetweens_per_path";  ///< b*
+inline constexpr const char* kAttrDistinctK = "distinct_k";
+inline constexpr const char* kAttrPathsCommitted = "paths_committed";
+// inputs: native graph JSON texts of the source and target as given, the correspondence as JSON
+// {"matches": [{"source": [names], "target": [names], "split": "none|clone|cut", "pieces": [...]}]}
+inline constexpr const char* kBlendInputsGroup = "/inputs";
+inline constexpr const char* kBlendSourceGraph = "/inputs/source_graph_json";       ///< uint8 text
+inline constexpr const char* kBlendTargetGraph = "/inputs/target_graph_json";       ///< uint8 text
+inline constexpr const char* kBlendCorrespondence = "/inputs/correspondence_json";  ///< uint8 text
+// plan: the augmented node set every in-between is a subset of, and the ops paths order
+inline constexpr const char* kBlendPlanGroup = "/plan";
+inline constexpr const char* kBlendNodeNames = "/plan/node_names";  ///< N fixed strings (= part names in in-betweens)
+inline constexpr const char* kBlendOpKinds = "/plan/op_kinds";      ///< O fixed strings: morph, split, merge, grow, shrink
+inline constexpr const char* kBlendOpNodeOffsets = "/plan/op_node_offsets";  ///< O+1 uint64 into op_nodes
+inline constexpr const char* kBlendOpNodes = "/plan/op_nodes";               ///< uint32 node indices
+// paths: one row per path index (columns), its order as CSR slots of op ids
+inline constexpr const char* kBlendPathsGroup = "/paths";
+inline constexpr const char* kBlendPathSeed = "/paths/seed";                           ///< uint64 path seed
+inline constexpr const char* kBlendPathStatus = "/paths/status";                       ///< uint8 PairStatus (0 ok, 1 failed)
+inline constexpr const char* kBlendPathScore = "/paths/score";                         ///< float64, 1 = every in-between perfect
+inline constexpr const char* kBlendPathRank = "/paths/rank";                           ///< uint32, 0 = best
+inline constexpr const char* kBlendPathSampled = "/paths/sampled";                     ///< uint32 b* sampled
+inline constexpr const char* kBlendPathKept = "/paths/kept";                           ///< uint32 kept by the filters
+inline constexpr const char* kBlendPathRejectedGlobal = "/paths/rejected_global";      ///< uint32 in-betweens the filter rejected
+inline constexpr const char* kBlendPathRejectedGroup = "/paths/rejected_group";        ///< uint32
+inline constexpr const char* kBlendPathRejectedContact = "/paths/rejected_contact";    ///< uint32
+inline constexpr const char* kBlendPathErrors = "/paths/errors";                       ///< P fixed strings ("" when ok)
+inline constexpr const char* kBlendRanking = "/paths/ranking";                         ///< P uint32 path indices, best first
+inline constexpr const char* kBlendPathInBetweenOffsets = "/paths/inbetween_offsets";  ///< P+1 uint64 into /inbetweens rows
+inline constexpr const char* kBlendPathSlotOffsets = "/paths/slot_offsets";            ///< P+1 uint64 into slot rows
+inline constexpr const char* kBlendSlotOpOffsets = "/paths/slot_op_offsets";           ///< slots+1 uint64 into slot_ops
+inline constexpr const char* kBlendSlotOps = "/paths/slot_ops";                        ///< uint32 op ids
+// inbetweens: one row per kept in-between, by (path, index)
+inline constexpr const char* kBlendInBetweensGroup = "/inbetweens";
+inline constexpr const char* kBlendIbPath = "/inbetweens/path";    ///< uint32
+inline constexpr const char* kBlendIbIndex = "/inbetweens/index";  ///< uint32 sample index I along the path
+inline constexpr const char* kBlendIbT = "/inbetweens/t";          ///< float64 global time
+inline constexpr const char* kBlendIbDeviations =
+    "/inbetweens/deviations";  ///< R × 3 float64 (units of ℓ): global, group, contact
+inline constexpr const char* kBlendIbFlags =
+    "/inbetweens/flags";  ///< uint8: 1 global checked, 2/4/8 global/group/contact rejected
+inline constexpr const char* kBlendIbGroupsChecked = "/inbetweens/groups_checked";      ///< uint32
+inline constexpr const char* kBlendIbContactsChecked = "/inbetweens/contacts_checked";  ///< uint32
+inline constexpr const char* kBlendIbScore = "/inbetweens/score";        ///< float64 min over criteria of 1 / (1 + deviation)
+inline constexpr const char* kBlendIbDistinct = "/inbetweens/distinct";  ///< uint8 1 for the k distinct
+inline constexpr const char* kBlendIbLocalT = "/inbetweens/local_t";     ///< R × N float64: each node's local time
+inline constexpr const char* kBlendIbGraphOffsets = "/inbetweens/graph_offsets";  ///< R+1 uint64 into graph_json
+inline constexpr const char* kBlendIbGraphs = "/inbetweens/graph_json";           ///< uint8 native graph texts back to back
+inline constexpr const char* kBlendDistinctRows = "/inbetweens/distinct_rows";    ///< k uint64 rows, by (path, index)
+
 // ---- chunking and compression -------------------------------------------------------------------
 inline constexpr std::size_t kMatrixChunk = 256;      ///< square chunks of 256 × 256 doubles (512 KiB)
 inline constexpr std::size_t kTableChunkRows = 4096;  ///< rows per chunk of every compound table

@@ -1,6 +1,7 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 # workers: one task in, one result record out; pure functions of inputs and seed.
 add_library(topomorph_workers STATIC
+  blend_task.cpp
   correspondence_parameters.cpp
   correspondence_task.cpp
   ingest_task.cpp

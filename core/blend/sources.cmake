@@ -8,6 +8,7 @@ list(APPEND core_sources
   blend/blend_order.cpp
   blend/blend_path.cpp
   blend/blend_plan.cpp
+  blend/blend_quality.cpp
   blend/geometry_util.cpp
   blend/inbetween.cpp
   blend/inbetween_descriptor.cpp

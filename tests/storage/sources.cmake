@@ -1,5 +1,6 @@
 list(APPEND storage_test_sources
   storage/batch_log_test.cpp
+  storage/blend_store_test.cpp
   storage/malformed_input_test.cpp
   storage/result_store_parameters_test.cpp
   storage/store_reader_test.cpp

@@ -1,0 +1,244 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// The blend run store: record bytes, consolidation into blends.h5, the reader, kill-safe resume.
+#include "storage/blend_store.h"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <sstream>
+
+#include "core/blend/sample_blend_paths.h"
+#include "core/common/errors.h"
+#include "storage/blend_provenance.h"
+#include "storage/blend_reader.h"
+#include "storage/durable_file.h"
+#include "storage/native_graph.h"
+#include "storage/result_schema.h"
+#include "tests/support/graph_builders.h"
+#include "tests/support/temp_dir.h"
+
+namespace topomorph {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::TempDir;
+
+PartId part_named(const StructureGraph& g, const std::string& name) {
+  for (std::size_t i = 0; i < g.part_count(); ++i)
+    if (g.parts[PartId(i)].name == name) return PartId(i);
+  ADD_FAILURE() << "no part " << name;
+  return PartId(0);
+}
+
+/// A chair blended into a table: seat → top, legs → legs, the back and its posts shrink.
+struct Fixture {
+  StructureGraph source = testing::simple_chair();
+  StructureGraph target = testing::simple_table();
+  Correspondence correspondence;
+  std::shared_ptr<const BlendPlan> plan;
+  BlendOptions options{.paths = 5, .inbetweens = 6, .distinct = 2};
+  Fixture() {
+    const std::pair<const char*, const char*> pairs[] = {
+        {"seat", "top"}, {"leg_fl", "leg_a"}, {"leg_fr", "leg_b"}, {"leg_br", "leg_c"}, {"leg_bl", "leg_d"}};
+    for (const auto& [s, t] : pairs) correspondence.matches.push_back({{part_named(source, s)}, {part_named(target, t)}});
+    plan = prepare_blend(source, target, correspondence);
+    options.describe = true;
+  }
+  [[nodiscard]] storage::BlendRecord record(std::size_t path) const {
+    return storage::make_blend_record(0, blend_path(*plan, path, path_seed(9, path), options));
+  }
+  [[nodiscard]] storage::BlendManifest manifest(std::uint64_t seed = 9) const {
+    storage::BlendManifest m;
+    m.source_name = source.name;
+    m.target_name = target.name;
+    m.source_graph_json = storage::format_native_graph(source);
+    m.target_graph_json = storage::format_native_graph(target);
+    m.correspondence_origin = "test";
+    m.correspondence_json = storage::format_blend_correspondence(correspondence, source, target);
+    m.seed = seed;
+    m.paths = static_cast<std::uint32_t>(options.paths);
+    m.inbetweens = static_cast<std::uint32_t>(options.inbetweens);
+    m.distinct = static_cast<std::uint32_t>(options.distinct);
+    m.parameters = "blend.filter=1\n";
+    for (const AugmentedNode& n : plan->graph().nodes) m.nodes.push_back(n.name);
+    for (const BlendOp& op : plan->ops()) {
+      storage::BlendManifestOp mo{to_string(op.kind), {}};
+      for (BlendNodeId n : op.nodes) mo.nodes.push_back(n.value);
+      m.ops.push_back(mo);
+    }
+    return m;
+  }
+  [[nodiscard]] std::vector<storage::TaskRecord> tasks(std::initializer_list<std::size_t> paths) const {
+    std::vector<storage::TaskRecord> out;
+    for (std::size_t p : paths) out.push_back({p, storage::encode_blend_record(record(p)), 0.001 * static_cast<double>(p)});
+    return out;
+  }
+};
+
+/// Ranking (score, then kept, then index) and two distinct in-betweens: the first and last kept ones.
+storage::BlendSelection selection_of(const std::vector<storage::BlendRecord>& records) {
+  storage::BlendSelection s;
+  std::vector<BlendPath> paths;
+  for (const auto& r : records) {
+    BlendPath p;
+    p.index = r.path;
+    p.kept = r.kept;
+    p.score = r.score;
+    paths.push_back(p);
+  }
+  for (std::size_t i : rank_paths(paths)) s.ranking.push_back(static_cast<std::uint32_t>(i));
+  for (const auto& r : records)
+    if (!r.inbetweens.empty()) {
+      if (s.distinct.empty())
+        s.distinct.emplace_back(r.path, r.inbetweens.front().index);
+      else if (s.distinct.size() == 1 && r.path != s.distinct[0].first)
+        s.distinct.emplace_back(r.path, r.inbetweens.back().index);
+    }
+  return s;
+}
+
+std::string bytes_of(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+TEST(BlendRecord, RoundTripsThroughItsBytesAndRejectsDamagedOnes) {
+  const Fixture f;
+  const storage::BlendRecord r = f.record(3);
+  ASSERT_TRUE(r.ok);
+  ASSERT_FALSE(r.inbetweens.empty());
+  EXPECT_EQ(r.inbetweens[0].local_t.size(), f.plan->graph().nodes.size());
+  EXPECT_TRUE(r.inbetweens[0].descriptor.has_value());
+  const std::string bytes = storage::encode_blend_record(r);
+  EXPECT_EQ(storage::decode_blend_record(bytes), r);
+  EXPECT_EQ(storage::encode_blend_record(storage::decode_blend_record(bytes)), bytes);
+  EXPECT_THROW((void)storage::decode_blend_record(bytes.substr(0, bytes.size() - 3)), FormatError);
+  EXPECT_THROW((void)storage::decode_blend_record(bytes + "x"), FormatError);
+  std::string other = bytes;
+  other[0] = 9;
+  EXPECT_THROW((void)storage::decode_blend_record(other), FormatError);
+  const storage::BlendRecord failed = storage::failed_blend_record(0, 4, 77, "path 4: boom");
+  EXPECT_EQ(storage::decode_blend_record(storage::encode_blend_record(failed)), failed);
+}
+
+TEST(BlendStore, ConsolidatesAndTheReaderListsPathsAndInBetweens) {
+  const Fixture f;
+  const TempDir tmp;
+  const fs::path dir = tmp / "run";
+  {
+    storage::BlendStore store = storage::BlendStore::open(dir, f.manifest(), false);
+    store.commit(f.tasks({3, 1}));
+    store.commit(f.tasks({0, 4, 2}));
+    EXPECT_EQ(store.committed_count(), 5u);
+    store.consolidate(selection_of(store.records()));
+  }
+  const storage::BlendReader reader = storage::BlendReader::open(dir);
+  EXPECT_NO_THROW(reader.check_pair("simple_chair", "simple_table"));
+  EXPECT_THROW(reader.check_pair("simple_table", "simple_chair"), NotFound);
+  EXPECT_TRUE(reader.complete());
+  ASSERT_EQ(reader.paths().size(), 5u);
+  EXPECT_EQ(reader.node_names().size(), f.plan->graph().nodes.size());
+  for (std::size_t p = 0; p < 5; ++p) {
+    const storage::BlendRecord r = f.record(p);
+    const storage::BlendPathInfo& info = reader.paths()[p];
+    EXPECT_EQ(info.seed, path_seed(9, p));
+    EXPECT_EQ(info.score, r.score);
+    EXPECT_EQ(info.kept, r.kept);
+    EXPECT_EQ(info.order, r.order);
+    EXPECT_EQ(reader.ranking()[info.rank], p);
+    const auto ibs = reader.inbetweens(static_cast<std::uint32_t>(p));
+    ASSERT_EQ(ibs.size(), r.inbetweens.size());
+    for (std::size_t i = 0; i < ibs.size(); ++i) {
+      EXPECT_EQ(ibs[i].index, r.inbetweens[i].index);
+      EXPECT_EQ(ibs[i].t, r.inbetweens[i].t);
+      EXPECT_EQ(ibs[i].local_t, r.inbetweens[i].local_t);
+      EXPECT_EQ(ibs[i].scores.contact, r.inbetweens[i].scores.contact);
+      EXPECT_EQ(ibs[i].scores.is_plausible(), r.inbetweens[i].scores.is_plausible());
+      const StructureGraph g = reader.read_inbetween(static_cast<std::uint32_t>(p), ibs[i].index);
+      EXPECT_EQ(storage::format_native_graph(g), r.inbetweens[i].graph_json);
+    }
+  }
+  EXPECT_EQ(reader.distinct().size(), 2u);
+  EXPECT_EQ(storage::format_native_graph(reader.read_source()), storage::format_native_graph(f.source));
+  // Unknown paths and indices are NotFound naming them.
+  try {
+    (void)reader.read_inbetween(0, 999);
+    ADD_FAILURE() << "no error";
+  } catch (const NotFound& e) {
+    EXPECT_NE(std::string(e.what()).find("no in-between 999"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW((void)reader.inbetweens(5), NotFound);
+}
+
+TEST(BlendStore, AKilledRunResumesToIdenticalBytes) {
+  const Fixture f;
+  const TempDir tmp;
+  {
+    storage::BlendStore clean = storage::BlendStore::open(tmp / "clean", f.manifest(), false);
+    clean.commit(f.tasks({0, 1, 2, 3, 4}));
+    clean.consolidate(selection_of(clean.records()));
+  }
+  const fs::path dir = tmp / "killed";
+  {
+    storage::BlendStore store = storage::BlendStore::open(dir, f.manifest(), false);
+    store.commit(f.tasks({4}));
+    store.commit(f.tasks({1}));
+  }
+  // kill -9 while committing a third batch: its file half-written under a temporary name and a torn
+  // journal line.
+  storage::append_durably(dir / storage::schema::kJournalFile, "commit 2 batch-0000");
+  testing::write_text(storage::temporary_path(dir / storage::schema::kBatchDir / "batch-00000002.h5"), "partial");
+  EXPECT_THROW((void)storage::BlendStore::open(dir, f.manifest(), false), StoreError);  // needs --resume
+  try {
+    (void)storage::BlendStore::open(dir, f.manifest(10), true);
+    ADD_FAILURE() << "another seed was accepted";
+  } catch (const StoreError& e) {
+    EXPECT_NE(std::string(e.what()).find("seed 9"), std::string::npos) << e.what();
+  }
+  {
+    storage::BlendStore store = storage::BlendStore::open(dir, f.manifest(), true);
+    EXPECT_EQ(store.committed_count(), 2u);
+    EXPECT_TRUE(store.is_committed(4));
+    EXPECT_FALSE(store.is_committed(0));
+    store.commit(f.tasks({2, 0}));
+    store.commit(f.tasks({3}));
+    store.consolidate(selection_of(store.records()));
+  }
+  EXPECT_EQ(bytes_of(dir / storage::schema::kBlendsFile), bytes_of(tmp / "clean" / storage::schema::kBlendsFile));
+  EXPECT_NO_THROW((void)storage::BlendReader::open(dir));
+  // A damaged blends.h5 is refused by the reader.
+  {
+    std::fstream out(dir / storage::schema::kBlendsFile, std::ios::in | std::ios::out | std::ios::binary);
+    out.seekp(600);
+    out.put('\x5a');
+  }
+  EXPECT_THROW((void)storage::BlendReader::open(dir), StoreError);
+}
+
+TEST(BlendProvenance, RoundTripsAndNamesBadMembers) {
+  const TempDir tmp;
+  storage::BlendProvenance p;
+  p.source = "/data/a.xml";
+  p.target = "/data/b.json";
+  p.correspondence = "/data/correspondence.txt";
+  p.t = 0.25;
+  p.parts = {"back", "seat"};
+  p.graph = tmp / "mid.json";
+  storage::write_blend_provenance(p);
+  EXPECT_TRUE(fs::exists(tmp / "mid.json.blend.json"));
+  EXPECT_EQ(storage::read_blend_provenance(p.graph), p);
+  std::string text = storage::format_blend_provenance(p);
+  text.replace(text.find("0.25"), 4, "1.25");
+  try {
+    (void)storage::parse_blend_provenance(text, "x.blend.json");
+    ADD_FAILURE() << "no error";
+  } catch (const FormatError& e) {
+    EXPECT_NE(std::string(e.what()).find("'t'"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW((void)storage::read_blend_provenance(tmp / "none.json"), MissingInput);
+}
+
+}  // namespace
+}  // namespace topomorph
