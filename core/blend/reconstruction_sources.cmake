@@ -2,6 +2,10 @@
 # Meshes on demand for blending and structure transfer (issue 10, surface side); paths relative
 # to core/. The CGAL firewall files are the only ones that include CGAL.
 list(APPEND core_sources
+  blend/part_surface.cpp
+  blend/point_implicit.cpp
+  blend/reconstruct_part.cpp
+  blend/skeleton_frames.cpp
   geometry/cgal/aabb_mesh.cpp
   geometry/cgal/poisson_reconstruction.cpp
   geometry/cgal/surface_reconstruction.cpp)
