@@ -6,6 +6,7 @@ list(APPEND core_sources
   blend/point_implicit.cpp
   blend/reconstruct_part.cpp
   blend/skeleton_frames.cpp
+  blend/structure_transfer.cpp
   geometry/cgal/aabb_mesh.cpp
   geometry/cgal/poisson_reconstruction.cpp
   geometry/cgal/surface_reconstruction.cpp)
