@@ -6,3 +6,9 @@ target_link_libraries(topomorph_geometry_bench PRIVATE topomorph_test_support to
 
 # Further benchmark programs, each in its own bench file list.
 include(geotopo_bench.cmake OPTIONAL)
+# Meshes on demand (issue 10): preparation + reconstruction per in-between, Poisson beside it.
+if(TARGET topomorph_reconstruction_fixtures)
+  add_executable(topomorph_reconstruction_bench reconstruction_bench.cpp)
+  target_link_libraries(topomorph_reconstruction_bench PRIVATE topomorph_reconstruction_fixtures topomorph_test_support topomorph::core
+    topomorph::storage)
+endif()
