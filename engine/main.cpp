@@ -30,8 +30,8 @@ int main(int argc, char** argv) {
   app.add_flag("--json", global.json, "Machine-readable output on stdout (logs stay on stderr)");
   app.add_option("--log-level", global.log_level, "trace, debug, info, warn, error, critical or off")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}));
-  app.footer(examples({"topomorph info ../shared/data/topoblend-CB1_CB2/Source/SimpleChair1.xml",
-                       "topomorph SUBCOMMAND --help"}));
+  app.footer(
+      examples({"topomorph info ../shared/data/topoblend-CB1_CB2/Source/SimpleChair1.xml", "topomorph SUBCOMMAND --help"}));
 
   CommandAction action;
   add_info_command(app, global, action);
@@ -42,11 +42,13 @@ int main(int argc, char** argv) {
   add_store_command(app, global, action);
   add_correspond_command(app, global, action);
   add_evaluate_command(app, global, action);
+  add_ingest_command(app, global, action);
   // Benchmarks print figures (percentiles, rates, peak memory); each adds itself under `bench`.
   CLI::App* bench = app.add_subcommand("bench", "Measure speed and memory on a collection; prints figures");
   bench->require_subcommand(1);
   add_bench_correspond_command(*bench, global, action);
   add_bench_allpairs_command(*bench, global, action);
+  add_bench_ingest_command(*bench, global, action);
   (void)bench;
 
   try {

@@ -12,3 +12,7 @@ if(TARGET topomorph_reconstruction_fixtures)
   target_link_libraries(topomorph_reconstruction_bench PRIVATE topomorph_reconstruction_fixtures topomorph_test_support topomorph::core
     topomorph::storage)
 endif()
+
+# Collection analyses (issue 12): quality study on generated collections and speed at n = 2,000.
+add_executable(topomorph_analyze_bench analyze_bench.cpp analyze_inputs.cpp)
+target_link_libraries(topomorph_analyze_bench PRIVATE topomorph::core topomorph::warnings)
