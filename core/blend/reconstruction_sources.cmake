@@ -2,6 +2,7 @@
 # Meshes on demand for blending and structure transfer (issue 10, surface side); paths relative
 # to core/. The CGAL firewall files are the only ones that include CGAL.
 list(APPEND core_sources
+  blend/inbetween_mesh.cpp
   blend/part_surface.cpp
   blend/point_implicit.cpp
   blend/reconstruct_part.cpp

@@ -6,7 +6,9 @@
 // the accuracy at t = 0 / 1 (symmetric mean surface distance to the input mesh, % of its box
 // diagonal), and CGAL Poisson beside the default implicit mesher on a subset of parts.
 // Serial, one thread. Usage:
-//   topomorph_reconstruction_bench [--pairs N] [--seed S] [--poisson-parts K] [--depth D] [--category C] [--verbose]
+//   topomorph_reconstruction_bench [--pairs N] [--seed S] [--poisson-parts K] [--depth D] [--category C] [--inbetweens]
+//                                  [--verbose]
+// --inbetweens adds real in-betweens of blend plans (default schedule, t = 0.25 / 0.5 / 0.75).
 #include <sys/resource.h>
 
 #include <algorithm>
@@ -18,10 +20,14 @@
 #include <string>
 #include <vector>
 
+#include "core/blend/blend_order.h"
+#include "core/blend/inbetween_mesh.h"
 #include "core/blend/point_implicit.h"
 #include "core/blend/reconstruct_part.h"
 #include "core/geometry/cgal/aabb_mesh.h"
+#include "core/geotopo/correspond.h"
 #include "core/synthetic/collection.h"
+#include "storage/correspondence_txt.h"
 #include "storage/shape_io.h"
 #include "tests/core/blend/reconstruction_fixtures.h"
 #include "tests/support/shared_data.h"
@@ -59,9 +65,10 @@ struct Args {
   std::uint64_t seed = 2026;
   std::size_t poisson_parts = 3;
   std::size_t depth = 7;
-  bool verbose = false;   ///< one line per part pair
-  bool diagnose = false;  ///< with --verbose: boxes, ray statistics, implicit checks
-  std::string category;   ///< only this category (and no chair pair); empty = all
+  bool verbose = false;     ///< one line per part pair
+  bool inbetweens = false;  ///< also mesh real in-betweens of blend plans (inbetween_mesh.h)
+  bool diagnose = false;    ///< with --verbose: boxes, ray statistics, implicit checks
+  std::string category;     ///< only this category (and no chair pair); empty = all
   PartSurfaceOptions prepare{};
   ReconstructOptions reconstruct{};
 };
@@ -264,6 +271,38 @@ void compare_methods(const std::string& label, const StructureGraph& source, con
   }
 }
 
+// Real in-betweens: the default schedule of a plan at t = 0.25, 0.5, 0.75; per in-between the
+// preparation of its mid-blend parts (prepare_blend_surfaces on nodes_to_reconstruct) plus every
+// part's mesh (mesh_inbetween), CPU ms. Returns the slowest.
+double run_inbetweens(const std::string& label, const StructureGraph& source, const StructureGraph& target,
+                      const Correspondence& c, const Args& args) {
+  const BlendPlan plan(source, target, c);
+  const BlendOrder order = default_blend_order(plan);
+  InBetweenMeshOptions options;
+  options.reconstruct = args.reconstruct;
+  options.reconstruct.depth = args.depth;
+  double slowest = 0.0;
+  for (const double t : {0.25, 0.5, 0.75}) {
+    const InBetween ib = evaluate_inbetween(plan, order, t);
+    const auto t0 = Clock::now();
+    const std::vector<BlendNodeId> nodes = nodes_to_reconstruct(plan, ib);
+    const BlendSurfaces surfaces = prepare_blend_surfaces(plan, nodes, args.prepare);
+    const double prep = ms_since(t0);
+    const auto t1 = Clock::now();
+    const std::vector<InBetweenPartResult> meshes = mesh_inbetween(plan, surfaces, ib, options);
+    const double rec = ms_since(t1);
+    std::size_t faces = 0, open = 0;
+    for (const auto& m : meshes) {
+      faces += m.mesh.faces.size();
+      if (m.how == InBetweenPartMesh::Reconstructed && !testing::closed_oriented_problem(m.mesh).empty()) ++open;
+    }
+    std::printf("%-28s t=%.2f %3zu parts %3zu reconstructed %8.1f ms prep %8.1f ms mesh %8.1f ms total %8zu faces %zu open\n",
+                label.c_str(), t, meshes.size(), nodes.size(), prep, rec, prep + rec, faces, open);
+    slowest = std::max(slowest, prep + rec);
+  }
+  return slowest;
+}
+
 }  // namespace
 }  // namespace topomorph
 
@@ -275,6 +314,11 @@ int main(int argc, char** argv) {
     const std::string flag = argv[i];
     if (flag == "--diagnose") {
       args.diagnose = true;
+      --i;
+      continue;
+    }
+    if (flag == "--inbetweens") {
+      args.inbetweens = true;
       --i;
       continue;
     }
@@ -356,6 +400,27 @@ int main(int argc, char** argv) {
       "largest pair encoding %.1f MB; peak RSS %.0f MB\n",
       all.parts, all.err_count ? 100.0 * all.err_sum / static_cast<double>(all.err_count) : 0.0, 100.0 * all.err_max,
       all.not_closed, all.slowest_part_ms, static_cast<double>(all.bytes) / 1e6, peak_rss_mb());
+  if (args.inbetweens) {
+    std::printf("\nin-betweens of the default schedule (mid-blend parts prepared and reconstructed, the rest moved copies):\n");
+    double slowest = 0.0;
+    for (const Category category : kAllCategories) {
+      if (!args.category.empty() && args.category != to_string(category)) continue;
+      for (std::size_t i = 0; i < args.pairs; ++i) {
+        const GeneratedShape a = generate_shape(category, {}, shape_seed(args.seed, category, 2 * i));
+        const GeneratedShape b = generate_shape(category, {}, shape_seed(args.seed, category, 2 * i + 1));
+        slowest = std::max(slowest, run_inbetweens(std::string(to_string(category)) + " " + std::to_string(2 * i) + "-" +
+                                                       std::to_string(2 * i + 1),
+                                                   a.graph, b.graph, correspond(a.graph, b.graph).correspondence, args));
+      }
+    }
+    if (const auto dir = topomorph::testing::chair_pair_dir(); dir && args.category.empty()) {
+      const StructureGraph s = storage::read_shape(*dir / "Source" / "SimpleChair1.xml");
+      const StructureGraph t = storage::read_shape(*dir / "Target" / "shortChair01.xml");
+      const Correspondence c = resolve_names(storage::read_correspondence_txt(*dir / "correspondence.txt"), s, t);
+      slowest = std::max(slowest, run_inbetweens("authors' chair CB1->CB2", s, t, c, args));
+    }
+    std::printf("slowest in-between mesh %.0f ms (CPU, one thread); peak RSS %.0f MB\n", slowest, peak_rss_mb());
+  }
   if (args.poisson_parts > 0) {
     std::printf("\nImplicitMesh vs CGAL Poisson (same facet criteria), t = 0 and 1 reconstructed:\n");
     for (const Category category : kAllCategories) {

@@ -9,4 +9,5 @@ topomorph_add_test_binary(topomorph_reconstruction_tests LABEL fast
     core/blend/reconstruction_part_test.cpp
     core/blend/reconstruction_deform_test.cpp
     core/blend/reconstruction_transfer_test.cpp
+    core/blend/reconstruction_inbetween_test.cpp
   LIBS topomorph_reconstruction_fixtures topomorph::core topomorph::storage)
