@@ -96,16 +96,19 @@ std::vector<BlendNodeId> nodes_to_reconstruct(const BlendPlan& plan, const InBet
   return out;
 }
 
+std::vector<BlendNodeId> blended_nodes(const BlendPlan& plan) {
+  std::vector<BlendNodeId> out;
+  for (BlendNodeId n : plan.graph().nodes.ids())
+    if (is_blended_role(plan.graph().nodes[n].role) && plan.graph().nodes[n].pair) out.push_back(n);
+  return out;
+}
+
 BlendSurfaces prepare_blend_surfaces(const BlendPlan& plan, std::span<const BlendNodeId> nodes,
                                      const PartSurfaceOptions& options) {
   const AugmentedGraph& g = plan.graph();
-  std::vector<BlendNodeId> wanted(nodes.begin(), nodes.end());
-  if (wanted.empty())
-    for (BlendNodeId n : g.nodes.ids())
-      if (is_blended_role(g.nodes[n].role) && g.nodes[n].pair) wanted.push_back(n);
   BlendSurfaces out;
   out.pairs_.resize(g.nodes.size());
-  for (BlendNodeId n : wanted) {
+  for (BlendNodeId n : nodes) {
     if (n.index() >= g.nodes.size()) throw NotFound("blend node " + std::to_string(n.index()) + " is not in the plan");
     if (out.pairs_[n.index()]) continue;
     const AugmentedNode& node = g.nodes[n];

@@ -38,17 +38,21 @@ class BlendSurfaces {
 /// has two input sides (Morph, SplitPiece, MergePiece), in part order. Others need no preparation.
 [[nodiscard]] std::vector<BlendNodeId> nodes_to_reconstruct(const BlendPlan& plan, const InBetween& inbetween);
 
-/// Prepares the surfaces of `nodes` (every node with an aligned pair and two input sides when
-/// empty): prepare_part_surface() on the node's aligned pair (source and target skeleton in one
-/// parametrisation, blend frame) with the source part's mesh and the target part's mesh in the
-/// blend frame (BlendPlan::target()). A cut split piece encodes the whole source mesh against its
-/// piece of the curve, so at the start of the split the pieces together show the source part.
-/// Nodes without two input sides (Grow, Shrink, SplitSource, MergeTarget) are skipped: their
-/// meshes are moved or scaled copies (mesh_inbetween). Memory: at most PartSurfaceOptions'
-/// sample budget per node (≈ 1.7 MB at the defaults) plus copies of its two meshes.
+/// Every node with an aligned pair and two input sides (Morph, SplitPiece, MergePiece): what a
+/// caller meshing many in-betweens of one plan prepares once.
+[[nodiscard]] std::vector<BlendNodeId> blended_nodes(const BlendPlan& plan);
+
+/// Prepares the surfaces of exactly `nodes` (none when empty): prepare_part_surface() on each
+/// node's aligned pair (source and target skeleton in one parametrisation, blend frame) with the
+/// source part's mesh and the target part's mesh in the blend frame (BlendPlan::target()). A cut
+/// split piece encodes the whole source mesh against its piece of the curve, so at the start of
+/// the split the pieces together show the source part. Listed nodes without two input sides
+/// (Grow, Shrink, SplitSource, MergeTarget) are skipped: their meshes are moved or scaled copies
+/// (mesh_inbetween). Memory: at most PartSurfaceOptions' sample budget per node (≈ 1.7 MB at the
+/// defaults) plus copies of its two meshes.
 /// \throw InvalidInput naming the shape and part: an input part of a listed node has no mesh, or
 /// what prepare_part_surface() rejects; NotFound for a node id the plan lacks.
-[[nodiscard]] BlendSurfaces prepare_blend_surfaces(const BlendPlan& plan, std::span<const BlendNodeId> nodes = {},
+[[nodiscard]] BlendSurfaces prepare_blend_surfaces(const BlendPlan& plan, std::span<const BlendNodeId> nodes,
                                                    const PartSurfaceOptions& options = {});
 
 /// How a part's mesh in an in-between was made.

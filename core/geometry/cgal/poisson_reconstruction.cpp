@@ -14,6 +14,7 @@
 #include <utility>
 
 #include "core/common/errors.h"
+#include "core/common/rng.h"
 #include "core/geometry/cgal/surface_reconstruction.h"
 
 namespace topomorph {
@@ -27,6 +28,7 @@ using SmTriangulation = CGAL::Surface_mesh_default_triangulation_3;
 using C2t3 = CGAL::Complex_2_in_triangulation_3<SmTriangulation>;
 using Surface = CGAL::Implicit_surface_3<Kernel, Poisson>;
 using Mesh = CGAL::Surface_mesh<Point>;
+constexpr std::uint64_t kPoissonJitterSeed = 0x9e3779b97f4a7c15ULL;
 }  // namespace
 
 TriangleMesh poisson_surface(const std::vector<Vec3>& points, const std::vector<Vec3>& normals,
@@ -36,12 +38,19 @@ TriangleMesh poisson_surface(const std::vector<Vec3>& points, const std::vector<
   TOPOMORPH_CHECK(criteria.facet_size > 0.0 && criteria.facet_distance > 0.0 && criteria.facet_angle > 0.0 &&
                       criteria.facet_angle <= 30.0 && criteria.relative_error > 0.0,
                   "surface meshing criteria must be positive (facet angle at most 30 degrees)");
+  // Samples of flat faces lie on grids: four coplanar, cocircular points give CGAL's Delaunay
+  // refinement a flat cell whose exact circumcentre divides by zero (a SIGFPE inside GMP). A
+  // deterministic jitter of 1e-6 of the box diagonal (far below the facet distance bound)
+  // breaks those ties; the seed is fixed, so the result is the same on every run.
+  const double jitter = 1e-6 * bounding_box(points).diagonal().norm();
+  Rng rng(kPoissonJitterSeed);
   std::vector<PointNormal> input;
   input.reserve(points.size());
   for (std::size_t i = 0; i < points.size(); ++i) {
     TOPOMORPH_CHECK(points[i].allFinite() && normals[i].allFinite(), "Poisson reconstruction input is not finite");
     const Vec3 n = normals[i].normalized();
-    input.emplace_back(Point(points[i].x(), points[i].y(), points[i].z()), Vector(n.x(), n.y(), n.z()));
+    const Vec3 p = points[i] + jitter * Vec3(rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0));
+    input.emplace_back(Point(p.x(), p.y(), p.z()), Vector(n.x(), n.y(), n.z()));
   }
   Poisson function(input.begin(), input.end(), CGAL::First_of_pair_property_map<PointNormal>(),
                    CGAL::Second_of_pair_property_map<PointNormal>());

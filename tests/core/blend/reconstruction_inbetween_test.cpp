@@ -67,8 +67,8 @@ TEST(InBetweenMesh, MidBlendPartsAreReconstructedClosedAndInTheirBoxes) {
 
 TEST(InBetweenMesh, EndsAreTheInputMeshesMoved) {
   const Pair p = chair_pair(6);
-  const BlendSurfaces none = prepare_blend_surfaces(*p.plan, std::vector<BlendNodeId>{});
-  EXPECT_GT(none.prepared_count(), 0u);  // empty list: every blended node
+  EXPECT_EQ(prepare_blend_surfaces(*p.plan, std::vector<BlendNodeId>{}).prepared_count(), 0u);  // none asked for
+  EXPECT_FALSE(blended_nodes(*p.plan).empty());
   for (const double t : {0.0, 1.0}) {
     const InBetween ib = evaluate_inbetween(*p.plan, default_blend_order(*p.plan), t);
     EXPECT_TRUE(nodes_to_reconstruct(*p.plan, ib).empty());
@@ -90,7 +90,8 @@ TEST(InBetweenMesh, EndsAreTheInputMeshesMoved) {
 
 TEST(InBetweenMesh, SurfacesPreparedOnceServeEveryInBetweenAndRepeatExactly) {
   const Pair p = chair_pair(8);
-  const BlendSurfaces surfaces = prepare_blend_surfaces(*p.plan);
+  const BlendSurfaces surfaces = prepare_blend_surfaces(*p.plan, blended_nodes(*p.plan));
+  EXPECT_EQ(surfaces.prepared_count(), blended_nodes(*p.plan).size());
   const BlendOrder order = default_blend_order(*p.plan);
   for (const double t : {0.3, 0.7}) {
     const InBetween ib = evaluate_inbetween(*p.plan, order, t);

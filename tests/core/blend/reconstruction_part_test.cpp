@@ -125,10 +125,16 @@ TEST(ReconstructPart, EndsReproduceTheInputMeshes) {
 
 TEST(ReconstructPart, PoissonAlternativeIsClosedAndNearTheInput) {
   const TubePair p;
-  const PartSurfacePair pair = prepare_part_surface("leg", p.source, &p.source_mesh, p.target, &p.target_mesh);
+  // CGAL Poisson is slow (the bench compares both methods at full resolution): a coarser sampling
+  // and depth 5 keep this test fast while still exercising the whole Poisson path.
+  PartSurfaceOptions coarse;
+  coarse.depth = 5;
+  coarse.max_samples = 1500;
+  coarse.max_vertex_samples = 400;
+  const PartSurfacePair pair = prepare_part_surface("leg", p.source, &p.source_mesh, p.target, &p.target_mesh, coarse);
   ReconstructOptions o;
   o.method = SurfaceMethod::Poisson;
-  o.depth = 5;  // CGAL Poisson is slow (the bench compares it at depth 7); depth 5 keeps the test fast
+  o.depth = 5;
   o.copy_unchanged = false;
   o.deform_at_ends = false;
   const TriangleMesh m = reconstruct_part(pair, p.source, 0.0, o);
