@@ -12,6 +12,7 @@ add_library(topomorph_engine STATIC
   cli/generate_command.cpp
   cli/info_command.cpp
   cli/ingest_command.cpp
+  cli/mesh_command.cpp cli/transfer_command.cpp
   cli/validate_command.cpp
   cli/version.cpp)
 target_compile_definitions(topomorph_engine PRIVATE TOPOMORPH_VERSION="${PROJECT_VERSION}")

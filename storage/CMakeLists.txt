@@ -5,6 +5,7 @@ pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
 
 add_library(topomorph_storage STATIC
   # shape and label formats
+  blend_provenance.cpp
   correspondence_json.cpp
   correspondence_txt.cpp
   labelled_collection.cpp
