@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// topomorph: the provenance sidecar of an in-between graph file.
+// topomorph: blend-at provenance sidecars.
 #include "storage/blend_provenance.h"
 
 #include <cmath>
@@ -10,93 +10,67 @@
 #include "storage/file_util.h"
 
 namespace topomorph::storage {
-namespace {
+using nlohmann::json;
 
-using nlohmann::ordered_json;
-
-constexpr const char* kFormat = "topomorph-blend-provenance";
-constexpr int kVersion = 1;
-
-FormatError field_error(std::string_view name, const std::string& field, const std::string& what) {
-  return FormatError(std::string(name) + ": " + field + ": " + what);
-}
-
-const ordered_json& member(const ordered_json& doc, const char* key, std::string_view name) {
-  const auto it = doc.find(key);
-  if (it == doc.end()) throw field_error(name, key, "missing");
-  return *it;
-}
-
-std::string text_of(const ordered_json& value, const std::string& field, std::string_view name) {
-  if (!value.is_string()) throw field_error(name, field, "expected a string");
-  const std::string s = value.get<std::string>();
-  if (s.empty()) throw field_error(name, field, "is empty");
-  return s;
-}
-
-}  // namespace
-
-std::filesystem::path provenance_path(const std::filesystem::path& graph_file) {
-  std::filesystem::path out = graph_file;
-  out += ".blend.json";
-  return out;
+std::filesystem::path blend_provenance_path(const std::filesystem::path& graph_file) {
+  return std::filesystem::path(graph_file.string() + ".blend.json");
 }
 
 std::string format_blend_provenance(const BlendProvenance& p) {
-  ordered_json doc;
-  doc["format"] = kFormat;
-  doc["version"] = kVersion;
-  doc["source"] = p.source.string();
-  doc["target"] = p.target.string();
-  doc["correspondence"] = p.correspondence ? ordered_json(p.correspondence->string()) : ordered_json(nullptr);
-  doc["t"] = p.t;
-  doc["parts"] = p.parts;
-  return doc.dump(2) + "\n";
+  json j;
+  j["format"] = kBlendProvenanceFormat;
+  j["version"] = kBlendProvenanceVersion;
+  j["source"] = p.source.string();
+  j["target"] = p.target.string();
+  j["correspondence"] = p.correspondence;
+  j["t"] = p.t;
+  j["parts"] = p.parts;
+  j["graph"] = p.graph.string();
+  return j.dump(2) + "\n";
 }
 
 BlendProvenance parse_blend_provenance(std::string_view text, std::string_view name) {
-  ordered_json doc;
+  const std::string where(name);
+  json j;
   try {
-    doc = ordered_json::parse(text);
-  } catch (const ordered_json::parse_error& e) {
-    throw FormatError(std::string(name) + ": not JSON: " + e.what());
+    j = json::parse(text);
+  } catch (const json::exception& e) {
+    throw FormatError(where + ": not JSON (" + e.what() + ")");
   }
-  if (!doc.is_object()) throw FormatError(std::string(name) + ": expected a JSON object");
-  const ordered_json& format = member(doc, "format", name);
-  if (!format.is_string() || format.get<std::string>() != kFormat)
-    throw field_error(name, "format", std::string("expected \"") + kFormat + "\"");
-  const ordered_json& version = member(doc, "version", name);
-  if (!version.is_number_integer() || version.get<int>() != kVersion)
-    throw field_error(name, "version", "expected " + std::to_string(kVersion));
+  if (!j.is_object() || j.value("format", "") != kBlendProvenanceFormat)
+    throw FormatError(where + ": not a blend-at provenance file (format must be \"" + kBlendProvenanceFormat + "\")");
+  if (j.value("version", 0) != kBlendProvenanceVersion)
+    throw FormatError(where + ": version " + std::to_string(j.value("version", 0)) + ", this topomorph reads " +
+                      std::to_string(kBlendProvenanceVersion));
   BlendProvenance p;
-  p.source = text_of(member(doc, "source", name), "source", name);
-  p.target = text_of(member(doc, "target", name), "target", name);
-  const ordered_json& c = member(doc, "correspondence", name);
-  if (!c.is_null()) p.correspondence = text_of(c, "correspondence", name);
-  const ordered_json& t = member(doc, "t", name);
-  if (!t.is_number()) throw field_error(name, "t", "expected a number");
-  p.t = t.get<double>();
-  if (!std::isfinite(p.t) || p.t < 0.0 || p.t > 1.0) throw field_error(name, "t", "is " + exact_number(p.t) + ", outside [0, 1]");
-  const ordered_json& parts = member(doc, "parts", name);
-  if (!parts.is_array()) throw field_error(name, "parts", "expected an array of part names");
-  for (std::size_t i = 0; i < parts.size(); ++i) p.parts.push_back(text_of(parts[i], "parts[" + std::to_string(i) + "]", name));
-  return p;
-}
-
-BlendProvenance read_blend_provenance(const std::filesystem::path& path) {
-  BlendProvenance p = parse_blend_provenance(read_file(path), path.string());
-  const std::filesystem::path dir = path.parent_path();
-  auto resolve = [&](std::filesystem::path& f) {
-    if (f.is_relative()) f = dir / f;
+  const auto string_member = [&](const char* key) {
+    if (!j.contains(key) || !j[key].is_string()) throw FormatError(where + ": member '" + key + "' must be a string");
+    return j[key].get<std::string>();
   };
-  resolve(p.source);
-  resolve(p.target);
-  if (p.correspondence) resolve(*p.correspondence);
+  p.source = string_member("source");
+  p.target = string_member("target");
+  p.correspondence = string_member("correspondence");
+  p.graph = string_member("graph");
+  if (!j.contains("t") || !j["t"].is_number()) throw FormatError(where + ": member 't' must be a number");
+  p.t = j["t"].get<double>();
+  if (!(p.t >= 0.0 && p.t <= 1.0)) throw FormatError(where + ": member 't' is outside [0, 1]");
+  if (!j.contains("parts") || !j["parts"].is_array()) throw FormatError(where + ": member 'parts' must be an array");
+  for (std::size_t i = 0; i < j["parts"].size(); ++i) {
+    if (!j["parts"][i].is_string()) throw FormatError(where + ": parts[" + std::to_string(i) + "] must be a string");
+    p.parts.push_back(j["parts"][i].get<std::string>());
+  }
   return p;
 }
 
-void write_blend_provenance(const BlendProvenance& provenance, const std::filesystem::path& path) {
-  write_file_atomically(path, format_blend_provenance(provenance));
+void write_blend_provenance(const BlendProvenance& p) {
+  write_file_atomically(blend_provenance_path(p.graph), format_blend_provenance(p));
+}
+
+BlendProvenance read_blend_provenance(const std::filesystem::path& graph_file) {
+  const std::filesystem::path path = blend_provenance_path(graph_file);
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw MissingInput(path.string() + ": no blend-at provenance file");
+  return parse_blend_provenance(read_file(path), path.string());
 }
 
 }  // namespace topomorph::storage

@@ -98,20 +98,29 @@ InBetween rebuild_inbetween(const BlendPlan& plan, const storage::BlendProvenanc
 
 int run_mesh(const MeshOptions& o, const GlobalOptions& global) {
   const auto start = std::chrono::steady_clock::now();
-  const std::filesystem::path sidecar = storage::provenance_path(o.graph);
+  const std::filesystem::path sidecar = storage::blend_provenance_path(o.graph);
   TriangleMesh mesh;
   std::size_t parts = 0, reconstructed = 0;
   std::string mode;
   if (std::filesystem::exists(sidecar)) {
     mode = "in-between";
-    const storage::BlendProvenance p = storage::read_blend_provenance(sidecar);
+    storage::BlendProvenance p = storage::read_blend_provenance(o.graph);
+    // blend-at writes absolute paths; relative ones are taken relative to the sidecar's folder.
+    const std::filesystem::path dir = sidecar.parent_path();
+    for (std::filesystem::path* f : {&p.source, &p.target})
+      if (f->is_relative()) *f = dir / *f;
     const StructureGraph source = storage::read_shape(p.source);
     const StructureGraph target = storage::read_shape(p.target);
     for (const StructureGraph* g : {&source, &target})
       for (const Part& part : g->parts)
         if (part.mesh) check_part_mesh(*part.mesh, (g == &source ? p.source : p.target).string(), part.name);
-    const Correspondence c =
-        p.correspondence ? load_correspondence(*p.correspondence, source, target) : correspond(source, target).correspondence;
+    std::filesystem::path correspondence_file;
+    if (p.correspondence != storage::kGeoTopoCorrespondence) {
+      correspondence_file = p.correspondence;
+      if (correspondence_file.is_relative()) correspondence_file = dir / correspondence_file;
+    }
+    const Correspondence c = correspondence_file.empty() ? correspond(source, target).correspondence
+                                                         : load_correspondence(correspondence_file, source, target);
     const BlendPlan plan(source, target, c);
     const InBetween ib = rebuild_inbetween(plan, p, o.graph);
     const std::vector<BlendNodeId> nodes = nodes_to_reconstruct(plan, ib);

@@ -8,7 +8,8 @@
 // Serial, one thread. Usage:
 //   topomorph_reconstruction_bench [--pairs N] [--seed S] [--poisson-parts K] [--depth D] [--category C] [--inbetweens]
 //                                  [--verbose]
-// --inbetweens adds real in-betweens of blend plans (default schedule, t = 0.25 / 0.5 / 0.75).
+// --inbetweens adds real in-betweens of blend plans (default schedule, t = 0.25 / 0.5 / 0.75);
+// --chair-pair runs only the authors' pair's in-betweens (its peak RSS alone).
 #include <sys/resource.h>
 
 #include <algorithm>
@@ -65,10 +66,11 @@ struct Args {
   std::uint64_t seed = 2026;
   std::size_t poisson_parts = 3;
   std::size_t depth = 7;
-  bool verbose = false;     ///< one line per part pair
-  bool inbetweens = false;  ///< also mesh real in-betweens of blend plans (inbetween_mesh.h)
-  bool diagnose = false;    ///< with --verbose: boxes, ray statistics, implicit checks
-  std::string category;     ///< only this category (and no chair pair); empty = all
+  bool verbose = false;          ///< one line per part pair
+  bool inbetweens = false;       ///< also mesh real in-betweens of blend plans (inbetween_mesh.h)
+  bool chair_pair_only = false;  ///< only the authors' pair's in-betweens
+  bool diagnose = false;         ///< with --verbose: boxes, ray statistics, implicit checks
+  std::string category;          ///< only this category (and no chair pair); empty = all
   PartSurfaceOptions prepare{};
   ReconstructOptions reconstruct{};
 };
@@ -317,6 +319,11 @@ int main(int argc, char** argv) {
       --i;
       continue;
     }
+    if (flag == "--chair-pair") {
+      args.chair_pair_only = true;
+      --i;
+      continue;
+    }
     if (flag == "--inbetweens") {
       args.inbetweens = true;
       --i;
@@ -365,6 +372,20 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "unknown flag %s\n", flag.c_str());
       return 64;
     }
+  }
+  if (args.chair_pair_only) {
+    // The authors' pair alone, in-betweens only: its time per in-between and this process' peak RSS.
+    const auto dir = topomorph::testing::chair_pair_dir();
+    if (!dir) {
+      std::fprintf(stderr, "the authors' chair pair is absent (set TOPOMORPH_SHARED_DATA)\n");
+      return 66;
+    }
+    const StructureGraph s = storage::read_shape(*dir / "Source" / "SimpleChair1.xml");
+    const StructureGraph t = storage::read_shape(*dir / "Target" / "shortChair01.xml");
+    const Correspondence c = resolve_names(storage::read_correspondence_txt(*dir / "correspondence.txt"), s, t);
+    const double slowest = run_inbetweens("authors' chair CB1->CB2", s, t, c, args);
+    std::printf("slowest in-between mesh %.0f ms (CPU, one thread); peak RSS %.0f MB\n", slowest, peak_rss_mb());
+    return 0;
   }
   std::printf(
       "meshes on demand: every matched part of a pair prepared and reconstructed at t = 0.5 (one thread, CPU ms, depth %zu)\n",

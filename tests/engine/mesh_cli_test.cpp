@@ -72,8 +72,12 @@ InBetweenOnDisk write_inbetween(const TempDir& tmp, double t) {
   out.scale = plan.scale();
   out.graph = tmp / "ib.json";
   storage::write_shape(out.inbetween, out.graph);
-  storage::write_blend_provenance({.source = "a.json", .target = "b.json", .correspondence = std::nullopt, .t = t, .parts = {}},
-                                  storage::provenance_path(out.graph));
+  storage::write_blend_provenance({.source = "a.json",
+                                   .target = "b.json",
+                                   .correspondence = storage::kGeoTopoCorrespondence,
+                                   .t = t,
+                                   .parts = {},
+                                   .graph = out.graph});
   return out;
 }
 
@@ -195,23 +199,28 @@ TEST(MeshCli, BadInputGetsAClearMessageAndExitCode) {
   EXPECT_EQ(topomorph("mesh " + q(tmp / "absent.json") + " --out " + q(tmp / "x.obj")).exit_code, 66);
   // A provenance naming an unknown part, a t outside [0, 1], a missing source: 65, 65, 66.
   const InBetweenOnDisk ib = write_inbetween(tmp, 0.5);
-  const auto sidecar = storage::provenance_path(ib.graph);
-  storage::write_blend_provenance(
-      {.source = "a.json", .target = "b.json", .correspondence = std::nullopt, .t = 0.5, .parts = {"no such part"}}, sidecar);
+  const auto sidecar = storage::blend_provenance_path(ib.graph);
+  const auto provenance = [&](const char* source, double t, std::vector<std::string> parts) {
+    storage::write_blend_provenance({.source = source,
+                                     .target = "b.json",
+                                     .correspondence = storage::kGeoTopoCorrespondence,
+                                     .t = t,
+                                     .parts = std::move(parts),
+                                     .graph = ib.graph});
+  };
+  provenance("a.json", 0.5, {"no such part"});
   const auto r3 = topomorph("mesh " + q(ib.graph) + " --out " + q(tmp / "x.obj"));
   EXPECT_EQ(r3.exit_code, 65) << r3.err;
   EXPECT_NE(r3.err.find("no such part"), std::string::npos) << r3.err;
-  write_text(sidecar, R"({"format":"topomorph-blend-provenance","version":1,"source":"a.json","target":"b.json",)"
-                      R"("correspondence":null,"t":1.5,"parts":[]})");
+  write_text(sidecar, R"({"format":"topomorph-blend-at","version":1,"source":"a.json","target":"b.json","graph":"ib.json",)"
+                      R"("correspondence":"geotopo","t":1.5,"parts":[]})");
   const auto r4 = topomorph("mesh " + q(ib.graph) + " --out " + q(tmp / "x.obj"));
   EXPECT_EQ(r4.exit_code, 65) << r4.err;
   EXPECT_NE(r4.err.find("t"), std::string::npos) << r4.err;
-  storage::write_blend_provenance(
-      {.source = "gone.json", .target = "b.json", .correspondence = std::nullopt, .t = 0.5, .parts = {}}, sidecar);
+  provenance("gone.json", 0.5, {});
   EXPECT_EQ(topomorph("mesh " + q(ib.graph) + " --out " + q(tmp / "x.obj")).exit_code, 66);
   // A graph file that is not the in-between its provenance gives: 65.
-  storage::write_blend_provenance({.source = "a.json", .target = "b.json", .correspondence = std::nullopt, .t = 0.9, .parts = {}},
-                                  sidecar);
+  provenance("a.json", 0.9, {});
   const auto r5 = topomorph("mesh " + q(ib.graph) + " --out " + q(tmp / "x.obj"));
   EXPECT_EQ(r5.exit_code, 65) << r5.err;
   EXPECT_NE(r5.err.find("provenance"), std::string::npos) << r5.err;
@@ -232,10 +241,10 @@ TEST(MeshCli, AuthorsChairPairInBetween) {
   storage::write_shape(ib, tmp / "chair.json");
   storage::write_blend_provenance({.source = dir / "Source" / "SimpleChair1.xml",
                                    .target = dir / "Target" / "shortChair01.xml",
-                                   .correspondence = dir / "correspondence.txt",
+                                   .correspondence = (dir / "correspondence.txt").string(),
                                    .t = 0.5,
-                                   .parts = {}},
-                                  storage::provenance_path(tmp / "chair.json"));
+                                   .parts = {},
+                                   .graph = tmp / "chair.json"});
   const auto r = topomorph("--json mesh " + q(tmp / "chair.json") + " --out " + q(tmp / "chair.ply"));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const TriangleMesh m = storage::read_ply(tmp / "chair.ply");
