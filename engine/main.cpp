@@ -37,14 +37,14 @@ int main(int argc, char** argv) {
   add_info_command(app, global, action);
   add_validate_command(app, global, action);
   add_convert_command(app, global, action);
+  add_transfer_command(app, global, action);
+  add_mesh_command(app, global, action);
   add_generate_command(app, global, action);
   add_allpairs_command(app, global, action);
   add_store_command(app, global, action);
   add_correspond_command(app, global, action);
   add_evaluate_command(app, global, action);
   add_ingest_command(app, global, action);
-  add_transfer_command(app, global, action);
-  add_mesh_command(app, global, action);
   // Benchmarks print figures (percentiles, rates, peak memory); each adds itself under `bench`.
   CLI::App* bench = app.add_subcommand("bench", "Measure speed and memory on a collection; prints figures");
   bench->require_subcommand(1);

@@ -1,2 +1,3 @@
-list(APPEND engine_test_sources engine/cli_test.cpp engine/geotopo_flags_test.cpp engine/geotopo_cli_test.cpp
-  engine/mesh_cli_test.cpp)
+list(APPEND engine_test_sources engine/cli_test.cpp engine/geotopo_flags_test.cpp engine/geotopo_cli_test.cpp)
+# Meshes on demand and structure transfer (issue 10).
+list(APPEND engine_test_sources engine/mesh_cli_test.cpp)
