@@ -16,6 +16,7 @@ add_library(topomorph_engine STATIC
   cli/info_command.cpp
   cli/ingest_command.cpp
   cli/render_command.cpp cli/bench_render_command.cpp
+  cli/mesh_command.cpp cli/transfer_command.cpp
   cli/validate_command.cpp
   cli/version.cpp)
 target_compile_definitions(topomorph_engine PRIVATE TOPOMORPH_VERSION="${PROJECT_VERSION}")

@@ -37,6 +37,8 @@ int main(int argc, char** argv) {
   add_info_command(app, global, action);
   add_validate_command(app, global, action);
   add_convert_command(app, global, action);
+  add_transfer_command(app, global, action);
+  add_mesh_command(app, global, action);
   add_generate_command(app, global, action);
   add_allpairs_command(app, global, action);
   add_store_command(app, global, action);
