@@ -1,6 +1,10 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 # proto: the service contract and its generated code, nothing else.
-set(proto_files ${CMAKE_CURRENT_SOURCE_DIR}/topomorph/v1/query_service.proto)
+set(proto_names common store shapes distances correspondences analysis blends query_service)
+set(proto_files)
+foreach(name ${proto_names})
+  list(APPEND proto_files ${CMAKE_CURRENT_SOURCE_DIR}/topomorph/v1/${name}.proto)
+endforeach()
 set(generated_dir ${CMAKE_CURRENT_BINARY_DIR}/generated)
 file(MAKE_DIRECTORY ${generated_dir})
 get_target_property(grpc_cpp_plugin gRPC::grpc_cpp_plugin LOCATION)
@@ -20,7 +24,7 @@ foreach(proto ${proto_files})
       --grpc_out=${generated_dir}
       --plugin=protoc-gen-grpc=${grpc_cpp_plugin}
       ${proto}
-    DEPENDS ${proto}
+    DEPENDS ${proto_files}
     COMMENT "protoc ${rel}")
   list(APPEND generated_sources ${outputs})
 endforeach()
