@@ -15,6 +15,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev nlohmann-json3-dev libpugixml-dev libxxhash-dev
   python3 procps
+  python3-grpcio nodejs npm openssl
   clang-format clang-tidy
 )
 

@@ -43,12 +43,15 @@ int main(int argc, char** argv) {
   add_correspond_command(app, global, action);
   add_evaluate_command(app, global, action);
   add_ingest_command(app, global, action);
+  add_serve_command(app, global, action);
+  add_query_command(app, global, action);
   // Benchmarks print figures (percentiles, rates, peak memory); each adds itself under `bench`.
   CLI::App* bench = app.add_subcommand("bench", "Measure speed and memory on a collection; prints figures");
   bench->require_subcommand(1);
   add_bench_correspond_command(*bench, global, action);
   add_bench_allpairs_command(*bench, global, action);
   add_bench_ingest_command(*bench, global, action);
+  add_bench_serve_command(*bench, global, action);
   (void)bench;
 
   try {

@@ -1,0 +1,143 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// topomorph: the gRPC server of `topomorph serve`.
+#include "engine/service/query_server.h"
+
+#include <grpcpp/ext/proto_server_reflection_plugin.h>
+#include <grpcpp/grpcpp.h>
+#include <grpcpp/health_check_service_interface.h>
+#include <spdlog/spdlog.h>
+
+#include <condition_variable>
+#include <mutex>
+#include <thread>
+
+#include "core/common/errors.h"
+#include "engine/service/query_service.h"
+#include "storage/store_reader.h"
+
+namespace topomorph::engine {
+
+namespace {
+constexpr const char* kServiceName = "topomorph.v1.QueryService";
+}  // namespace
+
+bool is_loopback_address(const std::string& listen) {
+  if (listen.rfind("unix:", 0) == 0) return true;
+  std::string host;
+  if (!listen.empty() && listen.front() == '[') {
+    const auto close = listen.find(']');
+    if (close == std::string::npos) return false;
+    host = listen.substr(1, close - 1);
+  } else {
+    const auto colon = listen.rfind(':');
+    host = colon == std::string::npos ? listen : listen.substr(0, colon);
+  }
+  if (host == "localhost" || host == "::1" || host == "ip6-localhost") return true;
+  // 127.0.0.0/8 in dotted form.
+  if (host.rfind("127.", 0) != 0) return false;
+  int dots = 0;
+  for (char c : host) {
+    if (c == '.')
+      ++dots;
+    else if (c < '0' || c > '9')
+      return false;
+  }
+  return dots == 3;
+}
+
+struct QueryServer::Impl {
+  std::shared_ptr<storage::StoreReader> reader;
+  std::unique_ptr<QueryService> service;
+  std::unique_ptr<grpc::Server> server;
+  int port = 0;
+  std::chrono::milliseconds refresh_interval{100};
+
+  std::mutex mutex;
+  std::condition_variable wake;
+  bool stopping = false;
+  bool stopped = false;
+  std::thread refresher;
+
+  void refresh_loop() {
+    std::unique_lock lock(mutex);
+    while (!stopping) {
+      wake.wait_for(lock, refresh_interval, [this] { return stopping; });
+      if (stopping) break;
+      lock.unlock();
+      try {
+        if (reader->refresh()) spdlog::info("store: {} of {} pairs committed", reader->pairs_committed(), reader->pair_total());
+      } catch (const std::exception& e) {
+        // A damaged new batch: the served state stays as it was; the next look tries again.
+        spdlog::warn("store refresh failed (still serving the previous state): {}", e.what());
+      }
+      lock.lock();
+    }
+  }
+};
+
+QueryServer::QueryServer(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+
+QueryServer::~QueryServer() { shutdown(std::chrono::milliseconds(0)); }
+
+std::unique_ptr<QueryServer> QueryServer::start(const std::filesystem::path& results, const Options& options) {
+  if (!is_loopback_address(options.listen) && options.token.empty())
+    throw InvalidInput("--listen " + options.listen +
+                       ": a non-loopback address needs --token-file (anyone who can reach the port could read the store)");
+  if (options.tls_cert_pem.empty() != options.tls_key_pem.empty()) throw InvalidInput("TLS needs both --tls-cert and --tls-key");
+  if (options.max_message_bytes < 1024) throw InvalidInput("--max-message-bytes: at least 1024");
+
+  auto impl = std::make_unique<Impl>();
+  impl->reader = std::shared_ptr<storage::StoreReader>(storage::StoreReader::open(results));
+  impl->refresh_interval = options.refresh_interval;
+  impl->service = std::make_unique<QueryService>(
+      impl->reader, QueryService::Options{.token = options.token,
+                                          .correspondence_cache_bytes = options.correspondence_cache_bytes,
+                                          .server_version = TOPOMORPH_VERSION});
+
+  grpc::EnableDefaultHealthCheckService(true);
+  grpc::reflection::InitProtoReflectionServerBuilderPlugin();
+  grpc::ServerBuilder builder;
+  std::shared_ptr<grpc::ServerCredentials> credentials;
+  if (options.tls_cert_pem.empty()) {
+    credentials = grpc::InsecureServerCredentials();
+  } else {
+    grpc::SslServerCredentialsOptions ssl;
+    ssl.pem_key_cert_pairs.push_back({options.tls_key_pem, options.tls_cert_pem});
+    credentials = grpc::SslServerCredentials(ssl);
+  }
+  builder.AddListeningPort(options.listen, credentials, &impl->port);
+  builder.SetMaxReceiveMessageSize(options.max_message_bytes);
+  builder.SetMaxSendMessageSize(options.max_message_bytes);
+  builder.RegisterService(impl->service.get());
+  impl->server = builder.BuildAndStart();
+  if (!impl->server) throw IoError("--listen " + options.listen + ": cannot bind (address in use or not local?)");
+  if (options.listen.rfind("unix:", 0) != 0 && impl->port == 0)
+    throw IoError("--listen " + options.listen + ": cannot bind (address in use or not local?)");
+  grpc::HealthCheckServiceInterface* health = impl->server->GetHealthCheckService();
+  health->SetServingStatus(kServiceName, true);
+  health->SetServingStatus(true);
+  impl->refresher = std::thread([p = impl.get()] { p->refresh_loop(); });
+  return std::unique_ptr<QueryServer>(new QueryServer(std::move(impl)));
+}
+
+int QueryServer::port() const { return impl_->port; }
+
+void QueryServer::shutdown(std::chrono::milliseconds grace) {
+  {
+    std::lock_guard lock(impl_->mutex);
+    if (impl_->stopped) return;
+    impl_->stopped = true;
+    impl_->stopping = true;
+  }
+  impl_->wake.notify_all();
+  if (impl_->server) {
+    grpc::HealthCheckServiceInterface* health = impl_->server->GetHealthCheckService();
+    health->SetServingStatus(kServiceName, false);
+    health->SetServingStatus(false);
+    impl_->server->Shutdown(std::chrono::system_clock::now() + grace);
+    impl_->server->Wait();
+  }
+  if (impl_->refresher.joinable()) impl_->refresher.join();
+}
+
+}  // namespace topomorph::engine

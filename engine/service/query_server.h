@@ -1,0 +1,58 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// topomorph: the gRPC server of `topomorph serve` — one QueryService over one result store, the
+// standard health service and server reflection (v1alpha in gRPC 1.51), plaintext or TLS, and a
+// refresher that takes in the batches a running writer commits.
+#pragma once
+
+#include <chrono>
+#include <filesystem>
+#include <memory>
+#include <string>
+
+namespace topomorph::engine {
+
+class QueryServer {
+ public:
+  struct Options {
+    /// host:port (port 0 = an ephemeral port, see port()), or unix:PATH.
+    std::string listen = "127.0.0.1:50051";
+    /// PEM texts of the server certificate chain and its private key; both empty = plaintext.
+    std::string tls_cert_pem;
+    std::string tls_key_pem;
+    /// Bearer token QueryService calls must present; empty = none. Health and reflection are open
+    /// (probes and discovery carry no store data).
+    std::string token;
+    /// Largest message received or sent, bytes (gRPC's default is 4 MiB).
+    int max_message_bytes = 4 << 20;
+    /// How often the store's journal is looked at for newly committed batches.
+    std::chrono::milliseconds refresh_interval{100};
+    /// Bytes of decoded correspondences kept in memory.
+    std::size_t correspondence_cache_bytes = std::size_t{256} << 20;
+  };
+
+  /// Opens the store, binds and starts serving.
+  /// \throw MissingInput / StoreError from opening the store; InvalidInput when the options are
+  /// inconsistent (a non-loopback address without a token, a certificate without its key);
+  /// IoError when the address cannot be bound
+  [[nodiscard]] static std::unique_ptr<QueryServer> start(const std::filesystem::path& results, const Options& options);
+  ~QueryServer();
+  QueryServer(const QueryServer&) = delete;
+  QueryServer& operator=(const QueryServer&) = delete;
+
+  /// The TCP port bound (the chosen one when Options::listen asked for port 0; 0 for unix:).
+  [[nodiscard]] int port() const;
+  /// Stops accepting calls, marks health NOT_SERVING, lets in-flight calls finish for up to
+  /// `grace`, then cancels what is left and stops the refresher. Idempotent.
+  void shutdown(std::chrono::milliseconds grace);
+
+ private:
+  struct Impl;
+  explicit QueryServer(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+/// True when `listen` (host:port, [v6]:port or unix:PATH) can only be reached from this machine:
+/// localhost, 127.0.0.0/8, ::1, or a unix socket.
+[[nodiscard]] bool is_loopback_address(const std::string& listen);
+
+}  // namespace topomorph::engine

@@ -1,0 +1,529 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// topomorph: the topomorph.v1 QueryService over one result store (design in query_service.h).
+#include "engine/service/query_service.h"
+
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <mutex>
+#include <optional>
+#include <unordered_map>
+#include <vector>
+
+#include "core/collection/nearest_shapes.h"
+#include "core/common/errors.h"
+#include "core/common/pair_index.h"
+#include "storage/native_graph.h"
+#include "storage/result_schema.h"
+#include "storage/run_parameters.h"
+#include "storage/store_reader.h"
+
+namespace topomorph::engine {
+namespace fs = std::filesystem;
+
+bool equal_in_constant_time(std::string_view presented, std::string_view expected) {
+  // Every byte of `presented` is compared against the expected byte at the same place (or a
+  // zero past its end), so the time depends on the presented length only.
+  unsigned diff = presented.size() == expected.size() ? 0u : 1u;
+  for (std::size_t k = 0; k < presented.size(); ++k) {
+    const unsigned char want = k < expected.size() ? static_cast<unsigned char>(expected[k]) : 0u;
+    diff |= static_cast<unsigned char>(presented[k]) ^ want;
+  }
+  volatile unsigned sink = diff;
+  return sink == 0u;
+}
+
+namespace {
+
+/// A status chosen on purpose inside an RPC (the single place of mapping is status_of).
+struct RpcError {
+  grpc::StatusCode code;
+  std::string message;
+};
+
+[[noreturn]] void fail(grpc::StatusCode code, std::string message) { throw RpcError{code, std::move(message)}; }
+
+constexpr const char* kAnalysisMissing =
+    "collection analyses: this store has none (run `topomorph analyze RESULTS`, then restart the server)";
+constexpr const char* kBlendMissing = "blending results: run `topomorph blend` (this store has no blending results)";
+
+/// What the service knows about one shape, built once from the manifest.
+struct ShapeInfo {
+  std::string name;
+  std::uint32_t part_count = 0;
+  std::vector<std::string> part_names;
+  std::uint32_t curves = 0;
+  std::uint32_t contacts = 0;
+  std::uint32_t groups = 0;
+};
+
+/// Committed pair records by canonical pair index, in 64 independently locked shards.
+class RecordCache {
+ public:
+  explicit RecordCache(std::size_t budget_bytes) : shard_budget_(std::max<std::size_t>(budget_bytes / kShards, 4096)) {}
+
+  [[nodiscard]] std::shared_ptr<const storage::PairRecord> find(std::uint64_t key) const {
+    const Shard& s = shards_[key % kShards];
+    std::lock_guard lock(s.mutex);
+    const auto it = s.records.find(key);
+    return it == s.records.end() ? nullptr : it->second;
+  }
+
+  void insert(std::uint64_t key, std::shared_ptr<const storage::PairRecord> record) {
+    Shard& s = shards_[key % kShards];
+    const std::size_t bytes = footprint(*record);
+    std::lock_guard lock(s.mutex);
+    if (!s.records.emplace(key, std::move(record)).second) return;
+    s.bytes += bytes;
+    // Over budget: drop entries other than the new one (any order; a dropped record is re-read).
+    for (auto it = s.records.begin(); s.bytes > shard_budget_ && it != s.records.end();) {
+      if (it->first == key) {
+        ++it;
+        continue;
+      }
+      s.bytes -= footprint(*it->second);
+      it = s.records.erase(it);
+    }
+  }
+
+ private:
+  static constexpr std::size_t kShards = 64;
+  static std::size_t footprint(const storage::PairRecord& r) {
+    return sizeof(r) + 64 + r.error.size() + r.part_pairs.size() * sizeof(storage::schema::PartPairRow) +
+           r.unmatched.size() * sizeof(storage::schema::UnmatchedRow);
+  }
+  struct Shard {
+    mutable std::mutex mutex;
+    std::unordered_map<std::uint64_t, std::shared_ptr<const storage::PairRecord>> records;
+    std::size_t bytes = 0;
+  };
+  std::size_t shard_budget_;
+  std::array<Shard, kShards> shards_;
+};
+
+v1::MatchKind match_kind(std::uint8_t stored, bool swapped) {
+  using storage::schema::MatchKind;
+  switch (static_cast<MatchKind>(stored)) {
+    case MatchKind::OneToOne:
+      return v1::MATCH_KIND_ONE_TO_ONE;
+    case MatchKind::Split:
+      return swapped ? v1::MATCH_KIND_MERGE : v1::MATCH_KIND_SPLIT;
+    case MatchKind::Merge:
+      return swapped ? v1::MATCH_KIND_SPLIT : v1::MATCH_KIND_MERGE;
+    case MatchKind::ManyToMany:
+      return v1::MATCH_KIND_MANY_TO_MANY;
+    case MatchKind::ToNothing:
+      return v1::MATCH_KIND_TO_NOTHING;
+  }
+  return v1::MATCH_KIND_UNSPECIFIED;
+}
+
+v1::MatchOrigin match_origin(std::uint8_t stored) {
+  switch (stored) {
+    case 0:
+      return v1::MATCH_ORIGIN_SEARCH;
+    case 1:
+      return v1::MATCH_ORIGIN_COVERAGE;
+    case 2:
+      return v1::MATCH_ORIGIN_EXPANSION;
+    case 3:
+      return v1::MATCH_ORIGIN_GIVEN;
+    default:
+      return v1::MATCH_ORIGIN_UNSPECIFIED;
+  }
+}
+
+v1::SplitForm split_form(std::uint8_t stored) {
+  switch (stored) {
+    case 1:
+      return v1::SPLIT_FORM_CLONE;
+    case 2:
+      return v1::SPLIT_FORM_CUT;
+    default:
+      return v1::SPLIT_FORM_NONE;
+  }
+}
+
+}  // namespace
+
+struct QueryService::Impl {
+  std::shared_ptr<const storage::StoreReader> reader;
+  Options options;
+  std::string bearer;  ///< "Bearer <token>"
+  std::vector<ShapeInfo> shapes;
+  std::unordered_map<std::string, std::uint32_t> by_name;
+  mutable RecordCache cache;  ///< filled by const queries; its shards lock themselves
+
+  Impl(std::shared_ptr<const storage::StoreReader> r, Options o)
+      : reader(std::move(r)), options(std::move(o)), cache(options.correspondence_cache_bytes) {
+    if (!options.token.empty()) bearer = "Bearer " + options.token;
+    const auto& list = reader->manifest().shapes;
+    shapes.reserve(list.size());
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      ShapeInfo info{list[i].name, list[i].part_count, {}, 0, 0, 0};
+      try {
+        const StructureGraph g = storage::parse_native_graph(list[i].graph_json, list[i].name);
+        for (const Part& p : g.parts) {
+          info.part_names.push_back(p.name);
+          if (p.is_curve()) ++info.curves;
+        }
+        info.contacts = static_cast<std::uint32_t>(g.contacts.size());
+        info.groups = static_cast<std::uint32_t>(g.groups.size());
+      } catch (const Error& e) {
+        spdlog::warn("shape {} ({}): graph text unreadable, served without part names: {}", i, list[i].name, e.what());
+      }
+      by_name.emplace(list[i].name, static_cast<std::uint32_t>(i));
+      shapes.push_back(std::move(info));
+    }
+  }
+
+  [[nodiscard]] bool authorized(const grpc::ServerContext& context) const {
+    if (bearer.empty()) return true;
+    const auto& md = context.client_metadata();
+    const auto it = md.find("authorization");
+    if (it == md.end()) return false;
+    return equal_in_constant_time(std::string_view(it->second.data(), it->second.size()), bearer);
+  }
+
+  /// Runs one RPC body: authentication, deadline, and the one mapping of errors to a status.
+  template <class Body>
+  grpc::Status answer(grpc::ServerContext* context, const char* rpc, Body&& body) const {
+    if (!authorized(*context))
+      return {grpc::StatusCode::UNAUTHENTICATED, "missing or wrong `authorization: Bearer <token>` metadata"};
+    if (context->deadline() <= std::chrono::system_clock::now())
+      return {grpc::StatusCode::DEADLINE_EXCEEDED, "deadline passed before the call started"};
+    try {
+      body();
+      return grpc::Status::OK;
+    } catch (const RpcError& e) {
+      return {e.code, e.message};
+    } catch (const NotFound& e) {
+      return {grpc::StatusCode::NOT_FOUND, e.what()};
+    } catch (const InvalidInput& e) {
+      return {grpc::StatusCode::INVALID_ARGUMENT, e.what()};
+    } catch (const StoreError& e) {
+      // The detail names server files: it goes to the server's log, not to the client.
+      spdlog::error("{}: store error: {}", rpc, e.what());
+      return {grpc::StatusCode::DATA_LOSS, std::string(rpc) + ": the store is damaged here; run `topomorph store check`"};
+    } catch (const std::exception& e) {
+      spdlog::error("{}: {}", rpc, e.what());
+      return {grpc::StatusCode::INTERNAL, std::string(rpc) + ": internal error (see the server log)"};
+    }
+  }
+
+  /// The shape id a selector names. \throw RpcError INVALID_ARGUMENT naming `field`, NOT_FOUND
+  [[nodiscard]] std::uint32_t resolve(const v1::ShapeSelector& s, bool present, const char* field) const {
+    if (!present || s.selector_case() == v1::ShapeSelector::SELECTOR_NOT_SET)
+      fail(grpc::StatusCode::INVALID_ARGUMENT, fmt::format("{}: required (a shape id or name)", field));
+    if (s.selector_case() == v1::ShapeSelector::kId) {
+      if (s.id() >= shapes.size())
+        fail(grpc::StatusCode::NOT_FOUND,
+             fmt::format("{}: no shape with id {} (the store has {} shapes)", field, s.id(), shapes.size()));
+      return s.id();
+    }
+    const auto it = by_name.find(s.name());
+    if (it == by_name.end()) fail(grpc::StatusCode::NOT_FOUND, fmt::format("{}: no shape named '{}'", field, s.name()));
+    return it->second;
+  }
+
+  void summary(std::uint32_t id, v1::ShapeSummary* out) const {
+    out->set_id(id);
+    out->set_name(shapes[id].name);
+    out->set_part_count(shapes[id].part_count);
+  }
+
+  void part(std::uint32_t shape, std::uint32_t part_id, v1::PartRef* out) const {
+    out->set_id(part_id);
+    const auto& names = shapes[shape].part_names;
+    if (part_id < names.size()) out->set_name(names[part_id]);
+  }
+
+  /// The committed record of pair (i, j), i ≠ j, through the cache; nullptr while pending.
+  [[nodiscard]] std::shared_ptr<const storage::PairRecord> record(std::uint32_t i, std::uint32_t j) const {
+    const std::uint64_t key = pair_index(std::min(i, j), std::max(i, j), shapes.size());
+    if (auto hit = cache.find(key)) return hit;
+    auto fresh = reader->pair(i, j);
+    if (!fresh) return nullptr;
+    auto shared = std::make_shared<const storage::PairRecord>(std::move(*fresh));
+    cache.insert(key, shared);
+    return shared;
+  }
+
+  void correspondence(std::uint32_t a, std::uint32_t b, v1::Correspondence* out) const {
+    summary(a, out->mutable_source());
+    summary(b, out->mutable_target());
+    const auto rec = record(a, b);
+    if (!rec) {
+      out->set_state(v1::PAIR_STATE_PENDING);
+      return;
+    }
+    if (!rec->ok) {
+      out->set_state(v1::PAIR_STATE_FAILED);
+      out->set_error(rec->error);
+      return;
+    }
+    const bool swapped = a > b;  // the store keeps (min, max)
+    out->set_state(v1::PAIR_STATE_COMPUTED);
+    out->set_direction(rec->reversed == swapped ? v1::DIRECTION_SOURCE_TO_TARGET : v1::DIRECTION_TARGET_TO_SOURCE);
+    out->set_turns(rec->target_turns);
+    out->set_turned_shape(std::max(a, b));
+    v1::Energies* e = out->mutable_energies();
+    e->set_total(rec->energy);
+    e->set_source_to_target(swapped ? rec->energy_backward : rec->energy_forward);
+    e->set_target_to_source(swapped ? rec->energy_forward : rec->energy_backward);
+    e->set_deformation(rec->deformation);
+    e->set_connectivity(rec->connectivity);
+    e->set_split(rec->split);
+
+    // Rows come in match order; gather each match's parts in the asked orientation.
+    struct Gathered {
+      std::uint32_t index = 0;
+      std::vector<std::uint32_t> source, target;
+      std::uint8_t kind = 0, origin = 0, split = 0;
+      std::vector<std::pair<std::uint32_t, std::uint32_t>> pieces;  ///< (piece, stored row index)
+    };
+    std::vector<Gathered> matches;
+    for (std::size_t r = 0; r < rec->part_pairs.size(); ++r) {
+      const auto& row = rec->part_pairs[r];
+      if (matches.empty() || matches.back().index != row.match)
+        matches.push_back({row.match, {}, {}, row.kind, row.origin, row.split, {}});
+      Gathered& m = matches.back();
+      const std::uint32_t s = swapped ? row.target_part : row.source_part;
+      const std::uint32_t t = swapped ? row.source_part : row.target_part;
+      if (s != storage::schema::kNoPart) m.source.push_back(s);
+      if (t != storage::schema::kNoPart) m.target.push_back(t);
+      if (row.piece != storage::schema::kNoPiece) m.pieces.emplace_back(row.piece, static_cast<std::uint32_t>(r));
+    }
+    for (Gathered& m : matches) {
+      for (auto* side : {&m.source, &m.target}) {
+        std::sort(side->begin(), side->end());
+        side->erase(std::unique(side->begin(), side->end()), side->end());
+      }
+      v1::PartMatch* pm = out->add_matches();
+      pm->set_index(m.index);
+      for (std::uint32_t p : m.source) part(a, p, pm->add_source_parts());
+      for (std::uint32_t p : m.target) part(b, p, pm->add_target_parts());
+      pm->set_kind(match_kind(m.kind, swapped));
+      pm->set_origin(match_origin(m.origin));
+      pm->set_split(split_form(m.split));
+      // The many side's part of each cut row received the piece.
+      const bool many_on_source = m.source.size() > 1 && m.target.size() <= 1;
+      std::sort(m.pieces.begin(), m.pieces.end());
+      for (const auto& [piece, r] : m.pieces) {
+        const auto& row = rec->part_pairs[r];
+        v1::CutPiece* cp = pm->add_pieces();
+        cp->set_on_source(many_on_source);
+        cp->set_part(many_on_source != swapped ? row.source_part : row.target_part);
+        cp->set_piece(piece);
+      }
+    }
+    std::vector<std::uint32_t> unmatched_source, unmatched_target;
+    for (const auto& u : rec->unmatched) ((u.side == 0) != swapped ? unmatched_source : unmatched_target).push_back(u.part);
+    std::sort(unmatched_source.begin(), unmatched_source.end());
+    std::sort(unmatched_target.begin(), unmatched_target.end());
+    for (std::uint32_t p : unmatched_source) part(a, p, out->add_unmatched_source());
+    for (std::uint32_t p : unmatched_target) part(b, p, out->add_unmatched_target());
+  }
+};
+
+QueryService::QueryService(std::shared_ptr<const storage::StoreReader> reader, Options options)
+    : impl_(std::make_unique<Impl>(std::move(reader), std::move(options))) {}
+QueryService::~QueryService() = default;
+
+grpc::Status QueryService::GetStoreStatus(grpc::ServerContext* context, const v1::GetStoreStatusRequest*,
+                                          v1::StoreStatus* response) {
+  return impl_->answer(context, "GetStoreStatus", [&] {
+    const storage::StoreReader& r = *impl_->reader;
+    const auto& m = r.manifest();
+    response->set_run_kind(storage::schema::kRunAllPairs);
+    response->set_method(m.method);
+    response->set_seed(m.seed);
+    response->set_collection_fingerprint(m.fingerprint());
+    response->set_shape_count(r.shape_count());
+    const std::uint64_t committed = r.pairs_committed();
+    response->set_pairs_total(r.pair_total());
+    response->set_pairs_committed(committed);
+    response->set_pairs_failed(r.pairs_failed());
+    response->set_complete(committed == r.pair_total());
+    response->set_still_writing(committed < r.pair_total());
+    response->set_consolidated(r.has_results());
+    response->set_consolidated_pairs(r.results_pairs());
+    response->set_schema_version(static_cast<std::uint32_t>(storage::schema::kVersion));
+    response->set_store_tool_version(m.tool_version);
+    response->set_server_version(impl_->options.server_version);
+    for (const std::string& line : storage::parameter_lines(m.parameters)) response->add_parameters(line);
+    for (const std::string& lost : r.lost_batches())
+      response->add_lost_batches(fs::path(lost.substr(0, lost.find(':'))).filename().string() + " (missing or damaged)");
+  });
+}
+
+grpc::Status QueryService::ListRuns(grpc::ServerContext* context, const v1::ListRunsRequest*, v1::RunList* response) {
+  return impl_->answer(context, "ListRuns", [&] {
+    const storage::StoreReader& r = *impl_->reader;
+    v1::RunSummary* run = response->add_runs();
+    run->set_kind(storage::schema::kRunAllPairs);
+    run->set_tasks_committed(r.pairs_committed());
+    run->set_tasks_total(r.pair_total());
+    run->set_still_writing(run->tasks_committed() < run->tasks_total());
+    run->set_tool_version(r.manifest().tool_version);
+    for (const char* rpc :
+         {"GetStoreStatus", "ListShapes", "GetShape", "GetDistance", "GetDistanceRow", "Nearest", "GetCorrespondence"})
+      run->add_served_by(rpc);
+  });
+}
+
+grpc::Status QueryService::ListShapes(grpc::ServerContext* context, const v1::ListShapesRequest* request,
+                                      v1::ShapeList* response) {
+  return impl_->answer(context, "ListShapes", [&] {
+    const auto n = static_cast<std::uint32_t>(impl_->shapes.size());
+    response->set_shape_count(n);
+    const std::uint32_t begin = std::min(request->offset(), n);
+    const std::uint32_t end = request->limit() == 0 ? n : begin + std::min(request->limit(), n - begin);
+    for (std::uint32_t i = begin; i < end; ++i) impl_->summary(i, response->add_shapes());
+  });
+}
+
+grpc::Status QueryService::GetShape(grpc::ServerContext* context, const v1::GetShapeRequest* request, v1::Shape* response) {
+  return impl_->answer(context, "GetShape", [&] {
+    const std::uint32_t id = impl_->resolve(request->shape(), request->has_shape(), "shape");
+    const ShapeInfo& info = impl_->shapes[id];
+    impl_->summary(id, response->mutable_summary());
+    response->set_graph_json(impl_->reader->manifest().shapes[id].graph_json);
+    for (std::uint32_t p = 0; p < info.part_names.size(); ++p) impl_->part(id, p, response->add_parts());
+    response->set_curve_count(info.curves);
+    response->set_contact_count(info.contacts);
+    response->set_group_count(info.groups);
+  });
+}
+
+grpc::Status QueryService::GetDistance(grpc::ServerContext* context, const v1::GetDistanceRequest* request,
+                                       v1::Distance* response) {
+  return impl_->answer(context, "GetDistance", [&] {
+    const std::uint32_t a = impl_->resolve(request->a(), request->has_a(), "a");
+    const std::uint32_t b = impl_->resolve(request->b(), request->has_b(), "b");
+    response->set_a(a);
+    response->set_b(b);
+    const double d = impl_->reader->distance(a, b);
+    response->set_distance(d);
+    if (!std::isnan(d)) {
+      response->set_state(v1::PAIR_STATE_COMPUTED);
+      return;
+    }
+    // NaN: failed or not yet committed; only the record tells which.
+    const auto rec = impl_->record(a, b);
+    response->set_state(rec ? v1::PAIR_STATE_FAILED : v1::PAIR_STATE_PENDING);
+  });
+}
+
+grpc::Status QueryService::GetDistanceRow(grpc::ServerContext* context, const v1::GetDistanceRowRequest* request,
+                                          v1::DistanceRow* response) {
+  return impl_->answer(context, "GetDistanceRow", [&] {
+    const std::uint32_t id = impl_->resolve(request->shape(), request->has_shape(), "shape");
+    const std::vector<double> row = impl_->reader->distance_row(id);
+    response->set_shape(id);
+    response->mutable_distances()->Add(row.begin(), row.end());
+    const auto computed = std::count_if(row.begin(), row.end(), [](double d) { return !std::isnan(d); });
+    response->set_computed(static_cast<std::uint32_t>(computed - 1));
+  });
+}
+
+grpc::Status QueryService::Nearest(grpc::ServerContext* context, const v1::NearestRequest* request, v1::NearestShapes* response) {
+  return impl_->answer(context, "Nearest", [&] {
+    const std::uint32_t id = impl_->resolve(request->shape(), request->has_shape(), "shape");
+    if (request->k() == 0) fail(grpc::StatusCode::INVALID_ARGUMENT, "k: must be at least 1");
+    impl_->summary(id, response->mutable_shape());
+    for (const Neighbour& nb : nearest_shapes(impl_->reader->distance_row(id), id, request->k())) {
+      v1::Neighbour* out = response->add_neighbours();
+      impl_->summary(nb.shape, out->mutable_shape());
+      out->set_distance(nb.distance);
+    }
+  });
+}
+
+grpc::Status QueryService::GetCorrespondence(grpc::ServerContext* context, const v1::GetCorrespondenceRequest* request,
+                                             v1::Correspondence* response) {
+  return impl_->answer(context, "GetCorrespondence", [&] {
+    const std::uint32_t a = impl_->resolve(request->a(), request->has_a(), "a");
+    const std::uint32_t b = impl_->resolve(request->b(), request->has_b(), "b");
+    if (a == b) fail(grpc::StatusCode::INVALID_ARGUMENT, fmt::format("b: the same shape as a ({})", impl_->shapes[a].name));
+    impl_->correspondence(a, b, response);
+  });
+}
+
+grpc::Status QueryService::GetMedoids(grpc::ServerContext* context, const v1::GetMedoidsRequest*, v1::Medoids*) {
+  return impl_->answer(context, "GetMedoids", [] { fail(grpc::StatusCode::FAILED_PRECONDITION, kAnalysisMissing); });
+}
+
+grpc::Status QueryService::GetClusters(grpc::ServerContext* context, const v1::GetClustersRequest*, v1::Clusters*) {
+  return impl_->answer(context, "GetClusters", [] { fail(grpc::StatusCode::FAILED_PRECONDITION, kAnalysisMissing); });
+}
+
+grpc::Status QueryService::GetPartClasses(grpc::ServerContext* context, const v1::GetPartClassesRequest* request,
+                                          v1::PartClasses*) {
+  return impl_->answer(context, "GetPartClasses", [&] {
+    for (int k = 0; k < request->shapes_size(); ++k)
+      (void)impl_->resolve(request->shapes(k), true, fmt::format("shapes[{}]", k).c_str());
+    fail(grpc::StatusCode::FAILED_PRECONDITION, kAnalysisMissing);
+  });
+}
+
+grpc::Status QueryService::GetEmbedding(grpc::ServerContext* context, const v1::GetEmbeddingRequest*, v1::Embedding*) {
+  return impl_->answer(context, "GetEmbedding", [] { fail(grpc::StatusCode::FAILED_PRECONDITION, kAnalysisMissing); });
+}
+
+grpc::Status QueryService::GetTransitiveCorrespondence(grpc::ServerContext* context,
+                                                       const v1::GetTransitiveCorrespondenceRequest* request,
+                                                       v1::TransitiveCorrespondence*) {
+  return impl_->answer(context, "GetTransitiveCorrespondence", [&] {
+    const std::uint32_t a = impl_->resolve(request->a(), request->has_a(), "a");
+    const std::uint32_t b = impl_->resolve(request->b(), request->has_b(), "b");
+    if (a == b) fail(grpc::StatusCode::INVALID_ARGUMENT, fmt::format("b: the same shape as a ({})", impl_->shapes[a].name));
+    fail(grpc::StatusCode::FAILED_PRECONDITION, kAnalysisMissing);
+  });
+}
+
+grpc::Status QueryService::ListBlendPaths(grpc::ServerContext* context, const v1::ListBlendPathsRequest* request,
+                                          v1::BlendPaths*) {
+  return impl_->answer(context, "ListBlendPaths", [&] {
+    (void)impl_->resolve(request->a(), request->has_a(), "a");
+    (void)impl_->resolve(request->b(), request->has_b(), "b");
+    fail(grpc::StatusCode::FAILED_PRECONDITION, kBlendMissing);
+  });
+}
+
+grpc::Status QueryService::GetInBetween(grpc::ServerContext* context, const v1::GetInBetweenRequest* request, v1::InBetween*) {
+  return impl_->answer(context, "GetInBetween", [&] {
+    (void)impl_->resolve(request->a(), request->has_a(), "a");
+    (void)impl_->resolve(request->b(), request->has_b(), "b");
+    fail(grpc::StatusCode::FAILED_PRECONDITION, kBlendMissing);
+  });
+}
+
+grpc::Status QueryService::LiveInBetween(grpc::ServerContext* context, const v1::LiveInBetweenRequest* request, v1::InBetween*) {
+  return impl_->answer(context, "LiveInBetween", [&] {
+    (void)impl_->resolve(request->a(), request->has_a(), "a");
+    (void)impl_->resolve(request->b(), request->has_b(), "b");
+    if (!(request->t() >= 0.0 && request->t() <= 1.0))
+      fail(grpc::StatusCode::INVALID_ARGUMENT, fmt::format("t: {} is outside [0, 1]", request->t()));
+    fail(grpc::StatusCode::FAILED_PRECONDITION, kBlendMissing);
+  });
+}
+
+grpc::Status QueryService::GetMesh(grpc::ServerContext* context, const v1::GetMeshRequest* request,
+                                   grpc::ServerWriter<v1::MeshChunk>*) {
+  return impl_->answer(context, "GetMesh", [&] {
+    if (request->source_case() == v1::GetMeshRequest::SOURCE_NOT_SET)
+      fail(grpc::StatusCode::INVALID_ARGUMENT, "source: required (stored or live)");
+    if (request->format() == v1::MESH_FORMAT_UNSPECIFIED)
+      fail(grpc::StatusCode::INVALID_ARGUMENT, "format: required (MESH_FORMAT_OBJ or MESH_FORMAT_PLY)");
+    fail(grpc::StatusCode::FAILED_PRECONDITION, kBlendMissing);
+  });
+}
+
+}  // namespace topomorph::engine

@@ -1,0 +1,87 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// topomorph: the topomorph.v1 QueryService over one result store — one thin method per RPC that
+// reads the store and converts; errors become a grpc::Status in exactly one place.
+//
+// Concurrency (no global lock around HDF5 on the hot path):
+//  - GetDistance, GetDistanceRow, Nearest, GetStoreStatus read the StoreReader's in-memory distance
+//    matrix and counts under its reader (shared) lock only: no HDF5 call, no exclusive lock.
+//  - ListShapes, GetShape and every name lookup read tables built once at construction (the
+//    manifest is immutable for the life of a store): no lock at all.
+//  - GetCorrespondence reads committed pair records through a sharded cache (64 shards, each with
+//    its own mutex, a byte budget in all). A committed record never changes, so a hit is final; only
+//    a miss reaches the store, where a record of a batch file is decoded from memory and a record
+//    of results.h5 is read under StoreReader's HDF5 serialisation (serial HDF5 is not thread-safe).
+//  - Live writes: QueryServer refreshes the reader on a timer; StoreReader::refresh reads new
+//    batches without a lock and swaps them in under a short exclusive lock, so every answer
+//    reflects a whole number of committed batches.
+#pragma once
+
+#include <cstddef>
+#include <memory>
+#include <string>
+#include <string_view>
+
+#include "topomorph/v1/query_service.grpc.pb.h"
+
+namespace topomorph::storage {
+class StoreReader;
+}  // namespace topomorph::storage
+
+namespace topomorph::engine {
+
+class QueryService final : public v1::QueryService::Service {
+ public:
+  struct Options {
+    /// Bearer token every QueryService call must carry (`authorization: Bearer <token>`); empty =
+    /// no authentication. Compared in constant time.
+    std::string token;
+    /// Bytes of decoded correspondence records kept in memory.
+    std::size_t correspondence_cache_bytes = std::size_t{256} << 20;
+    /// The version the server reports (StoreStatus.server_version).
+    std::string server_version;
+  };
+
+  /// \pre reader != nullptr; it outlives no one: the service shares it with the refresher
+  QueryService(std::shared_ptr<const storage::StoreReader> reader, Options options);
+  ~QueryService() override;
+  QueryService(const QueryService&) = delete;
+  QueryService& operator=(const QueryService&) = delete;
+
+  grpc::Status GetStoreStatus(grpc::ServerContext* context, const v1::GetStoreStatusRequest* request,
+                              v1::StoreStatus* response) override;
+  grpc::Status ListRuns(grpc::ServerContext* context, const v1::ListRunsRequest* request, v1::RunList* response) override;
+  grpc::Status ListShapes(grpc::ServerContext* context, const v1::ListShapesRequest* request, v1::ShapeList* response) override;
+  grpc::Status GetShape(grpc::ServerContext* context, const v1::GetShapeRequest* request, v1::Shape* response) override;
+  grpc::Status GetDistance(grpc::ServerContext* context, const v1::GetDistanceRequest* request, v1::Distance* response) override;
+  grpc::Status GetDistanceRow(grpc::ServerContext* context, const v1::GetDistanceRowRequest* request,
+                              v1::DistanceRow* response) override;
+  grpc::Status Nearest(grpc::ServerContext* context, const v1::NearestRequest* request, v1::NearestShapes* response) override;
+  grpc::Status GetCorrespondence(grpc::ServerContext* context, const v1::GetCorrespondenceRequest* request,
+                                 v1::Correspondence* response) override;
+  grpc::Status GetMedoids(grpc::ServerContext* context, const v1::GetMedoidsRequest* request, v1::Medoids* response) override;
+  grpc::Status GetClusters(grpc::ServerContext* context, const v1::GetClustersRequest* request, v1::Clusters* response) override;
+  grpc::Status GetPartClasses(grpc::ServerContext* context, const v1::GetPartClassesRequest* request,
+                              v1::PartClasses* response) override;
+  grpc::Status GetEmbedding(grpc::ServerContext* context, const v1::GetEmbeddingRequest* request,
+                            v1::Embedding* response) override;
+  grpc::Status GetTransitiveCorrespondence(grpc::ServerContext* context, const v1::GetTransitiveCorrespondenceRequest* request,
+                                           v1::TransitiveCorrespondence* response) override;
+  grpc::Status ListBlendPaths(grpc::ServerContext* context, const v1::ListBlendPathsRequest* request,
+                              v1::BlendPaths* response) override;
+  grpc::Status GetInBetween(grpc::ServerContext* context, const v1::GetInBetweenRequest* request,
+                            v1::InBetween* response) override;
+  grpc::Status LiveInBetween(grpc::ServerContext* context, const v1::LiveInBetweenRequest* request,
+                             v1::InBetween* response) override;
+  grpc::Status GetMesh(grpc::ServerContext* context, const v1::GetMeshRequest* request,
+                       grpc::ServerWriter<v1::MeshChunk>* writer) override;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// True when `presented` equals `expected`, in time independent of where they differ (lengths
+/// aside: a length mismatch is rejected after a full pass over `presented`).
+[[nodiscard]] bool equal_in_constant_time(std::string_view presented, std::string_view expected);
+
+}  // namespace topomorph::engine
