@@ -46,3 +46,25 @@ echo "== nearest neighbours by GeoTopo distance"
 "$topomorph" store nearest "$store" chair_000 table_000 bed_000 velocipede_000 airplane_000 -k 3
 echo
 "$topomorph" store info "$store"
+
+# The query service (issue 13; README "Query service"): serve the store on loopback, ask it the
+# nearest neighbours of one shape and one correspondence with `topomorph query`, then stop it.
+echo
+echo "== the query service: topomorph serve on loopback, asked with topomorph query"
+serve_out="$build/demo/serve.out"
+"$topomorph" serve "$store" --listen 127.0.0.1:0 >"$serve_out" &
+serve_pid=$!
+trap 'kill -TERM "$serve_pid" 2>/dev/null || true' EXIT
+port=
+for _ in $(seq 1 500); do
+  port=$(sed -n 's/^listening 127\.0\.0\.1:0 port \([0-9]*\).*/\1/p' "$serve_out")
+  [ -n "$port" ] && break
+  sleep 0.02
+done
+[ -n "$port" ] || { echo "the server did not start" >&2; exit 70; }
+"$topomorph" query "127.0.0.1:$port" status
+"$topomorph" query "127.0.0.1:$port" nearest chair_000 -k 3
+"$topomorph" query "127.0.0.1:$port" correspondence chair_000 chair_001
+kill -TERM "$serve_pid"
+wait "$serve_pid"
+trap - EXIT

@@ -53,6 +53,7 @@ include(core/blend/reconstruction_tests.cmake OPTIONAL)
 include(core/collection/tests.cmake OPTIONAL)
 include(core/ingest/tests.cmake OPTIONAL)
 include(integration/tests.cmake OPTIONAL)
+include(service/tests.cmake OPTIONAL)
 
 # Static checks (deploy/lint.sh): formatting, include direction, the clang-tidy profile.
 foreach(check format layering tidy)

@@ -9,16 +9,29 @@
 
 #include <condition_variable>
 #include <mutex>
+#include <stdexcept>
 #include <thread>
 
 #include "core/common/errors.h"
 #include "engine/service/query_service.h"
 #include "storage/store_reader.h"
+#include "topomorph/v1/query_service.pb.h"
 
 namespace topomorph::engine {
 
 namespace {
 constexpr const char* kServiceName = "topomorph.v1.QueryService";
+
+/// The service's descriptor, for reflection. query_service.pb.cc defines no message, so nothing
+/// would pull it out of the static proto library and its descriptor would never be registered
+/// (reflection then answers "Symbol not found"): its descriptor table is referenced here through a
+/// volatile store the optimiser cannot drop, and the lookup checks the registration.
+void require_service_descriptor() {
+  static const void* volatile table = &descriptor_table_topomorph_2fv1_2fquery_5fservice_2eproto;
+  (void)table;
+  if (google::protobuf::DescriptorPool::generated_pool()->FindServiceByName(kServiceName) == nullptr)
+    throw std::logic_error(std::string(kServiceName) + ": descriptor not linked; reflection could not describe it");
+}
 }  // namespace
 
 bool is_loopback_address(const std::string& listen) {
@@ -94,6 +107,7 @@ std::unique_ptr<QueryServer> QueryServer::start(const std::filesystem::path& res
                                           .correspondence_cache_bytes = options.correspondence_cache_bytes,
                                           .server_version = TOPOMORPH_VERSION});
 
+  require_service_descriptor();
   grpc::EnableDefaultHealthCheckService(true);
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
   grpc::ServerBuilder builder;
