@@ -8,6 +8,7 @@
 #include "engine/cli/command.h"
 #include "engine/cli/exit_codes.h"
 #include "engine/cli/version.h"
+#include "engine/service/service_commands.h"
 
 namespace {
 

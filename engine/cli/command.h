@@ -30,10 +30,6 @@ void add_evaluate_command(CLI::App& app, const GlobalOptions& global, CommandAct
 void add_bench_correspond_command(CLI::App& bench, const GlobalOptions& global, CommandAction& action);
 void add_ingest_command(CLI::App& app, const GlobalOptions& global, CommandAction& action);
 void add_bench_ingest_command(CLI::App& bench, const GlobalOptions& global, CommandAction& action);
-// The gRPC query service (engine/service/).
-void add_serve_command(CLI::App& app, const GlobalOptions& global, CommandAction& action);
-void add_query_command(CLI::App& app, const GlobalOptions& global, CommandAction& action);
-void add_bench_serve_command(CLI::App& bench, const GlobalOptions& global, CommandAction& action);
 
 /// The footer of a subcommand's --help: its examples, one per line.
 [[nodiscard]] std::string examples(std::initializer_list<const char*> lines);

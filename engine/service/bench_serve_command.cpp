@@ -16,11 +16,11 @@
 
 #include "core/common/errors.h"
 #include "core/common/rng.h"
-#include "engine/cli/command.h"
 #include "engine/cli/exit_codes.h"
 #include "engine/service/client_channel.h"
 #include "engine/service/query_server.h"
 #include "engine/service/secret_file.h"
+#include "engine/service/service_commands.h"
 #include "topomorph/v1/query_service.grpc.pb.h"
 
 namespace topomorph::engine {

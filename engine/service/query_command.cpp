@@ -9,10 +9,10 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
-#include "engine/cli/command.h"
 #include "engine/cli/exit_codes.h"
 #include "engine/service/client_channel.h"
 #include "engine/service/secret_file.h"
+#include "engine/service/service_commands.h"
 #include "storage/file_util.h"
 #include "topomorph/v1/query_service.grpc.pb.h"
 

@@ -10,10 +10,10 @@
 #include <nlohmann/json.hpp>
 
 #include "core/common/errors.h"
-#include "engine/cli/command.h"
 #include "engine/cli/exit_codes.h"
 #include "engine/service/query_server.h"
 #include "engine/service/secret_file.h"
+#include "engine/service/service_commands.h"
 #include "storage/file_util.h"
 
 namespace topomorph::engine {
