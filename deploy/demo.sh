@@ -47,6 +47,13 @@ echo "== nearest neighbours by GeoTopo distance"
 echo
 "$topomorph" store info "$store"
 
+# The collection analyses (issue 12; README "Collection analyses"): the ranking of every collection
+# distance, the medoid of each category, k-medoids, shape clusters, co-analysis part classes, the
+# exploration map and transitive correspondences, written into $store/analysis/ (rerun: replaced).
+echo
+echo "== collection analyses of the store (topomorph analyze): medoids per category and the other figures"
+"$topomorph" analyze "$store"
+
 # The query service (issue 13; README "Query service"): serve the store on loopback, ask it the
 # nearest neighbours of one shape and one correspondence with `topomorph query`, then stop it.
 echo

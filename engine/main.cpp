@@ -41,6 +41,7 @@ int main(int argc, char** argv) {
   add_generate_command(app, global, action);
   add_allpairs_command(app, global, action);
   add_store_command(app, global, action);
+  add_analyze_command(app, global, action);
   add_correspond_command(app, global, action);
   add_evaluate_command(app, global, action);
   add_ingest_command(app, global, action);
@@ -51,6 +52,7 @@ int main(int argc, char** argv) {
   bench->require_subcommand(1);
   add_bench_correspond_command(*bench, global, action);
   add_bench_allpairs_command(*bench, global, action);
+  add_bench_analyze_command(*bench, global, action);
   add_bench_ingest_command(*bench, global, action);
   add_bench_serve_command(*bench, global, action);
   (void)bench;

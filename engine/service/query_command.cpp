@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // topomorph: `topomorph query ADDRESS status|shapes|shape|distance|row|nearest|correspondence` — a
-// command-line client of `topomorph serve` (its `nearest` prints what `store nearest` prints).
+// command-line client of `topomorph serve` (its `nearest` prints what `store nearest --distance energy`
+// prints: the service serves the stored distance).
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
@@ -228,7 +229,7 @@ int run_nearest(const QueryOptions& o, const GlobalOptions& global) {
   request.set_k(static_cast<std::uint32_t>(o.k));
   v1::NearestShapes answer;
   if (const int rc = client.call("Nearest", &v1::QueryService::Stub::Nearest, request, answer)) return rc;
-  // The same text and JSON as `topomorph store nearest RESULTS SHAPE -k K`.
+  // The same text and JSON as `topomorph store nearest RESULTS SHAPE -k K --distance energy`.
   if (global.json) {
     nlohmann::json row{{"shape", answer.shape().name()}, {"nearest", nlohmann::json::array()}};
     for (const auto& nb : answer.neighbours())
@@ -377,7 +378,8 @@ void add_query_command(CLI::App& app, const GlobalOptions& global, CommandAction
   distance->add_option("a", o->a, "Shape name")->required();
   distance->add_option("b", o->b, "Shape name")->required();
   add("row", "A shape's distances to every shape, by shape id", run_row)->add_option("shape", o->a, "Shape name")->required();
-  CLI::App* nearest = add("nearest", "A shape's k nearest shapes (as `store nearest`)", run_nearest);
+  CLI::App* nearest =
+      add("nearest", "A shape's k nearest shapes by the stored distance (as `store nearest --distance energy`)", run_nearest);
   nearest->add_option("shape", o->a, "Shape name")->required();
   nearest->add_option("-k", o->k, "Neighbours")->check(CLI::PositiveNumber)->capture_default_str();
   CLI::App* corr = add("correspondence", "The part correspondence of a pair, oriented a -> b", run_correspondence);

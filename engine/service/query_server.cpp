@@ -8,12 +8,15 @@
 #include <spdlog/spdlog.h>
 
 #include <condition_variable>
+#include <filesystem>
 #include <mutex>
 #include <stdexcept>
 #include <thread>
 
 #include "core/common/errors.h"
 #include "engine/service/query_service.h"
+#include "storage/analysis_store.h"
+#include "storage/result_schema.h"
 #include "storage/store_reader.h"
 #include "topomorph/v1/query_service.pb.h"
 
@@ -59,6 +62,7 @@ bool is_loopback_address(const std::string& listen) {
 }
 
 struct QueryServer::Impl {
+  std::filesystem::path results;
   std::shared_ptr<storage::StoreReader> reader;
   std::unique_ptr<QueryService> service;
   std::unique_ptr<grpc::Server> server;
@@ -70,6 +74,39 @@ struct QueryServer::Impl {
   bool stopping = false;
   bool stopped = false;
   std::thread refresher;
+  std::string analysis_stamp = "unread";  ///< size and mtime of analysis.h5 when last loaded
+
+  /// (Re)opens RESULTS/analysis/analysis.h5 when it changed since the last look (a rerun of
+  /// `topomorph analyze` publishes a new one by rename) and hands it to the service.
+  void load_analysis() {
+    namespace fs = std::filesystem;
+    const fs::path file = results / storage::schema::kAnalysisDir / storage::schema::kAnalysisFile;
+    std::error_code ec;
+    const auto size = fs::file_size(file, ec);
+    const std::string stamp =
+        ec ? std::string("absent")
+           : std::to_string(size) + "@" + std::to_string(fs::last_write_time(file, ec).time_since_epoch().count());
+    if (stamp == analysis_stamp) return;
+    analysis_stamp = stamp;
+    if (stamp == "absent") {
+      service->set_analysis(nullptr, "collection analyses: this store has none (run `topomorph analyze RESULTS`)");
+      return;
+    }
+    try {
+      std::shared_ptr<const storage::AnalysisReader> a = storage::AnalysisReader::open(results);
+      if (a->manifest().collection_fingerprint != reader->manifest().fingerprint()) {
+        service->set_analysis(nullptr,
+                              "collection analyses: computed from another collection (rerun `topomorph analyze RESULTS`)");
+        return;
+      }
+      spdlog::info("analysis: serving {} section(s)", a->manifest().analyses.size());
+      service->set_analysis(std::move(a), {});
+    } catch (const std::exception& e) {
+      spdlog::warn("analysis not served: {}", e.what());
+      // Looked at again when the file changes (analyze publishes by rename, never in place).
+      service->set_analysis(nullptr, "collection analyses: unreadable or damaged (rerun `topomorph analyze RESULTS`)");
+    }
+  }
 
   void refresh_loop() {
     std::unique_lock lock(mutex);
@@ -83,6 +120,7 @@ struct QueryServer::Impl {
         // A damaged new batch: the served state stays as it was; the next look tries again.
         spdlog::warn("store refresh failed (still serving the previous state): {}", e.what());
       }
+      load_analysis();
       lock.lock();
     }
   }
@@ -100,6 +138,7 @@ std::unique_ptr<QueryServer> QueryServer::start(const std::filesystem::path& res
   if (options.max_message_bytes < 1024) throw InvalidInput("--max-message-bytes: at least 1024");
 
   auto impl = std::make_unique<Impl>();
+  impl->results = results;
   impl->reader = std::shared_ptr<storage::StoreReader>(storage::StoreReader::open(results));
   impl->refresh_interval = options.refresh_interval;
   impl->service = std::make_unique<QueryService>(
@@ -108,6 +147,7 @@ std::unique_ptr<QueryServer> QueryServer::start(const std::filesystem::path& res
                                           .server_version = TOPOMORPH_VERSION});
 
   require_service_descriptor();
+  impl->load_analysis();
   grpc::EnableDefaultHealthCheckService(true);
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
   grpc::ServerBuilder builder;

@@ -19,6 +19,7 @@
 #include "core/collection/nearest_shapes.h"
 #include "core/common/errors.h"
 #include "core/common/pair_index.h"
+#include "storage/analysis_store.h"
 #include "storage/native_graph.h"
 #include "storage/result_schema.h"
 #include "storage/run_parameters.h"
@@ -49,8 +50,7 @@ struct RpcError {
 
 [[noreturn]] void fail(grpc::StatusCode code, std::string message) { throw RpcError{code, std::move(message)}; }
 
-constexpr const char* kAnalysisMissing =
-    "collection analyses: this store has none (run `topomorph analyze RESULTS`, then restart the server)";
+constexpr const char* kAnalysisMissing = "collection analyses: this store has none (run `topomorph analyze RESULTS`)";
 constexpr const char* kBlendMissing = "blending results: run `topomorph blend` (this store has no blending results)";
 
 /// What the service knows about one shape, built once from the manifest.
@@ -158,7 +158,26 @@ struct QueryService::Impl {
   std::string bearer;  ///< "Bearer <token>"
   std::vector<ShapeInfo> shapes;
   std::unordered_map<std::string, std::uint32_t> by_name;
-  mutable RecordCache cache;  ///< filled by const queries; its shards lock themselves
+  mutable RecordCache cache;
+  mutable std::mutex analysis_mutex;  ///< guards the two below: held to copy the pointer only
+  std::shared_ptr<const storage::AnalysisReader> analysis;
+  std::string analysis_problem = kAnalysisMissing;
+
+  /// The analysis being served, holding `section`. \throw RpcError FAILED_PRECONDITION naming the command
+  [[nodiscard]] std::shared_ptr<const storage::AnalysisReader> require_analysis(const char* section) const {
+    std::shared_ptr<const storage::AnalysisReader> a;
+    std::string problem;
+    {
+      std::lock_guard lock(analysis_mutex);
+      a = analysis;
+      problem = analysis_problem;
+    }
+    if (!a) fail(grpc::StatusCode::FAILED_PRECONDITION, problem);
+    if (!a->manifest().has(section))
+      fail(grpc::StatusCode::FAILED_PRECONDITION,
+           fmt::format("{}: the store's analysis has none (run `topomorph analyze RESULTS` with it)", section));
+    return a;
+  }  ///< filled by const queries; its shards lock themselves
 
   Impl(std::shared_ptr<const storage::StoreReader> r, Options o)
       : reader(std::move(r)), options(std::move(o)), cache(options.correspondence_cache_bytes) {
@@ -336,6 +355,12 @@ QueryService::QueryService(std::shared_ptr<const storage::StoreReader> reader, O
     : impl_(std::make_unique<Impl>(std::move(reader), std::move(options))) {}
 QueryService::~QueryService() = default;
 
+void QueryService::set_analysis(std::shared_ptr<const storage::AnalysisReader> analysis, std::string problem) {
+  std::lock_guard lock(impl_->analysis_mutex);
+  impl_->analysis = std::move(analysis);
+  impl_->analysis_problem = impl_->analysis ? std::string() : std::move(problem);
+}
+
 grpc::Status QueryService::GetStoreStatus(grpc::ServerContext* context, const v1::GetStoreStatusRequest*,
                                           v1::StoreStatus* response) {
   return impl_->answer(context, "GetStoreStatus", [&] {
@@ -375,6 +400,25 @@ grpc::Status QueryService::ListRuns(grpc::ServerContext* context, const v1::List
     for (const char* rpc :
          {"GetStoreStatus", "ListShapes", "GetShape", "GetDistance", "GetDistanceRow", "Nearest", "GetCorrespondence"})
       run->add_served_by(rpc);
+    std::shared_ptr<const storage::AnalysisReader> a;
+    {
+      std::lock_guard lock(impl_->analysis_mutex);
+      a = impl_->analysis;
+    }
+    if (!a) return;
+    v1::RunSummary* an = response->add_runs();
+    an->set_kind("analysis");
+    const auto& done = a->manifest().analyses;
+    an->set_tasks_committed(done.size());
+    an->set_tasks_total(done.size());
+    an->set_tool_version(a->manifest().tool_version);
+    const std::pair<const char*, const char*> served[] = {{storage::schema::kAnalysisMedoids, "GetMedoids"},
+                                                          {storage::schema::kAnalysisClusters, "GetClusters"},
+                                                          {storage::schema::kAnalysisParts, "GetPartClasses"},
+                                                          {storage::schema::kAnalysisEmbedding, "GetEmbedding"},
+                                                          {storage::schema::kAnalysisTransitive, "GetTransitiveCorrespondence"}};
+    for (const auto& [section, rpc] : served)
+      if (a->manifest().has(section)) an->add_served_by(rpc);
   });
 }
 
@@ -456,35 +500,132 @@ grpc::Status QueryService::GetCorrespondence(grpc::ServerContext* context, const
   });
 }
 
-grpc::Status QueryService::GetMedoids(grpc::ServerContext* context, const v1::GetMedoidsRequest*, v1::Medoids*) {
-  return impl_->answer(context, "GetMedoids", [] { fail(grpc::StatusCode::FAILED_PRECONDITION, kAnalysisMissing); });
-}
-
-grpc::Status QueryService::GetClusters(grpc::ServerContext* context, const v1::GetClustersRequest*, v1::Clusters*) {
-  return impl_->answer(context, "GetClusters", [] { fail(grpc::StatusCode::FAILED_PRECONDITION, kAnalysisMissing); });
-}
-
-grpc::Status QueryService::GetPartClasses(grpc::ServerContext* context, const v1::GetPartClassesRequest* request,
-                                          v1::PartClasses*) {
-  return impl_->answer(context, "GetPartClasses", [&] {
-    for (int k = 0; k < request->shapes_size(); ++k)
-      (void)impl_->resolve(request->shapes(k), true, fmt::format("shapes[{}]", k).c_str());
-    fail(grpc::StatusCode::FAILED_PRECONDITION, kAnalysisMissing);
+grpc::Status QueryService::GetMedoids(grpc::ServerContext* context, const v1::GetMedoidsRequest*, v1::Medoids* response) {
+  return impl_->answer(context, "GetMedoids", [&] {
+    const auto a = impl_->require_analysis(storage::schema::kAnalysisMedoids);
+    const auto n = static_cast<std::uint32_t>(impl_->shapes.size());
+    const auto& categories = a->shapes().category_names;
+    for (const storage::schema::MedoidRow& row : a->medoids()) {
+      if (row.shape >= n) throw StoreError(fmt::format("analysis medoid row names shape {} of {}", row.shape, n));
+      v1::Medoid* m = response->add_medoids();
+      using storage::schema::MedoidSet;
+      switch (static_cast<MedoidSet>(row.set)) {
+        case MedoidSet::All:
+          m->set_set("collection");
+          break;
+        case MedoidSet::Category:
+          m->set_set("category");
+          if (row.group < categories.size()) m->set_group(categories[row.group]);
+          break;
+        case MedoidSet::Cluster:
+          m->set_set("cluster");
+          m->set_group(std::to_string(row.group));
+          break;
+      }
+      impl_->summary(row.shape, m->mutable_shape());
+      m->set_members(row.members);
+      m->set_distance_sum(row.distance_sum);
+      m->set_missing(row.missing);
+    }
+    const storage::KMedoidsRecord& km = a->k_medoids();
+    for (std::uint32_t id : km.medoids) {
+      if (id >= n) throw StoreError(fmt::format("analysis k-medoid names shape {} of {}", id, n));
+      impl_->summary(id, response->add_k_medoids());
+    }
+    response->mutable_assignment()->Add(km.assignment.begin(), km.assignment.end());
+    response->set_cost(km.cost);
   });
 }
 
-grpc::Status QueryService::GetEmbedding(grpc::ServerContext* context, const v1::GetEmbeddingRequest*, v1::Embedding*) {
-  return impl_->answer(context, "GetEmbedding", [] { fail(grpc::StatusCode::FAILED_PRECONDITION, kAnalysisMissing); });
+grpc::Status QueryService::GetClusters(grpc::ServerContext* context, const v1::GetClustersRequest*, v1::Clusters* response) {
+  return impl_->answer(context, "GetClusters", [&] {
+    const auto a = impl_->require_analysis(storage::schema::kAnalysisClusters);
+    const storage::ShapeClusterRecord& c = a->clusters();
+    response->mutable_cluster()->Add(c.cluster.begin(), c.cluster.end());
+    response->set_count(c.count);
+    response->set_silhouette(c.silhouette);
+    response->set_cut(c.cut);
+    for (const auto& row : c.dendrogram) {
+      v1::Merge* m = response->add_dendrogram();
+      m->set_a(row.a);
+      m->set_b(row.b);
+      m->set_height(row.height);
+      m->set_size(row.size);
+    }
+  });
+}
+
+grpc::Status QueryService::GetPartClasses(grpc::ServerContext* context, const v1::GetPartClassesRequest* request,
+                                          v1::PartClasses* response) {
+  return impl_->answer(context, "GetPartClasses", [&] {
+    std::vector<std::uint32_t> which;
+    for (int k = 0; k < request->shapes_size(); ++k)
+      which.push_back(impl_->resolve(request->shapes(k), true, fmt::format("shapes[{}]", k).c_str()));
+    const auto a = impl_->require_analysis(storage::schema::kAnalysisParts);
+    const storage::PartClassRecord& p = a->parts();
+    const auto n = static_cast<std::uint32_t>(impl_->shapes.size());
+    if (p.shape_offsets.size() != std::size_t{n} + 1 || p.shape_offsets.back() != p.part_class.size())
+      throw StoreError("analysis part classes do not cover the store's shapes");
+    if (which.empty())
+      for (std::uint32_t i = 0; i < n; ++i) which.push_back(i);
+    for (std::uint32_t i : which) {
+      v1::ShapePartClasses* out = response->add_shapes();
+      impl_->summary(i, out->mutable_shape());
+      out->mutable_part_class()->Add(p.part_class.begin() + static_cast<std::ptrdiff_t>(p.shape_offsets[i]),
+                                     p.part_class.begin() + static_cast<std::ptrdiff_t>(p.shape_offsets[i + 1]));
+    }
+    std::uint32_t classes = 0;
+    for (const auto& set : p.sets) classes = std::max(classes, set.class_begin + set.classes);
+    response->set_class_count(classes);
+  });
+}
+
+grpc::Status QueryService::GetEmbedding(grpc::ServerContext* context, const v1::GetEmbeddingRequest*, v1::Embedding* response) {
+  return impl_->answer(context, "GetEmbedding", [&] {
+    const auto a = impl_->require_analysis(storage::schema::kAnalysisEmbedding);
+    const storage::EmbeddingRecord& e = a->embedding();
+    const auto n = static_cast<std::uint32_t>(impl_->shapes.size());
+    if (e.points.size() != 2 * std::size_t{n}) throw StoreError("analysis embedding does not have one point per shape");
+    for (std::uint32_t i = 0; i < n; ++i) {
+      v1::MapPoint* pt = response->add_points();
+      impl_->summary(i, pt->mutable_shape());
+      pt->set_x(e.points[2 * i]);
+      pt->set_y(e.points[2 * i + 1]);
+    }
+    for (const auto& edge : e.edges) {
+      v1::MapEdge* out = response->add_edges();
+      out->set_a(edge.a);
+      out->set_b(edge.b);
+      out->set_distance(edge.distance);
+    }
+    response->set_stress(e.stress);
+  });
 }
 
 grpc::Status QueryService::GetTransitiveCorrespondence(grpc::ServerContext* context,
                                                        const v1::GetTransitiveCorrespondenceRequest* request,
-                                                       v1::TransitiveCorrespondence*) {
+                                                       v1::TransitiveCorrespondence* response) {
   return impl_->answer(context, "GetTransitiveCorrespondence", [&] {
     const std::uint32_t a = impl_->resolve(request->a(), request->has_a(), "a");
     const std::uint32_t b = impl_->resolve(request->b(), request->has_b(), "b");
     if (a == b) fail(grpc::StatusCode::INVALID_ARGUMENT, fmt::format("b: the same shape as a ({})", impl_->shapes[a].name));
-    fail(grpc::StatusCode::FAILED_PRECONDITION, kAnalysisMissing);
+    const auto an = impl_->require_analysis(storage::schema::kAnalysisTransitive);
+    impl_->summary(a, response->mutable_source());
+    impl_->summary(b, response->mutable_target());
+    const auto record = an->transitive(a, b);
+    if (!record) return;
+    response->set_has_bridge(true);
+    for (std::uint32_t id : record->path) {
+      if (id >= impl_->shapes.size()) throw StoreError(fmt::format("analysis bridge path names shape {}", id));
+      impl_->summary(id, response->add_path());
+    }
+    response->set_direct_distance(record->row.direct_distance);
+    response->set_cost(record->row.cost);
+    for (const auto& [source, target] : record->part_pairs) {
+      v1::PartPairRef* pp = response->add_part_pairs();
+      impl_->part(a, static_cast<std::uint32_t>(source.index()), pp->mutable_source());
+      impl_->part(b, static_cast<std::uint32_t>(target.index()), pp->mutable_target());
+    }
   });
 }
 

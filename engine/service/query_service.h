@@ -11,6 +11,8 @@
 //    its own mutex, a byte budget in all). A committed record never changes, so a hit is final; only
 //    a miss reaches the store, where a record of a batch file is decoded from memory and a record
 //    of results.h5 is read under StoreReader's HDF5 serialisation (serial HDF5 is not thread-safe).
+//  - The analyses (`topomorph analyze`) are read once into memory by storage::AnalysisReader and
+//    served from it; a re-published analysis is swapped in as a whole (a pointer copy under a mutex).
 //  - Live writes: QueryServer refreshes the reader on a timer; StoreReader::refresh reads new
 //    batches without a lock and swaps them in under a short exclusive lock, so every answer
 //    reflects a whole number of committed batches.
@@ -25,6 +27,7 @@
 
 namespace topomorph::storage {
 class StoreReader;
+class AnalysisReader;
 }  // namespace topomorph::storage
 
 namespace topomorph::engine {
@@ -46,6 +49,11 @@ class QueryService final : public v1::QueryService::Service {
   ~QueryService() override;
   QueryService(const QueryService&) = delete;
   QueryService& operator=(const QueryService&) = delete;
+
+  /// Serves `analysis` (RESULTS/analysis/, `topomorph analyze`) from now on; nullptr = none, and the
+  /// analysis RPCs answer FAILED_PRECONDITION with `problem`. Callable while serving: a call holds
+  /// the analysis it started with.
+  void set_analysis(std::shared_ptr<const storage::AnalysisReader> analysis, std::string problem);
 
   grpc::Status GetStoreStatus(grpc::ServerContext* context, const v1::GetStoreStatusRequest* request,
                               v1::StoreStatus* response) override;

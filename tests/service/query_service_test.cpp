@@ -17,6 +17,7 @@
 #include "engine/service/client_channel.h"
 #include "engine/service/query_server.h"
 #include "storage/allpairs_store.h"
+#include "storage/analysis_store.h"
 #include "storage/file_util.h"
 #include "storage/store_reader.h"
 #include "tests/support/store_fixtures.h"
@@ -405,6 +406,93 @@ TEST(QueryService, AnalysisAndBlendRpcsNameTheCommandThatProducesTheirData) {
   // The unknown-id check comes first.
   *tr.mutable_b() = by_name("nope");
   EXPECT_EQ(s.call(&Stub::GetTransitiveCorrespondence, tr, transitive).error_code(), grpc::StatusCode::NOT_FOUND);
+}
+
+TEST(QueryService, AnalysisRpcsServeWhatTopomorphAnalyzeStored) {
+  const TempDir tmp;
+  const std::string bin = TOPOMORPH_BINARY;
+  const fs::path collection = tmp / "collection", dir = tmp / "store";
+  ASSERT_EQ(
+      testing::run_command(bin + " --log-level warn generate --category all --count 2 --seed 9 --out " + collection.string())
+          .exit_code,
+      0);
+  ASSERT_EQ(testing::run_command(bin + " --log-level warn allpairs " + collection.string() + " --out " + dir.string() +
+                                 " --method baseline --threads 1")
+                .exit_code,
+            0);
+  // Served before the analysis exists: the command is named; after it is written: served
+  // without a restart.
+  QueryServer::Options options;
+  options.refresh_interval = std::chrono::milliseconds(10);
+  const Served s(dir, options);
+  v1::Medoids medoids;
+  grpc::Status st = s.call(&Stub::GetMedoids, v1::GetMedoidsRequest{}, medoids);
+  EXPECT_EQ(st.error_code(), grpc::StatusCode::FAILED_PRECONDITION);
+  const auto analyzed = testing::run_command(bin + " --log-level warn analyze " + dir.string());
+  ASSERT_EQ(analyzed.exit_code, 0) << analyzed.err;
+  for (int wait = 0; wait < 300; ++wait) {
+    st = s.call(&Stub::GetMedoids, v1::GetMedoidsRequest{}, medoids);
+    if (st.ok()) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  ASSERT_TRUE(st.ok()) << st.error_message();
+  const auto analysis = storage::AnalysisReader::open(dir);
+  ASSERT_EQ(medoids.medoids_size(), static_cast<int>(analysis->medoids().size()));
+  for (int k = 0; k < medoids.medoids_size(); ++k) {
+    EXPECT_EQ(medoids.medoids(k).shape().id(), analysis->medoids()[static_cast<std::size_t>(k)].shape);
+    EXPECT_EQ(medoids.medoids(k).distance_sum(), analysis->medoids()[static_cast<std::size_t>(k)].distance_sum);
+  }
+  EXPECT_EQ(medoids.k_medoids_size(), static_cast<int>(analysis->k_medoids().medoids.size()));
+  EXPECT_EQ(std::vector<std::uint32_t>(medoids.assignment().begin(), medoids.assignment().end()),
+            analysis->k_medoids().assignment);
+
+  v1::Clusters clusters;
+  ASSERT_TRUE(s.call(&Stub::GetClusters, v1::GetClustersRequest{}, clusters).ok());
+  EXPECT_EQ(std::vector<std::uint32_t>(clusters.cluster().begin(), clusters.cluster().end()), analysis->clusters().cluster);
+  EXPECT_EQ(clusters.count(), analysis->clusters().count);
+  EXPECT_EQ(clusters.dendrogram_size(), static_cast<int>(analysis->clusters().dendrogram.size()));
+
+  v1::GetPartClassesRequest pr;
+  *pr.add_shapes() = by_id(1);
+  v1::PartClasses classes;
+  ASSERT_TRUE(s.call(&Stub::GetPartClasses, pr, classes).ok());
+  ASSERT_EQ(classes.shapes_size(), 1);
+  const auto& parts = analysis->parts();
+  EXPECT_EQ(std::vector<std::uint32_t>(classes.shapes(0).part_class().begin(), classes.shapes(0).part_class().end()),
+            std::vector<std::uint32_t>(parts.part_class.begin() + static_cast<std::ptrdiff_t>(parts.shape_offsets[1]),
+                                       parts.part_class.begin() + static_cast<std::ptrdiff_t>(parts.shape_offsets[2])));
+  EXPECT_GT(classes.class_count(), 0u);
+
+  v1::Embedding embedding;
+  ASSERT_TRUE(s.call(&Stub::GetEmbedding, v1::GetEmbeddingRequest{}, embedding).ok());
+  ASSERT_EQ(embedding.points_size(), static_cast<int>(analysis->shape_count()));
+  EXPECT_EQ(embedding.points(3).x(), analysis->embedding().points[6]);
+  EXPECT_EQ(embedding.edges_size(), static_cast<int>(analysis->embedding().edges.size()));
+  EXPECT_EQ(embedding.stress(), analysis->embedding().stress);
+
+  // Every pair's transitive answer agrees with the analysis (bridged or kept direct).
+  const std::uint32_t n = analysis->shape_count();
+  for (std::uint32_t i = 0; i < n; ++i)
+    for (std::uint32_t j = 0; j < n; ++j) {
+      if (i == j) continue;
+      v1::GetTransitiveCorrespondenceRequest tr;
+      *tr.mutable_a() = by_id(i);
+      *tr.mutable_b() = by_id(j);
+      v1::TransitiveCorrespondence t;
+      ASSERT_TRUE(s.call(&Stub::GetTransitiveCorrespondence, tr, t).ok());
+      const auto want = analysis->transitive(i, j);
+      ASSERT_EQ(t.has_bridge(), want.has_value()) << i << "," << j;
+      if (!want) continue;
+      ASSERT_EQ(t.path_size(), static_cast<int>(want->path.size()));
+      EXPECT_EQ(t.path(0).id(), i);
+      EXPECT_EQ(t.cost(), want->row.cost);
+      ASSERT_EQ(t.part_pairs_size(), static_cast<int>(want->part_pairs.size()));
+    }
+  v1::RunList runs;
+  ASSERT_TRUE(s.call(&Stub::ListRuns, v1::ListRunsRequest{}, runs).ok());
+  ASSERT_EQ(runs.runs_size(), 2);
+  EXPECT_EQ(runs.runs(1).kind(), "analysis");
+  EXPECT_GE(runs.runs(1).served_by_size(), 1);
 }
 
 TEST(QueryService, ATokenIsRequiredWhenConfigured) {

@@ -107,7 +107,8 @@ TEST(QueryCommand, NearestPrintsWhatStoreNearestPrintsAndStopsOnSigterm) {
   ASSERT_GT(server.port(), 0) << "the server printed no port";
   for (const char* json : {"", "--json "}) {
     const auto via_server = run_command(bin() + " " + json + "query " + server.address() + " nearest shape3 -k 4");
-    const auto direct = run_command(bin() + " " + json + "store nearest " + q(store) + " shape3 -k 4");
+    // The service serves the store's own distance (the GeoTopo energy): `store nearest --distance energy`.
+    const auto direct = run_command(bin() + " " + json + "store nearest " + q(store) + " shape3 -k 4 --distance energy");
     ASSERT_EQ(via_server.exit_code, 0) << via_server.err;
     ASSERT_EQ(direct.exit_code, 0) << direct.err;
     EXPECT_EQ(via_server.out, direct.out);

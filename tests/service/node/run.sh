@@ -60,7 +60,7 @@ plain_port=$(start plain)
 tls_port=$(start tls --tls-cert "$tmp/server.crt" --tls-key "$tmp/server.key" --token-file "$tmp/token")
 
 info=$("$bin" --json store info "$tmp/store")
-nearest=$("$bin" --json store nearest "$tmp/store" -k 2)
+nearest=$("$bin" --json store nearest "$tmp/store" -k 2 --distance energy)
 node -e '
   const [info, nearest, dir] = process.argv.slice(1);
   const n = JSON.parse(nearest);
