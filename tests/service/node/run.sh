@@ -42,22 +42,26 @@ openssl req -x509 -newkey rsa:2048 -nodes -days 1 -subj /CN=localhost \
 head -c 24 /dev/urandom | base64 >"$tmp/token"
 chmod 600 "$tmp/token" "$tmp/server.key"
 
-# start NAME FLAGS...: a server on an ephemeral port; prints the port.
+# start NAME FLAGS...: a server on an ephemeral port, its port in $port. Runs in this shell (not in
+# a $(...) subshell), so its pid reaches `pids` and the trap stops it.
 start() {
   local name=$1
   shift
   "$bin" serve "$tmp/store" --listen 127.0.0.1:0 "$@" >"$tmp/$name.out" 2>"$tmp/$name.err" &
   pids+=($!)
+  port=
   for _ in $(seq 1 1000); do
     port=$(sed -n 's/^listening 127\.0\.0\.1:0 port \([0-9]*\).*/\1/p' "$tmp/$name.out")
-    [ -n "$port" ] && { echo "$port"; return 0; }
+    [ -n "$port" ] && return 0
     sleep 0.01
   done
   cat "$tmp/$name.err" >&2
   return 1
 }
-plain_port=$(start plain)
-tls_port=$(start tls --tls-cert "$tmp/server.crt" --tls-key "$tmp/server.key" --token-file "$tmp/token")
+start plain
+plain_port=$port
+start tls --tls-cert "$tmp/server.crt" --tls-key "$tmp/server.key" --token-file "$tmp/token"
+tls_port=$port
 
 info=$("$bin" --json store info "$tmp/store")
 nearest=$("$bin" --json store nearest "$tmp/store" -k 2 --distance energy)
