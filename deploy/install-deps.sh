@@ -16,6 +16,7 @@ packages=(
   libcli11-dev nlohmann-json3-dev libpugixml-dev libxxhash-dev
   libcairo2-dev
   python3 procps
+  python3-grpcio nodejs npm openssl
   clang-format clang-tidy
 )
 

@@ -8,6 +8,7 @@
 #include "engine/cli/command.h"
 #include "engine/cli/exit_codes.h"
 #include "engine/cli/version.h"
+#include "engine/service/service_commands.h"
 
 namespace {
 
@@ -48,6 +49,8 @@ int main(int argc, char** argv) {
   add_ingest_command(app, global, action);
   add_render_command(app, global, action);
   add_blend_commands(app, global, action);
+  add_serve_command(app, global, action);
+  add_query_command(app, global, action);
   // Benchmarks print figures (percentiles, rates, peak memory); each adds itself under `bench`.
   CLI::App* bench = app.add_subcommand("bench", "Measure speed and memory on a collection; prints figures");
   bench->require_subcommand(1);
@@ -57,6 +60,7 @@ int main(int argc, char** argv) {
   add_bench_ingest_command(*bench, global, action);
   add_bench_render_command(*bench, global, action);
   add_bench_blend_command(*bench, global, action);
+  add_bench_serve_command(*bench, global, action);
   (void)bench;
 
   try {
