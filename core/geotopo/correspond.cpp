@@ -12,6 +12,7 @@
 
 #include "core/common/errors.h"
 #include "core/geotopo/cover_unmatched.h"
+#include "core/geotopo/expand_groups.h"
 
 namespace topomorph {
 namespace {
@@ -214,49 +215,6 @@ int clear_alignment(double up, double down, double ambiguity) {
   return 0;
 }
 
-// Matched repeated groups pair as a whole (ReportingOptions::expand_repeated_groups): arrays whose
-// members are interchangeable. Translational arrays and rotational ones of ≥ 5 are; so is a
-// rotational fan of curves running across the axis (spokes, the feet of a swivel base), whatever
-// its count. Four legs parallel to the axis are not: each stands at its own corner.
-bool is_repeated(const SearchGroup& g, const ShapeSamples& shape) {
-  if (g.kind == SymmetryKind::Translation || (g.kind == SymmetryKind::Rotation && g.members.size() >= 5)) return true;
-  if (g.kind != SymmetryKind::Rotation) return false;
-  const Vec3 axis = g.generator.axis.normalized();
-  return axis.allFinite() && std::all_of(g.members.begin(), g.members.end(), [&](PartId p) {
-           const Part& part = shape.graph().parts[p];
-           if (!part.is_curve()) return false;
-           const Vec3 d = (part.point(1, 0) - part.point(0, 0)).normalized();
-           return d.allFinite() && std::abs(d.dot(axis)) < 0.7;  // within ~45° of the plane across the axis
-         });
-}
-
-void expand_repeated(const ShapeSamples& source, const ShapeSamples& target, const DeformedShape& state, Correspondence& c,
-                     bool reversed) {
-  for (SearchGroupId g : source.groups().ids()) {
-    const SearchGroupId t = state.group_target(g);
-    if (!t.is_valid()) continue;
-    const SearchGroup& sg = source.groups()[g];
-    const SearchGroup& tg = target.groups()[t];
-    if (sg.is_single() || tg.is_single() || !is_repeated(sg, source) || !is_repeated(tg, target)) continue;
-    // Every member pairs with every member: the pairs the search did not make are added as
-    // expansion matches, so each (source part, target part) pair keeps one origin.
-    for (PartId member : sg.members) {
-      std::vector<PartId> others = tg.members;
-      for (const PartMatch& m : c.matches) {
-        const auto& mine = reversed ? m.target : m.source;
-        if (std::find(mine.begin(), mine.end(), member) == mine.end()) continue;
-        for (PartId q : reversed ? m.source : m.target) std::erase(others, q);
-      }
-      if (others.empty()) continue;
-      std::sort(others.begin(), others.end());
-      PartMatch m{{member}, others, MatchOrigin::Expansion};
-      if (reversed) std::swap(m.source, m.target);
-      c.matches.push_back(std::move(m));
-    }
-  }
-  merge_matches(c.matches);
-}
-
 struct Trial {
   const ShapeSamples* source;
   const ShapeSamples* target;
@@ -382,8 +340,12 @@ GeoTopoResult correspond(const PreparedShape& source, const PreparedShape& targe
   }
   result.terms = best->run.terms;
   result.correspondence = build_correspondence(*win.source, best->state, win.reversed);
-  if (options.reporting.expand_repeated_groups)
-    expand_repeated(*win.source, *win.target, best->state, result.correspondence, win.reversed);
+  if (options.reporting.expand_repeated_groups) {
+    for (PartMatch& m : expansion_matches(*win.source, *win.target, best->state, result.correspondence, win.reversed,
+                                          options.reporting.position_pairing_tolerance))
+      result.correspondence.matches.push_back(std::move(m));
+    merge_matches(result.correspondence.matches);
+  }
   if (options.reporting.cover_distance > 0.0) {
     // The searched target's unmatched parts: input target parts, or input source parts when reversed.
     std::vector<PartId> open = win.reversed ? unmatched_source(result.correspondence, source.input())

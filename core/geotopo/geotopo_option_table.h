@@ -161,6 +161,12 @@ void visit_geotopo_fields(Visitor&& visit) {
                  "Report matched repeated arrays (bars, spokes, feet) member × member", 0, Ours},
       [](auto& o) -> auto& { return o.reporting.expand_repeated_groups; });
   visit(
+      OptionInfo{"reporting.position_pairing_tolerance", "--position-pairing",
+                 "Expanded arrays pair member to member when each lies within X member spacings of one counterpart "
+                 "(< 0.5); 0 = always all × all",
+                 0, Ours},
+      [](auto& o) -> auto& { return o.reporting.position_pairing_tolerance; });
+  visit(
       OptionInfo{"reporting.cover_distance", "--cover-distance",
                  "Also match a target part left unmatched to the source part it lies on within X (unit height); 0 = off", 0,
                  Ours},

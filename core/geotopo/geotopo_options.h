@@ -90,9 +90,16 @@ struct AlignmentOptions {
 struct ReportingOptions {
   /// Report matched repeated groups as a whole: when a source and a target group that are both
   /// translational arrays, rotational arrays of ≥ 5, or rotational fans of curves across the axis
-  /// (spokes, swivel-base feet) are matched, every member pairs with every member (their order is
-  /// arbitrary; the original's .match output expands to target groups too).
+  /// and away from it (spokes, swivel-base feet) are matched, every member pairs with every member
+  /// unless positions tell them apart (below; the original's .match output expands to target
+  /// groups too).
   bool expand_repeated_groups = true;
+  /// In that expansion, members whose positions tell them apart pair one-to-one instead, each with
+  /// the counterpart it lies on (member centres in the searched frames, unit height, any turn
+  /// applied): same count, and every member within this fraction of the member spacing of one
+  /// counterpart (< 1/2, so the partner is unique) — a shape against its copy, turned or noisy.
+  /// Arrays of other counts or sizes stay member × member. 0 = always member × member.
+  double position_pairing_tolerance = 0.05;
   /// Coverage completion (cover_unmatched_targets): a target part the search left unmatched is also
   /// matched to the source part it lies on, when its samples are on average within this distance of
   /// that part once each shape is stretched onto the other's box (unit-height units); 0 = off, the

@@ -6,6 +6,7 @@ list(APPEND core_sources
   geotopo/cover_unmatched.cpp
   geotopo/deform_to_fit.cpp
   geotopo/deformed_shape.cpp
+  geotopo/expand_groups.cpp
   geotopo/energy.cpp
   geotopo/fit_geometry.cpp
   geotopo/geotopo_option_table.cpp

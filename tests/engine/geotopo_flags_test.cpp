@@ -71,6 +71,8 @@ TEST(GeoTopoFlags, EachFlagSetsItsField) {
                                   "--profile-bins",
                                   "5",
                                   "--no-expand",
+                                  "--position-pairing",
+                                  "0.4",
                                   "--cover-distance",
                                   "0.02",
                                   "--any-sheet-split",
@@ -102,6 +104,7 @@ TEST(GeoTopoFlags, EachFlagSetsItsField) {
   EXPECT_EQ(o.alignment.profile_bins, 5u);
   EXPECT_EQ(o.reporting.cover_distance, 0.02);
   EXPECT_FALSE(o.reporting.expand_repeated_groups);
+  EXPECT_EQ(o.reporting.position_pairing_tolerance, 0.4);
   EXPECT_FALSE(o.splits.sheet_splits_onto_arrays_only);
   EXPECT_FALSE(o.splits.allow_equal_length_cuts);
   EXPECT_EQ(o.splits.max_cut_pieces, 4u);

@@ -8,4 +8,6 @@ topomorph_add_test_binary(topomorph_geotopo_tests LABEL fast
     core/geotopo/cover_unmatched_test.cpp
     core/geotopo/provenance_test.cpp
     core/geotopo/correspondence_task_geotopo_test.cpp
+    core/geotopo/self_correspondence_test.cpp
+    core/geotopo/expand_groups_test.cpp
   LIBS topomorph::core topomorph::storage topomorph::workers)
