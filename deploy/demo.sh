@@ -60,6 +60,22 @@ echo
 echo "== collection analyses of the store (topomorph analyze): medoids per category and the other figures"
 "$topomorph" analyze "$store"
 
+# Blending (issue 10; README "Blending"): chair_000 and its nearest shape in the store, 8 stochastic
+# paths x 8 in-betweens, filtered, ranked, the 3 distinct ones marked; then the default schedule at
+# three times, each meshed on demand.
+nearest=$("$topomorph" store nearest "$store" chair_000 -k 1 | awk '{print $2}')
+blend_dir="$build/demo/blend"
+source_shape="$build/demo/benchmark/chair/chair_000.xml"
+target_shape="$build/demo/benchmark/${nearest%%_*}/$nearest.xml"
+echo
+echo "== blending chair_000 with its nearest shape $nearest (topomorph blend, blend-at, mesh) into $blend_dir"
+rm -rf "$blend_dir"
+"$topomorph" blend "$source_shape" "$target_shape" --paths 8 --inbetweens 8 --seed 2026 -k 3 --out "$blend_dir/run"
+for t in 0.25 0.5 0.75; do
+  "$topomorph" blend-at "$source_shape" "$target_shape" --t "$t" --out "$blend_dir/inbetween_$t.json"
+  "$topomorph" mesh "$blend_dir/inbetween_$t.json" --out "$blend_dir/inbetween_$t.obj"
+done
+
 # The query service (issue 13; README "Query service"): serve the store on loopback, ask it the
 # nearest neighbours of one shape and one correspondence with `topomorph query`, then stop it.
 echo
