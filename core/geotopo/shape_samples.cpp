@@ -196,7 +196,8 @@ ShapeSamples::ShapeSamples(const StructureGraph& input, const ShapeSamplesOption
   TOPOMORPH_CHECK(input.part_count() > 0, shape + " has no parts");
   TOPOMORPH_CHECK(options.samples_per_direction >= 2, "GeoTopo needs at least 2 samples per direction");
   TOPOMORPH_CHECK(options.samples_per_direction <= 64, "GeoTopo samples per direction must be at most 64");
-  const auto issues = validate(input);
+  // Odd but well-formed graphs (no contacts, point-like) are matched; files are held to more.
+  const auto issues = validate(input, {.rules = ValidationRules::Structure});
   if (!issues.empty()) throw InvalidInput(shape + ": " + issues.front().text());
 
   graph_ = input;

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 
 #include "core/common/errors.h"
 #include "core/graph/correspondence.h"
@@ -76,7 +77,7 @@ TEST(DetectSymmetry, ReflectionRotationTranslation) {
 TEST(Validate, ValidGraphsHaveNoIssues) {
   EXPECT_TRUE(validate(simple_table()).empty());
   EXPECT_TRUE(validate(simple_chair()).empty());
-  EXPECT_TRUE(validate(disconnected_graph()).empty());
+  EXPECT_TRUE(validate(single_part_graph()).empty());
 }
 
 bool mentions(const std::vector<ValidationIssue>& issues, const std::string& where, const std::string& what) {
@@ -104,6 +105,85 @@ TEST(Validate, ReportsEveryProblemWithItsId) {
   EXPECT_TRUE(mentions(issues, "group 2", "missing part"));
   EXPECT_TRUE(mentions(issues, "group 1", "already in group 0"));
   EXPECT_TRUE(mentions(validate(StructureGraph{}), "shape", "no parts"));
+}
+
+TEST(Validate, SeveralPartsWithoutAnyContactAreInvalid) {
+  // Issue 14: such a graph used to validate and then matched an intact graph at energy 0.
+  EXPECT_TRUE(mentions(validate(disconnected_graph()), "shape 'disconnected'", "no contacts"));
+  // A graph with contacts may still have several components (a floating part).
+  StructureGraph g = simple_chair();
+  Part floating = g.parts[PartId(0)];
+  floating.name = "floating";
+  floating.transform(Affine3(Eigen::Translation3d(5, 0, 0)));
+  g.parts.push_back(std::move(floating));
+  EXPECT_TRUE(validate(g).empty());
+  EXPECT_GT(g.connected_components().size(), 1u);
+}
+
+TEST(Validate, CoordinatesAreBoundedSoNothingDerivedOverflows) {
+  StructureGraph g = simple_chair();
+  g.parts[PartId(1)].controls()[0] = Vec3(1e300, 0, 0);
+  EXPECT_TRUE(mentions(validate(g), "part 1", "control point 0 [1e+300, 0, 0] exceeds the coordinate bound"));
+  g = simple_chair();
+  g.parts[PartId(0)].controls()[0].z() = -kMaxCoordinate;  // the bound itself is allowed
+  EXPECT_TRUE(validate(g).empty());
+  g.parts[PartId(0)].controls()[0].z() = -std::nextafter(kMaxCoordinate, 2 * kMaxCoordinate);
+  EXPECT_TRUE(mentions(validate(g), "part 0", "coordinate bound"));
+  g = simple_chair();
+  g.parts[PartId(0)].mesh = TriangleMesh{{Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1e300, 0)}, {{0, 1, 2}}};
+  g.parts[PartId(0)].mesh_path = "m.obj";
+  EXPECT_TRUE(mentions(validate(g), "part 0", "mesh 'm.obj' vertex 2 [0, 1e+300, 0] exceeds"));
+}
+
+TEST(Validate, CoincidentControlPointsAndEmptyMeshesAreInvalid) {
+  StructureGraph g = simple_chair();
+  for (Part& p : g.parts)
+    for (Vec3& c : p.controls()) c = Vec3::Zero();
+  const auto issues = validate(g);
+  EXPECT_TRUE(mentions(issues, "shape", "every control point lies at [0, 0, 0]"));
+  EXPECT_TRUE(mentions(issues, "part 0", "coincide"));
+  g = simple_chair();
+  for (Vec3& c : g.parts[PartId(2)].controls()) c = Vec3(0.1, 0.2, 0.3);
+  EXPECT_TRUE(mentions(validate(g), "part 2", "coincide at [0.1, 0.2, 0.3]"));
+  g = simple_chair();
+  g.parts[PartId(0)].mesh = TriangleMesh{};
+  g.parts[PartId(0)].mesh_path = "empty.obj";
+  EXPECT_TRUE(mentions(validate(g), "part 0", "mesh 'empty.obj' has 0 vertices and 0 faces"));
+  g.parts[PartId(0)].mesh = TriangleMesh{{Vec3(0, 0, 0)}, {}};
+  EXPECT_TRUE(mentions(validate(g), "part 0", "1 vertices and 0 faces"));
+}
+
+TEST(Validate, GeneratorsOfTheGroupsKindMustBeWellFormed) {
+  const StructureGraph base = simple_chair();
+  ASSERT_FALSE(base.groups.empty());
+  const auto with = [&](SymmetryKind kind, auto edit) {
+    StructureGraph g = base;
+    SymmetryGroup& group = g.groups[GroupId(0)];
+    group.kind = kind;
+    group.generator = SymmetryGenerator{
+        .point = Vec3::Zero(), .normal = Vec3::UnitX(), .axis = Vec3::UnitZ(), .order = 2, .translation = Vec3::UnitY()};
+    edit(group.generator);
+    return validate(g);
+  };
+  const auto none = [](SymmetryGenerator&) {};
+  for (SymmetryKind kind : {SymmetryKind::Reflection, SymmetryKind::Rotation, SymmetryKind::Translation})
+    EXPECT_TRUE(with(kind, none).empty()) << to_string(kind);
+  EXPECT_TRUE(mentions(with(SymmetryKind::Reflection, [](auto& gen) { gen.normal = Vec3::Zero(); }), "group 0 (reflection)",
+                       "generator normal [0, 0, 0] is not a unit vector"));
+  EXPECT_TRUE(mentions(with(SymmetryKind::Reflection, [](auto& gen) { gen.normal = Vec3(0, 0, 3); }), "group 0", "length 3"));
+  EXPECT_TRUE(with(SymmetryKind::Reflection, [](auto& gen) { gen.normal = Vec3(0.7071, 0.7071, 0); }).empty());
+  EXPECT_TRUE(
+      mentions(with(SymmetryKind::Rotation, [](auto& gen) { gen.order = 0; }), "group 0 (rotation)", "generator order 0"));
+  EXPECT_TRUE(mentions(with(SymmetryKind::Rotation, [](auto& gen) { gen.axis = Vec3(0, 0, NAN); }), "group 0", "axis"));
+  EXPECT_TRUE(mentions(with(SymmetryKind::Translation, [](auto& gen) { gen.translation = Vec3::Zero(); }), "group 0",
+                       "translation [0, 0, 0]"));
+  EXPECT_TRUE(mentions(with(SymmetryKind::Translation, [](auto& gen) { gen.translation = Vec3(0, 0, 1e300); }), "group 0",
+                       "coordinate bound"));
+  EXPECT_TRUE(
+      mentions(with(SymmetryKind::Reflection, [](auto& gen) { gen.point = Vec3(1e7, 0, 0); }), "group 0", "generator point"));
+  // The fields a kind does not use are not judged; Unknown reads none.
+  EXPECT_TRUE(with(SymmetryKind::Reflection, [](auto& gen) { gen.order = 0; }).empty());
+  EXPECT_TRUE(with(SymmetryKind::Unknown, [](auto& gen) { gen.normal = Vec3::Zero(); }).empty());
 }
 
 TEST(Validate, SheetGridMismatch) {
