@@ -3,6 +3,7 @@
 #include "storage/native_graph.h"
 
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "core/common/errors.h"
 
@@ -47,11 +48,13 @@ class Reader {
     if (!value.is_array() || value.size() != 3) throw error(path, "expected [x, y, z]");
     return {number(value[0], path + "[0]"), number(value[1], path + "[1]"), number(value[2], path + "[2]")};
   }
-  PartId part(const StructureGraph& g, const json& value, const std::string& path) const {
+  /// The part a string names, or nullopt (recorded in `unknown`) when the graph has none of it.
+  std::optional<PartId> part(const StructureGraph& g, const json& value, const std::string& path,
+                             std::vector<ValidationIssue>& unknown) const {
     const std::string n = string(value, path);
     const auto id = g.find_part(n);
-    if (!id) throw error(path, "names unknown part '" + n + "'");
-    return *id;
+    if (!id) unknown.push_back({name_ + ": " + path, "names unknown part '" + n + "'"});
+    return id;
   }
 
  private:
@@ -68,8 +71,9 @@ SymmetryKind kind_from(const Reader& r, const std::string& text, const std::stri
 
 }  // namespace
 
-StructureGraph parse_native_graph(std::string_view text, std::string_view name) {
+StructureGraph parse_native_graph(std::string_view text, std::string_view name, std::vector<ValidationIssue>* references) {
   const Reader r(name);
+  std::vector<ValidationIssue> unknown;
   json doc;
   try {
     doc = json::parse(text.begin(), text.end());
@@ -122,8 +126,12 @@ StructureGraph parse_native_graph(std::string_view text, std::string_view name) 
       if (jc.contains("id")) c.name = r.string(jc["id"], path + ".id");
       const json& ends = r.array(r.field(jc, path, "parts"), path + ".parts");
       if (ends.size() != 2) throw r.error(path + ".parts", "expected two part ids");
-      c.a = r.part(g, ends[0], path + ".parts[0]");
-      c.b = r.part(g, ends[1], path + ".parts[1]");
+      const auto a = r.part(g, ends[0], path + ".parts[0]", unknown);
+      const auto b = r.part(g, ends[1], path + ".parts[1]", unknown);
+      if (a && b) {
+        c.a = *a;
+        c.b = *b;
+      }
       const std::string kind = jc.contains("kind") ? r.string(jc["kind"], path + ".kind") : "point";
       if (kind != "point" && kind != "line") throw r.error(path + ".kind", "is neither 'point' nor 'line'");
       c.kind = kind == "point" ? ContactKind::Point : ContactKind::Line;
@@ -140,7 +148,7 @@ StructureGraph parse_native_graph(std::string_view text, std::string_view name) 
         }
         if (out.empty()) throw r.error(cpath, "is empty");
       }
-      g.contacts.push_back(std::move(c));
+      if (a && b) g.contacts.push_back(std::move(c));  // else left out: each unknown end is reported
     }
   }
 
@@ -151,7 +159,13 @@ StructureGraph parse_native_graph(std::string_view text, std::string_view name) 
       const json& jg = groups[i];
       SymmetryGroup s;
       const json& members = r.array(r.field(jg, path, "members"), path + ".members");
-      for (std::size_t k = 0; k < members.size(); ++k) s.members.push_back(r.part(g, members[k], path + ".members[" + std::to_string(k) + "]"));
+      bool resolved = true;
+      for (std::size_t k = 0; k < members.size(); ++k) {
+        if (const auto id = r.part(g, members[k], path + ".members[" + std::to_string(k) + "]", unknown))
+          s.members.push_back(*id);
+        else
+          resolved = false;
+      }
       if (jg.contains("kind")) {
         s.kind = kind_from(r, r.string(jg["kind"], path + ".kind"), path + ".kind");
         const json& gen = r.field(jg, path, "generator");
@@ -161,12 +175,23 @@ StructureGraph parse_native_graph(std::string_view text, std::string_view name) 
         s.generator.axis = r.vec3(r.field(gen, gpath, "axis"), gpath + ".axis");
         s.generator.translation = r.vec3(r.field(gen, gpath, "translation"), gpath + ".translation");
         const json& order = r.field(gen, gpath, "order");
-        if (!order.is_number_integer()) throw r.error(gpath + ".order", "expected an integer");
-        s.generator.order = order.get<int>();
-      } else {
+        // Range-checked before the conversion to int; validate() judges the value itself.
+        if (!order.is_number_integer() || order.get<std::int64_t>() < -1'000'000 || order.get<std::int64_t>() > 1'000'000)
+          throw r.error(gpath + ".order", "expected an integer (a member count)");
+        s.generator.order = static_cast<int>(order.get<std::int64_t>());
+      } else if (resolved) {
         s = detect_symmetry(g, s.members);
       }
       g.groups.push_back(std::move(s));
+    }
+  }
+  if (!unknown.empty()) {
+    if (references != nullptr) {
+      references->insert(references->end(), unknown.begin(), unknown.end());
+    } else {
+      std::string message = std::string(name) + ": " + std::to_string(unknown.size()) + " reference(s) to unknown parts:";
+      for (const auto& u : unknown) message += "\n  " + u.text();
+      throw FormatError(message);
     }
   }
   return g;

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <optional>
 #include <pugixml.hpp>
 
 #include "core/common/errors.h"
@@ -27,6 +28,8 @@ class XmlContext {
     return 1 + static_cast<std::size_t>(std::count(text_.begin(), text_.begin() + offset, '\n'));
   }
   [[nodiscard]] const std::string& name() const { return name_; }
+  /// "name:LINE: ", the prefix of an issue's where.
+  [[nodiscard]] std::string where(const pugi::xml_node& at) const { return name_ + ":" + std::to_string(line_of(at)) + ": "; }
 
  private:
   std::string_view text_;
@@ -64,7 +67,8 @@ Part read_node(const XmlContext& ctx, const pugi::xml_node& node) {
   std::string type = child_text(node, "type");
   std::transform(type.begin(), type.end(), type.begin(), [](unsigned char c) { return static_cast<char>(std::toupper(c)); });
   if (type.empty()) throw ctx.error(node, owner + ": missing <type> (CURVE or SHEET)");
-  if (type != "CURVE" && type != "SHEET") throw ctx.error(node.child("type"), owner + ": <type> '" + type + "' is neither CURVE nor SHEET");
+  if (type != "CURVE" && type != "SHEET")
+    throw ctx.error(node.child("type"), owner + ": <type> '" + type + "' is neither CURVE nor SHEET");
   part.mesh_path = child_text(node, "mesh");
 
   const pugi::xml_node controls = node.child("controls");
@@ -83,7 +87,9 @@ Part read_node(const XmlContext& ctx, const pugi::xml_node& node) {
   std::size_t index = 0;
   for (const pugi::xml_node p : node.children("point")) {
     const std::vector<double> xyz = numbers(ctx, p, owner);
-    if (xyz.size() != 3) throw ctx.error(p, owner + ": <point> " + std::to_string(index) + " has " + std::to_string(xyz.size()) + " numbers, needs 3");
+    if (xyz.size() != 3)
+      throw ctx.error(p,
+                      owner + ": <point> " + std::to_string(index) + " has " + std::to_string(xyz.size()) + " numbers, needs 3");
     const Vec3 v{xyz[0], xyz[1], xyz[2]};
     if (!v.allFinite()) throw ctx.error(p, owner + ": <point> " + std::to_string(index) + " is not finite");
     points.push_back(v);
@@ -91,14 +97,17 @@ Part read_node(const XmlContext& ctx, const pugi::xml_node& node) {
   }
   const std::size_t expected = type == "SHEET" ? counts.front() * counts.back() : counts.front();
   if (points.size() != expected)
-    throw ctx.error(node, owner + ": <controls> promise " + std::to_string(expected) + " points, found " + std::to_string(points.size()));
+    throw ctx.error(
+        node, owner + ": <controls> promise " + std::to_string(expected) + " points, found " + std::to_string(points.size()));
 
   if (const pugi::xml_node weights = node.child("weights")) {
     const std::vector<double> w = numbers(ctx, weights, owner);
     if (w.size() != points.size())
-      throw ctx.error(weights, owner + ": " + std::to_string(w.size()) + " <weights> for " + std::to_string(points.size()) + " points");
+      throw ctx.error(weights,
+                      owner + ": " + std::to_string(w.size()) + " <weights> for " + std::to_string(points.size()) + " points");
     for (double x : w)
-      if (x != 1.0) throw ctx.error(weights, owner + ": rational weights (here " + exact_number(x) + ") are not supported; all must be 1");
+      if (x != 1.0)
+        throw ctx.error(weights, owner + ": rational weights (here " + exact_number(x) + ") are not supported; all must be 1");
   }
 
   if (type == "SHEET")
@@ -121,23 +130,35 @@ std::vector<PartCoord> read_coords(const XmlContext& ctx, const pugi::xml_node& 
   return out;
 }
 
-Contact read_edge(const XmlContext& ctx, const pugi::xml_node& edge, const StructureGraph& graph) {
+/// An edge, or nullopt when an end names no node (each such end is added to `unknown`).
+std::optional<Contact> read_edge(const XmlContext& ctx, const pugi::xml_node& edge, const StructureGraph& graph,
+                                 std::vector<ValidationIssue>& unknown) {
   Contact c;
   c.name = child_text(edge, "id");
   std::vector<std::string> ends;
-  for (const pugi::xml_node n : edge.children("n")) ends.push_back(trimmed(n.text().get()));
+  std::vector<pugi::xml_node> end_nodes;
+  for (const pugi::xml_node n : edge.children("n")) {
+    ends.push_back(trimmed(n.text().get()));
+    end_nodes.push_back(n);
+  }
   const std::string owner = "edge '" + (c.name.empty() ? std::string("(no id)") : c.name) + "'";
   if (ends.size() != 2) throw ctx.error(edge, owner + ": needs exactly two <n>, has " + std::to_string(ends.size()));
   const auto a = graph.find_part(ends[0]), b = graph.find_part(ends[1]);
-  if (!a) throw ctx.error(edge, owner + ": names unknown node '" + ends[0] + "'");
-  if (!b) throw ctx.error(edge, owner + ": names unknown node '" + ends[1] + "'");
-  c.a = *a;
-  c.b = *b;
+  for (std::size_t k = 0; k < 2; ++k)
+    if (!(k == 0 ? a : b))
+      unknown.push_back({ctx.where(end_nodes[k]) + owner, "<n> " + std::to_string(k) + " names unknown node '" + ends[k] + "'"});
+  // The rest of the edge is still read, so its other defects are reported too.
+  const bool resolved = a && b;
+  if (resolved) {
+    c.a = *a;
+    c.b = *b;
+  }
   if (c.name.empty()) c.name = ends[0] + " : " + ends[1];
 
   std::vector<pugi::xml_node> coords;
   for (const pugi::xml_node coord : edge.children("coord")) coords.push_back(coord);
-  if (coords.size() != 2) throw ctx.error(edge, owner + ": needs two <coord> (one per node), has " + std::to_string(coords.size()));
+  if (coords.size() != 2)
+    throw ctx.error(edge, owner + ": needs two <coord> (one per node), has " + std::to_string(coords.size()));
   c.coords_a = read_coords(ctx, coords[0], owner);
   c.coords_b = read_coords(ctx, coords[1], owner);
 
@@ -151,20 +172,44 @@ Contact read_edge(const XmlContext& ctx, const pugi::xml_node& edge, const Struc
     c.kind = ContactKind::Line;
   else
     throw ctx.error(edge.child("type"), owner + ": <type> '" + type + "' is neither POINT nor LINE");
+  if (!resolved) return std::nullopt;
   return c;
+}
+
+/// Entity definitions are where XML external entities (XXE) and entity expansion ("billion
+/// laughs") come from; pugixml never expands them, but a file that defines them is hostile or
+/// broken, and saying so beats reporting the unexpanded "&name;" as an unknown node later.
+void refuse_entities(const XmlContext& ctx, const pugi::xml_document& doc) {
+  for (const pugi::xml_node child : doc.children()) {
+    if (child.type() != pugi::node_doctype) continue;
+    const std::string_view value = child.value();
+    if (value.find("ENTITY") != std::string_view::npos)
+      throw ctx.error(child,
+                      "the document type declaration defines XML entities (<!ENTITY ...>); they are refused and never "
+                      "expanded (XML external entity / entity expansion attack, or not a TopoBlender file)");
+    if (value.find("SYSTEM") != std::string_view::npos || value.find("PUBLIC") != std::string_view::npos)
+      throw ctx.error(child,
+                      "the document type declaration names an external DTD (SYSTEM/PUBLIC); external definitions are "
+                      "refused and never fetched (XML external entity attack, or not a TopoBlender file)");
+  }
 }
 
 }  // namespace
 
-StructureGraph parse_topoblender_xml(std::string_view text, std::string_view name) {
+StructureGraph parse_topoblender_xml(std::string_view text, std::string_view name, std::vector<ValidationIssue>* references) {
   const XmlContext ctx(text, name);
   if (trimmed(text).empty()) throw FormatError(std::string(name) + ": empty file, expected a TopoBlender <document>");
   pugi::xml_document doc;
-  const pugi::xml_parse_result parsed = doc.load_buffer(text.data(), text.size(), pugi::parse_default, pugi::encoding_utf8);
+  const pugi::xml_parse_result parsed =
+      doc.load_buffer(text.data(), text.size(), pugi::parse_default | pugi::parse_doctype, pugi::encoding_utf8);
   if (!parsed) {
-    const std::size_t line = 1 + static_cast<std::size_t>(std::count(text.begin(), text.begin() + std::min<std::ptrdiff_t>(parsed.offset, static_cast<std::ptrdiff_t>(text.size())), '\n'));
+    const std::size_t line =
+        1 + static_cast<std::size_t>(std::count(
+                text.begin(), text.begin() + std::min<std::ptrdiff_t>(parsed.offset, static_cast<std::ptrdiff_t>(text.size())),
+                '\n'));
     throw FormatError(std::string(name) + ":" + std::to_string(line) + ": not well-formed XML (" + parsed.description() + ")");
   }
+  refuse_entities(ctx, doc);
   const pugi::xml_node root = doc.child("document");
   if (!root) throw FormatError(std::string(name) + ": no <document> root element; not a TopoBlender graph");
 
@@ -175,18 +220,33 @@ StructureGraph parse_topoblender_xml(std::string_view text, std::string_view nam
     graph.parts.push_back(std::move(part));
   }
   if (graph.parts.empty()) throw FormatError(ctx.name() + ": <document> has no <node>");
-  for (const pugi::xml_node edge : root.children("edge")) graph.contacts.push_back(read_edge(ctx, edge, graph));
+  std::vector<ValidationIssue> unknown;
+  for (const pugi::xml_node edge : root.children("edge"))
+    if (auto c = read_edge(ctx, edge, graph, unknown)) graph.contacts.push_back(std::move(*c));
   std::size_t group_index = 0;
   for (const pugi::xml_node group : root.children("group")) {
     SymmetryGroup g;
+    std::size_t k = 0;
     for (const pugi::xml_node n : group.children("n")) {
       const std::string member = trimmed(n.text().get());
-      const auto id = graph.find_part(member);
-      if (!id) throw ctx.error(n, "group " + std::to_string(group_index) + ": names unknown node '" + member + "'");
-      g.members.push_back(*id);
+      if (const auto id = graph.find_part(member))
+        g.members.push_back(*id);
+      else
+        unknown.push_back({ctx.where(n) + "group " + std::to_string(group_index),
+                           "<n> " + std::to_string(k) + " names unknown node '" + member + "'"});
+      ++k;
     }
     graph.groups.push_back(std::move(g));
     ++group_index;
+  }
+  if (!unknown.empty()) {
+    if (references != nullptr) {
+      references->insert(references->end(), unknown.begin(), unknown.end());
+    } else {
+      std::string message = std::string(name) + ": " + std::to_string(unknown.size()) + " reference(s) to unknown nodes:";
+      for (const auto& u : unknown) message += "\n  " + u.text();
+      throw FormatError(message);
+    }
   }
   return graph;
 }
@@ -197,10 +257,17 @@ std::string format_topoblender_xml(const StructureGraph& graph) {
     std::string e;
     for (char c : s) {
       switch (c) {
-        case '&': e += "&amp;"; break;
-        case '<': e += "&lt;"; break;
-        case '>': e += "&gt;"; break;
-        default: e += c;
+        case '&':
+          e += "&amp;";
+          break;
+        case '<':
+          e += "&lt;";
+          break;
+        case '>':
+          e += "&gt;";
+          break;
+        default:
+          e += c;
       }
     }
     return e;
@@ -222,7 +289,8 @@ std::string format_topoblender_xml(const StructureGraph& graph) {
     out += "</weights>\n</node>\n\n";
   }
   for (const Contact& c : graph.contacts) {
-    out += "<edge>\n\t<id>" + escaped(c.name) + "</id>\n\t<type>" + (c.kind == ContactKind::Point ? "POINT" : "LINE") + "</type>\n\n";
+    out += "<edge>\n\t<id>" + escaped(c.name) + "</id>\n\t<type>" + (c.kind == ContactKind::Point ? "POINT" : "LINE") +
+           "</type>\n\n";
     out += "\t<n>" + escaped(graph.parts[c.a].name) + "</n>\n\t<n>" + escaped(graph.parts[c.b].name) + "</n>\n";
     for (const auto* side : {&c.coords_a, &c.coords_b}) {
       out += "\t<coord>\n";

@@ -47,7 +47,8 @@ TEST_P(MalformedShape, GetsATypedErrorNamingTheFileAndTheElement) {
   }
   EXPECT_TRUE(right_type) << c.file << ": " << message;
   EXPECT_NE(message.find(c.file), std::string::npos) << message;
-  for (const char* m : c.mentions) EXPECT_NE(message.find(m), std::string::npos) << c.file << ": '" << m << "' not in: " << message;
+  for (const char* m : c.mentions)
+    EXPECT_NE(message.find(m), std::string::npos) << c.file << ": '" << m << "' not in: " << message;
 }
 
 INSTANTIATE_TEST_SUITE_P(
@@ -60,8 +61,7 @@ INSTANTIATE_TEST_SUITE_P(
         Case{"inf_point.xml", Expect::Format, {"node 'a'", "not finite"}},
         Case{"unknown_node_in_edge.xml", Expect::Format, {"edge 'a : ghost'", "unknown node 'ghost'"}},
         Case{"unknown_node_in_group.xml", Expect::Format, {"group 0", "unknown node 'phantom'"}},
-        Case{"empty.xml", Expect::Format, {"empty file"}},
-        Case{"whitespace_only.xml", Expect::Format, {"empty file"}},
+        Case{"empty.xml", Expect::Format, {"empty file"}}, Case{"whitespace_only.xml", Expect::Format, {"empty file"}},
         Case{"no_document_root.xml", Expect::Format, {"<document>"}},
         Case{"bad_type.xml", Expect::Format, {"node 'a'", "'TUBE'"}},
         Case{"point_with_two_numbers.xml", Expect::Format, {"node 'a'", "has 2 numbers, needs 3"}},
@@ -79,7 +79,41 @@ INSTANTIATE_TEST_SUITE_P(
         Case{"missing_points.json", Expect::Format, {"parts[0]", "missing field 'points'"}},
         Case{"unknown_part_in_contact.json", Expect::Format, {"contacts[0].parts[1]", "unknown part 'zz'"}},
         Case{"overflow_point.json", Expect::Format, {"not valid JSON", "overflow"}},
-        Case{"truncated.json", Expect::Format, {"not valid JSON"}}),
+        Case{"truncated.json", Expect::Format, {"not valid JSON"}},
+        // Issue 14: inputs that used to be accepted.
+        Case{"huge_point.xml", Expect::Format, {"part 0 'a'", "control point 1", "coordinate bound"}},
+        Case{"huge_point.json", Expect::Format, {"part 1 'b'", "control point 1", "coordinate bound"}},
+        Case{"coincident_points.xml",
+             Expect::Format,
+             {"shape 'coincident_points'", "every control point", "part 0 'a'", "coincide"}},
+        Case{"collapsed_part.xml", Expect::Format, {"part 0 'a'", "coincide", "needs extent"}},
+        Case{"no_contacts.xml", Expect::Format, {"shape 'no_contacts'", "no contacts"}},
+        Case{
+            "reflection_zero_normal.json", Expect::Format, {"group 0 (reflection)", "generator normal [0, 0, 0]", "unit vector"}},
+        Case{"reflection_long_normal.json", Expect::Format, {"group 0 (reflection)", "generator normal", "length 2"}},
+        Case{"rotation_order_zero.json", Expect::Format, {"group 0 (rotation)", "generator order 0"}},
+        Case{"rotation_zero_axis.json", Expect::Format, {"group 0 (rotation)", "generator axis [0, 0, 0]"}},
+        Case{"translation_zero_step.json", Expect::Format, {"group 0 (translation)", "generator translation [0, 0, 0]"}},
+        Case{"generator_point_huge.json", Expect::Format, {"group 0 (reflection)", "generator point", "coordinate bound"}},
+        Case{"order_overflow.json", Expect::Format, {"groups[0].generator.order", "expected an integer"}},
+        Case{"empty_mesh.xml", Expect::Format, {"part 0 'a'", "meshes/empty.obj", "0 faces", "empty OBJ"}},
+        Case{"huge_mesh_vertex.xml", Expect::Format, {"part 0 'a'", "meshes/huge_vertex.obj", "vertex 1", "coordinate bound"}},
+        Case{"outside_mesh.xml",
+             Expect::Format,
+             {"part 0 'a'", "../etc/passwd", "outside the folder tree", "--allow-outside-meshes"}},
+        Case{"absolute_mesh.xml", Expect::Format, {"part 0 'a'", "/etc/hostname", "outside the folder tree"}},
+        Case{"mesh_is_folder.xml", Expect::Missing, {"node 'a'", "is a folder, not an OBJ file"}},
+        Case{"several_unknown_nodes.xml",
+             Expect::Format,
+             {"3 problems", "edge 'a : ghost'", "unknown node 'ghost'", "edge 'spook : b'", "unknown node 'spook'", "group 0",
+              "unknown node 'phantom'"}},
+        Case{"several_unknown_parts.json",
+             Expect::Format,
+             {"contacts[0].parts[1]", "unknown part 'zz'", "contacts[1].parts[0]", "unknown part 'yy'", "groups[0].members[1]",
+              "unknown part 'ghost'"}},
+        Case{"xxe_entity.xml", Expect::Format, {":2:", "defines XML entities", "never expanded"}},
+        Case{"billion_laughs.xml", Expect::Format, {":2:", "defines XML entities", "entity expansion"}},
+        Case{"external_dtd.xml", Expect::Format, {":2:", "external DTD", "never fetched"}}),
     [](const ::testing::TestParamInfo<Case>& info) {
       std::string name = info.param.file;
       for (char& ch : name)
@@ -113,6 +147,53 @@ TEST(MalformedShape, BinaryGarbageAndMissingFilesAndUnknownExtensions) {
   EXPECT_THROW((void)storage::read_shape(tmp / "dir.xml"), MissingInput);
 }
 
+TEST(MalformedShape, InvalidGraphsAreReportedNotThrownByInspection) {
+  // What `validate` prints: the graph that parsed and every structural problem, each named.
+  const auto unknown = storage::inspect_shape(corpus() / "several_unknown_nodes.xml");
+  ASSERT_EQ(unknown.issues.size(), 3u);
+  EXPECT_EQ(unknown.graph.contacts.size(), 1u);  // the edges naming ghosts are left out
+  EXPECT_EQ(unknown.graph.groups[GroupId(0)].members.size(), 2u);
+  EXPECT_NE(unknown.issues[0].text().find(":6: edge 'a : ghost'"), std::string::npos) << unknown.issues[0].text();
+  const auto passwd = storage::inspect_shape(corpus() / "outside_mesh.xml");
+  ASSERT_EQ(passwd.issues.size(), 1u);
+  EXPECT_FALSE(passwd.graph.parts[PartId(0)].mesh.has_value());  // never opened
+  // The flag lifts the rule; /etc/passwd then parses as an OBJ without faces, which is invalid too.
+  const auto allowed = storage::inspect_shape(corpus() / "outside_mesh.xml", {.allow_outside_meshes = true});
+  ASSERT_EQ(allowed.issues.size(), 1u);
+  EXPECT_NE(allowed.issues[0].message.find("empty OBJ"), std::string::npos) << allowed.issues[0].text();
+  // Without loading meshes, the reference itself is still judged (so `convert` cannot copy it on).
+  EXPECT_EQ(storage::inspect_shape(corpus() / "outside_mesh.xml", {.load_meshes = false}).issues.size(), 1u);
+  EXPECT_TRUE(storage::inspect_shape(corpus() / "valid_reference.xml").issues.empty());
+}
+
+TEST(MalformedShape, MeshReferencesStayInTheShapesFolderTree) {
+  EXPECT_TRUE(storage::mesh_reference_is_inside("meshes/a.obj"));
+  EXPECT_TRUE(storage::mesh_reference_is_inside("meshes/../meshes/./a.obj"));
+  EXPECT_TRUE(storage::mesh_reference_is_inside("a.obj"));
+  EXPECT_FALSE(storage::mesh_reference_is_inside("../a.obj"));
+  EXPECT_FALSE(storage::mesh_reference_is_inside("meshes/../../a.obj"));
+  EXPECT_FALSE(storage::mesh_reference_is_inside("/etc/passwd"));
+  // A symbolic link inside the folder that leads out of it is caught when the mesh is opened.
+  const TempDir tmp;
+  std::filesystem::create_directories(tmp / "shape" / "meshes");
+  std::filesystem::create_directories(tmp / "elsewhere");
+  write_text(tmp / "elsewhere" / "secret.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+  std::filesystem::create_symlink(tmp / "elsewhere" / "secret.obj", tmp / "shape" / "meshes" / "leak.obj");
+  std::string xml = read_text(corpus() / "valid_reference.xml");
+  xml.replace(xml.find("<type>CURVE</type>"), 18, "<type>CURVE</type><mesh>meshes/leak.obj</mesh>");
+  write_text(tmp / "shape" / "leak.xml", xml);
+  const auto report = storage::inspect_shape(tmp / "shape" / "leak.xml");
+  ASSERT_EQ(report.issues.size(), 1u);
+  EXPECT_NE(report.issues[0].message.find("symbolic link"), std::string::npos) << report.issues[0].text();
+  EXPECT_FALSE(report.graph.parts[PartId(0)].mesh.has_value());
+  EXPECT_TRUE(storage::inspect_shape(tmp / "shape" / "leak.xml", {.allow_outside_meshes = true}).issues.empty());
+  // A link that stays inside is fine.
+  std::filesystem::copy_file(tmp / "elsewhere" / "secret.obj", tmp / "shape" / "meshes" / "real.obj");
+  std::filesystem::remove(tmp / "shape" / "meshes" / "leak.obj");
+  std::filesystem::create_symlink("real.obj", tmp / "shape" / "meshes" / "leak.obj");
+  EXPECT_TRUE(storage::inspect_shape(tmp / "shape" / "leak.xml").issues.empty());
+}
+
 TEST(MalformedShape, MissingMeshIsToleratedWhenNotRequired) {
   const StructureGraph g = storage::read_shape(corpus() / "missing_mesh.xml", {.require_meshes = false});
   EXPECT_FALSE(g.parts[PartId(0)].mesh.has_value());
@@ -142,7 +223,8 @@ TEST(CorrespondenceTxt, ScoredFormatWithUnmatchedIndices) {
 }
 
 TEST(ObjIo, PolygonsNegativeIndicesSlashesAndRoundTrip) {
-  const TriangleMesh m = storage::parse_obj("# quad\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvn 0 0 1\nf 1//1 2//1 3//1 -1//1\n", "quad.obj");
+  const TriangleMesh m =
+      storage::parse_obj("# quad\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvn 0 0 1\nf 1//1 2//1 3//1 -1//1\n", "quad.obj");
   ASSERT_EQ(m.faces.size(), 2u);
   EXPECT_EQ(m.faces[1], (std::array<std::uint32_t, 3>{0, 2, 3}));
   EXPECT_NEAR(m.area(), 1.0, 1e-12);

@@ -38,6 +38,14 @@ std::string slurp(const std::filesystem::path& p) {
 }
 }  // namespace
 
+std::string read_text(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error("cannot read " + path.string());
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
 CommandResult run_command(const std::string& command) {
   const TempDir capture("topomorph-cmd");
   const auto out = capture / "out", err = capture / "err";

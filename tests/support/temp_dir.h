@@ -22,6 +22,8 @@ class TempDir {
 
 /// Writes text to a file (creating folders). For building test inputs.
 void write_text(const std::filesystem::path& path, const std::string& text);
+/// The whole file as text. \throw std::runtime_error when it cannot be read
+[[nodiscard]] std::string read_text(const std::filesystem::path& path);
 
 /// Result of running a command through the shell: exit code and captured stdout / stderr.
 struct CommandResult {

@@ -10,5 +10,6 @@
 	<type>CURVE</type>
 <controls><c>2</c></controls>
 <point>1 0 0</point><point>1 0 1</point></node>
+<edge><id>a : b</id><type>POINT</type><n>a</n><n>b</n><coord><uv>0 0 0 0</uv></coord><coord><uv>0 0 0 0</uv></coord></edge>
 <group><n>a</n></group>
 </document>
