@@ -30,8 +30,10 @@ int main(int argc, char** argv) {
   app.add_flag("--json", global.json, "Machine-readable output on stdout (logs stay on stderr)");
   app.add_option("--log-level", global.log_level, "trace, debug, info, warn, error, critical or off")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}));
-  app.footer(examples({"topomorph info ../shared/data/topoblend-CB1_CB2/Source/SimpleChair1.xml",
-                       "topomorph SUBCOMMAND --help"}));
+  app.add_flag("--allow-outside-meshes", global.allow_outside_meshes,
+               "Read meshes that shape files reference outside their own folder tree (refused by default)");
+  app.footer(
+      examples({"topomorph info ../shared/data/topoblend-CB1_CB2/Source/SimpleChair1.xml", "topomorph SUBCOMMAND --help"}));
 
   CommandAction action;
   add_info_command(app, global, action);

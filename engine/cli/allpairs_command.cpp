@@ -170,7 +170,7 @@ AllPairsSummary run_allpairs(const AllPairsOptions& o, const scheduler::MpiSessi
   storage::ShapeCollection collection;
   std::exception_ptr load_error;
   try {
-    collection = storage::read_shape_collection(o.collection, o.skip_bad);
+    collection = storage::read_shape_collection(o.collection, o.skip_bad, 2, {.allow_outside_meshes = o.allow_outside_meshes});
     if (session.is_master())
       for (const auto& s : collection.skipped) spdlog::warn("skipping {} (--skip-bad): {}", s.path, s.reason);
   } catch (...) {
@@ -310,7 +310,12 @@ void add_allpairs_command(CLI::App& app, const GlobalOptions& global, CommandAct
                         "topomorph allpairs chairs/ --out chairs.results --resume   # after a crash or Ctrl-C (exit 75)",
                         "topomorph allpairs chairs/ --out chairs-nosym.results --no-symmetry   # the matcher's flags are "
                         "recorded; --resume refuses others"}));
-  cmd->callback([o, &global, &action] { action = [o, &global] { return allpairs_action(*o, global); }; });
+  cmd->callback([o, &global, &action] {
+    action = [o, &global] {
+      o->allow_outside_meshes = global.allow_outside_meshes;
+      return allpairs_action(*o, global);
+    };
+  });
 }
 
 }  // namespace topomorph::engine

@@ -31,6 +31,7 @@ struct AllPairsOptions {
   std::string method = "geotopo";
   std::uint64_t limit_pairs = 0;
   bool skip_bad = false;
+  bool allow_outside_meshes = false;  ///< storage::ReadShapeOptions::allow_outside_meshes
   std::size_t batch_pairs = 256;
   double batch_seconds = 10.0;
   /// Memory bound of the shapes each rank keeps prepared (0 = unbounded).

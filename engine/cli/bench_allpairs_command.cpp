@@ -29,7 +29,8 @@ struct BenchOptions {
   std::string work;
   bool skip_mpi = false;
   bool skip_reuse_study = false;
-  GeoTopoOptions geotopo;  ///< the GeoTopo flags, also handed to the mpirun runs
+  bool allow_outside_meshes = false;  ///< the global flag, handed to every run
+  GeoTopoOptions geotopo;             ///< the GeoTopo flags, also handed to the mpirun runs
 };
 
 struct Measure {
@@ -59,6 +60,7 @@ Measure measure_local(const BenchOptions& o, const fs::path& out, std::size_t th
   a.method = o.method;
   a.limit_pairs = o.limit_pairs;
   a.skip_bad = true;
+  a.allow_outside_meshes = o.allow_outside_meshes;
   a.geotopo = o.geotopo;
   const scheduler::MpiSession none;  // not launched by mpirun: plain process
   const auto s = run_allpairs(a, none, true).run;
@@ -77,6 +79,7 @@ Measure measure_mpi(const BenchOptions& o, const fs::path& out, int ranks) {
       "--threads 1 --method {} --shard-size {} --skip-bad",
       ranks, quote(self_binary()), quote(o.collection), quote(out.string()), o.method, o.shard_size);
   if (o.limit_pairs > 0) cmd += fmt::format(" --limit-pairs {}", o.limit_pairs);
+  if (o.allow_outside_meshes) cmd += " --allow-outside-meshes";
   for (const std::string& arg : geotopo_flag_arguments(o.geotopo)) cmd += " " + quote(arg);
   cmd += " 2>/dev/null";
   std::string text;
@@ -105,6 +108,7 @@ int run_bench(const BenchOptions& options, const GlobalOptions& global) {
   const fs::path work = options.work.empty() ? fs::path(::mkdtemp(pattern)) : fs::path(options.work);
   fs::create_directories(work);
   BenchOptions o = options;
+  o.allow_outside_meshes = global.allow_outside_meshes;
   if (o.collection.empty()) {
     // The default benchmark collection: `topomorph generate` with its defaults (75 shapes).
     o.collection = (work / "collection").string();

@@ -68,7 +68,8 @@ Timing time_pairs(const std::vector<storage::LabelledShape>& shapes, const std::
 }
 
 int run(const BenchCorrespondOptions& o, const GlobalOptions& global) {
-  const auto shapes = storage::read_labelled_collection(o.collection, {.load_meshes = true, .require_meshes = false});
+  const auto shapes = storage::read_labelled_collection(
+      o.collection, {.load_meshes = true, .require_meshes = false, .allow_outside_meshes = global.allow_outside_meshes});
   GeoTopoOptions options = o.geotopo;
   options.keep_deformed = false;
   const auto prep_start = std::chrono::steady_clock::now();
@@ -91,28 +92,33 @@ int run(const BenchCorrespondOptions& o, const GlobalOptions& global) {
                              {"shapes", shapes.size()},
                              {"pairs", inc.millis.size()},
                              {"prepare_ms_per_shape", shapes.empty() ? 0.0 : prep_ms / static_cast<double>(shapes.size())},
-                             {"ms_per_pair", {{"p50", percentile(inc.millis, 0.5)}, {"p90", percentile(inc.millis, 0.9)},
-                                              {"p99", percentile(inc.millis, 0.99)}, {"max", percentile(inc.millis, 1.0)}}},
+                             {"ms_per_pair",
+                              {{"p50", percentile(inc.millis, 0.5)},
+                               {"p90", percentile(inc.millis, 0.9)},
+                               {"p99", percentile(inc.millis, 0.99)},
+                               {"max", percentile(inc.millis, 1.0)}}},
                              {"energy_evaluations", inc.evaluations},
                              {"evaluations_per_second", rate},
                              {"peak_rss_mb", memory}};
     if (o.full_energy) {
-      j["full_energy"] = {{"ms_per_pair_p50", percentile(full.millis, 0.5)}, {"evaluations_per_second", full_rate},
+      j["full_energy"] = {{"ms_per_pair_p50", percentile(full.millis, 0.5)},
+                          {"evaluations_per_second", full_rate},
                           {"speedup_of_incremental", full.seconds > 0 && inc.seconds > 0 ? full.seconds / inc.seconds : 0.0}};
     }
     std::cout << j.dump(2) << "\n";
     return kExitOk;
   }
-  std::cout << fmt::format("GeoTopo on {}: {} shapes ({:.2f} ms to prepare each), {} ordered pairs within categories, one thread\n",
-                           o.collection, shapes.size(), shapes.empty() ? 0.0 : prep_ms / static_cast<double>(shapes.size()),
-                           inc.millis.size());
-  std::cout << fmt::format("per pair (both directions × turn trials): p50 {:.2f} ms, p90 {:.2f} ms, p99 {:.2f} ms, max {:.2f} ms\n",
-                           percentile(inc.millis, 0.5), percentile(inc.millis, 0.9), percentile(inc.millis, 0.99),
-                           percentile(inc.millis, 1.0));
+  std::cout << fmt::format(
+      "GeoTopo on {}: {} shapes ({:.2f} ms to prepare each), {} ordered pairs within categories, one thread\n", o.collection,
+      shapes.size(), shapes.empty() ? 0.0 : prep_ms / static_cast<double>(shapes.size()), inc.millis.size());
+  std::cout << fmt::format(
+      "per pair (both directions × turn trials): p50 {:.2f} ms, p90 {:.2f} ms, p99 {:.2f} ms, max {:.2f} ms\n",
+      percentile(inc.millis, 0.5), percentile(inc.millis, 0.9), percentile(inc.millis, 0.99), percentile(inc.millis, 1.0));
   std::cout << fmt::format("energy evaluations: {} ({:.0f} per second, incremental)\n", inc.evaluations, rate);
   if (o.full_energy)
-    std::cout << fmt::format("full-recompute oracle: p50 {:.2f} ms per pair, {:.0f} evaluations per second; incremental is {:.1f}× faster\n",
-                             percentile(full.millis, 0.5), full_rate, full.seconds > 0 && inc.seconds > 0 ? full.seconds / inc.seconds : 0.0);
+    std::cout << fmt::format(
+        "full-recompute oracle: p50 {:.2f} ms per pair, {:.0f} evaluations per second; incremental is {:.1f}× faster\n",
+        percentile(full.millis, 0.5), full_rate, full.seconds > 0 && inc.seconds > 0 ? full.seconds / inc.seconds : 0.0);
   std::cout << fmt::format("peak memory: {:.1f} MB\n", memory);
   return kExitOk;
 }
@@ -121,13 +127,15 @@ int run(const BenchCorrespondOptions& o, const GlobalOptions& global) {
 
 void add_bench_correspond_command(CLI::App& bench, const GlobalOptions& global, CommandAction& action) {
   auto o = std::make_shared<BenchCorrespondOptions>();
-  CLI::App* cmd = bench.add_subcommand("correspond", "GeoTopo speed on a collection: per-pair time percentiles, evaluations/s, peak memory");
+  CLI::App* cmd =
+      bench.add_subcommand("correspond", "GeoTopo speed on a collection: per-pair time percentiles, evaluations/s, peak memory");
   cmd->add_option("collection", o->collection, "Labelled collection DIR/<category>/<name>.xml (topomorph generate)")->required();
   cmd->add_flag("--full-energy", o->full_energy, "Also run with the full-recompute energy oracle and print the speed ratio");
   cmd->add_option("--max-pairs", o->max_pairs, "Stop after this many pairs (0 = all)")->capture_default_str();
   // This command's own --full-energy times both energies, so the shared one is left out.
   add_geotopo_flags(cmd, o->geotopo, {.full_energy = false});
-  cmd->footer(examples({"topomorph generate bench && topomorph bench correspond bench", "topomorph --json bench correspond bench --full-energy"}));
+  cmd->footer(examples(
+      {"topomorph generate bench && topomorph bench correspond bench", "topomorph --json bench correspond bench --full-energy"}));
   cmd->callback([o, &global, &action] { action = [o, &global] { return run(*o, global); }; });
 }
 

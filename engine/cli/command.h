@@ -10,8 +10,11 @@ namespace topomorph::engine {
 
 /// Flags that apply to every subcommand.
 struct GlobalOptions {
-  bool json = false;             ///< machine-readable data on stdout
+  bool json = false;  ///< machine-readable data on stdout
   std::string log_level = "info";
+  /// Read meshes that shape files reference outside their own folder tree (off: such a reference
+  /// makes the shape invalid; storage::ReadShapeOptions::allow_outside_meshes).
+  bool allow_outside_meshes = false;
 };
 
 /// The action a parsed subcommand runs; returns the process exit code.

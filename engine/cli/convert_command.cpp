@@ -1,5 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // topomorph: `topomorph convert IN OUT` — between the TopoBlender XML and the native JSON graph.
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
 #include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -16,16 +19,29 @@ struct ConvertOptions {
 };
 
 int run_convert(const ConvertOptions& options, const GlobalOptions& global) {
-  StructureGraph graph = storage::read_shape(options.input, {.load_meshes = false});
+  StructureGraph graph =
+      storage::read_shape(options.input, {.load_meshes = false, .allow_outside_meshes = global.allow_outside_meshes});
   // Meshes stay where they are; their references are rewritten relative to the output's folder.
   const auto in_dir = std::filesystem::absolute(options.input).parent_path();
   const auto out_dir = std::filesystem::absolute(options.output).parent_path();
+  std::size_t outside = 0;
   for (Part& part : graph.parts)
-    if (!part.mesh_path.empty())
-      part.mesh_path = (in_dir / part.mesh_path).lexically_normal().lexically_relative(out_dir.lexically_normal()).generic_string();
+    if (!part.mesh_path.empty()) {
+      part.mesh_path =
+          (in_dir / part.mesh_path).lexically_normal().lexically_relative(out_dir.lexically_normal()).generic_string();
+      if (!storage::mesh_reference_is_inside(part.mesh_path)) ++outside;
+    }
   storage::write_shape(graph, options.output);
+  if (outside > 0)
+    spdlog::warn(
+        "{}: {} mesh reference(s) now lead outside its folder (e.g. '{}'); reading it needs --allow-outside-meshes, "
+        "or write OUT beside the meshes",
+        options.output, outside, std::find_if(graph.parts.begin(), graph.parts.end(), [](const Part& p) {
+                                   return !p.mesh_path.empty() && !storage::mesh_reference_is_inside(p.mesh_path);
+                                 })->mesh_path);
   if (global.json)
-    std::cout << nlohmann::json{{"input", options.input}, {"output", options.output}, {"parts", graph.part_count()}}.dump() << "\n";
+    std::cout << nlohmann::json{{"input", options.input}, {"output", options.output}, {"parts", graph.part_count()}}.dump()
+              << "\n";
   else
     std::cerr << "wrote " << options.output << " (" << graph.part_count() << " parts)\n";
   return 0;

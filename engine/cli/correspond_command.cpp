@@ -41,10 +41,10 @@ storage::CorrespondenceDocument with_method_fields(storage::CorrespondenceDocume
   d.extra.emplace_back("energy_forward", nlohmann::json(r.energy_forward).dump());
   d.extra.emplace_back("energy_backward", nlohmann::json(r.energy_backward).dump());
   d.extra.emplace_back("direction", nlohmann::json(r.reversed ? "backward" : "forward").dump());
-  d.extra.emplace_back("energy_terms", nlohmann::ordered_json{{"deformation", r.terms.deformation},
-                                                              {"connectivity", r.terms.connectivity},
-                                                              {"split", r.terms.split}}
-                                           .dump());
+  d.extra.emplace_back("energy_terms",
+                       nlohmann::ordered_json{
+                           {"deformation", r.terms.deformation}, {"connectivity", r.terms.connectivity}, {"split", r.terms.split}}
+                           .dump());
   return d;
 }
 
@@ -57,8 +57,8 @@ workers::CorrespondenceParameters parameters_from(const CorrespondOptions& o) {
 }
 
 /// Meshes feed GeoTopo's solidity term; the baseline reads control points only.
-storage::ReadShapeOptions read_options(const workers::CorrespondenceParameters& p) {
-  return {.load_meshes = p.method == workers::MatchMethod::GeoTopo};
+storage::ReadShapeOptions read_options(const workers::CorrespondenceParameters& p, const GlobalOptions& global) {
+  return {.load_meshes = p.method == workers::MatchMethod::GeoTopo, .allow_outside_meshes = global.allow_outside_meshes};
 }
 
 void print_pair(const storage::CorrespondenceDocument& d) {
@@ -77,8 +77,8 @@ void print_pair(const storage::CorrespondenceDocument& d) {
 
 int run_pair(const CorrespondOptions& o, const GlobalOptions& global) {
   const auto parameters = parameters_from(o);
-  const StructureGraph source = storage::read_shape(o.shapes[0], read_options(parameters));
-  const StructureGraph target = storage::read_shape(o.shapes[1], read_options(parameters));
+  const StructureGraph source = storage::read_shape(o.shapes[0], read_options(parameters, global));
+  const StructureGraph target = storage::read_shape(o.shapes[1], read_options(parameters, global));
   const auto record = workers::run_correspondence_task({TaskId(0), ShapeId(0), ShapeId(1)}, source, target, parameters);
   if (!record.ok) throw std::runtime_error(record.error);
   const auto document = with_method_fields(to_document(record, source, target), record);
@@ -101,7 +101,7 @@ int run_pair(const CorrespondOptions& o, const GlobalOptions& global) {
 int run_collection(const CorrespondOptions& o, const GlobalOptions& global) {
   const auto start = std::chrono::steady_clock::now();
   const auto parameters = parameters_from(o);
-  const auto shapes = storage::read_labelled_collection(o.collection, read_options(parameters));
+  const auto shapes = storage::read_labelled_collection(o.collection, read_options(parameters, global));
   const auto tasks = pairs_within_categories(shapes);
   spdlog::info("correspond: {} shapes, {} ordered pairs within categories, method {}", shapes.size(), tasks.size(), o.method);
   const auto records = run_tasks(shapes, tasks, parameters, o.threads);

@@ -122,7 +122,8 @@ void print_tables(const std::vector<MethodTable>& tables, const std::string& col
 }
 
 int run_collection(const EvaluateOptions& o, const GlobalOptions& global) {
-  const auto shapes = storage::read_labelled_collection(o.collection, {.load_meshes = needs_meshes(o)});
+  const auto shapes = storage::read_labelled_collection(
+      o.collection, {.load_meshes = needs_meshes(o), .allow_outside_meshes = global.allow_outside_meshes});
   const auto tasks = pairs_within_categories(shapes);
   std::vector<MethodTable> tables;
   for (const auto& dir : o.inputs) tables.push_back(score_folder(dir, shapes, tasks));
@@ -144,8 +145,10 @@ int run_collection(const EvaluateOptions& o, const GlobalOptions& global) {
 }
 
 int run_pair(const EvaluateOptions& o, const GlobalOptions& global) {
-  const StructureGraph source = storage::read_shape(o.source, {.load_meshes = needs_meshes(o)});
-  const StructureGraph target = storage::read_shape(o.target, {.load_meshes = needs_meshes(o)});
+  const StructureGraph source =
+      storage::read_shape(o.source, {.load_meshes = needs_meshes(o), .allow_outside_meshes = global.allow_outside_meshes});
+  const StructureGraph target =
+      storage::read_shape(o.target, {.load_meshes = needs_meshes(o), .allow_outside_meshes = global.allow_outside_meshes});
   std::vector<PartPair> truth;
   try {
     truth = ground_truth_pairs(resolve_names(storage::read_correspondence_txt(o.truth), source, target));

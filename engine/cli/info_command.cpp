@@ -39,16 +39,27 @@ nlohmann::json summary_json(const ShapeSummary& s) {
   }
   out["contacts"] = nlohmann::json::array();
   for (const ContactSummary& c : s.contacts)
-    out["contacts"].push_back({{"id", c.name}, {"parts", {c.part_a, c.part_b}}, {"kind", to_string(c.kind)}, {"gap", c.gap},
+    out["contacts"].push_back({{"id", c.name},
+                               {"parts", {c.part_a, c.part_b}},
+                               {"kind", to_string(c.kind)},
+                               {"gap", c.gap},
                                {"point", vec_json(0.5 * (c.point_a + c.point_b))}});
   out["groups"] = nlohmann::json::array();
   for (const GroupSummary& g : s.groups) {
     nlohmann::json jg = {{"members", g.members}, {"kind", to_string(g.kind)}};
     switch (g.kind) {
-      case SymmetryKind::Reflection: jg["plane"] = {{"point", vec_json(g.generator.point)}, {"normal", vec_json(g.generator.normal)}}; break;
-      case SymmetryKind::Rotation: jg["axis"] = {{"point", vec_json(g.generator.point)}, {"direction", vec_json(g.generator.axis)}, {"order", g.generator.order}}; break;
-      case SymmetryKind::Translation: jg["translation"] = vec_json(g.generator.translation); break;
-      case SymmetryKind::Unknown: break;
+      case SymmetryKind::Reflection:
+        jg["plane"] = {{"point", vec_json(g.generator.point)}, {"normal", vec_json(g.generator.normal)}};
+        break;
+      case SymmetryKind::Rotation:
+        jg["axis"] = {
+            {"point", vec_json(g.generator.point)}, {"direction", vec_json(g.generator.axis)}, {"order", g.generator.order}};
+        break;
+      case SymmetryKind::Translation:
+        jg["translation"] = vec_json(g.generator.translation);
+        break;
+      case SymmetryKind::Unknown:
+        break;
     }
     out["groups"].push_back(jg);
   }
@@ -59,22 +70,23 @@ std::string generator_text(const GroupSummary& g) {
   const auto& gen = g.generator;
   switch (g.kind) {
     case SymmetryKind::Reflection:
-      return fmt::format("plane n=({:.3f}, {:.3f}, {:.3f}) through ({:.3f}, {:.3f}, {:.3f})", gen.normal.x(), gen.normal.y(), gen.normal.z(),
-                         gen.point.x(), gen.point.y(), gen.point.z());
+      return fmt::format("plane n=({:.3f}, {:.3f}, {:.3f}) through ({:.3f}, {:.3f}, {:.3f})", gen.normal.x(), gen.normal.y(),
+                         gen.normal.z(), gen.point.x(), gen.point.y(), gen.point.z());
     case SymmetryKind::Rotation:
-      return fmt::format("axis ({:.3f}, {:.3f}, {:.3f}) through ({:.3f}, {:.3f}, {:.3f}), order {}", gen.axis.x(), gen.axis.y(), gen.axis.z(),
-                         gen.point.x(), gen.point.y(), gen.point.z(), gen.order);
+      return fmt::format("axis ({:.3f}, {:.3f}, {:.3f}) through ({:.3f}, {:.3f}, {:.3f}), order {}", gen.axis.x(), gen.axis.y(),
+                         gen.axis.z(), gen.point.x(), gen.point.y(), gen.point.z(), gen.order);
     case SymmetryKind::Translation:
       return fmt::format("step ({:.3f}, {:.3f}, {:.3f}) m", gen.translation.x(), gen.translation.y(), gen.translation.z());
-    case SymmetryKind::Unknown: break;
+    case SymmetryKind::Unknown:
+      break;
   }
   return "-";
 }
 
 void print_table(const ShapeSummary& s) {
-  std::cout << fmt::format("shape {}: {} parts ({} curves, {} sheets), {} contacts, {} groups, {} component(s), height {:.4f} m\n\n",
-                           s.name, s.parts.size(), s.curve_count, s.sheet_count, s.contacts.size(), s.groups.size(),
-                           s.component_count, s.height);
+  std::cout << fmt::format(
+      "shape {}: {} parts ({} curves, {} sheets), {} contacts, {} groups, {} component(s), height {:.4f} m\n\n", s.name,
+      s.parts.size(), s.curve_count, s.sheet_count, s.contacts.size(), s.groups.size(), s.component_count, s.height);
   std::cout << fmt::format("{:<24} {:<6} {:>8} {:>14}  {}\n", "part", "kind", "controls", "length/area", "mesh");
   for (const PartSummary& p : s.parts)
     std::cout << fmt::format("{:<24} {:<6} {:>8} {:>12.4f} {}  {}\n", p.name, to_string(p.kind), p.controls, p.extent,
@@ -93,7 +105,8 @@ void print_table(const ShapeSummary& s) {
 }
 
 int run_info(const InfoOptions& options, const GlobalOptions& global) {
-  const StructureGraph graph = storage::read_shape(options.file, {.load_meshes = !options.no_meshes});
+  const StructureGraph graph =
+      storage::read_shape(options.file, {.load_meshes = !options.no_meshes, .allow_outside_meshes = global.allow_outside_meshes});
   const workers::IngestRecord record = workers::run_ingest_task({TaskId(0), &graph});
   if (!record.ok) throw InvalidInput(options.file + ": " + (record.error.empty() ? record.issues.front().text() : record.error));
   if (global.json)

@@ -4,7 +4,6 @@
 #include <nlohmann/json.hpp>
 
 #include "core/common/errors.h"
-#include "core/graph/validate.h"
 #include "engine/cli/command.h"
 #include "storage/shape_io.h"
 
@@ -16,7 +15,8 @@ struct ValidateOptions {
   bool no_meshes = false;
 };
 
-int report(const GlobalOptions& global, const std::string& file, const char* status, const std::vector<std::string>& problems, int code) {
+int report(const GlobalOptions& global, const std::string& file, const char* status, const std::vector<std::string>& problems,
+           int code) {
   if (global.json) {
     std::cout << nlohmann::json{{"file", file}, {"status", status}, {"problems", problems}}.dump(2) << "\n";
   } else {
@@ -27,14 +27,15 @@ int report(const GlobalOptions& global, const std::string& file, const char* sta
 }
 
 int run_validate(const ValidateOptions& options, const GlobalOptions& global) {
-  StructureGraph graph;
+  storage::ShapeReport shape;
   try {
-    graph = storage::read_shape(options.file, {.load_meshes = !options.no_meshes, .validate = false});
+    shape = storage::inspect_shape(options.file,
+                                   {.load_meshes = !options.no_meshes, .allow_outside_meshes = global.allow_outside_meshes});
   } catch (const Error& e) {
     return report(global, options.file, "unreadable", {e.what()}, 2);
   }
   std::vector<std::string> problems;
-  for (const auto& issue : validate(graph)) problems.push_back(issue.text());
+  for (const auto& issue : shape.issues) problems.push_back(issue.text());
   if (!problems.empty()) return report(global, options.file, "invalid", problems, 1);
   return report(global, options.file, "valid", {}, 0);
 }
