@@ -30,7 +30,7 @@ store="$build/demo/allpairs-geotopo"
 echo
 echo "== all-pairs GeoTopo on the default collection (topomorph allpairs) into $store"
 status=0
-"$topomorph" allpairs "$build/demo/benchmark" --out "$store" --method geotopo --resume || status=$?
+"$topomorph" allpairs --collection "$build/demo/benchmark" --out "$store" --method geotopo --resume || status=$?
 if [ "$status" -eq 74 ] && [ -f "$store/manifest.json" ]; then
   # The store was made by another topomorph or with other matcher parameters (the refusal above
   # names the difference): keep it beside, and start this run's store afresh.
@@ -38,7 +38,7 @@ if [ "$status" -eq 74 ] && [ -f "$store/manifest.json" ]; then
   mv "$store" "$store.previous"
   echo "(kept the earlier store as $store.previous)"
   status=0
-  "$topomorph" allpairs "$build/demo/benchmark" --out "$store" --method geotopo || status=$?
+  "$topomorph" allpairs --collection "$build/demo/benchmark" --out "$store" --method geotopo || status=$?
 fi
 [ "$status" -eq 0 ] || exit "$status"
 echo

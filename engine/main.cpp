@@ -3,7 +3,9 @@
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
+#include <cstdlib>
 #include <iostream>
+#include <string>
 
 #include "engine/cli/command.h"
 #include "engine/cli/exit_codes.h"
@@ -25,6 +27,11 @@ int main(int argc, char** argv) {
   using namespace topomorph::engine;
   CLI::App app{"topomorph: topology-varying correspondence and blending of man-made 3D shapes"};
   app.require_subcommand(1);
+  // Rules every subcommand inherits (CLI11 copies both into subcommands created after this):
+  // global flags (--json, --log-level, ...) are accepted anywhere on the line, and every help
+  // shows each option's default.
+  app.fallthrough();
+  app.option_defaults()->always_capture_default();
   app.set_version_flag("--version", version_text());
   GlobalOptions global;
   app.add_flag("--json", global.json, "Machine-readable output on stdout (logs stay on stderr)");
@@ -32,8 +39,6 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}));
   app.add_flag("--allow-outside-meshes", global.allow_outside_meshes,
                "Read meshes that shape files reference outside their own folder tree (refused by default)");
-  app.footer(
-      examples({"topomorph info ../shared/data/topoblend-CB1_CB2/Source/SimpleChair1.xml", "topomorph SUBCOMMAND --help"}));
 
   CommandAction action;
   add_info_command(app, global, action);
@@ -52,6 +57,10 @@ int main(int argc, char** argv) {
   add_bench_allpairs_command(*bench, global, action);
   add_bench_ingest_command(*bench, global, action);
   (void)bench;
+  // The top-level examples go on last: CLI11 copies a parent's footer into subcommands created
+  // after it, which put `topomorph info ...` under `store --help` and `bench --help`.
+  app.footer(
+      examples({"topomorph info ../shared/data/topoblend-CB1_CB2/Source/SimpleChair1.xml", "topomorph SUBCOMMAND --help"}));
 
   try {
     app.parse(argc, argv);
@@ -59,6 +68,10 @@ int main(int argc, char** argv) {
     const int code = app.exit(e);
     return code == 0 ? kExitOk : kExitUsage;
   }
+  // TOPOMORPH_PARSE_ONLY=1: stop after the command line parsed (and passed every check). The
+  // help-examples test runs every example this way; the example's own run is the slow test.
+  if (const char* parse_only = std::getenv("TOPOMORPH_PARSE_ONLY"); parse_only != nullptr && std::string(parse_only) == "1")
+    return kExitOk;
   configure_logging(global.log_level);
   try {
     return action ? action() : kExitUsage;

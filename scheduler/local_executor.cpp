@@ -3,15 +3,28 @@
 #include "scheduler/local_executor.h"
 
 #include <tbb/blocked_range.h>
+#include <tbb/global_control.h>
 #include <tbb/info.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
+
+#include <algorithm>
 
 namespace topomorph::scheduler {
 
 std::size_t available_cores() { return static_cast<std::size_t>(tbb::info::default_concurrency()); }
 
-LocalExecutor::LocalExecutor(std::size_t threads) : threads_(threads == 0 ? available_cores() : threads) {}
+namespace {
+/// What oneTBB will actually run: an arena asking for more threads than the process-wide limit
+/// (the cores of the affinity mask, or a tbb::global_control) gets no more than the limit.
+std::size_t effective_threads(std::size_t requested) {
+  const auto limit = tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism);
+  const std::size_t wanted = requested == 0 ? available_cores() : requested;
+  return std::max<std::size_t>(1, std::min(wanted, limit));
+}
+}  // namespace
+
+LocalExecutor::LocalExecutor(std::size_t threads) : threads_(effective_threads(threads)) {}
 
 void LocalExecutor::for_each_index(std::size_t count, const std::function<void(std::size_t)>& body) const {
   tbb::task_arena arena(static_cast<int>(threads_));

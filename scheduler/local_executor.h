@@ -20,7 +20,10 @@ concept TaskRunner = std::invocable<const Runner&, const Task&>;
 class LocalExecutor {
  public:
   /// threads == 0 means every core this process may run on (the affinity mask, as TBB sees it).
+  /// A request beyond oneTBB's process-wide limit (tbb::global_control max_allowed_parallelism,
+  /// by default those cores) is capped to it.
   explicit LocalExecutor(std::size_t threads = 0);
+  /// The threads actually used (after the cap), as reports must state them.
   [[nodiscard]] std::size_t threads() const { return threads_; }
 
   /// Runs `body(i)` for i in [0, count) on the workers and waits for all of them.

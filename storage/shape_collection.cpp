@@ -6,11 +6,43 @@
 
 #include <algorithm>
 #include <map>
+#include <optional>
 
 #include "core/common/errors.h"
 
 namespace topomorph::storage {
 namespace fs = std::filesystem;
+
+namespace {
+
+/// Whether two files (one .xml, one .json) hold the same graph: part ids, kinds and control
+/// points, contacts and group members. Generators are not compared (the XML has them estimated).
+/// A file that cannot be read counts as different only when the other one can.
+bool same_shape(const fs::path& a, const fs::path& b) {
+  const auto read = [](const fs::path& p) -> std::optional<StructureGraph> {
+    try {
+      return read_shape(p, {.load_meshes = false, .validate = false});
+    } catch (const Error&) {
+      return std::nullopt;
+    }
+  };
+  const auto ga = read(a), gb = read(b);
+  if (!ga || !gb) return !ga && !gb;
+  if (ga->part_count() != gb->part_count() || ga->contacts.size() != gb->contacts.size() ||
+      ga->groups.size() != gb->groups.size())
+    return false;
+  for (PartId id : ga->parts.ids()) {
+    const Part &pa = ga->parts[id], &pb = gb->parts[id];
+    if (pa.name != pb.name || pa.kind() != pb.kind() || pa.controls() != pb.controls()) return false;
+  }
+  for (ContactId id : ga->contacts.ids())
+    if (ga->contacts[id].a != gb->contacts[id].a || ga->contacts[id].b != gb->contacts[id].b) return false;
+  for (GroupId id : ga->groups.ids())
+    if (ga->groups[id].members != gb->groups[id].members) return false;
+  return true;
+}
+
+}  // namespace
 
 std::vector<fs::path> find_shape_files(const fs::path& collection) {
   std::error_code ec;
@@ -35,8 +67,14 @@ std::vector<fs::path> find_shape_files(const fs::path& collection) {
     const std::string name = p.stem().string();
     const auto [it, inserted] = by_name.emplace(name, p);
     if (inserted) continue;
-    // The same shape in both formats beside each other (as `generate` may write): the XML wins.
+    // The same shape in both formats beside each other (`convert` output): the XML is read. Two
+    // files of one name that describe different shapes are refused, never one dropped silently.
     if (it->second.parent_path() == p.parent_path() && it->second.extension() != p.extension()) {
+      if (!same_shape(it->second, p))
+        throw InvalidInput(
+            fmt::format("shape name '{}' is used by {} and {}, which describe different shapes (parts, "
+                        "control points, contacts or groups differ); rename or remove one",
+                        name, it->second.string(), p.string()));
       if (p.extension() == ".xml") it->second = p;
       continue;
     }

@@ -15,9 +15,11 @@ namespace topomorph::storage {
 
 /// Shape files under `collection` (a folder, searched recursively, or a file inside it such as its
 /// collection.json, whose folder is used). Hidden entries, meshes, labels and collection.json are
-/// not shapes. One file per name (the file stem); the same shape as .xml and .json side by side
-/// counts once (the XML). Ordered by name, so ids do not depend on the folder layout.
-/// \throw InvalidInput naming both files of a duplicate name; MissingInput when the folder is
+/// not shapes; collection.json's content is not read (the shapes themselves are the collection, and
+/// stores fingerprint their content). One file per name (the file stem); the same shape as .xml
+/// and .json side by side counts once (the XML), and two such files that describe different shapes
+/// are refused. Ordered by name, so ids do not depend on the folder layout.
+/// \throw InvalidInput naming both files of a duplicate name (or of a differing .xml/.json twin); MissingInput when the folder is
 /// absent or holds no shapes
 [[nodiscard]] std::vector<std::filesystem::path> find_shape_files(const std::filesystem::path& collection);
 

@@ -289,27 +289,32 @@ int allpairs_action(const AllPairsOptions& o, const GlobalOptions& global) {
 void add_allpairs_command(CLI::App& app, const GlobalOptions& global, CommandAction& action) {
   auto o = std::make_shared<AllPairsOptions>();
   CLI::App* cmd = app.add_subcommand("allpairs", "Correspond every pair of a shape collection into an HDF5 result store");
-  cmd->add_option("collection", o->collection,
-                  "Folder searched recursively for shape files (.xml, .json), or its collection.json")
+  cmd->add_option(
+         "--collection", o->collection,
+         "Folder searched recursively for shape files (.xml, .json); a collection.json path names its folder (its content "
+         "is not read: the store fingerprints the shapes themselves)")
       ->required();
   cmd->add_option("--out", o->out, "Result store folder (created; see README, \"Result store\")")->required();
-  cmd->add_option("--threads", o->threads, "oneTBB threads per process (0 = every core this process may use)");
-  cmd->add_option("--shard-size", o->shard_size, "Pairs per unit of dispatch")->check(CLI::PositiveNumber);
+  cmd->add_option("--threads", o->threads, "oneTBB threads per process (0 = every core this process may use)")
+      ->check(thread_count());
+  cmd->add_option("--shard-size", o->shard_size, "Pairs per unit of dispatch")->check(count_in(1));
   cmd->add_flag("--resume", o->resume, "Continue an interrupted run in the same store (committed pairs are skipped)");
   cmd->add_option("--seed", o->seed, "Run seed; a pair's randomness derives from it and the pair alone");
   cmd->add_option("--method", o->method, "Matcher")->check(CLI::IsMember({"geotopo", "baseline"}));
   cmd->add_option("--limit-pairs", o->limit_pairs, "Only the first N pairs (canonical order (0,1), (0,2), ...); 0 = all");
   cmd->add_flag("--skip-bad", o->skip_bad, "Leave unreadable shape files out (recorded in the store) instead of stopping");
-  cmd->add_option("--batch-pairs", o->batch_pairs, "Pairs per committed batch file (at most)")->check(CLI::PositiveNumber);
-  cmd->add_option("--batch-seconds", o->batch_seconds, "Commit a non-empty batch at least this often");
+  cmd->add_option("--batch-pairs", o->batch_pairs, "Pairs per committed batch file (at most)")->check(count_in(1));
+  cmd->add_option("--batch-seconds", o->batch_seconds, "Commit a non-empty batch at least this often (seconds)")
+      ->check(finite_in(0.01, 86400));
   cmd->add_option("--shape-cache-mb", o->shape_cache_mb,
                   "Memory bound of the prepared shapes each rank keeps (0 = unbounded; results never depend on it)");
   add_geotopo_flags(cmd, o->geotopo);
-  cmd->footer(examples({"topomorph allpairs chairs/ --out chairs.results --method baseline",
-                        "mpirun -np 4 --bind-to none topomorph allpairs chairs/ --out chairs.results --threads 2",
-                        "topomorph allpairs chairs/ --out chairs.results --resume   # after a crash or Ctrl-C (exit 75)",
-                        "topomorph allpairs chairs/ --out chairs-nosym.results --no-symmetry   # the matcher's flags are "
-                        "recorded; --resume refuses others"}));
+  cmd->footer(
+      examples({"topomorph allpairs --collection chairs/ --out chairs.results --method baseline",
+                "mpirun -np 4 --bind-to none topomorph allpairs --collection chairs/ --out chairs-mpi.results --threads 2",
+                "topomorph allpairs --collection chairs/ --out chairs.results --resume   # after a crash or Ctrl-C (exit 75)",
+                "topomorph allpairs --collection chairs/ --out chairs-nosym.results --no-symmetry   # the matcher's flags are "
+                "recorded; --resume refuses others"}));
   cmd->callback([o, &global, &action] {
     action = [o, &global] {
       o->allow_outside_meshes = global.allow_outside_meshes;

@@ -9,6 +9,7 @@
 
 #include "core/geotopo/geotopo_options.h"
 #include "core/graph/structure_graph.h"
+#include "engine/cli/command.h"
 #include "scheduler/mpi_session.h"
 #include "scheduler/task_dispatcher.h"
 #include "storage/batch_log.h"
@@ -27,7 +28,7 @@ struct AllPairsOptions {
   std::size_t threads = 0;
   std::size_t shard_size = 8;
   bool resume = false;
-  std::uint64_t seed = 0;
+  std::uint64_t seed = kDefaultSeed;
   std::string method = "geotopo";
   std::uint64_t limit_pairs = 0;
   bool skip_bad = false;

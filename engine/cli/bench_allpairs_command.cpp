@@ -75,7 +75,8 @@ Measure measure_local(const BenchOptions& o, const fs::path& out, std::size_t th
 Measure measure_mpi(const BenchOptions& o, const fs::path& out, int ranks) {
   // --bind-to none: default binding pins each of ≤ 2 ranks to one core (ECOSYSTEM-NOTES 5).
   std::string cmd = fmt::format(
-      "mpirun --allow-run-as-root --oversubscribe --bind-to none -np {} {} --json --log-level off allpairs {} --out {} "
+      "mpirun --allow-run-as-root --oversubscribe --bind-to none -np {} {} --json --log-level off allpairs --collection {} --out "
+      "{} "
       "--threads 1 --method {} --shard-size {} --skip-bad",
       ranks, quote(self_binary()), quote(o.collection), quote(out.string()), o.method, o.shard_size);
   if (o.limit_pairs > 0) cmd += fmt::format(" --limit-pairs {}", o.limit_pairs);
@@ -172,18 +173,18 @@ void add_bench_allpairs_command(CLI::App& bench, const GlobalOptions& global, Co
   auto o = std::make_shared<BenchOptions>();
   CLI::App* cmd =
       bench.add_subcommand("allpairs", "All-pairs throughput: 1 vs 2 threads, 1 vs 2 MPI ranks, store overhead, peak memory");
-  cmd->add_option("collection", o->collection,
+  cmd->add_option("--collection", o->collection,
                   "Shape collection folder (default: `topomorph generate`'s default collection, written to the scratch folder)");
   cmd->add_option("--method", o->method, "Matcher")->check(CLI::IsMember({"geotopo", "baseline"}));
   cmd->add_option("--limit-pairs", o->limit_pairs, "Only the first N pairs (0 = all)");
-  cmd->add_option("--shard-size", o->shard_size, "Pairs per shard")->check(CLI::PositiveNumber);
+  cmd->add_option("--shard-size", o->shard_size, "Pairs per shard")->check(count_in(1));
   cmd->add_option("--work", o->work, "Keep the scratch stores in this folder (default: a removed temporary folder)");
   cmd->add_flag("--no-mpi", o->skip_mpi, "Skip the mpirun runs");
   cmd->add_flag("--no-reuse-study", o->skip_reuse_study,
                 "Skip the 1-thread run that prepares both shapes for every pair (the before of shared prepared shapes)");
   add_geotopo_flags(cmd, o->geotopo);
-  cmd->footer(examples({"topomorph bench allpairs", "topomorph bench allpairs bench-collection/ --method baseline",
-                        "topomorph --json bench allpairs bench-collection/ --limit-pairs 500"}));
+  cmd->footer(examples({"topomorph bench allpairs", "topomorph bench allpairs --collection bench-collection/ --method baseline",
+                        "topomorph --json bench allpairs --collection bench-collection/ --limit-pairs 500"}));
   cmd->callback([o, &global, &action] { action = [o, &global] { return run_bench(*o, global); }; });
 }
 

@@ -25,9 +25,9 @@ namespace {
 
 struct BenchCorrespondOptions {
   std::string collection;
-  bool full_energy = false;   ///< also time the searches with the full-recompute oracle
-  std::size_t max_pairs = 0;  ///< 0 = every ordered pair within each category
-  GeoTopoOptions geotopo;     ///< the GeoTopo flags
+  bool full_energy = false;     ///< also time the searches with the full-recompute oracle
+  std::size_t limit_pairs = 0;  ///< 0 = every ordered pair within each category
+  GeoTopoOptions geotopo;       ///< the GeoTopo flags
 };
 
 struct Timing {
@@ -50,12 +50,12 @@ double peak_rss_mb() {
 }
 
 Timing time_pairs(const std::vector<storage::LabelledShape>& shapes, const std::vector<PreparedShape>& prepared,
-                  const GeoTopoOptions& options, std::size_t max_pairs) {
+                  const GeoTopoOptions& options, std::size_t limit_pairs) {
   Timing t;
   for (std::size_t i = 0; i < shapes.size(); ++i)
     for (std::size_t j = 0; j < shapes.size(); ++j) {
       if (i == j || shapes[i].category != shapes[j].category) continue;
-      if (max_pairs > 0 && t.millis.size() >= max_pairs) return t;
+      if (limit_pairs > 0 && t.millis.size() >= limit_pairs) return t;
       const auto start = std::chrono::steady_clock::now();
       const GeoTopoResult r = correspond(prepared[i], prepared[j], options);
       const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -77,12 +77,12 @@ int run(const BenchCorrespondOptions& o, const GlobalOptions& global) {
   prepared.reserve(shapes.size());
   for (const auto& s : shapes) prepared.emplace_back(s.graph, options);
   const double prep_ms = 1e3 * std::chrono::duration<double>(std::chrono::steady_clock::now() - prep_start).count();
-  const Timing inc = time_pairs(shapes, prepared, options, o.max_pairs);
+  const Timing inc = time_pairs(shapes, prepared, options, o.limit_pairs);
   Timing full;
   if (o.full_energy) {
     GeoTopoOptions f = options;
     f.incremental_energy = false;
-    full = time_pairs(shapes, prepared, f, o.max_pairs);
+    full = time_pairs(shapes, prepared, f, o.limit_pairs);
   }
   const double rate = inc.seconds > 0 ? static_cast<double>(inc.evaluations) / inc.seconds : 0.0;
   const double full_rate = full.seconds > 0 ? static_cast<double>(full.evaluations) / full.seconds : 0.0;
@@ -129,13 +129,14 @@ void add_bench_correspond_command(CLI::App& bench, const GlobalOptions& global, 
   auto o = std::make_shared<BenchCorrespondOptions>();
   CLI::App* cmd =
       bench.add_subcommand("correspond", "GeoTopo speed on a collection: per-pair time percentiles, evaluations/s, peak memory");
-  cmd->add_option("collection", o->collection, "Labelled collection DIR/<category>/<name>.xml (topomorph generate)")->required();
+  cmd->add_option("--collection", o->collection, "Labelled collection DIR/<category>/<name>.xml (topomorph generate)")
+      ->required();
   cmd->add_flag("--full-energy", o->full_energy, "Also run with the full-recompute energy oracle and print the speed ratio");
-  cmd->add_option("--max-pairs", o->max_pairs, "Stop after this many pairs (0 = all)")->capture_default_str();
+  cmd->add_option("--limit-pairs", o->limit_pairs, "Only the first N ordered pairs within the categories (0 = all)");
   // This command's own --full-energy times both energies, so the shared one is left out.
   add_geotopo_flags(cmd, o->geotopo, {.full_energy = false});
-  cmd->footer(examples(
-      {"topomorph generate bench && topomorph bench correspond bench", "topomorph --json bench correspond bench --full-energy"}));
+  cmd->footer(examples({"topomorph generate --out bench && topomorph bench correspond --collection bench",
+                        "topomorph --json bench correspond --collection bench --full-energy --limit-pairs 40"}));
   cmd->callback([o, &global, &action] { action = [o, &global] { return run(*o, global); }; });
 }
 

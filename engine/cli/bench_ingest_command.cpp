@@ -41,7 +41,7 @@ struct BenchIngestOptions {
   std::string collection;  ///< a labelled collection folder; empty = generate in memory
   std::string category = "all";
   std::size_t count = 15;  ///< generated shapes per category
-  std::uint64_t seed = 2026;
+  std::uint64_t seed = kDefaultSeed;
   std::size_t threads = 0;  ///< for the GeoTopo runs; ingestion is timed on one thread
   bool no_geotopo = false;
   bool no_skeleton = false;
@@ -294,21 +294,22 @@ void add_bench_ingest_command(CLI::App& bench, const GlobalOptions& global, Comm
   auto o = std::make_shared<BenchIngestOptions>();
   CLI::App* cmd =
       bench.add_subcommand("ingest", "Ingest shapes from their part meshes; agreement with their graphs, time, GeoTopo P/R loss");
-  cmd->add_option("collection", o->collection, "A labelled collection (topomorph generate); default: generate one in memory");
+  cmd->add_option("--collection", o->collection, "A labelled collection (topomorph generate); default: generate one in memory");
   cmd->add_option("--category", o->category, "Generated categories: chair, table, bed, velocipede, airplane or all")
       ->capture_default_str();
   cmd->add_option("--count", o->count, "Generated shapes per category")->capture_default_str()->check(CLI::Range(1, 1000));
   cmd->add_option("--seed", o->seed, "Generator seed")->capture_default_str();
-  cmd->add_option("--threads", o->threads, "Threads for the GeoTopo runs (ingestion is timed on one)")->capture_default_str();
+  cmd->add_option("--threads", o->threads, "Threads for the GeoTopo runs (ingestion is timed on one)")->check(thread_count());
   cmd->add_flag("--no-geotopo", o->no_geotopo, "Skip the GeoTopo P/R comparison");
   cmd->add_flag("--no-skeleton", o->no_skeleton, "Principal-axis paths only (no mean-curvature-flow skeleton)");
   cmd->add_option("--contact-tolerance", o->contact_tolerance, "Parts touch within this fraction of the shape's diagonal")
       ->capture_default_str()
-      ->check(CLI::Range(0.0, 0.2));
+      ->check(finite_in(0.0, 0.2));
   cmd->add_option("--chair-pair", o->chair_pair,
                   "Also measure the authors' CB1_CB2 folder (its meshes, XML and correspondence.txt)");
   cmd->footer(examples({"topomorph bench ingest --chair-pair ../shared/data/topoblend-CB1_CB2",
-                        "topomorph bench ingest --count 15 --seed 7 --threads 2", "topomorph bench ingest bench/ --no-geotopo"}));
+                        "topomorph bench ingest --count 15 --seed 7 --threads 2",
+                        "topomorph bench ingest --collection bench/ --no-geotopo"}));
   cmd->callback([o, &global, &action] { action = [o, &global] { return run_bench_ingest(*o, global); }; });
 }
 

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <cstdint>
 #include <functional>
 #include <string>
 
@@ -34,7 +35,24 @@ void add_bench_correspond_command(CLI::App& bench, const GlobalOptions& global, 
 void add_ingest_command(CLI::App& app, const GlobalOptions& global, CommandAction& action);
 void add_bench_ingest_command(CLI::App& bench, const GlobalOptions& global, CommandAction& action);
 
-/// The footer of a subcommand's --help: its examples, one per line.
+/// The footer of a subcommand's --help: its examples, one per line. Every line is executed by
+/// tests/engine/cli_examples_test.cpp (it walks `--help` of every subcommand), so an example must
+/// run as written in that test's sandbox (see the fixtures it prepares).
 [[nodiscard]] std::string examples(std::initializer_list<const char*> lines);
+
+/// The seed every seeded subcommand defaults to (`--seed`).
+inline constexpr std::uint64_t kDefaultSeed = 2026;
+
+/// Parse-time check of a floating-point option: the value must be a finite number within
+/// [lo, hi] (CLI::Range lets NaN through). A bad value exits 64 naming the flag, before any work.
+[[nodiscard]] CLI::Validator finite_in(double lo, double hi);
+
+/// Parse-time check of a count option: an integer ≥ `lo` (and ≤ `hi`), with a short message
+/// (CLI::PositiveNumber prints a 309-digit range).
+[[nodiscard]] CLI::Validator count_in(std::uint64_t lo, std::uint64_t hi = UINT64_MAX);
+
+/// `--threads N`: 0 (every core this process may use) up to 4096; more threads than cores are
+/// capped by oneTBB, and commands report the number actually used.
+[[nodiscard]] CLI::Validator thread_count();
 
 }  // namespace topomorph::engine

@@ -11,6 +11,7 @@
 #include <optional>
 #include <stdexcept>
 
+#include "core/common/errors.h"
 #include "core/geotopo/correspond.h"
 #include "engine/cli/command.h"
 #include "engine/cli/correspondence_runs.h"
@@ -36,10 +37,12 @@ struct CorrespondOptions {
 
 /// GeoTopo's members after the contract ones: both directed energies, the winning direction, the
 /// winner's terms (thesis Eq. 3.1: Ed, Ec, Es).
-storage::CorrespondenceDocument with_method_fields(storage::CorrespondenceDocument d, const workers::CorrespondenceRecord& r) {
+/// With --one-direction the backward search never runs: no backward energy is reported (null).
+storage::CorrespondenceDocument with_method_fields(storage::CorrespondenceDocument d, const workers::CorrespondenceRecord& r,
+                                                   bool both_directions) {
   if (r.method != workers::MatchMethod::GeoTopo || !r.ok) return d;
   d.extra.emplace_back("energy_forward", nlohmann::json(r.energy_forward).dump());
-  d.extra.emplace_back("energy_backward", nlohmann::json(r.energy_backward).dump());
+  d.extra.emplace_back("energy_backward", both_directions ? nlohmann::json(r.energy_backward).dump() : "null");
   d.extra.emplace_back("direction", nlohmann::json(r.reversed ? "backward" : "forward").dump());
   d.extra.emplace_back("energy_terms",
                        nlohmann::ordered_json{
@@ -81,20 +84,31 @@ int run_pair(const CorrespondOptions& o, const GlobalOptions& global) {
   const StructureGraph target = storage::read_shape(o.shapes[1], read_options(parameters, global));
   const auto record = workers::run_correspondence_task({TaskId(0), ShapeId(0), ShapeId(1)}, source, target, parameters);
   if (!record.ok) throw std::runtime_error(record.error);
-  const auto document = with_method_fields(to_document(record, source, target), record);
+  const bool both = parameters.geotopo.both_directions;
+  const auto document = with_method_fields(to_document(record, source, target), record, both);
   if (!o.deformed.empty()) {
-    // The record carries no geometry: run the (deterministic) search once more for the deformed graph.
-    if (parameters.method != workers::MatchMethod::GeoTopo) throw std::runtime_error("--deformed needs --method geotopo");
-    storage::write_shape(correspond(source, target, parameters.geotopo).deformed, o.deformed);
+    // The record carries no geometry: run the (deterministic) search once more for the deformed
+    // graph. When the backward search won, its deformed graph is the target's; the source's comes
+    // from the forward search alone (the same search the forward energy reports).
+    GeoTopoOptions forward = parameters.geotopo;
+    if (record.reversed) {
+      forward.both_directions = false;
+      spdlog::info("--deformed: the backward search won; writing the forward search's deformed source (energy {:.4f})",
+                   record.energy_forward);
+    }
+    const GeoTopoResult result = correspond(source, target, forward);
+    TOPOMORPH_CHECK(!result.reversed, "a forward-only search cannot be reversed");
+    storage::write_shape(result.deformed, o.deformed);
   }
   if (global.json)
     std::cout << storage::format_correspondence_json(document);
   else
     print_pair(document);
   if (!global.json && record.method == workers::MatchMethod::GeoTopo)
-    std::cout << fmt::format("energy forward {:.4f}, backward {:.4f}, direction {}; terms Ed {:.4f}, Ec {:.4f}, Es {:.4f}\n",
-                             record.energy_forward, record.energy_backward, record.reversed ? "backward" : "forward",
-                             record.terms.deformation, record.terms.connectivity, record.terms.split);
+    std::cout << fmt::format(
+        "energy forward {:.4f}, backward {}, direction {}; terms Ed {:.4f}, Ec {:.4f}, Es {:.4f}\n", record.energy_forward,
+        both ? fmt::format("{:.4f}", record.energy_backward) : std::string("not searched (--one-direction)"),
+        record.reversed ? "backward" : "forward", record.terms.deformation, record.terms.connectivity, record.terms.split);
   return kExitOk;
 }
 
@@ -114,8 +128,9 @@ int run_collection(const CorrespondOptions& o, const GlobalOptions& global) {
       ++failed;
       if (first_error == nullptr) first_error = &records[k].error;
     }
-    storage::write_correspondence_json(with_method_fields(to_document(records[k], s.graph, t.graph), records[k]),
-                                       prediction_path(o.out, s, t));
+    storage::write_correspondence_json(
+        with_method_fields(to_document(records[k], s.graph, t.graph), records[k], parameters.geotopo.both_directions),
+        prediction_path(o.out, s, t));
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (global.json)
@@ -147,9 +162,11 @@ void add_correspond_command(CLI::App& app, const GlobalOptions& global, CommandA
   cmd->add_option("--collection", o->collection,
                   "Labelled collection DIR/<category>/<name>.xml: match all ordered pairs within each category");
   cmd->add_option("--out", o->out, "Collection mode: folder for the predictions, PREDDIR/<category>/<source>__<target>.json");
-  cmd->add_option("--threads", o->threads, "Collection mode: worker threads (0 = all cores)")->capture_default_str();
-  cmd->add_option("--threshold", o->threshold, "Baseline: similarity threshold on max-normalized Hausdorff costs (default 0.5)");
-  cmd->add_option("--tolerance", o->tolerance, "Baseline: 1→many tolerance around the chosen cost (default 0.04)");
+  cmd->add_option("--threads", o->threads, "Collection mode: worker threads (0 = all cores)")->check(thread_count());
+  cmd->add_option("--threshold", o->threshold, "Baseline: similarity threshold on max-normalized Hausdorff costs (default 0.5)")
+      ->check(finite_in(0.0, 1.0));
+  cmd->add_option("--tolerance", o->tolerance, "Baseline: 1→many tolerance around the chosen cost (default 0.04)")
+      ->check(finite_in(0.0, 1.0));
   cmd->add_flag("--same-kind", o->same_kind, "Baseline: pair curves only with curves and sheets only with sheets");
   cmd->add_option("--deformed", o->deformed, "GeoTopo pair mode: write the deformed source graph (.xml or .json) to OUT");
   add_geotopo_flags(cmd, o->geotopo);
@@ -157,8 +174,7 @@ void add_correspond_command(CLI::App& app, const GlobalOptions& global, CommandA
       examples({"topomorph --json correspond --method baseline ../shared/data/topoblend-CB1_CB2/Source/SimpleChair1.xml "
                 "../shared/data/topoblend-CB1_CB2/Target/shortChair01.xml",
                 "topomorph correspond --method baseline --collection bench --out bench-pred",
-                "topomorph --json correspond --no-symmetry --cover-distance 0 SRC.xml TGT.xml",
-                "topomorph evaluate bench-pred --collection bench"}));
+                "topomorph --json correspond --no-symmetry --cover-distance 0 SRC.xml TGT.xml"}));
   cmd->callback([o, &global, &action] {
     const bool collection = !o->collection.empty();
     if (collection && (!o->shapes.empty() || o->out.empty()))
@@ -166,6 +182,13 @@ void add_correspond_command(CLI::App& app, const GlobalOptions& global, CommandA
     if (!collection && o->shapes.size() != 2)
       throw CLI::ValidationError("correspond", "expected SRC TGT (or --collection DIR --out PREDDIR)");
     if (!collection && !o->out.empty()) throw CLI::ValidationError("correspond", "--out only applies with --collection");
+    if (!o->deformed.empty() && o->method != "geotopo")
+      throw CLI::ValidationError("--deformed", "writes GeoTopo's deformed source; --method " + o->method + " deforms nothing");
+    if (!o->deformed.empty() && collection)
+      throw CLI::ValidationError("--deformed", "applies to a pair (SRC TGT), not --collection");
+    const bool baseline_flags = o->threshold || o->tolerance || o->same_kind;
+    if (baseline_flags && o->method != "baseline")
+      throw CLI::ValidationError("correspond", "--threshold, --tolerance and --same-kind apply to --method baseline");
     action = [o, &global, collection] { return collection ? run_collection(*o, global) : run_pair(*o, global); };
   });
 }

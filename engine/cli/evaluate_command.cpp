@@ -214,7 +214,7 @@ void add_evaluate_command(CLI::App& app, const GlobalOptions& global, CommandAct
   cmd->add_option("--truth", o->truth, "Pair mode: a reference correspondence.txt as ground truth for --source → --target");
   cmd->add_option("--source", o->source, "Pair mode: the source shape file");
   cmd->add_option("--target", o->target, "Pair mode: the target shape file");
-  cmd->add_option("--threads", o->threads, "Worker threads for --method runs (0 = all cores)")->capture_default_str();
+  cmd->add_option("--threads", o->threads, "Worker threads for --method runs (0 = all cores)")->check(thread_count());
   add_geotopo_flags(cmd, o->geotopo);
   cmd->footer(examples({"topomorph evaluate --method baseline --collection bench",
                         "topomorph evaluate --collection bench --method baseline --method geotopo --method geotopo-nosym",

@@ -30,7 +30,7 @@ constexpr int kCollectionVersion = 1;
 struct GenerateOptions {
   std::string category = "all";
   std::size_t count = 15;
-  std::uint64_t seed = 2026;
+  std::uint64_t seed = kDefaultSeed;
   bool exact = false;
   bool no_turns = false;
   bool force = false;

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // topomorph: `topomorph ingest` — segmented part meshes → structure graphs (issue 16).
 //   one shape:  INPUT (a folder of part meshes, or one OBJ / PLY with parts) → --out SHAPE.xml|.json
-//   collection: DIR --collection → --out OUTDIR/<shape>.xml, one per sub-folder or mesh file of DIR
+//   collection: --collection DIR → --out OUTDIR/<shape>.xml, one per sub-folder or mesh file of DIR
 // Part meshes are written as OBJ copies in topomorph's frame (z up, metres) beside the graph, in
 // meshes/<shape>/<part>.obj, and referenced from it.
 #include <fmt/format.h>
@@ -58,7 +58,7 @@ void add_ingest_flags(CLI::App& cmd, IngestFlags& f) {
       ->check(CLI::IsMember({"z", "y"}));
   cmd.add_option("--scale", f.scale, "Input units to metres (e.g. 0.001 for millimetres)")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(finite_in(1e-9, 1e9));
   cmd.add_flag(
       "--allow-disconnected", f.allow_disconnected,
       "Keep parts that touch nothing: write the graph and name the loose parts as issues (exit 0) instead of failing (exit 65)");
@@ -66,11 +66,11 @@ void add_ingest_flags(CLI::App& cmd, IngestFlags& f) {
   cmd.add_option("--contact-tolerance", f.contact_tolerance,
                  "Parts touch within this fraction of the shape's bounding-box diagonal")
       ->capture_default_str()
-      ->check(CLI::Range(0.0, 0.2));
+      ->check(finite_in(0.0, 0.2));
   cmd.add_option("--sheet-aspect", f.sheet_aspect,
                  "A part is a sheet when its cross-sections are this many times wider than thick")
       ->capture_default_str()
-      ->check(CLI::Range(1.0, 100.0));
+      ->check(finite_in(1.0, 100.0));
   cmd.add_option("--curve-controls", f.curve_controls, "Control points per fitted curve (the authors' data: 28-38)")
       ->capture_default_str()
       ->check(CLI::Range(4, 200));
@@ -79,7 +79,7 @@ void add_ingest_flags(CLI::App& cmd, IngestFlags& f) {
 struct IngestCommandOptions {
   std::string input;
   std::string out;
-  bool collection = false;
+  std::string collection;  ///< --collection DIR (instead of INPUT)
   std::string format = "xml";
   std::size_t threads = 0;
   IngestFlags flags;
@@ -202,7 +202,7 @@ struct ShapeOutcome {
 };
 
 int run_collection(const IngestCommandOptions& o, const GlobalOptions& global) {
-  const fs::path dir = o.input, out_dir = o.out;
+  const fs::path dir = o.collection, out_dir = o.out;
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) throw MissingInput(dir.string() + ": not a folder (--collection needs a folder of shapes)");
   if (o.format != "xml" && o.format != "json") throw InvalidInput("--format: '" + o.format + "' is neither xml nor json");
@@ -300,25 +300,25 @@ void add_ingest_command(CLI::App& app, const GlobalOptions& global, CommandActio
   auto o = std::make_shared<IngestCommandOptions>();
   CLI::App* cmd =
       app.add_subcommand("ingest", "Segmented part meshes → a structure graph (curves, sheets, contacts, symmetry groups)");
-  cmd->add_option(
-         "input", o->input,
-         "A folder with one mesh per part (.obj/.ply/.off; the stem is the part id), or one .obj (groups or objects) / .ply "
-         "(per-face 'part' numbers) file; with --collection, a folder of such shapes")
-      ->required();
+  cmd->add_option("input", o->input,
+                  "A folder with one mesh per part (.obj/.ply/.off; the stem is the part id), or one .obj (groups or "
+                  "objects) / .ply (per-face 'part' numbers) file");
   cmd->add_option("--out", o->out, "The graph to write (.xml TopoBlender or .json native); with --collection, the output folder")
       ->required();
-  cmd->add_flag("--collection", o->collection,
-                "INPUT is a folder of shapes: ingest each (in parallel) into OUTDIR/<shape>.<format>");
+  cmd->add_option("--collection", o->collection,
+                  "Instead of INPUT: a folder of such shapes, each ingested (in parallel) into OUTDIR/<shape>.<format>");
   cmd->add_option("--format", o->format, "With --collection: xml or json")
       ->capture_default_str()
       ->check(CLI::IsMember({"xml", "json"}));
-  cmd->add_option("--threads", o->threads, "With --collection: worker threads (0 = all cores)")->capture_default_str();
+  cmd->add_option("--threads", o->threads, "With --collection: worker threads (0 = all cores)")->check(thread_count());
   add_ingest_flags(*cmd, o->flags);
   cmd->footer(examples({"topomorph ingest ../shared/data/topoblend-CB1_CB2/Source/meshes --out chair.xml",
                         "topomorph ingest scan.obj --up y --scale 0.01 --out scan.json",
-                        "topomorph ingest shapes/ --collection --out graphs/ --threads 2"}));
+                        "topomorph ingest --collection shapes/ --out graphs/ --threads 2"}));
   cmd->callback([o, &global, &action] {
-    action = [o, &global] { return o->collection ? run_collection(*o, global) : run_single(*o, global); };
+    if (o->input.empty() == o->collection.empty())
+      throw CLI::ValidationError("ingest", "expected INPUT (one shape) or --collection DIR, exactly one of them");
+    action = [o, &global] { return o->collection.empty() ? run_single(*o, global) : run_collection(*o, global); };
   });
 }
 

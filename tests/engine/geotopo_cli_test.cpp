@@ -91,7 +91,8 @@ TEST(GeoTopoCli, EvaluatePrintsTheNoSymmetryColumn) {
 TEST(GeoTopoCli, ResumeWithOtherParametersIsRefusedAndTheStoreKept) {
   const TempDir tmp;
   generate_chairs(tmp / "chairs");
-  const std::string run = "--log-level warn allpairs " + q(tmp / "chairs") + " --out " + q(tmp / "store") + " --threads 1 ";
+  const std::string run =
+      "--log-level warn allpairs --collection " + q(tmp / "chairs") + " --out " + q(tmp / "store") + " --threads 1 ";
   const auto first = topomorph(run + "--limit-pairs 2 --cover-distance 0.03");
   ASSERT_EQ(first.exit_code, 0) << first.err;
   const auto manifest = nlohmann::json::parse(run_command("cat " + q(tmp / "store" / "manifest.json")).out);

@@ -58,7 +58,8 @@ CommandResult allpairs(const fs::path& collection, const fs::path& out, std::str
     extra.erase(at, 6);
     global = " --json";
   }
-  return run_command(prefix + bin() + global + " allpairs " + q(collection) + " --out " + q(out) + " --method baseline " + extra);
+  return run_command(prefix + bin() + global + " allpairs --collection " + q(collection) + " --out " + q(out) +
+                     " --method baseline " + extra);
 }
 
 /// h5ls -r output as name → description ("Dataset {45}", "Group").
@@ -193,7 +194,7 @@ int wait_exit(pid_t pid) {
 
 TEST_F(AllPairsProcess, KillNineMidRunThenResumeMatches) {
   const fs::path out = fresh("killed");
-  const pid_t pid = spawn(bin() + " allpairs " + q(collection()) + " --out " + q(out) +
+  const pid_t pid = spawn(bin() + " allpairs --collection " + q(collection()) + " --out " + q(out) +
                           " --method baseline --threads 1 --shard-size 1 --batch-pairs 2");
   const bool mid = wait_for_commits(out, 3, pid);
   ::kill(pid, SIGKILL);
@@ -252,7 +253,7 @@ TEST(AllPairsMpi, KillNineOfOneWorkerRankThenResumeMatches) {
   const int pairs = 18 * 17 / 2;
   ASSERT_EQ(allpairs(tmp / "c", tmp / "reference", "--threads 2").exit_code, 0);
   const fs::path out = tmp / "worker-killed";
-  const pid_t pid = spawn(mpirun(3) + bin() + " allpairs " + q(tmp / "c") + " --out " + q(out) +
+  const pid_t pid = spawn(mpirun(3) + bin() + " allpairs --collection " + q(tmp / "c") + " --out " + q(out) +
                           " --method baseline --threads 1 --shard-size 1 --batch-pairs 2");
   const bool mid = wait_for_commits(out, 2, pid);
   std::vector<pid_t> workers;
@@ -280,7 +281,7 @@ TEST(AllPairsMpi, KillNineOfOneWorkerRankThenResumeMatches) {
 
 TEST_F(AllPairsProcess, SigintCommitsAndExits75ThenResumeMatches) {
   const fs::path out = fresh("sigint");
-  const pid_t pid = spawn(bin() + " allpairs " + q(collection()) + " --out " + q(out) +
+  const pid_t pid = spawn(bin() + " allpairs --collection " + q(collection()) + " --out " + q(out) +
                           " --method baseline --threads 1 --shard-size 1 --batch-pairs 2");
   const bool mid = wait_for_commits(out, 2, pid);
   ::kill(pid, SIGINT);
@@ -377,8 +378,8 @@ TEST(AllPairsGeoTopo, IdenticalBytesAcrossThreadsShardsAndRanks) {
   const TempDir tmp("topomorph-geotopo");
   write_collection(tmp / "c", 6);
   auto run = [&](const std::string& name, const std::string& flags, const std::string& prefix = "") {
-    return run_command(prefix + bin() + " allpairs " + q(tmp / "c") + " --out " + q(tmp / name) + " --method geotopo --seed 11 " +
-                       flags);
+    return run_command(prefix + bin() + " allpairs --collection " + q(tmp / "c") + " --out " + q(tmp / name) +
+                       " --method geotopo --seed 11 " + flags);
   };
   const auto serial = run("serial", "--threads 1 --shard-size 1");
   ASSERT_EQ(serial.exit_code, 0) << serial.err;

@@ -3,6 +3,7 @@
 // tests/integration): plans, message codec, and byte-identical stores at any thread count and
 // shard size, including after a resume.
 #include <gtest/gtest.h>
+#include <tbb/global_control.h>
 
 #include <cmath>
 #include <set>
@@ -146,7 +147,9 @@ TEST(AllPairs, StoresAreByteIdenticalAtAnyThreadCountAndShardSize) {
     const auto dir = tmp / ("t" + std::to_string(threads) + "s" + std::to_string(shard));
     const auto s = run(dir, n, threads, shard);
     EXPECT_EQ(s.tasks_done, 36u);
-    EXPECT_EQ(s.threads_per_rank, threads);
+    // The threads that actually ran: oneTBB caps a request at its process-wide limit (the cores).
+    const auto limit = tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism);
+    EXPECT_EQ(s.threads_per_rank, std::min(threads, limit));
     EXPECT_EQ(storage::read_file(dir / "results.h5"), expected) << threads << " threads, shard " << shard;
   }
   const auto check = storage::check_store(tmp / "serial");

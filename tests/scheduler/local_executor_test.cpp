@@ -2,6 +2,7 @@
 #include "scheduler/local_executor.h"
 
 #include <gtest/gtest.h>
+#include <tbb/global_control.h>
 
 #include <atomic>
 
@@ -30,6 +31,16 @@ TEST(LocalExecutor, EveryIndexRunsExactlyOnce) {
   scheduler::LocalExecutor(4).for_each_index(hits.size(), [&](std::size_t i) { hits[i]++; });
   for (const auto& h : hits) EXPECT_EQ(h.load(), 1);
   EXPECT_GE(scheduler::LocalExecutor().threads(), 1u);
+}
+
+TEST(LocalExecutor, ReportsTheThreadsThatActuallyRun) {
+  // Issue 14: `--threads 100000` reported "× 100000 thread(s)" after oneTBB limited it.
+  const auto limit = tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism);
+  EXPECT_EQ(scheduler::LocalExecutor(100000).threads(), limit);
+  EXPECT_EQ(scheduler::LocalExecutor(1).threads(), 1u);
+  const tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+  EXPECT_EQ(scheduler::LocalExecutor(8).threads(), 1u);
+  EXPECT_EQ(scheduler::LocalExecutor(0).threads(), 1u);
 }
 
 TEST(IngestTask, SummarizesValidGraphsAndReportsInvalidOnes) {

@@ -8,6 +8,7 @@
 #include "core/common/errors.h"
 #include "storage/correspondence_txt.h"
 #include "storage/obj_io.h"
+#include "storage/shape_collection.h"
 #include "storage/shape_io.h"
 #include "tests/support/shared_data.h"
 #include "tests/support/temp_dir.h"
@@ -192,6 +193,30 @@ TEST(MalformedShape, MeshReferencesStayInTheShapesFolderTree) {
   std::filesystem::remove(tmp / "shape" / "meshes" / "leak.obj");
   std::filesystem::create_symlink("real.obj", tmp / "shape" / "meshes" / "leak.obj");
   EXPECT_TRUE(storage::inspect_shape(tmp / "shape" / "leak.xml").issues.empty());
+}
+
+TEST(MalformedShape, SameNamedXmlAndJsonOfDifferentShapesAreRefused) {
+  // Issue 14: x.xml and x.json of different content used to drop one of them silently.
+  const TempDir tmp;
+  const StructureGraph stool =
+      storage::read_shape(source_dir() / "deploy" / "samples" / "bar_stool.json", {.load_meshes = false});
+  storage::write_shape(stool, tmp / "c" / "stool.xml");
+  storage::write_shape(stool, tmp / "c" / "stool.json");
+  storage::write_shape(stool, tmp / "c" / "other.json");
+  EXPECT_EQ(storage::find_shape_files(tmp / "c").size(), 2u);  // the same shape twice: counted once
+  StructureGraph moved = stool;
+  moved.parts[PartId(0)].controls()[0].x() += 0.01;
+  storage::write_shape(moved, tmp / "c" / "stool.json");
+  try {
+    (void)storage::find_shape_files(tmp / "c");
+    ADD_FAILURE() << "a differing twin was accepted";
+  } catch (const InvalidInput& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("'stool'"), std::string::npos) << m;
+    EXPECT_NE(m.find("stool.xml"), std::string::npos) << m;
+    EXPECT_NE(m.find("stool.json"), std::string::npos) << m;
+    EXPECT_NE(m.find("different shapes"), std::string::npos) << m;
+  }
 }
 
 TEST(MalformedShape, MissingMeshIsToleratedWhenNotRequired) {

@@ -87,7 +87,8 @@ TEST(IngestCli, CollectionModeIngestsEveryShapeAndReportsFailures) {
     offset += p.mesh.vertices.size();
   }
   write_text(dir / "shapes" / "table_c.obj", obj);
-  const CommandResult ok = ingest((dir / "shapes").string() + " --collection --threads 2 --out " + (dir / "graphs").string());
+  const CommandResult ok =
+      ingest("--collection " + (dir / "shapes").string() + " --threads 2 --out " + (dir / "graphs").string());
   ASSERT_EQ(ok.exit_code, 0) << ok.err;
   EXPECT_NE(ok.out.find("ingested 3 of 3 shapes"), std::string::npos) << ok.out;
   for (const char* name : {"table_a", "table_b", "table_c"}) {
@@ -96,7 +97,7 @@ TEST(IngestCli, CollectionModeIngestsEveryShapeAndReportsFailures) {
     EXPECT_EQ(g.contacts.size(), 4u) << name;
   }
   write_text(dir / "shapes" / "broken" / "a.obj", "v 0 0 0\n");
-  const CommandResult partial = ingest((dir / "shapes").string() + " --collection --out " + (dir / "graphs2").string());
+  const CommandResult partial = ingest("--collection " + (dir / "shapes").string() + " --out " + (dir / "graphs2").string());
   EXPECT_EQ(partial.exit_code, 65);  // one bad shape fails the run, the others are still written
   EXPECT_TRUE(std::filesystem::exists(dir / "graphs2" / "table_a.xml"));
   EXPECT_NE(partial.err.find("broken"), std::string::npos) << partial.err;
