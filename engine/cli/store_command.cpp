@@ -1,18 +1,23 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// topomorph: `topomorph store info|check|nearest RESULTS` — what a result store holds, whether it is
-// consistent, and each shape's nearest neighbours.
+// topomorph: `topomorph store info|check|nearest|show RESULTS` — what a result store holds, whether
+// it is consistent, each shape's nearest neighbours, and one stored pair's correspondence.
 #include <fmt/format.h>
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cmath>
 #include <iostream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <numeric>
+#include <optional>
 
 #include "core/collection/nearest_shapes.h"
 #include "core/common/errors.h"
 #include "engine/cli/command.h"
+#include "engine/cli/exit_codes.h"
+#include "storage/labels_io.h"
+#include "storage/native_graph.h"
 #include "storage/result_schema.h"
 #include "storage/run_parameters.h"
 #include "storage/store_check.h"
@@ -27,6 +32,7 @@ struct StoreOptions {
   std::string dir;
   std::size_t k = 3;
   std::vector<std::string> shapes;
+  std::string a, b;  ///< store show: the two shapes, in the order asked
 };
 
 /// The store's parameter lines that are not this topomorph's defaults for its method and seed.
@@ -150,6 +156,174 @@ int run_nearest(const StoreOptions& o, const GlobalOptions& global) {
   return 0;
 }
 
+/// One shape of a stored pair as `store show` names its parts: the id from the store's own graph
+/// text and, when a `.labels` file sits beside the shape file it was read from, the label.
+struct NamedShape {
+  std::string name;
+  StructureGraph graph;
+  std::optional<PartLabels> labels;
+  std::string labels_note;  ///< why labels are absent ("" when present)
+
+  [[nodiscard]] nlohmann::ordered_json part_json(std::uint32_t p) const {
+    nlohmann::ordered_json j{{"part", graph.parts[PartId(p)].name}};
+    if (labels) j["label"] = (*labels)[PartId(p)];
+    return j;
+  }
+  [[nodiscard]] std::string part_text(std::uint32_t p) const {
+    return labels ? fmt::format("{} ({})", graph.parts[PartId(p)].name, (*labels)[PartId(p)]) : graph.parts[PartId(p)].name;
+  }
+};
+
+NamedShape named_shape(const storage::StoreShape& shape) {
+  NamedShape out{
+      shape.name, storage::parse_native_graph(shape.graph_json, shape.name + " (graph stored in the manifest)"), {}, {}};
+  const auto labels = storage::labels_path_for(shape.source_path);
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(labels, ec)) {
+    out.labels_note = "no " + labels.string();
+    return out;
+  }
+  try {
+    out.labels = storage::read_labels(labels, out.graph);
+  } catch (const Error& e) {
+    out.labels_note = e.what();  // a stale or broken labels file: shown as such, ids still printed
+  }
+  return out;
+}
+
+const char* origin_name(std::uint8_t origin) {
+  switch (origin) {
+    case 0:
+      return "search";
+    case 1:
+      return "coverage";
+    case 2:
+      return "expansion";
+    case 3:
+      return "given";
+    default:
+      return "?";
+  }
+}
+const char* split_name(std::uint8_t split) { return split == 1 ? "clone" : split == 2 ? "cut" : "-"; }
+
+/// One match of the pair as shown: its parts on each side (first-seen order) and the Cut pieces.
+struct ShownMatch {
+  std::uint8_t origin = 0, split = 0;
+  std::vector<std::uint32_t> left, right;  ///< parts of the first / second shape asked for
+  std::map<std::uint32_t, std::uint16_t> left_piece, right_piece;
+};
+
+int run_show(const StoreOptions& o, const GlobalOptions& global) {
+  const auto reader = storage::StoreReader::open(o.dir);
+  const std::uint32_t a = reader->shape_id(o.a), b = reader->shape_id(o.b);
+  if (a == b) throw InvalidInput("store show: " + o.a + " twice; a pair has two different shapes");
+  const auto record = reader->pair(a, b);
+  if (!record)
+    throw NotFound(
+        fmt::format("{}: pair {} – {} is not in the store yet ({} of {} pairs committed; allpairs --resume computes the rest)",
+                    o.dir, o.a, o.b, reader->pairs_committed(), reader->pair_total()));
+  // Stored as (i, j) with i < j; shown in the order asked: left = a.
+  const bool flipped = record->source != a;
+  const auto& shapes = reader->manifest().shapes;
+  const NamedShape left = named_shape(shapes[a]), right = named_shape(shapes[b]);
+  // Searches: energy_forward maps record.source onto record.target.
+  const double a_to_b = flipped ? record->energy_backward : record->energy_forward;
+  const double b_to_a = flipped ? record->energy_forward : record->energy_backward;
+  const bool won_b_to_a = record->reversed != flipped;
+
+  std::vector<ShownMatch> matches;
+  std::map<std::uint32_t, std::size_t> by_index;
+  for (const auto& row : record->part_pairs) {
+    auto [it, fresh] = by_index.emplace(row.match, matches.size());
+    if (fresh) matches.push_back({row.origin, row.split, {}, {}, {}, {}});
+    ShownMatch& m = matches[it->second];
+    const std::uint32_t l = flipped ? row.target_part : row.source_part;
+    const std::uint32_t r = flipped ? row.source_part : row.target_part;
+    const auto add = [](std::vector<std::uint32_t>& side, std::uint32_t part) {
+      if (part != storage::schema::kNoPart && std::find(side.begin(), side.end(), part) == side.end()) side.push_back(part);
+    };
+    add(m.left, l);
+    add(m.right, r);
+    if (row.piece != storage::schema::kNoPiece) {
+      // The piece belongs to the part of the many side (the side with more than one part).
+      m.left_piece[l] = row.piece;
+      m.right_piece[r] = row.piece;
+    }
+  }
+  std::vector<std::uint32_t> unmatched_left, unmatched_right;
+  for (const auto& u : record->unmatched) ((u.side == 0) != flipped ? unmatched_left : unmatched_right).push_back(u.part);
+  const auto kind_of = [](const ShownMatch& m) { return fmt::format("{}→{}", m.left.size(), m.right.size()); };
+
+  if (global.json) {
+    nlohmann::ordered_json j{{"store", o.dir}, {"source", o.a}, {"target", o.b}, {"ok", record->ok}};
+    if (!record->ok) {
+      j["error"] = record->error;
+      std::cout << j.dump(2) << "\n";
+      return kExitOk;
+    }
+    j["energy"] = record->energy;
+    j["energy_source_to_target"] = a_to_b;
+    j["energy_target_to_source"] = b_to_a;
+    j["winning_search"] = won_b_to_a ? "target_to_source" : "source_to_target";
+    j["energy_terms"] = {{"deformation", record->deformation}, {"connectivity", record->connectivity}, {"split", record->split}};
+    j["labels"] = {{"source", left.labels ? nlohmann::ordered_json(true) : nlohmann::ordered_json(left.labels_note)},
+                   {"target", right.labels ? nlohmann::ordered_json(true) : nlohmann::ordered_json(right.labels_note)}};
+    nlohmann::ordered_json list = nlohmann::ordered_json::array();
+    for (const ShownMatch& m : matches) {
+      nlohmann::ordered_json jm{{"kind", kind_of(m)}, {"provenance", origin_name(m.origin)}, {"split", split_name(m.split)}};
+      const auto side = [&](const NamedShape& shape, const std::vector<std::uint32_t>& parts,
+                            const std::map<std::uint32_t, std::uint16_t>& pieces, bool many) {
+        nlohmann::ordered_json out = nlohmann::ordered_json::array();
+        for (std::uint32_t p : parts) {
+          auto jp = shape.part_json(p);
+          if (many && pieces.count(p)) jp["piece"] = pieces.at(p);
+          out.push_back(jp);
+        }
+        return out;
+      };
+      jm["source"] = side(left, m.left, m.left_piece, m.left.size() > 1);
+      jm["target"] = side(right, m.right, m.right_piece, m.right.size() > 1);
+      list.push_back(jm);
+    }
+    j["matches"] = list;
+    j["unmatched_source"] = nlohmann::ordered_json::array();
+    for (std::uint32_t p : unmatched_left) j["unmatched_source"].push_back(left.part_json(p));
+    j["unmatched_target"] = nlohmann::ordered_json::array();
+    for (std::uint32_t p : unmatched_right) j["unmatched_target"].push_back(right.part_json(p));
+    std::cout << j.dump(2) << "\n";
+    return kExitOk;
+  }
+  std::cout << fmt::format("{} → {} in {} (method {})\n", o.a, o.b, o.dir, reader->manifest().method);
+  if (!record->ok) {
+    std::cout << "failed: " << record->error << "\n";
+    return kExitOk;
+  }
+  std::cout << fmt::format(
+      "energy {:.4f}: search {} → {} {:.4f}, {} → {} {:.4f} (winner: {}); terms Ed {:.4f}, Ec {:.4f}, Es {:.4f}\n",
+      record->energy, o.a, o.b, a_to_b, o.b, o.a, b_to_a, won_b_to_a ? o.b + " → " + o.a : o.a + " → " + o.b, record->deformation,
+      record->connectivity, record->split);
+  for (const NamedShape* shape : {&left, &right})
+    if (!shape->labels) std::cout << fmt::format("labels of {}: none ({})\n", shape->name, shape->labels_note);
+  std::cout << fmt::format("\n{} matches:\n  {:<5} {:<10} {:<6} {:<36} {}\n", matches.size(), "kind", "provenance", "split", o.a,
+                           o.b);
+  const auto parts = [](const NamedShape& shape, const std::vector<std::uint32_t>& list,
+                        const std::map<std::uint32_t, std::uint16_t>& pieces) {
+    std::string out;
+    for (std::uint32_t p : list) {
+      out += (out.empty() ? "" : ", ") + shape.part_text(p);
+      if (list.size() > 1 && pieces.count(p)) out += fmt::format(" [piece {}]", pieces.at(p));
+    }
+    return out.empty() ? std::string("-") : out;
+  };
+  for (const ShownMatch& m : matches)
+    std::cout << fmt::format("  {:<5} {:<10} {:<6} {:<36} {}\n", kind_of(m), origin_name(m.origin), split_name(m.split),
+                             parts(left, m.left, m.left_piece), parts(right, m.right, m.right_piece));
+  std::cout << "\nunmatched " << o.a << ": " << parts(left, unmatched_left, {}) << "\nunmatched " << o.b << ": "
+            << parts(right, unmatched_right, {}) << "\n";
+  return kExitOk;
+}
+
 }  // namespace
 
 void add_store_command(CLI::App& app, const GlobalOptions& global, CommandAction& action) {
@@ -170,9 +344,20 @@ void add_store_command(CLI::App& app, const GlobalOptions& global, CommandAction
   CLI::App* nearest = store->add_subcommand("nearest", "Each shape's nearest neighbours by correspondence distance");
   nearest->add_option("results", o->dir, "Result store folder")->required();
   nearest->add_option("shapes", o->shapes, "Shape names (default: every shape)");
-  nearest->add_option("-k", o->k, "Neighbours per shape")->check(CLI::PositiveNumber);
-  nearest->footer(examples({"topomorph store nearest chairs.results chair_01 -k 5"}));
+  nearest->add_option("-k", o->k, "Neighbours per shape")->check(count_in(1, 1000000));
+  nearest->footer(examples({"topomorph store nearest chairs.results chair_001 -k 5"}));
   nearest->callback([o, &global, &action] { action = [o, &global] { return run_nearest(*o, global); }; });
+
+  CLI::App* show = store->add_subcommand(
+      "show",
+      "One stored pair: its matches (kind, provenance, split and pieces), unmatched parts, energies; part labels "
+      "when .labels files sit beside the shape files");
+  show->add_option("results", o->dir, "Result store folder")->required();
+  show->add_option("source", o->a, "The first shape's name (its parts in the left column)")->required();
+  show->add_option("target", o->b, "The second shape's name")->required();
+  show->footer(examples({"topomorph store show chairs.results chair_000 chair_001",
+                         "topomorph --json store show chairs.results chair_001 chair_000"}));
+  show->callback([o, &global, &action] { action = [o, &global] { return run_show(*o, global); }; });
 }
 
 }  // namespace topomorph::engine
