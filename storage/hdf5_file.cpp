@@ -20,6 +20,12 @@ namespace {
 // HDF5 prints its own error stack to stderr by default; topomorph reports errors itself.
 void silence_hdf5() {
   static const bool done = [] {
+    // No library teardown at process exit: after a failed write (disk full) HDF5 1.10 keeps the
+    // file it could not close and its exit handler then crashes in H5F__close_cb (a SIGSEGV after
+    // the run had already reported the error; issue 14's disk-full test). Every file is closed
+    // explicitly (H5File::close) before it is renamed into place, so there is nothing left for
+    // that handler to do. Must precede any other HDF5 call to take effect.
+    H5dont_atexit();
     H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
     return true;
   }();
@@ -41,7 +47,13 @@ H5Id fixed_string_type(std::size_t length) {
 
 }  // namespace
 
-void H5File::fail(const std::string& what) const { throw StoreError(path_.string() + ": " + what); }
+void H5File::fail(const std::string& what) const {
+  // HDF5's own messages are silenced; the operating system's reason for a failed write is the one
+  // a user can act on ("No space left on device"), so it is named when it is one of those.
+  const int err = errno;
+  const bool os = err == ENOSPC || err == EDQUOT || err == EIO || err == EROFS || err == EFBIG;
+  throw StoreError(path_.string() + ": " + what + (os ? std::string(" (") + std::strerror(err) + ")" : std::string()));
+}
 
 H5File H5File::create(const std::filesystem::path& path) {
   silence_hdf5();
@@ -67,9 +79,9 @@ H5File H5File::open_read(const std::filesystem::path& path) {
 
 void H5File::close() {
   if (file_.get() < 0) return;
-  if (H5Fflush(file_.get(), H5F_SCOPE_GLOBAL) < 0) fail("flush failed (disk full?)");
+  if (H5Fflush(file_.get(), H5F_SCOPE_GLOBAL) < 0) fail("flush failed");
   const hid_t id = file_.release();  // close explicitly to see the result
-  if (H5Fclose(id) < 0) fail("close failed (disk full?)");
+  if (H5Fclose(id) < 0) fail("close failed");
 }
 
 void H5File::create_group(const std::string& name) {
@@ -111,8 +123,7 @@ void H5File::attr_f64(const std::string& object, const std::string& name, double
 
 void H5File::write_array(const std::string& name, hid_t type, const void* data, std::size_t count, std::size_t element_size) {
   H5Id ds = create_array(name, type, count, element_size);
-  if (count > 0 && H5Dwrite(ds.get(), type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0)
-    fail("cannot write dataset " + name + " (disk full?)");
+  if (count > 0 && H5Dwrite(ds.get(), type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0) fail("cannot write dataset " + name);
 }
 
 H5Id H5File::create_array(const std::string& name, hid_t type, std::size_t count, std::size_t element_size) {
@@ -159,7 +170,7 @@ void RowWriter::flush() {
   H5Sselect_hyperslab(fspace.get(), H5S_SELECT_SET, start, nullptr, n, nullptr);
   H5Id mspace(H5Screate_simple(1, n, nullptr), H5Sclose);
   if (H5Dwrite(dataset_.get(), type_, mspace.get(), fspace.get(), H5P_DEFAULT, buffer_.data()) < 0)
-    file_.fail("cannot write dataset " + name_ + " (disk full?)");
+    file_.fail("cannot write dataset " + name_);
   written_ += rows;
   buffer_.clear();
 }
@@ -195,7 +206,7 @@ void H5File::write_matrix(const std::string& name, const double* data, std::size
   H5Id ds(H5Dcreate2(id(), name.c_str(), H5T_IEEE_F64LE, space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT), H5Dclose);
   if (ds.get() < 0) fail("cannot create dataset " + name);
   if (rows > 0 && cols > 0 && H5Dwrite(ds.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0)
-    fail("cannot write dataset " + name + " (disk full?)");
+    fail("cannot write dataset " + name);
 }
 
 bool H5File::exists(const std::string& name) const {
