@@ -2,6 +2,9 @@
 // topomorph: `store info`.
 #include "storage/store_info.h"
 
+#include <set>
+#include <string>
+
 #include "core/common/errors.h"
 #include "storage/batch_log.h"
 #include "storage/durable_file.h"
@@ -27,8 +30,11 @@ StoreInfo read_store_info(const fs::path& dir) {
   info.lost_batches = reader->lost_batches();
 
   const Journal journal = read_journal(dir / schema::kJournalFile);
+  // Distinct batch files: a duplicated journal line is not a second batch.
+  std::set<std::string> batch_files;
   for (const JournalEntry& e : journal.entries)
-    if (e.kind == JournalEntry::Kind::Commit) ++info.batches;
+    if (e.kind == JournalEntry::Kind::Commit) batch_files.insert(e.file);
+  info.batches = batch_files.size();
   info.batches -= std::min<std::uint64_t>(info.batches, info.lost_batches.size());
 
   // timing.h5 is read only when it is the file its publish line names.

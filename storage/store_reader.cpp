@@ -117,6 +117,10 @@ struct StoreReader::Impl {
   std::unordered_map<std::uint64_t, BatchRef> overlay;  ///< pairs of batches newer than results.h5
   std::vector<std::string> overlay_batches;
   std::uint64_t overlay_failed = 0;
+  /// Overlay pairs that results.h5 does not hold: what the overlay adds to the committed count.
+  /// A pair is counted once however many batches carry it (a duplicated journal line, a batch
+  /// recomputed after a resume), so the count never exceeds the pairs of the run.
+  std::uint64_t overlay_new = 0;
   std::uint64_t results_failed = 0;
   std::vector<std::string> lost;
 
@@ -328,6 +332,7 @@ bool StoreReader::refresh() {
     s.overlay.clear();
     s.overlay_batches.clear();
     s.overlay_failed = 0;
+    s.overlay_new = 0;
     s.lost.clear();
   }
   s.lost.insert(s.lost.end(), lost.begin(), lost.end());
@@ -336,8 +341,14 @@ bool StoreReader::refresh() {
     s.overlay_batches.push_back(l.name);
     for (std::size_t r = 0; r < l.records.size(); ++r) {
       const PairRecord& rec = l.records[r];
-      s.overlay[l.contents.tasks[r]] = {b, static_cast<std::uint32_t>(r)};
-      if (!rec.ok) ++s.overlay_failed;
+      const std::uint64_t task = l.contents.tasks[r];
+      const bool in_results = s.results && (s.results->complete || s.results->present.test(task));
+      const bool seen = s.overlay.count(task) > 0;
+      s.overlay[task] = {b, static_cast<std::uint32_t>(r)};
+      if (!in_results && !seen) {
+        ++s.overlay_new;
+        if (!rec.ok) ++s.overlay_failed;
+      }
       s.distance[rec.source * s.n + rec.target] = s.distance[rec.target * s.n + rec.source] = rec.ok ? rec.energy : kNaN;
     }
   }
@@ -360,7 +371,7 @@ std::uint64_t StoreReader::pair_total() const { return pair_count(impl_->n); }
 
 std::uint64_t StoreReader::pairs_committed() const {
   std::shared_lock lock(impl_->mutex);
-  return (impl_->results ? impl_->results->pair_rows : 0) + impl_->overlay.size();
+  return (impl_->results ? impl_->results->pair_rows : 0) + impl_->overlay_new;
 }
 
 std::uint64_t StoreReader::pairs_failed() const {

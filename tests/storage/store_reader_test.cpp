@@ -214,5 +214,22 @@ TEST(StoreDamage, InfoCountsVerifiedBatchesOnlyAndNamesTheDamaged) {
   ASSERT_FALSE(check.problems.empty());
 }
 
+TEST(StoreDamage, ADuplicatedJournalLineNeverCountsPairsTwice) {
+  // Issue 14: `store info` reported "125 of 105 pairs (119.0%)" after a journal line was duplicated.
+  const TempDir tmp;
+  const fs::path dir = complete_store(tmp, "s");
+  const std::string journal = read_file(dir / schema::kJournalFile);
+  testing::write_text(dir / schema::kJournalFile, journal + journal.substr(0, journal.find('\n') + 1));
+  const StoreInfo info = read_store_info(dir);
+  EXPECT_EQ(info.pairs_committed, 28u);
+  EXPECT_EQ(info.pair_total, 28u);
+  EXPECT_EQ(info.batches, 2u);
+  EXPECT_EQ(StoreReader::open(dir)->pairs_committed(), 28u);
+  // Without results.h5 the two batches alone, still once each.
+  fs::remove(dir / schema::kResultsFile);
+  EXPECT_EQ(read_store_info(dir).pairs_committed, 28u);
+  EXPECT_FALSE(check_store(dir).problems.empty());  // and the check names the duplicate
+}
+
 }  // namespace
 }  // namespace topomorph
