@@ -25,6 +25,15 @@ if(DEFINED ENV{CI})
   set(TOPOMORPH_STRICT ON CACHE BOOL "Treat warnings as errors" FORCE)
 endif()
 
+# AddressSanitizer + UndefinedBehaviorSanitizer over every target (deploy/test.sh builds it in its
+# own folder, build-sanitize, and runs the fast tests there). UBSan findings abort the test
+# (-fno-sanitize-recover), so a finding fails CI rather than scrolling past.
+option(TOPOMORPH_SANITIZE "Build with ASan + UBSan (use a separate build folder)" OFF)
+if(TOPOMORPH_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 # The warning policy every target carries (Taskflow's error_settings).
 add_library(topomorph_warnings INTERFACE)
 add_library(topomorph::warnings ALIAS topomorph_warnings)
