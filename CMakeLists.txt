@@ -34,6 +34,17 @@ if(TOPOMORPH_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# libFuzzer targets (tests/fuzz; deploy/fuzz.sh SECONDS configures build-fuzz with clang and runs
+# them). Everything is built with coverage instrumentation and ASan + UBSan.
+option(TOPOMORPH_FUZZ "Build the libFuzzer targets (clang only; use a separate build folder)" OFF)
+if(TOPOMORPH_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "TOPOMORPH_FUZZ needs clang (libFuzzer): CC=clang-14 CXX=clang++-14, or deploy/fuzz.sh")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 # The warning policy every target carries (Taskflow's error_settings).
 add_library(topomorph_warnings INTERFACE)
 add_library(topomorph::warnings ALIAS topomorph_warnings)
@@ -70,4 +81,8 @@ if(TOPOMORPH_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
+endif()
+
+if(TOPOMORPH_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()

@@ -16,6 +16,7 @@ packages=(
   libcli11-dev nlohmann-json3-dev libpugixml-dev libxxhash-dev
   python3 procps
   clang-format clang-tidy
+  clang-14 libclang-rt-14-dev
 )
 
 missing=()

@@ -13,20 +13,17 @@
 
 namespace topomorph::storage {
 
-Journal read_journal(const std::filesystem::path& path, std::uintmax_t from) {
+Journal parse_journal(std::string_view text, std::string_view name, std::uintmax_t from) {
   Journal journal;
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) return journal;
-  const std::string text = read_file(path);
   journal.file_bytes = text.size();
-  if (from > text.size()) throw StoreError(path.string() + ": journal is shorter than before (replaced or cut)");
+  if (from > text.size()) throw StoreError(std::string(name) + ": journal is shorter than before (replaced or cut)");
   std::size_t pos = static_cast<std::size_t>(from);
   auto line_no = static_cast<std::size_t>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(pos), '\n'));
   while (true) {
     const std::size_t nl = text.find('\n', pos);
-    if (nl == std::string::npos) break;
+    if (nl == std::string_view::npos) break;
     ++line_no;
-    std::istringstream line(text.substr(pos, nl - pos));
+    std::istringstream line{std::string(text.substr(pos, nl - pos))};
     std::string word, extra;
     JournalEntry e;
     bool ok = false;
@@ -39,13 +36,20 @@ Journal read_journal(const std::filesystem::path& path, std::uintmax_t from) {
         ok = static_cast<bool>(line >> e.file >> e.count >> e.hash);
       }
     }
-    if (!ok || (line >> extra) || e.file.find('/') != std::string::npos || e.hash.size() != 16)
-      throw StoreError(fmt::format("{}:{}: malformed journal line", path.string(), line_no));
+    // A file name is one plain name inside the run folder: no separator, not "." or "..".
+    if (!ok || (line >> extra) || e.file.find('/') != std::string::npos || e.file == "." || e.file == ".." || e.hash.size() != 16)
+      throw StoreError(fmt::format("{}:{}: malformed journal line", name, line_no));
     journal.entries.push_back(std::move(e));
     pos = nl + 1;
   }
   journal.whole_bytes = pos;
   return journal;
+}
+
+Journal read_journal(const std::filesystem::path& path, std::uintmax_t from) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) return Journal{};
+  return parse_journal(read_file(path), path.string(), from);
 }
 
 std::string commit_line(std::uint64_t seq, const std::string& file, std::uint64_t records, const std::string& hash) {

@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace topomorph::storage {
@@ -30,6 +31,10 @@ struct Journal {
   std::uintmax_t whole_bytes = 0;     ///< length of the whole lines
   std::uintmax_t file_bytes = 0;      ///< length of the file (more when the last line is torn)
 };
+
+/// Parses journal text (the bytes of the file `name`) from byte `from` on, as read_journal.
+/// \throw StoreError naming name:line for a malformed whole line
+[[nodiscard]] Journal parse_journal(std::string_view text, std::string_view name, std::uintmax_t from = 0);
 
 /// Reads a journal file (absent = empty) from byte `from` on (a reader following a growing journal
 /// passes the previous whole_bytes; `from` must be the start of a line). whole_bytes and file_bytes

@@ -17,6 +17,7 @@
 #include "storage/allpairs_store.h"
 #include "storage/file_util.h"
 #include "storage/result_schema.h"
+#include "storage/run_journal.h"
 #include "storage/store_check.h"
 #include "storage/store_info.h"
 #include "tests/support/store_fixtures.h"
@@ -229,6 +230,19 @@ TEST(StoreDamage, ADuplicatedJournalLineNeverCountsPairsTwice) {
   fs::remove(dir / schema::kResultsFile);
   EXPECT_EQ(read_store_info(dir).pairs_committed, 28u);
   EXPECT_FALSE(check_store(dir).problems.empty());  // and the check names the duplicate
+}
+
+TEST(StoreDamage, JournalLinesNameOnePlainFileOfTheRunFolder) {
+  // parse_journal is what the fuzz target drives; a line naming "..", "." or a path is damage.
+  const std::string ok = "commit 1 batch-00000001.h5 14 0123456789abcdef\npublish results.h5 4096 fedcba9876543210\ncommit 2 b";
+  const Journal j = parse_journal(ok, "j");
+  ASSERT_EQ(j.entries.size(), 2u);
+  EXPECT_EQ(j.whole_bytes, ok.rfind('\n') + 1);  // the torn last line is not counted
+  EXPECT_EQ(last_publish(j, "results.h5")->count, 4096u);
+  for (const char* bad :
+       {"commit 1 .. 14 0123456789abcdef\n", "commit 1 . 14 0123456789abcdef\n", "publish ../results.h5 1 0123456789abcdef\n",
+        "commit 1 b 14 0123\n", "commit x b 1 0123456789abcdef\n"})
+    EXPECT_THROW((void)parse_journal(bad, "j"), StoreError) << bad;
 }
 
 }  // namespace
