@@ -18,6 +18,7 @@ packages=(
   python3 procps
   python3-grpcio nodejs npm openssl
   clang-format clang-tidy
+  clang-14 libclang-rt-14-dev
 )
 
 missing=()

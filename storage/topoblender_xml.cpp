@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <optional>
 #include <pugixml.hpp>
 
 #include "core/common/errors.h"
@@ -27,6 +28,8 @@ class XmlContext {
     return 1 + static_cast<std::size_t>(std::count(text_.begin(), text_.begin() + offset, '\n'));
   }
   [[nodiscard]] const std::string& name() const { return name_; }
+  /// "name:LINE: ", the prefix of an issue's where.
+  [[nodiscard]] std::string where(const pugi::xml_node& at) const { return name_ + ":" + std::to_string(line_of(at)) + ": "; }
 
  private:
   std::string_view text_;
@@ -127,18 +130,29 @@ std::vector<PartCoord> read_coords(const XmlContext& ctx, const pugi::xml_node& 
   return out;
 }
 
-Contact read_edge(const XmlContext& ctx, const pugi::xml_node& edge, const StructureGraph& graph) {
+/// An edge, or nullopt when an end names no node (each such end is added to `unknown`).
+std::optional<Contact> read_edge(const XmlContext& ctx, const pugi::xml_node& edge, const StructureGraph& graph,
+                                 std::vector<ValidationIssue>& unknown) {
   Contact c;
   c.name = child_text(edge, "id");
   std::vector<std::string> ends;
-  for (const pugi::xml_node n : edge.children("n")) ends.push_back(trimmed(n.text().get()));
+  std::vector<pugi::xml_node> end_nodes;
+  for (const pugi::xml_node n : edge.children("n")) {
+    ends.push_back(trimmed(n.text().get()));
+    end_nodes.push_back(n);
+  }
   const std::string owner = "edge '" + (c.name.empty() ? std::string("(no id)") : c.name) + "'";
   if (ends.size() != 2) throw ctx.error(edge, owner + ": needs exactly two <n>, has " + std::to_string(ends.size()));
   const auto a = graph.find_part(ends[0]), b = graph.find_part(ends[1]);
-  if (!a) throw ctx.error(edge, owner + ": names unknown node '" + ends[0] + "'");
-  if (!b) throw ctx.error(edge, owner + ": names unknown node '" + ends[1] + "'");
-  c.a = *a;
-  c.b = *b;
+  for (std::size_t k = 0; k < 2; ++k)
+    if (!(k == 0 ? a : b))
+      unknown.push_back({ctx.where(end_nodes[k]) + owner, "<n> " + std::to_string(k) + " names unknown node '" + ends[k] + "'"});
+  // The rest of the edge is still read, so its other defects are reported too.
+  const bool resolved = a && b;
+  if (resolved) {
+    c.a = *a;
+    c.b = *b;
+  }
   if (c.name.empty()) c.name = ends[0] + " : " + ends[1];
 
   std::vector<pugi::xml_node> coords;
@@ -158,16 +172,36 @@ Contact read_edge(const XmlContext& ctx, const pugi::xml_node& edge, const Struc
     c.kind = ContactKind::Line;
   else
     throw ctx.error(edge.child("type"), owner + ": <type> '" + type + "' is neither POINT nor LINE");
+  if (!resolved) return std::nullopt;
   return c;
+}
+
+/// Entity definitions are where XML external entities (XXE) and entity expansion ("billion
+/// laughs") come from; pugixml never expands them, but a file that defines them is hostile or
+/// broken, and saying so beats reporting the unexpanded "&name;" as an unknown node later.
+void refuse_entities(const XmlContext& ctx, const pugi::xml_document& doc) {
+  for (const pugi::xml_node child : doc.children()) {
+    if (child.type() != pugi::node_doctype) continue;
+    const std::string_view value = child.value();
+    if (value.find("ENTITY") != std::string_view::npos)
+      throw ctx.error(child,
+                      "the document type declaration defines XML entities (<!ENTITY ...>); they are refused and never "
+                      "expanded (XML external entity / entity expansion attack, or not a TopoBlender file)");
+    if (value.find("SYSTEM") != std::string_view::npos || value.find("PUBLIC") != std::string_view::npos)
+      throw ctx.error(child,
+                      "the document type declaration names an external DTD (SYSTEM/PUBLIC); external definitions are "
+                      "refused and never fetched (XML external entity attack, or not a TopoBlender file)");
+  }
 }
 
 }  // namespace
 
-StructureGraph parse_topoblender_xml(std::string_view text, std::string_view name) {
+StructureGraph parse_topoblender_xml(std::string_view text, std::string_view name, std::vector<ValidationIssue>* references) {
   const XmlContext ctx(text, name);
   if (trimmed(text).empty()) throw FormatError(std::string(name) + ": empty file, expected a TopoBlender <document>");
   pugi::xml_document doc;
-  const pugi::xml_parse_result parsed = doc.load_buffer(text.data(), text.size(), pugi::parse_default, pugi::encoding_utf8);
+  const pugi::xml_parse_result parsed =
+      doc.load_buffer(text.data(), text.size(), pugi::parse_default | pugi::parse_doctype, pugi::encoding_utf8);
   if (!parsed) {
     const std::size_t line =
         1 + static_cast<std::size_t>(std::count(
@@ -175,6 +209,7 @@ StructureGraph parse_topoblender_xml(std::string_view text, std::string_view nam
                 '\n'));
     throw FormatError(std::string(name) + ":" + std::to_string(line) + ": not well-formed XML (" + parsed.description() + ")");
   }
+  refuse_entities(ctx, doc);
   const pugi::xml_node root = doc.child("document");
   if (!root) throw FormatError(std::string(name) + ": no <document> root element; not a TopoBlender graph");
 
@@ -185,18 +220,33 @@ StructureGraph parse_topoblender_xml(std::string_view text, std::string_view nam
     graph.parts.push_back(std::move(part));
   }
   if (graph.parts.empty()) throw FormatError(ctx.name() + ": <document> has no <node>");
-  for (const pugi::xml_node edge : root.children("edge")) graph.contacts.push_back(read_edge(ctx, edge, graph));
+  std::vector<ValidationIssue> unknown;
+  for (const pugi::xml_node edge : root.children("edge"))
+    if (auto c = read_edge(ctx, edge, graph, unknown)) graph.contacts.push_back(std::move(*c));
   std::size_t group_index = 0;
   for (const pugi::xml_node group : root.children("group")) {
     SymmetryGroup g;
+    std::size_t k = 0;
     for (const pugi::xml_node n : group.children("n")) {
       const std::string member = trimmed(n.text().get());
-      const auto id = graph.find_part(member);
-      if (!id) throw ctx.error(n, "group " + std::to_string(group_index) + ": names unknown node '" + member + "'");
-      g.members.push_back(*id);
+      if (const auto id = graph.find_part(member))
+        g.members.push_back(*id);
+      else
+        unknown.push_back({ctx.where(n) + "group " + std::to_string(group_index),
+                           "<n> " + std::to_string(k) + " names unknown node '" + member + "'"});
+      ++k;
     }
     graph.groups.push_back(std::move(g));
     ++group_index;
+  }
+  if (!unknown.empty()) {
+    if (references != nullptr) {
+      references->insert(references->end(), unknown.begin(), unknown.end());
+    } else {
+      std::string message = std::string(name) + ": " + std::to_string(unknown.size()) + " reference(s) to unknown nodes:";
+      for (const auto& u : unknown) message += "\n  " + u.text();
+      throw FormatError(message);
+    }
   }
   return graph;
 }

@@ -9,6 +9,7 @@
 
 #include "core/geotopo/geotopo_options.h"
 #include "core/graph/structure_graph.h"
+#include "engine/cli/command.h"
 #include "scheduler/mpi_session.h"
 #include "scheduler/task_dispatcher.h"
 #include "storage/batch_log.h"
@@ -27,10 +28,11 @@ struct AllPairsOptions {
   std::size_t threads = 0;
   std::size_t shard_size = 8;
   bool resume = false;
-  std::uint64_t seed = 0;
+  std::uint64_t seed = kDefaultSeed;
   std::string method = "geotopo";
   std::uint64_t limit_pairs = 0;
   bool skip_bad = false;
+  bool allow_outside_meshes = false;  ///< storage::ReadShapeOptions::allow_outside_meshes
   std::size_t batch_pairs = 256;
   double batch_seconds = 10.0;
   /// Memory bound of the shapes each rank keeps prepared (0 = unbounded).

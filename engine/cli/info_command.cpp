@@ -105,7 +105,8 @@ void print_table(const ShapeSummary& s) {
 }
 
 int run_info(const InfoOptions& options, const GlobalOptions& global) {
-  const StructureGraph graph = storage::read_shape(options.file, {.load_meshes = !options.no_meshes});
+  const StructureGraph graph =
+      storage::read_shape(options.file, {.load_meshes = !options.no_meshes, .allow_outside_meshes = global.allow_outside_meshes});
   const workers::IngestRecord record = workers::run_ingest_task({TaskId(0), &graph});
   if (!record.ok) throw InvalidInput(options.file + ": " + (record.error.empty() ? record.issues.front().text() : record.error));
   if (global.json)

@@ -57,7 +57,7 @@ class AnalyzeProcess : public ::testing::Test {
     // 5 categories × 3 shapes with labels and collection.json, all 105 pairs by the baseline.
     const auto g = run_command(bin() + " --log-level warn generate --count 3 --seed 7 --out " + q(collection()));
     ASSERT_EQ(g.exit_code, 0) << g.err;
-    const auto a = run_command(bin() + " --log-level warn allpairs " + q(collection()) + " --out " + q(reference()) +
+    const auto a = run_command(bin() + " --log-level warn allpairs --collection " + q(collection()) + " --out " + q(reference()) +
                                " --method baseline --threads 1");
     ASSERT_EQ(a.exit_code, 0) << a.err;
     const auto r = analyze(reference());
@@ -236,7 +236,7 @@ TEST_F(AnalyzeProcess, StoreWithoutResultsNamesTheCommandThatMakesThem) {
 
 TEST_F(AnalyzeProcess, SameBytesFromStoresComputedWithOtherThreadsAndShards) {
   const fs::path other = dir_->path() / "threads";
-  const auto a = run_command(bin() + " --log-level warn allpairs " + q(collection()) + " --out " + q(other) +
+  const auto a = run_command(bin() + " --log-level warn allpairs --collection " + q(collection()) + " --out " + q(other) +
                              " --method baseline --threads 2 --shard-size 3 --batch-pairs 7");
   ASSERT_EQ(a.exit_code, 0) << a.err;
   ASSERT_EQ(analyze(other).exit_code, 0);
@@ -268,7 +268,7 @@ TEST_F(AnalyzeProcess, NearestByDefaultUsesTheCoveredDistanceTheAnalysisStores) 
 TEST_F(AnalyzeProcess, PartialStoreIsAnalysedThenReportedStaleOnceItGrows) {
   const fs::path store = dir_->path() / "partial";
   const std::string allpairs =
-      bin() + " --log-level warn allpairs " + q(collection()) + " --out " + q(store) + " --method baseline --threads 1";
+      bin() + " --log-level warn allpairs --collection " + q(collection()) + " --out " + q(store) + " --method baseline --threads 1";
   ASSERT_EQ(run_command(allpairs + " --limit-pairs 40").exit_code, 0);
   const auto r = analyze(store, "", true);
   ASSERT_EQ(r.exit_code, 0) << r.err;

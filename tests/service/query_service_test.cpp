@@ -416,7 +416,7 @@ TEST(QueryService, AnalysisRpcsServeWhatTopomorphAnalyzeStored) {
       testing::run_command(bin + " --log-level warn generate --category all --count 2 --seed 9 --out " + collection.string())
           .exit_code,
       0);
-  ASSERT_EQ(testing::run_command(bin + " --log-level warn allpairs " + collection.string() + " --out " + dir.string() +
+  ASSERT_EQ(testing::run_command(bin + " --log-level warn allpairs --collection " + collection.string() + " --out " + dir.string() +
                                  " --method baseline --threads 1")
                 .exit_code,
             0);

@@ -36,7 +36,7 @@ cleanup() {
 trap cleanup EXIT
 
 "$bin" --log-level warn generate --category chair --count 3 --seed 7 --out "$tmp/collection" >/dev/null
-"$bin" --log-level warn allpairs "$tmp/collection" --out "$tmp/store" --method baseline --threads 1 >/dev/null
+"$bin" --log-level warn allpairs --collection "$tmp/collection" --out "$tmp/store" --method baseline --threads 1 >/dev/null
 openssl req -x509 -newkey rsa:2048 -nodes -days 1 -subj /CN=localhost \
   -addext subjectAltName=DNS:localhost,IP:127.0.0.1 -keyout "$tmp/server.key" -out "$tmp/server.crt" 2>/dev/null
 head -c 24 /dev/urandom | base64 >"$tmp/token"

@@ -21,7 +21,7 @@ cleanup() {
 }
 trap cleanup EXIT
 "$bin" --log-level warn generate --category table --count 2 --seed 5 --out "$tmp/collection" >/dev/null
-"$bin" --log-level warn allpairs "$tmp/collection" --out "$tmp/store" --method baseline --threads 1 >/dev/null
+"$bin" --log-level warn allpairs --collection "$tmp/collection" --out "$tmp/store" --method baseline --threads 1 >/dev/null
 "$bin" serve "$tmp/store" --listen 127.0.0.1:0 >"$tmp/serve.out" 2>"$tmp/serve.err" &
 pid=$!
 port=
