@@ -12,7 +12,7 @@ namespace {
 constexpr std::uint8_t kBlendRecordFormat = 1;
 constexpr std::size_t kSlotBytes = 8;  // an op count
 constexpr std::size_t kInBetweenBytes = 4 + 8 + 8 + 8;
-enum ScoreFlags : std::uint8_t { kGlobalChecked = 1, kGlobalRejected = 2, kGroupRejected = 4, kContactRejected = 8 };
+enum ScoreFlags : std::uint8_t { GlobalCheckedBit = 1, GlobalRejectedBit = 2, GroupRejectedBit = 4, ContactRejectedBit = 8 };
 
 }  // namespace
 
@@ -76,8 +76,8 @@ std::string encode_blend_record(const BlendRecord& r) {
     w.put(s.contact);
     w.put(s.groups_checked);
     w.put(s.contacts_checked);
-    w.put<std::uint8_t>((s.global_checked ? kGlobalChecked : 0) | (s.global_rejected ? kGlobalRejected : 0) |
-                        (s.group_rejected ? kGroupRejected : 0) | (s.contact_rejected ? kContactRejected : 0));
+    w.put<std::uint8_t>((s.global_checked ? GlobalCheckedBit : 0) | (s.global_rejected ? GlobalRejectedBit : 0) |
+                        (s.group_rejected ? GroupRejectedBit : 0) | (s.contact_rejected ? ContactRejectedBit : 0));
     w.put_bytes(b.graph_json);
     w.put<std::uint64_t>(b.local_t.size());
     for (double x : b.local_t) w.put(x);
@@ -121,10 +121,10 @@ BlendRecord decode_blend_record(std::string_view bytes) {
     s.groups_checked = rd.get<std::uint32_t>();
     s.contacts_checked = rd.get<std::uint32_t>();
     const auto flags = rd.get<std::uint8_t>();
-    s.global_checked = (flags & kGlobalChecked) != 0;
-    s.global_rejected = (flags & kGlobalRejected) != 0;
-    s.group_rejected = (flags & kGroupRejected) != 0;
-    s.contact_rejected = (flags & kContactRejected) != 0;
+    s.global_checked = (flags & GlobalCheckedBit) != 0;
+    s.global_rejected = (flags & GlobalRejectedBit) != 0;
+    s.group_rejected = (flags & GroupRejectedBit) != 0;
+    s.contact_rejected = (flags & ContactRejectedBit) != 0;
     b.graph_json = rd.get_bytes();
     b.local_t.resize(rd.get_count(8));
     for (double& x : b.local_t) x = rd.get<double>();

@@ -93,7 +93,8 @@ std::string agreement_row(const std::string& name, const IngestAgreement& a) {
                      a.contact_recall(), a.group_precision(), a.group_recall(), a.mean_curve_distance(), a.mean_sheet_distance());
 }
 
-const char* kAgreementHead = "category     parts  kinds curves      sheets      cont P cont R grp P  grp R  curve d  sheet d\n";
+constexpr const char* kAgreementHead =
+    "category     parts  kinds curves      sheets      cont P cont R grp P  grp R  curve d  sheet d\n";
 
 struct ShapeRun {
   storage::LabelledShape ingested;

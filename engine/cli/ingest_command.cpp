@@ -209,7 +209,7 @@ int run_collection(const IngestCommandOptions& o, const GlobalOptions& global) {
   // A shape is a sub-folder holding mesh files, or an OBJ / PLY file with parts.
   std::vector<fs::path> shapes;
   for (const auto& entry : fs::directory_iterator(dir, ec)) {
-    const fs::path p = entry.path();
+    const fs::path& p = entry.path();
     if (p.filename().string().starts_with(".")) continue;
     const std::string ext = p.extension().string();
     if (entry.is_directory(ec) ||

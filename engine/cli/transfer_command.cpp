@@ -88,8 +88,7 @@ void add_transfer_command(CLI::App& app, const GlobalOptions& global, CommandAct
         return storage::is_shape_file(s) ? std::string() : std::string("the output must end in .xml or .json");
       });
   add_geotopo_flags(cmd, options->geotopo);
-  cmd->footer(examples({"topomorph transfer chair.xml stool.xml --out chair-as-stool.json",
-                        "topomorph mesh chair-as-stool.json --out chair-as-stool.obj"}));
+  cmd->footer(examples({"topomorph transfer chair.xml stool.xml --out chair-as-stool.json"}));
   cmd->callback([options, &global, &action] { action = [options, &global] { return run_transfer(*options, global); }; });
 }
 

@@ -92,10 +92,10 @@ void add_serve_command(CLI::App& app, const GlobalOptions& global, CommandAction
   cmd->add_option("results", o->results, "Result store folder (allpairs --out); may still be written")->required();
   cmd->add_option("--listen", o->listen, "host:port to bind (port 0 = any free port, printed on stdout) or unix:PATH")
       ->capture_default_str();
-  cmd->add_option("--tls-cert", o->tls_cert, "PEM certificate chain: serve TLS")->check(CLI::ExistingFile);
-  cmd->add_option("--tls-key", o->tls_key, "PEM private key of --tls-cert")->check(CLI::ExistingFile);
-  cmd->add_option("--token-file", o->token_file, "File holding the bearer token every query must present (required off loopback)")
-      ->check(CLI::ExistingFile);
+  cmd->add_option("--tls-cert", o->tls_cert, "PEM certificate chain: serve TLS");
+  cmd->add_option("--tls-key", o->tls_key, "PEM private key of --tls-cert");
+  cmd->add_option("--token-file", o->token_file,
+                  "File holding the bearer token every query must present (required off loopback)");
   cmd->add_option("--max-message-bytes", o->max_message_bytes, "Largest message received or sent")
       ->check(CLI::Range(1024, 1 << 30))
       ->capture_default_str();
