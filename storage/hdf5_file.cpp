@@ -47,7 +47,6 @@ H5Id fixed_string_type(std::size_t length) {
   return t;
 }
 
-
 void H5File::fail(const std::string& what) const {
   // HDF5's own messages are silenced; the operating system's reason for a failed write is the one
   // a user can act on ("No space left on device"), so it is named when it is one of those.

@@ -267,8 +267,8 @@ TEST_F(AnalyzeProcess, NearestByDefaultUsesTheCoveredDistanceTheAnalysisStores) 
 
 TEST_F(AnalyzeProcess, PartialStoreIsAnalysedThenReportedStaleOnceItGrows) {
   const fs::path store = dir_->path() / "partial";
-  const std::string allpairs =
-      bin() + " --log-level warn allpairs --collection " + q(collection()) + " --out " + q(store) + " --method baseline --threads 1";
+  const std::string allpairs = bin() + " --log-level warn allpairs --collection " + q(collection()) + " --out " + q(store) +
+                               " --method baseline --threads 1";
   ASSERT_EQ(run_command(allpairs + " --limit-pairs 40").exit_code, 0);
   const auto r = analyze(store, "", true);
   ASSERT_EQ(r.exit_code, 0) << r.err;

@@ -109,7 +109,8 @@ TEST(RenderCli, HeatmapOfAStoreOrderedByCategory) {
         topomorph(std::string("generate --category ") + category + " --count 3 --out " + quoted(tmp / "gen" / category));
     ASSERT_EQ(g.exit_code, 0) << g.err;
   }
-  const auto run = topomorph("allpairs --method baseline --collection " + quoted(tmp / "gen") + " --out " + quoted(tmp / "store"));
+  const auto run =
+      topomorph("allpairs --method baseline --collection " + quoted(tmp / "gen") + " --out " + quoted(tmp / "store"));
   ASSERT_EQ(run.exit_code, 0) << run.err;
   const auto r = topomorph("render heatmap " + quoted(tmp / "store") + " --size 600 500 --out " + quoted(tmp / "heat.png"));
   ASSERT_EQ(r.exit_code, 0) << r.err;

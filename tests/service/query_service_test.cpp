@@ -416,8 +416,8 @@ TEST(QueryService, AnalysisRpcsServeWhatTopomorphAnalyzeStored) {
       testing::run_command(bin + " --log-level warn generate --category all --count 2 --seed 9 --out " + collection.string())
           .exit_code,
       0);
-  ASSERT_EQ(testing::run_command(bin + " --log-level warn allpairs --collection " + collection.string() + " --out " + dir.string() +
-                                 " --method baseline --threads 1")
+  ASSERT_EQ(testing::run_command(bin + " --log-level warn allpairs --collection " + collection.string() + " --out " +
+                                 dir.string() + " --method baseline --threads 1")
                 .exit_code,
             0);
   // Served before the analysis exists: the command is named; after it is written: served
