@@ -173,10 +173,10 @@ int blend_action(const BlendCommandOptions& o, const GlobalOptions& global) {
       store.emplace(storage::BlendStore::open(o.out, make_manifest(o, in, *pair.plan), o.resume));
       for (const auto& lost : store->lost())
         spdlog::warn("{}: {}; its {} paths are computed again", lost.file, lost.reason, lost.records);
-      std::vector<std::uint64_t> todo;
+      std::vector<std::uint64_t> pending_tasks;
       for (std::uint64_t p = 0; p < o.paths; ++p)
-        if (!store->is_committed(p)) todo.push_back(p);
-      plan = scheduler::make_shard_plan(todo, o.paths, 1);
+        if (!store->is_committed(p)) pending_tasks.push_back(p);
+      plan = scheduler::make_shard_plan(pending_tasks, o.paths, 1);
     } catch (...) {
       status = 1;
       (void)session.broadcast(status);
