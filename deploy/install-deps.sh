@@ -16,10 +16,15 @@ packages=(
   libcli11-dev nlohmann-json3-dev libpugixml-dev libxxhash-dev
   libcairo2-dev
   python3 procps
-  python3-grpcio nodejs npm openssl
+  python3-grpcio openssl
   clang-format clang-tidy
   clang-14 libclang-rt-14-dev
 )
+
+# Packages wanted only for a command they provide: a machine whose Node.js comes from another
+# repository (NodeSource's nodejs bundles npm) already has the command, and Debian's npm package
+# cannot be installed beside that nodejs ("held broken packages"), so the command decides.
+command_packages=(node:nodejs npm:npm)
 
 missing=()
 for p in "${packages[@]}"; do
@@ -27,9 +32,12 @@ for p in "${packages[@]}"; do
     missing+=("$p")
   fi
 done
+for entry in "${command_packages[@]}"; do
+  command -v "${entry%%:*}" >/dev/null 2>&1 || missing+=("${entry#*:}")
+done
 
 if [ ${#missing[@]} -eq 0 ]; then
-  echo "install-deps: all ${#packages[@]} packages present" >&2
+  echo "install-deps: all $((${#packages[@]} + ${#command_packages[@]})) packages present" >&2
   exit 0
 fi
 
