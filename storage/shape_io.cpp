@@ -111,11 +111,12 @@ bool mesh_reference_is_inside(const std::string& mesh_path) {
 }
 
 ShapeReport inspect_shape(const fs::path& path, const ReadShapeOptions& options) {
+  // A folder is a missing shape file whatever its name (exit 66), not an unknown format.
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) throw MissingInput(path.string() + ": is a folder, not a shape file");
   const std::string ext = lower_extension(path);
   if (ext != ".xml" && ext != ".json")
     throw FormatError(path.string() + ": unknown shape format '" + ext + "' (expected .xml or .json)");
-  std::error_code ec;
-  if (fs::is_directory(path, ec)) throw MissingInput(path.string() + ": is a folder, not a shape file");
   const std::string bytes = read_file(path);
   if (bytes.find('\0') != std::string::npos) throw FormatError(path.string() + ": binary data, not a text shape file");
   ShapeReport report;

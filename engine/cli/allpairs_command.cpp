@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// topomorph: `topomorph allpairs COLLECTION --out RESULTS` — every pair of a collection, across
+// topomorph: `topomorph allpairs --collection DIR --out RESULTS` — every pair of a collection, across
 // oneTBB threads and (under mpirun) MPI ranks, into the HDF5 result store.
 #include "engine/cli/allpairs_command.h"
 

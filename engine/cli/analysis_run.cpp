@@ -210,13 +210,13 @@ AnalysisRunSummary run_analysis(const AnalysisRunOptions& o) {
     reader = storage::StoreReader::open(o.results);
   } catch (const MissingInput& e) {
     throw MissingInput(
-        fmt::format("{} (`topomorph allpairs COLLECTION --out {}` computes a store)", e.what(), o.results.string()));
+        fmt::format("{} (`topomorph allpairs --collection DIR --out {}` computes a store)", e.what(), o.results.string()));
   }
   const storage::AllPairsManifest& store = reader->manifest();
   const std::uint32_t n = reader->shape_count();
   if (reader->pairs_committed() == 0)
     throw MissingInput(
-        fmt::format("{}: the store holds no computed pairs yet; run `topomorph allpairs COLLECTION --out {}` first",
+        fmt::format("{}: the store holds no computed pairs yet; run `topomorph allpairs --collection DIR --out {}` first",
                     o.results.string(), o.results.string()));
   summary.partial = reader->pairs_committed() < reader->pair_total();
   if (summary.partial && !o.quiet)

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// topomorph: `topomorph bench allpairs COLLECTION` — pairs/s at 1 vs 2 threads and 1 vs 2 MPI
+// topomorph: `topomorph bench allpairs [--collection DIR]` — pairs/s at 1 vs 2 threads and 1 vs 2 MPI
 // ranks in one go, the store's share of the run, and peak memory per rank.
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
