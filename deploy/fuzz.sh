@@ -5,7 +5,7 @@
 # the other, under `nice`. Seed corpora come from the bad-input fixtures (tests/storage/malformed),
 # the shipped samples and, when present, the authors' chair pair; corpora grow in
 # build-fuzz/corpus/TARGET. A crash leaves build-fuzz/artifacts/TARGET-crash-* and makes the script
-# exit 1 (add it under tests/fuzz/regressions/TARGET/ with the fix; the storage tests replay that
+# exit 1 (add it under tests/fuzz/regressions/TARGET/ with the fix; ctest fuzz.replay.TARGET replays that
 # folder). Prints each target's executions and new coverage.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"

@@ -24,7 +24,8 @@ PartLabels parse_labels(std::string_view text, std::string_view name, const Stru
   } catch (const nlohmann::json::exception& e) {  // parse_error, and out_of_range for overflowing numbers
     throw FormatError(where + ": not valid JSON (" + e.what() + ")");
   }
-  if (!doc.is_object() || doc.value("format", "") != "topomorph-labels")
+  // `value()` would throw nlohmann's type_error on a non-string format: compare the json instead.
+  if (!doc.is_object() || !doc.contains("format") || doc["format"] != "topomorph-labels")
     throw FormatError(where + ": not a topomorph-labels document");
   if (!doc.contains("version") || doc["version"] != 1) throw FormatError(where + ": version: unsupported (this build reads 1)");
   if (!doc.contains("labels") || !doc["labels"].is_object())

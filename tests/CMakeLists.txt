@@ -56,6 +56,26 @@ include(render/tests.cmake OPTIONAL)
 include(integration/tests.cmake OPTIONAL)
 include(service/tests.cmake OPTIONAL)
 
+# Fuzz regressions (issue 14): every libFuzzer target's entry point, linked with a replay driver,
+# runs over its kept findings (tests/fuzz/regressions/TARGET) and the bad-input fixtures.
+set(topomorph_fuzz_replays labels:regressions/labels topoblender_xml:storage/malformed native_graph:storage/malformed
+    correspondence_txt:storage/malformed/truncated_correspondence.txt)
+foreach(entry IN LISTS topomorph_fuzz_replays)
+  string(REPLACE ":" ";" parts "${entry}")
+  list(GET parts 0 target)
+  list(GET parts 1 inputs)
+  if(inputs MATCHES "^regressions/")
+    set(inputs "${CMAKE_CURRENT_SOURCE_DIR}/fuzz/${inputs}")
+  else()
+    set(inputs "${CMAKE_CURRENT_SOURCE_DIR}/${inputs}")
+  endif()
+  add_executable(fuzz_replay_${target} fuzz/fuzz_${target}.cpp fuzz/fuzz_replay_main.cpp)
+  target_include_directories(fuzz_replay_${target} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_link_libraries(fuzz_replay_${target} PRIVATE topomorph::storage topomorph::warnings)
+  add_test(NAME fuzz.replay.${target} COMMAND fuzz_replay_${target} ${inputs})
+  set_tests_properties(fuzz.replay.${target} PROPERTIES LABELS fast)
+endforeach()
+
 # Static checks (deploy/lint.sh): formatting, include direction, the clang-tidy profile.
 foreach(check format layering tidy)
   add_test(NAME lint.${check} COMMAND bash ${PROJECT_SOURCE_DIR}/deploy/lint.sh ${check} ${CMAKE_BINARY_DIR})
