@@ -8,6 +8,7 @@
 
 #include "core/common/errors.h"
 #include "storage/file_util.h"
+#include "storage/json_fields.h"
 #include "storage/result_schema.h"
 #include "storage/run_parameters.h"
 
@@ -87,22 +88,22 @@ AllPairsManifest read_allpairs_manifest(const std::filesystem::path& dir) {
   } catch (const json::exception& e) {
     throw StoreError(path.string() + ": unreadable manifest (" + e.what() + ")");
   }
-  if (!j.is_object() || j.value("format", "") != schema::kFormatName)
+  if (!j.is_object() || member_or<std::string>(j, "format", "") != schema::kFormatName)
     throw StoreError(path.string() + ": not a topomorph result store manifest");
-  const int version = j.value("schema_version", 0);
+  const int version = member_or<int>(j, "schema_version", 0);
   if (version != schema::kVersion)
     throw StoreError(
         fmt::format("{}: store of schema version {}, this topomorph reads version {} (README \"Result store\": "
                     "rerun allpairs into a new folder)",
                     path.string(), version, schema::kVersion));
-  if (j.value("run_kind", "") != schema::kRunAllPairs)
-    throw StoreError(
-        fmt::format("{}: run kind '{}', expected '{}'", path.string(), j.value("run_kind", ""), schema::kRunAllPairs));
+  if (member_or<std::string>(j, "run_kind", "") != schema::kRunAllPairs)
+    throw StoreError(fmt::format("{}: run kind '{}', expected '{}'", path.string(), member_or<std::string>(j, "run_kind", ""),
+                                 schema::kRunAllPairs));
   AllPairsManifest m;
   try {
     m.method = j.at("method").get<std::string>();
     m.seed = j.at("seed").get<std::uint64_t>();
-    m.tool_version = j.value("topomorph_version", "");
+    m.tool_version = member_or<std::string>(j, "topomorph_version", "");
     for (const json& line : j.at(schema::kManifestParameters)) m.parameters += line.get<std::string>() + "\n";
     for (const json& s : j.at("shapes"))
       m.shapes.push_back({s.at("name").get<std::string>(), s.at("path").get<std::string>(), s.at("graph").get<std::string>(),
@@ -114,9 +115,9 @@ AllPairsManifest read_allpairs_manifest(const std::filesystem::path& dir) {
   }
   // Both fingerprints are derived from the content: an edited method, seed, parameter or graph is
   // caught here rather than trusted.
-  if (m.fingerprint() != j.value("collection_fingerprint", ""))
+  if (m.fingerprint() != member_or<std::string>(j, "collection_fingerprint", ""))
     throw StoreError(path.string() + ": manifest fingerprint does not match its shapes (edited or damaged)");
-  if (m.run_fingerprint() != j.value("run_fingerprint", ""))
+  if (m.run_fingerprint() != member_or<std::string>(j, "run_fingerprint", ""))
     throw StoreError(path.string() + ": run fingerprint does not match its method, seed and parameters (edited or damaged)");
   return m;
 }

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/common/errors.h"
+#include "storage/json_fields.h"
 #include "storage/result_schema.h"
 #include "storage/run_parameters.h"
 
@@ -47,11 +48,11 @@ AnalysisManifest parse_analysis_manifest(std::string_view text, const std::strin
   } catch (const json::exception& e) {
     throw StoreError(where + ": unreadable analysis manifest (" + e.what() + ")");
   }
-  if (!j.is_object() || j.value("format", "") != schema::kAnalysisFormatName)
+  if (!j.is_object() || member_or<std::string>(j, "format", "") != schema::kAnalysisFormatName)
     throw StoreError(where + ": not a topomorph analysis manifest");
-  if (j.value("schema_version", 0) != schema::kAnalysisVersion)
+  if (member_or<int>(j, "schema_version", 0) != schema::kAnalysisVersion)
     throw StoreError(fmt::format("{}: analysis of schema version {}, this topomorph reads version {} (rerun `topomorph analyze`)",
-                                 where, j.value("schema_version", 0), schema::kAnalysisVersion));
+                                 where, member_or<int>(j, "schema_version", 0), schema::kAnalysisVersion));
   AnalysisManifest m;
   try {
     m.analyses = j.at(schema::kAnalysisList).get<std::vector<std::string>>();
@@ -68,7 +69,7 @@ AnalysisManifest parse_analysis_manifest(std::string_view text, const std::strin
     m.source_results_hash = s.at("results_hash").get<std::string>();
     m.category_source = j.at("categories").get<std::string>();
     m.has_part_labels = j.at("part_labels").get<bool>();
-    m.tool_version = j.value("topomorph_version", "");
+    m.tool_version = member_or<std::string>(j, "topomorph_version", "");
   } catch (const json::exception& e) {
     throw StoreError(where + ": malformed analysis manifest (" + e.what() + ")");
   }

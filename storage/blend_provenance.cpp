@@ -8,6 +8,7 @@
 #include "core/common/errors.h"
 #include "storage/durable_file.h"
 #include "storage/file_util.h"
+#include "storage/json_fields.h"
 
 namespace topomorph::storage {
 using nlohmann::json;
@@ -37,10 +38,10 @@ BlendProvenance parse_blend_provenance(std::string_view text, std::string_view n
   } catch (const json::exception& e) {
     throw FormatError(where + ": not JSON (" + e.what() + ")");
   }
-  if (!j.is_object() || j.value("format", "") != kBlendProvenanceFormat)
+  if (!j.is_object() || member_or<std::string>(j, "format", "") != kBlendProvenanceFormat)
     throw FormatError(where + ": not a blend-at provenance file (format must be \"" + kBlendProvenanceFormat + "\")");
-  if (j.value("version", 0) != kBlendProvenanceVersion)
-    throw FormatError(where + ": version " + std::to_string(j.value("version", 0)) + ", this topomorph reads " +
+  if (member_or<int>(j, "version", 0) != kBlendProvenanceVersion)
+    throw FormatError(where + ": version " + std::to_string(member_or<int>(j, "version", 0)) + ", this topomorph reads " +
                       std::to_string(kBlendProvenanceVersion));
   BlendProvenance p;
   const auto string_member = [&](const char* key) {

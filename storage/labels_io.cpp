@@ -7,6 +7,7 @@
 #include "core/common/errors.h"
 #include "storage/durable_file.h"
 #include "storage/file_util.h"
+#include "storage/json_fields.h"
 
 namespace topomorph::storage {
 
@@ -24,8 +25,7 @@ PartLabels parse_labels(std::string_view text, std::string_view name, const Stru
   } catch (const nlohmann::json::exception& e) {  // parse_error, and out_of_range for overflowing numbers
     throw FormatError(where + ": not valid JSON (" + e.what() + ")");
   }
-  // `value()` would throw nlohmann's type_error on a non-string format: compare the json instead.
-  if (!doc.is_object() || !doc.contains("format") || doc["format"] != "topomorph-labels")
+  if (member_or<std::string>(doc, "format", "") != "topomorph-labels")
     throw FormatError(where + ": not a topomorph-labels document");
   if (!doc.contains("version") || doc["version"] != 1) throw FormatError(where + ": version: unsupported (this build reads 1)");
   if (!doc.contains("labels") || !doc["labels"].is_object())

@@ -11,6 +11,7 @@
 
 #include "core/common/errors.h"
 #include "storage/file_util.h"
+#include "storage/json_fields.h"
 #include "storage/labels_io.h"
 #include "storage/native_graph.h"
 
@@ -43,7 +44,8 @@ bool categories_from_file(const fs::path& file, const AllPairsManifest& manifest
   } catch (const std::exception&) {
     return false;
   }
-  if (!j.is_object() || j.value("format", "") != "topomorph-collection" || !j.contains("shapes") || !j["shapes"].is_array())
+  if (!j.is_object() || member_or<std::string>(j, "format", "") != "topomorph-collection" || !j.contains("shapes") ||
+      !j["shapes"].is_array())
     return false;
   std::map<std::string, std::string> by_name;
   for (const auto& s : j["shapes"])

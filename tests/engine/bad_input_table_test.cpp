@@ -137,6 +137,8 @@ const std::vector<BadInput>& command_rows() {
       {"store check: a journal line duplicated", "store check {T}/duplicated", 1, "journaled twice"},
       {"store check: the batch deleted", "store check {T}/no_batch", 1, "journaled but missing"},
       {"store check: manifest not JSON", "store check {T}/garbage_manifest", 74, "unreadable manifest"},
+      {"store check: manifest format is a number", "store check {T}/format_number", 74, "not a topomorph result store manifest"},
+      {"store info: manifest schema_version is a string", "store info {T}/version_string", 74, "schema version 0"},
       {"store info of a damaged results.h5 (served from batches)", "store info {T}/flipped", 0, "not served"},
       {"convert to an unknown format", "convert {S} {T}/x.obj", 73, "unknown shape format '.obj'"},
       {"output under /proc", "convert {S} /proc/forbidden/x.json", 73, "cannot create folder"},
@@ -165,7 +167,8 @@ class BadInputTable : public ::testing::Test {
     write_text(t / "bad.txt", "Seat ghost\n");
     write_text(t / "bad.json", R"({"format":"topomorph-correspondence"})");
     write_text(t / "bad.csv", "a,b\n");
-    for (const char* copy : {"flipped", "no_journal", "edited", "duplicated", "no_batch", "garbage_manifest"})
+    for (const char* copy :
+         {"flipped", "no_journal", "edited", "duplicated", "no_batch", "garbage_manifest", "format_number", "version_string"})
       fs::copy(t / "store", t / copy, fs::copy_options::recursive);
     {
       std::fstream f(t / "flipped" / "results.h5", std::ios::in | std::ios::out | std::ios::binary);
@@ -182,6 +185,12 @@ class BadInputTable : public ::testing::Test {
     write_text(t / "duplicated" / "journal.log", journal + journal.substr(0, journal.find('\n') + 1));
     for (const auto& batch : fs::directory_iterator(t / "no_batch" / "batches")) fs::remove(batch.path());
     write_text(t / "garbage_manifest" / "manifest.json", "garbage\n");
+    write_text(t / "format_number" / "manifest.json", R"({"format": 1})");
+    std::string versioned = read_text(t / "version_string" / "manifest.json");
+    const std::size_t version = versioned.find("\"schema_version\": 2");
+    ASSERT_NE(version, std::string::npos) << versioned;
+    versioned.replace(version, 19, "\"schema_version\": \"2\"");
+    write_text(t / "version_string" / "manifest.json", versioned);
   }
   static void TearDownTestSuite() {
     delete tmp_;
