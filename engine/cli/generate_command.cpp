@@ -16,6 +16,7 @@
 #include "engine/cli/command.h"
 #include "storage/durable_file.h"
 #include "storage/file_util.h"
+#include "storage/json_fields.h"
 #include "storage/labels_io.h"
 #include "storage/obj_io.h"
 #include "storage/shape_io.h"
@@ -89,7 +90,7 @@ void check_destination(const fs::path& dir, const nlohmann::ordered_json& wanted
     throw CannotCreate(manifest.string() + ": not a readable collection manifest; pass --force to overwrite the collection");
   }
   if (!existing.is_object() || !same_spec(existing, wanted))
-    throw CannotCreate(dir.string() + ": holds a different collection (" + existing.value("format", std::string("?")) +
+    throw CannotCreate(dir.string() + ": holds a different collection (" + storage::member_or<std::string>(existing, "format", "?") +
                        ", seed " + (existing.contains("seed") ? existing["seed"].dump() : std::string("?")) + ", count " +
                        (existing.contains("count") ? existing["count"].dump() : std::string("?")) +
                        "); choose another --out, or pass --force to overwrite it");

@@ -140,6 +140,8 @@ const std::vector<BadInput>& command_rows() {
       {"store check: manifest format is a number", "store check {T}/format_number", 74, "not a topomorph result store manifest"},
       {"store info: manifest schema_version is a string", "store info {T}/version_string", 74, "schema version 0"},
       {"store info of a damaged results.h5 (served from batches)", "store info {T}/flipped", 0, "not served"},
+      {"generate into a folder whose collection.json is an array", "generate --count 2 --out {T}/array_collection", 73,
+       "holds a different collection"},
       {"convert to an unknown format", "convert {S} {T}/x.obj", 73, "unknown shape format '.obj'"},
       {"output under /proc", "convert {S} /proc/forbidden/x.json", 73, "cannot create folder"},
       {"query a server that is not there", "query 127.0.0.1:1 nearest chair_000 -k 2", 69, "UNAVAILABLE"},
@@ -186,6 +188,7 @@ class BadInputTable : public ::testing::Test {
     for (const auto& batch : fs::directory_iterator(t / "no_batch" / "batches")) fs::remove(batch.path());
     write_text(t / "garbage_manifest" / "manifest.json", "garbage\n");
     write_text(t / "format_number" / "manifest.json", R"({"format": 1})");
+    write_text(t / "array_collection" / "collection.json", "[1]\n");
     std::string versioned = read_text(t / "version_string" / "manifest.json");
     const std::size_t version = versioned.find("\"schema_version\": 2");
     ASSERT_NE(version, std::string::npos) << versioned;
