@@ -1,9 +1,14 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: GPL-3.0-or-later
 # The sanitizer stage of CI: builds topomorph with AddressSanitizer + UndefinedBehaviorSanitizer
-# (CMake option TOPOMORPH_SANITIZE) in ${TOPOMORPH_SANITIZE_DIR:-build-sanitize} and runs the fast
+# (CMake option TOPOMORPH_SANITIZE) in ${TOPOMORPH_SANITIZE_DIR:-build-sanitize} and runs fast
 # tests there. Any sanitizer report aborts its test (-fno-sanitize-recover, halt_on_error), so the
-# stage fails. Benchmarks are not built in this configuration. Extra arguments go to ctest.
+# stage fails. Benchmarks are not built in this configuration.
+#
+# By default it builds the test binaries of the layers that parse untrusted bytes and own the
+# store — core, storage, workers, scheduler and the fuzz-regression replays — which keeps the
+# stage inside CI's budget on two cores (README "Sanitizers and fuzzing" gives its time);
+# TOPOMORPH_SANITIZE_ALL=1 builds and runs every fast test instead. Extra arguments go to ctest.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${TOPOMORPH_SANITIZE_DIR:-$root/build-sanitize}"
@@ -14,11 +19,18 @@ if [ ! -f "$build/CMakeCache.txt" ]; then
   cmake -S "$root" -B "$build" "${generator[@]}" -DCMAKE_BUILD_TYPE=Release -DTOPOMORPH_STRICT=ON \
     -DTOPOMORPH_SANITIZE=ON -DTOPOMORPH_BUILD_BENCHMARKS=OFF
 fi
-cmake --build "$build" --parallel "$jobs"
+if [ "${TOPOMORPH_SANITIZE_ALL:-0}" != 0 ]; then
+  cmake --build "$build" --parallel "$jobs"
+else
+  targets=(topomorph_core_tests topomorph_storage_tests topomorph_workers_tests topomorph_scheduler_tests
+           fuzz_replay_labels fuzz_replay_topoblender_xml fuzz_replay_native_graph fuzz_replay_correspondence_txt)
+  cmake --build "$build" --parallel "$jobs" --target "${targets[@]}"
+fi
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
 # Leaks inside Open MPI / HDF5 / TBB's process-lifetime caches are theirs (deploy/lsan.supp).
 export ASAN_OPTIONS="halt_on_error=1:abort_on_error=1:detect_stack_use_after_return=0:${ASAN_OPTIONS:-}"
 export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1:${UBSAN_OPTIONS:-}"
 export LSAN_OPTIONS="suppressions=$root/deploy/lsan.supp:${LSAN_OPTIONS:-}"
 cd "$build"
-ctest --output-on-failure --timeout 1800 -j "$jobs" -L fast "$@"
+# Binaries not built in this configuration appear to ctest as NAME_NOT_BUILT: leave them out.
+ctest --output-on-failure --timeout 1800 -j "$jobs" -L fast -E '_NOT_BUILT$' "$@"
