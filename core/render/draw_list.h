@@ -64,4 +64,7 @@ struct DrawList {
 /// An axis-aligned rectangle (pixels) as a filled polygon, corners clockwise from the top left.
 [[nodiscard]] FilledPolygon rectangle(double x, double y, double width, double height, const Rgb& fill);
 
+/// A disc of `radius` pixels around `centre` as a regular polygon of `sides` corners (fewer than 3 are taken as 3).
+[[nodiscard]] FilledPolygon disc(const Vec2& centre, double radius, const Rgb& fill, int sides = 24);
+
 }  // namespace topomorph

@@ -32,7 +32,8 @@ ShapeDrawing draw_shape(const StructureGraph& graph, const IdVector<PartId, Rgb>
   ShapeDrawing out;
   if (graph.part_count() == 0) return out;
 
-  const Box3 box = graph.bounding_box();
+  const bool has_fit_box = options.fit_box && !options.fit_box->isEmpty();
+  const Box3 box = has_fit_box ? *options.fit_box : graph.bounding_box();
   const double diagonal = box.isEmpty() ? 0.0 : box.diagonal().norm();
   PartSurfaceOptions surface_options = options.surface;
   surface_options.tube_radius = diagonal > 1e-9 ? options.tube_radius_share * diagonal : options.surface.tube_radius;
@@ -43,7 +44,7 @@ ShapeDrawing draw_shape(const StructureGraph& graph, const IdVector<PartId, Rgb>
     surfaces[p] = part_surface(graph.parts[p], surface_options);
     all_vertices.insert(all_vertices.end(), surfaces[p].vertices.begin(), surfaces[p].vertices.end());
   }
-  const Camera camera(options.view, all_vertices, viewport, options.margin);
+  const Camera camera(options.view, has_fit_box ? box_corners(box) : all_vertices, viewport, options.margin);
   // The light comes from the upper left and in front of the viewer, in camera coordinates.
   const Vec3 light = camera.rotation().transpose() * Vec3(-0.45, 0.6, 0.66).normalized();
 

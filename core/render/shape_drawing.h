@@ -3,6 +3,7 @@
 // fixed light and depth-sorted back to front (painter's algorithm).
 #pragma once
 
+#include <optional>
 #include <vector>
 
 #include "core/graph/structure_graph.h"
@@ -25,6 +26,10 @@ struct ShapeDrawingOptions {
   /// in front), so every view is lit alike; both sides of a face are lit (sheets are one-sided).
   double ambient = 0.35;
   double diffuse = 0.65;
+  /// When set (and not empty), the camera is fitted to this box's corners (metres) instead of the
+  /// shape's surface vertices, and the tube radius is a share of its diagonal: drawings of several
+  /// shapes with one box share one scale (a blend strip shows parts growing and shrinking).
+  std::optional<Box3> fit_box{};
 };
 
 /// The drawing: triangles back to front, then labels.

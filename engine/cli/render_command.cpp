@@ -9,7 +9,6 @@
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
-#include <set>
 #include <string>
 #include <vector>
 
@@ -17,12 +16,13 @@
 #include "core/common/errors.h"
 #include "core/geotopo/correspond.h"
 #include "core/render/pictures.h"
-#include "core/synthetic/collection.h"
 #include "engine/cli/command.h"
 #include "engine/cli/exit_codes.h"
 #include "engine/cli/geotopo_flags.h"
+#include "engine/cli/picture_sources.h"
 #include "scheduler/local_executor.h"
 #include "scheduler/progress.h"
+#include "storage/analysis_store.h"
 #include "storage/cairo_canvas.h"
 #include "storage/correspondence_json.h"
 #include "storage/native_graph.h"
@@ -59,6 +59,21 @@ struct ThumbnailRenderOptions {
 };
 
 struct HeatmapRenderOptions {
+  RenderOptions common;
+  std::string store;
+};
+
+struct BlendRenderOptions {
+  RenderOptions common;           ///< common.size is the cell size
+  std::string dir;                ///< a blend run folder or a store with blend runs
+  std::vector<std::string> pair;  ///< A B
+  std::int64_t path = -1;         ///< -1 = the best-ranked path
+  bool distinct = false;
+  std::string run;  ///< a store's run name, RESULTS/blends/<run>
+  std::size_t columns = 10;
+};
+
+struct MapRenderOptions {
   RenderOptions common;
   std::string store;
 };
@@ -170,50 +185,77 @@ int run_correspondence(const CorrespondenceRenderOptions& o, const GlobalOptions
   return kExitOk;
 }
 
-/// The shapes' categories when the store knows them: the folder each shape was read from
-/// (DIR/<category>/<name>.xml, a labelled collection) or, failing that, a generated collection's
-/// name prefix ("chair_003"). Empty when neither names a category for every shape, or when every
-/// shape would be its own group (or all one).
-std::vector<std::string> known_categories(const storage::AllPairsManifest& m) {
-  const auto usable = [&](const std::vector<std::string>& groups) {
-    if (groups.size() != m.shapes.size()) return false;
-    const std::set<std::string> distinct(groups.begin(), groups.end());
-    return distinct.size() >= 2 && distinct.size() < groups.size() && !distinct.contains("");
-  };
-  std::vector<std::string> folders;
-  std::vector<std::string> prefixes;
-  for (const auto& s : m.shapes) {
-    folders.push_back(std::filesystem::path(s.source_path).parent_path().filename().string());
-    const std::string prefix = s.name.substr(0, s.name.rfind('_'));
-    prefixes.push_back(s.name.find('_') != std::string::npos && parse_category(prefix) ? prefix : "");
-  }
-  if (usable(folders)) return folders;
-  if (usable(prefixes)) return prefixes;
-  return {};
-}
-
 int run_heatmap(const HeatmapRenderOptions& o, const GlobalOptions& global) {
   const auto reader = storage::StoreReader::open(o.store);
-  if (reader->pairs_committed() == 0)
-    throw NotFound("store " + o.store + " has no computed pairs yet (run `topomorph allpairs` into it first)");
-  const std::uint32_t n = reader->shape_count();
-  std::vector<double> values(static_cast<std::size_t>(n) * n);
-  for (std::uint32_t i = 0; i < n; ++i) {
-    const auto row = reader->distance_row(i);
-    std::copy(row.begin(), row.end(), values.begin() + static_cast<std::ptrdiff_t>(i) * n);
-  }
-  const DistanceMatrix d(n, std::move(values));
-  HeatmapPictureOptions options;
-  set_size(o.common, options.width, options.height);
-  const auto& manifest = reader->manifest();
-  for (const auto& s : manifest.shapes) options.names.push_back(s.name);
-  options.groups = known_categories(manifest);
-  const char* ordering = options.groups.empty() ? "cluster" : "category";
-  options.title = fmt::format("correspondence distances: {} shapes, {} pairs of {}, method {}, ordered by {}", n,
-                              reader->pairs_committed(), reader->pair_total(), manifest.method, ordering);
-  const DrawList list = heatmap_picture(d, heatmap_order(d, options.groups), options);
+  HeatmapPictureOptions defaults;
+  set_size(o.common, defaults.width, defaults.height);
+  std::string ordering;
+  const DrawList list = store_heatmap(*reader, defaults.width, defaults.height, ordering);
   storage::write_picture(list, o.common.out);
-  report_written(global, fmt::format("distance heatmap of {} shapes ordered by {}", n, ordering), o.common.out, list);
+  report_written(global, fmt::format("distance heatmap of {} shapes ordered by {}", reader->shape_count(), ordering),
+                 o.common.out, list);
+  return kExitOk;
+}
+
+int run_blend(const BlendRenderOptions& o, const GlobalOptions& global) {
+  const auto runs = blend_run_folders(o.dir, o.run);
+  const storage::BlendReader reader = find_blend_run(runs, o.dir, o.pair[0], o.pair[1]);
+  BlendStripOptions options{.drawing = drawing_options(o.common)};
+  options.columns = o.columns;
+  if (o.common.size.size() == 2) {
+    options.cell_width = o.common.size[0];
+    options.cell_height = o.common.size[1];
+  }
+  std::vector<BlendStripFrame> frames;
+  std::uint32_t path = 0;
+  if (o.distinct) {
+    frames = distinct_frames(reader);
+    options.title =
+        fmt::format("{} -> {}: the {} distinct in-betweens", reader.source_name(), reader.target_name(), frames.size() - 2);
+  } else {
+    if (reader.ranking().empty() && o.path < 0)
+      throw NotFound(fmt::format("blend {} -> {}: no path was committed", reader.source_name(), reader.target_name()));
+    path = o.path >= 0 ? static_cast<std::uint32_t>(o.path) : reader.ranking().front();
+    frames = path_frames(reader, path);
+    options.title = fmt::format("{} -> {}: path {}", reader.source_name(), reader.target_name(), path);
+    options.caption.push_back(path_summary(reader, path));
+  }
+  options.caption.push_back(
+      "deviations: g = global symmetry, s = group symmetry, c = contact (metres; - = not checked); #i = sample index on the "
+      "path");
+  const DrawList list = blend_strip_picture(frames, options);
+  storage::write_picture(list, o.common.out);
+  std::size_t kept = 0, rejected = 0;
+  for (const auto& f : frames) {
+    kept += f.kind == StripFrameKind::Kept ? 1 : 0;
+    rejected += f.kind == StripFrameKind::Rejected ? 1 : 0;
+  }
+  if (global.json) {
+    nlohmann::ordered_json j{
+        {"picture", "blend"},     {"out", o.common.out}, {"source", reader.source_name()}, {"target", reader.target_name()},
+        {"distinct", o.distinct}, {"kept", kept},        {"rejected", rejected},           {"width", list.width},
+        {"height", list.height}};
+    if (!o.distinct) j["path"] = path;
+    std::cout << j.dump(2) << "\n";
+  } else {
+    report_written(global,
+                   o.distinct
+                       ? fmt::format("{} distinct in-betweens of {} -> {}", kept, reader.source_name(), reader.target_name())
+                       : fmt::format("path {} of {} -> {}: {} kept, {} rejected", path, reader.source_name(),
+                                     reader.target_name(), kept, rejected),
+                   o.common.out, list);
+  }
+  return kExitOk;
+}
+
+int run_map(const MapRenderOptions& o, const GlobalOptions& global) {
+  const auto manifest = storage::read_allpairs_manifest(o.store);
+  const auto analysis = storage::AnalysisReader::open(o.store);
+  int width = 1200, height = 1000;
+  set_size(o.common, width, height);
+  const DrawList list = store_map(*analysis, manifest, width, height);
+  storage::write_picture(list, o.common.out);
+  report_written(global, fmt::format("exploration map of {} shapes", analysis->shape_count()), o.common.out, list);
   return kExitOk;
 }
 
@@ -277,17 +319,18 @@ void check_out(const RenderOptions& o, const char* command) {
 }  // namespace
 
 void add_render_command(CLI::App& app, const GlobalOptions& global, CommandAction& action) {
-  CLI::App* render =
-      app.add_subcommand("render", "Pictures (PNG, SVG or PDF) of a shape, a correspondence or a store's distance matrix");
+  CLI::App* render = app.add_subcommand(
+      "render", "Pictures (PNG, SVG or PDF) of a shape, a correspondence, a blend path, a store's distance matrix or its map");
   render->require_subcommand(0, 1);
 
   auto shape = std::make_shared<ShapeRenderOptions>();
   render->add_option("shape", shape->shape, "Shape file (.xml or .json)");
   add_common_flags(render, shape->common, true, false);
-  render->footer(examples({"topomorph render ../shared/data/topoblend-CB1_CB2/Source/SimpleChair1.xml --out chair.png --labels",
-                           "topomorph render SHAPE.json --view front --size 512 512 --out shape.svg",
-                           "topomorph render correspondence SRC.xml TGT.xml --out pair.png",
-                           "topomorph render heatmap RESULTS --out distances.png"}));
+  render->footer(examples(
+      {"topomorph render ../shared/data/topoblend-CB1_CB2/Source/SimpleChair1.xml --out chair.png --labels",
+       "topomorph render SHAPE.json --view front --size 512 512 --out shape.svg",
+       "topomorph render correspondence SRC.xml TGT.xml --out pair.png", "topomorph render heatmap RESULTS --out distances.png",
+       "topomorph render blend ab.blend --pair a b --out strip.png", "topomorph render map RESULTS --out map.svg"}));
 
   auto pair = std::make_shared<CorrespondenceRenderOptions>();
   CLI::App* corr = render->add_subcommand(
@@ -315,6 +358,40 @@ void add_render_command(CLI::App& app, const GlobalOptions& global, CommandActio
     action = [heat, &global] { return run_heatmap(*heat, global); };
   });
 
+  auto strip = std::make_shared<BlendRenderOptions>();
+  CLI::App* blend = render->add_subcommand(
+      "blend", "A blend path's in-betweens as a strip (t, filter deviations, kept / rejected), or the pair's distinct ones");
+  blend->add_option("dir", strip->dir, "Blend run folder (topomorph blend --out) or a store with blend runs (RESULTS/blends/)")
+      ->required();
+  blend->add_option("--pair", strip->pair, "Source and target shape names A B")->expected(2)->required();
+  blend->add_option("--path", strip->path, "Path index P (default: the best-ranked path)")->check(CLI::NonNegativeNumber);
+  blend->add_flag("--distinct", strip->distinct, "The pair's k distinct in-betweens instead of one path");
+  blend->add_option("--run", strip->run, "In a store: the run folder RESULTS/blends/NAME");
+  blend->add_option("--columns", strip->columns, "Cells per row (more wrap)")->check(CLI::Range(1, 64))->capture_default_str();
+  add_common_flags(blend, strip->common, true);
+  blend->get_option("--size")->description("Cell size W H in pixels (default 220 250)");
+  blend->footer(examples({"topomorph render blend ab.blend --pair a b --out strip.png",
+                          "topomorph render blend ab.blend --pair a b --path 3 --out path3.svg",
+                          "topomorph render blend ab.blend --pair a b --distinct --out distinct.png"}));
+  blend->callback([strip, &global, &action] {
+    check_out(strip->common, "render blend");
+    if (strip->distinct && strip->path >= 0)
+      throw CLI::ValidationError("render blend", "--path and --distinct exclude each other");
+    action = [strip, &global] { return run_blend(*strip, global); };
+  });
+
+  auto map = std::make_shared<MapRenderOptions>();
+  CLI::App* map_cmd = render->add_subcommand(
+      "map", "A store's exploration map (topomorph analyze --embedding): the MDS embedding, its edges, a thumbnail per shape");
+  map_cmd->add_option("store", map->store, "Result store folder with an analysis (topomorph analyze RESULTS --embedding)")
+      ->required();
+  add_common_flags(map_cmd, map->common, false);
+  map_cmd->footer(examples({"topomorph render map RESULTS --out map.svg"}));
+  map_cmd->callback([map, &global, &action] {
+    check_out(map->common, "render map");
+    action = [map, &global] { return run_map(*map, global); };
+  });
+
   auto thumbs = std::make_shared<ThumbnailRenderOptions>();
   CLI::App* thumbnails = render->add_subcommand("thumbnails", "One PNG per shape of a store, OUT/<name>.png, drawn in parallel");
   thumbnails->add_option("store", thumbs->store, "Result store folder (topomorph allpairs --out)")->required();
@@ -327,7 +404,8 @@ void add_render_command(CLI::App& app, const GlobalOptions& global, CommandActio
   render->callback([render, shape, &global, &action] {
     if (!render->get_subcommands().empty()) return;  // a picture kind was chosen; it set the action
     if (shape->shape.empty())
-      throw CLI::ValidationError("render", "expected SHAPE (or: correspondence SRC TGT, heatmap RESULTS)");
+      throw CLI::ValidationError(
+          "render", "expected SHAPE (or: correspondence SRC TGT, heatmap RESULTS, blend DIR, map RESULTS, thumbnails RESULTS)");
     if (shape->common.out.empty()) throw CLI::ValidationError("render", "--out is required");
     check_out(shape->common, "render");
     action = [shape, &global] { return run_shape(*shape, global); };
