@@ -15,7 +15,7 @@ add_library(topomorph_engine STATIC
   cli/generate_command.cpp
   cli/info_command.cpp
   cli/ingest_command.cpp
-  cli/render_command.cpp cli/bench_render_command.cpp cli/picture_sources.cpp
+  cli/render_command.cpp cli/bench_render_command.cpp cli/picture_sources.cpp cli/report_command.cpp
   cli/mesh_command.cpp cli/transfer_command.cpp
   cli/validate_command.cpp
   cli/version.cpp

@@ -55,6 +55,7 @@ int main(int argc, char** argv) {
   add_evaluate_command(app, global, action);
   add_ingest_command(app, global, action);
   add_render_command(app, global, action);
+  add_report_command(app, global, action);
   add_blend_commands(app, global, action);
   add_serve_command(app, global, action);
   add_query_command(app, global, action);

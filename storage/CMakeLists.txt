@@ -22,6 +22,7 @@ add_library(topomorph_storage STATIC
   topoblender_xml.cpp
   # pictures (Cairo stays in this one file)
   cairo_canvas.cpp
+  report_html.cpp
   # files and the run mechanism shared by every run kind
   batch_file.cpp
   batch_log.cpp

@@ -43,6 +43,8 @@ void add_blend_commands(CLI::App& app, const GlobalOptions& global, CommandActio
 void add_bench_blend_command(CLI::App& bench, const GlobalOptions& global, CommandAction& action);
 void add_transfer_command(CLI::App& app, const GlobalOptions& global, CommandAction& action);
 void add_mesh_command(CLI::App& app, const GlobalOptions& global, CommandAction& action);
+/// `report RESULTS --out DIR`: the offline HTML report of a store (engine/cli/report_command.cpp).
+void add_report_command(CLI::App& app, const GlobalOptions& global, CommandAction& action);
 
 /// The footer of a subcommand's --help: its examples, one per line. Every line is executed by
 /// tests/engine/cli_examples_test.cpp (it walks `--help` of every subcommand), so an example must
