@@ -19,6 +19,7 @@ packages=(
   python3-grpcio openssl
   clang-format clang-tidy
   clang-14 libclang-rt-14-dev
+  chromium
 )
 
 # Packages wanted only for a command they provide: a machine whose Node.js comes from another
