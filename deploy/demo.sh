@@ -97,3 +97,12 @@ done
 kill -TERM "$serve_pid"
 wait "$serve_pid"
 trap - EXIT
+
+# Pictures and the offline report (issue 17; README "Pictures and the report"): the best blend path
+# above as a strip, then a static HTML report of the store (summary, P/R tables, heatmap, nearest
+# neighbours, correspondences, the blend run, the exploration map), every file inside one folder.
+echo
+echo "== pictures: the best blend path (topomorph render blend) and the store's report (topomorph report)"
+"$topomorph" render blend "$blend_dir/run" --pair chair_000 "$nearest" --out "$build/demo/blend-strip.png"
+"$topomorph" report "$store" --blend-run "$blend_dir/run" --out "$build/demo/report"
+echo "open the report in a browser: file://$build/demo/report/index.html"
