@@ -133,5 +133,112 @@ TEST(RenderCli, HeatmapOfAStoreOrderedByCategory) {
   }
 }
 
+/// Two categories of three generated shapes, all pairs (baseline), optionally analysed.
+std::filesystem::path small_store(const TempDir& tmp, bool analyse) {
+  for (const char* category : {"chair", "table"}) {
+    const auto g =
+        topomorph(std::string("generate --category ") + category + " --count 3 --seed 7 --out " + quoted(tmp / "gen" / category));
+    EXPECT_EQ(g.exit_code, 0) << g.err;
+  }
+  const auto run =
+      topomorph("allpairs --method baseline --threads 1 --collection " + quoted(tmp / "gen") + " --out " + quoted(tmp / "store"));
+  EXPECT_EQ(run.exit_code, 0) << run.err;
+  if (analyse) {
+    const auto a = topomorph("analyze " + quoted(tmp / "store"));
+    EXPECT_EQ(a.exit_code, 0) << a.err;
+  }
+  return tmp / "store";
+}
+
+TEST(RenderCli, BlendStripOfAPathAndOfTheDistinctOnesFromARunOrAStore) {
+  const TempDir tmp;
+  const auto chairs = tmp / "gen" / "chair" / "chair";
+  ASSERT_EQ(topomorph("generate --category chair --count 2 --seed 7 --out " + quoted(tmp / "gen" / "chair")).exit_code, 0);
+  const auto store_runs = tmp / "store" / "blends" / "run-a";
+  const auto blend = topomorph("blend " + quoted(chairs / "chair_000.xml") + " " + quoted(chairs / "chair_001.xml") +
+                               " --paths 2 --inbetweens 4 --seed 3 --threads 1 --out " + quoted(store_runs));
+  ASSERT_EQ(blend.exit_code, 0) << blend.err;
+
+  const auto path = topomorph("--json render blend " + quoted(store_runs) + " --pair chair_000 chair_001 --path 1 --out " +
+                              quoted(tmp / "strip.png"));
+  ASSERT_EQ(path.exit_code, 0) << path.err;
+  const auto doc = nlohmann::json::parse(path.out);
+  EXPECT_EQ(doc["path"], 1);
+  EXPECT_EQ(doc["kept"].get<int>() + doc["rejected"].get<int>(), 4);
+  const auto image = storage::decode_png(read_bytes(tmp / "strip.png"), "strip.png");
+  EXPECT_EQ(image.width, 6 * 220);  // source, 4 samples, target in one row
+  EXPECT_GT(foreground_share(image), 0.03);
+
+  // The same run found from the store folder holding it; the distinct ones; same bytes twice.
+  const auto distinct = topomorph("render blend " + quoted(tmp / "store") + " --pair chair_000 chair_001 --distinct --out " +
+                                  quoted(tmp / "distinct.svg"));
+  ASSERT_EQ(distinct.exit_code, 0) << distinct.err;
+  EXPECT_NE(read_bytes(tmp / "distinct.svg").find("<svg"), std::string::npos);
+  ASSERT_EQ(topomorph("render blend " + quoted(tmp / "store") + " --run run-a --pair chair_000 chair_001 --path 1 --out " +
+                      quoted(tmp / "again.png"))
+                .exit_code,
+            0);
+  EXPECT_EQ(read_bytes(tmp / "strip.png"), read_bytes(tmp / "again.png"));
+
+  // Bad input: another pair (named in the message), an unknown path, a folder without runs.
+  const auto other =
+      topomorph("render blend " + quoted(store_runs) + " --pair chair_000 table_000 --out " + quoted(tmp / "x.png"));
+  EXPECT_EQ(other.exit_code, 65) << other.err;
+  EXPECT_NE(other.err.find("chair_000 -> chair_001"), std::string::npos) << other.err;
+  const auto no_path =
+      topomorph("render blend " + quoted(store_runs) + " --pair chair_000 chair_001 --path 9 --out " + quoted(tmp / "x.png"));
+  EXPECT_EQ(no_path.exit_code, 65) << no_path.err;
+  EXPECT_NE(no_path.err.find("no path 9"), std::string::npos) << no_path.err;
+  const auto none =
+      topomorph("render blend " + quoted(tmp / "gen") + " --pair chair_000 chair_001 --out " + quoted(tmp / "x.png"));
+  EXPECT_EQ(none.exit_code, 66) << none.err;
+  EXPECT_NE(none.err.find("no blend runs"), std::string::npos) << none.err;
+  EXPECT_FALSE(std::filesystem::exists(tmp / "x.png"));
+}
+
+TEST(RenderCli, MapOfAnAnalysedStoreAndAClearErrorWithoutAnalysis) {
+  const TempDir tmp;
+  const auto store = small_store(tmp, false);
+  const auto before = topomorph("render map " + quoted(store) + " --out " + quoted(tmp / "map.png"));
+  EXPECT_EQ(before.exit_code, 66) << before.err;
+  EXPECT_NE(before.err.find("topomorph analyze"), std::string::npos) << before.err;
+  EXPECT_FALSE(std::filesystem::exists(tmp / "map.png"));
+  ASSERT_EQ(topomorph("analyze " + quoted(store)).exit_code, 0);
+  const auto r = topomorph("render map " + quoted(store) + " --size 700 600 --out " + quoted(tmp / "map.png"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto image = storage::decode_png(read_bytes(tmp / "map.png"), "map.png");
+  EXPECT_EQ(image.width, 700);
+  EXPECT_GT(foreground_share(image), 0.05);
+  ASSERT_EQ(topomorph("render map " + quoted(store) + " --size 700 600 --out " + quoted(tmp / "map.svg")).exit_code, 0);
+  EXPECT_NE(read_bytes(tmp / "map.svg").find("<svg"), std::string::npos);
+}
+
+TEST(RenderCli, ReportIsAFolderOfOnePageAndItsPicturesTheSameAtAnyThreadCount) {
+  const TempDir tmp;
+  const auto store = small_store(tmp, true);
+  for (const char* threads : {"1", "2"}) {
+    const auto r = topomorph(std::string("report ") + quoted(store) + " --quiet --threads " + threads + " --out " +
+                             quoted(tmp / (std::string("report") + threads)));
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.out.find("index.html"), std::string::npos) << r.out;
+  }
+  const std::string html = read_bytes(tmp / "report1" / "index.html");
+  EXPECT_EQ(html, read_bytes(tmp / "report2" / "index.html"));
+  for (const char* wanted : {"Run summary", "Per-category retrieval", "heatmap.png", "Nearest neighbours", "Correspondences",
+                             "pairs/", "No blend runs", "map.png", "style.css"})
+    EXPECT_NE(html.find(wanted), std::string::npos) << wanted;
+  EXPECT_EQ(html.find("http"), std::string::npos);
+  for (const char* file : {"heatmap.png", "map.png", "style.css"})
+    EXPECT_EQ(read_bytes(tmp / "report1" / file), read_bytes(tmp / "report2" / file)) << file;
+
+  // Chosen pairs; an unknown name is refused naming it.
+  const auto chosen = topomorph("report " + quoted(store) + " --quiet --pairs chair_000:table_001 --out " + quoted(tmp / "r3"));
+  ASSERT_EQ(chosen.exit_code, 0) << chosen.err;
+  EXPECT_NE(read_bytes(tmp / "r3" / "index.html").find("chair_000 → table_001"), std::string::npos);
+  const auto unknown = topomorph("report " + quoted(store) + " --quiet --pairs chair_000:sofa_9 --out " + quoted(tmp / "r4"));
+  EXPECT_EQ(unknown.exit_code, 65) << unknown.err;
+  EXPECT_NE(unknown.err.find("sofa_9"), std::string::npos) << unknown.err;
+}
+
 }  // namespace
 }  // namespace topomorph
