@@ -69,8 +69,8 @@ std::vector<BlendRunPair> blend_run_pairs(const std::vector<fs::path>& runs) {
     try {
       const storage::BlendReader reader = storage::BlendReader::open(run);
       out.push_back({run, reader.source_name(), reader.target_name()});
-    } catch (const Error&) {
-      // An unfinished or damaged run holds no pair to list; opening it by name reports why.
+    } catch (const Error& e) {
+      out.push_back({.run = run, .error = e.what()});
     }
   }
   return out;
@@ -83,6 +83,7 @@ storage::BlendReader find_blend_run(const std::vector<fs::path>& runs, const fs:
   if (runs.size() == 1) return open_blend_run(runs.front(), source, target);
   std::vector<std::string> there;
   for (const auto& p : blend_run_pairs(runs)) {
+    if (!p.error.empty()) continue;
     if (p.source == source && p.target == target) return open_blend_run(p.run, source, target);
     there.push_back(fmt::format("{} -> {} ({})", p.source, p.target, p.run.filename().string()));
   }

@@ -37,12 +37,14 @@ namespace topomorph::engine {
                                                   const std::filesystem::path& dir, const std::string& source,
                                                   const std::string& target);
 
-/// The blend's source and target names of every run (for listings and messages); runs that do
-/// not open are left out.
+/// The pairs the runs hold (for listings and messages): with open_blend_run the only places a run
+/// is opened, so the multi-pair reader changes these two. A run that does not open is listed with
+/// the reason in `error` and empty names.
 struct BlendRunPair {
-  std::filesystem::path run;
-  std::string source;
-  std::string target;
+  std::filesystem::path run{};
+  std::string source{};
+  std::string target{};
+  std::string error{};
 };
 [[nodiscard]] std::vector<BlendRunPair> blend_run_pairs(const std::vector<std::filesystem::path>& runs);
 

@@ -312,13 +312,15 @@ int run_report(const ReportOptions& o, const GlobalOptions& global) {
     if (runs.empty())
       s.blocks.emplace_back(
           storage::ReportParagraph{"No blend runs in this store (`topomorph blends " + o.store + "` makes them)."});
-    for (const auto& run : runs) {
-      const std::string name = run.filename().string();
+    const std::vector<BlendRunPair> pairs = blend_run_pairs(runs);
+    for (std::size_t k = 0; k < pairs.size(); ++k) {
+      const BlendRunPair& run = pairs[k];
+      const std::string name = run.run.filename().string();
       try {
-        const storage::BlendReader blend = storage::BlendReader::open(run);
-        const storage::BlendReader opened = open_blend_run(run, blend.source_name(), blend.target_name());
+        if (!run.error.empty()) throw InvalidInput(run.error);
+        const storage::BlendReader opened = open_blend_run(run.run, run.source, run.target);
         const std::string pair = opened.source_name() + " → " + opened.target_name();
-        const std::string stem = file_stem(name, static_cast<std::uint32_t>(&run - runs.data()));
+        const std::string stem = file_stem(name, static_cast<std::uint32_t>(k));
         std::size_t shown = 0;
         for (const std::uint32_t path : opened.ranking()) {
           if (shown == o.max_paths) break;
