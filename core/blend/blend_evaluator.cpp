@@ -752,8 +752,9 @@ PlausibilityScores BlendEvaluator::score() {
     Vec3 centre = Vec3::Zero();
     for (const Vec3& r : references_) centre += r;
     centre /= static_cast<double>(references_.size());
-    const double d = std::min(mirror_deviation(queries_, references_, global.source.normal, centre),
-                              mirror_deviation(queries_, references_, global.target.normal, centre));
+    sorted_references_.assign(references_);
+    const double d = std::min(mirror_deviation(queries_, sorted_references_, global.source.normal, centre),
+                              mirror_deviation(queries_, sorted_references_, global.target.normal, centre));
     s.global_checked = true;
     s.global_symmetry = d / ell;
     s.global_rejected = s.global_symmetry > th.global_symmetry;

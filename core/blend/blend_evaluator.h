@@ -98,6 +98,7 @@ class BlendEvaluator {
   std::vector<BlendNodeId> frontier_, neighbours_;
   std::vector<Vec3> queries_, references_;
   std::vector<std::size_t> query_offset_, reference_offset_;
+  AxisSortedPoints sorted_references_;  // references_ for the global mirror check
 };
 
 }  // namespace topomorph::detail

@@ -70,6 +70,93 @@ double mirror_deviation(std::span<const Vec3> queries, std::span<const Vec3> ref
   return std::sqrt(worst2);
 }
 
+void AxisSortedPoints::assign(std::span<const Vec3> points) {
+  points_.clear();
+  keys_.clear();
+  linear_ = false;
+  if (points.empty()) return;
+  Vec3 lo = points[0], hi = points[0];
+  bool finite = true;
+  for (const Vec3& p : points) {
+    finite = finite && p.allFinite();
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  linear_ = !finite;
+  if (linear_) {  // non-finite points (an in-between that blew up) cannot be ordered: a full scan
+    points_.assign(points.begin(), points.end());
+    return;
+  }
+  const Vec3 extent = hi - lo;
+  axis_ = extent.x() >= extent.y() ? (extent.x() >= extent.z() ? 0 : 2) : (extent.y() >= extent.z() ? 1 : 2);
+  order_.resize(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) order_[i] = {points[i][axis_], i};
+  std::sort(order_.begin(), order_.end());
+  keys_.reserve(points.size());
+  points_.reserve(points.size());
+  for (const auto& [key, i] : order_) {
+    keys_.push_back(key);
+    points_.push_back(points[i]);
+  }
+}
+
+double AxisSortedPoints::nearest_squared(const Vec3& q, double enough) const {
+  // Outward from q's place along the axis, alternating sides; a side ends once its axis term alone
+  // reaches the best squared distance (every further point on it is at least as far).
+  if (linear_) {
+    double best2 = std::numeric_limits<double>::infinity();
+    for (const Vec3& r : points_) {
+      const double d2 = (q - r).squaredNorm();
+      if (d2 < best2) {
+        best2 = d2;
+        if (best2 <= enough) break;
+      }
+    }
+    return best2;
+  }
+  const double key = q[axis_];
+  const auto n = static_cast<std::ptrdiff_t>(keys_.size());
+  std::ptrdiff_t up = std::lower_bound(keys_.begin(), keys_.end(), key) - keys_.begin();
+  std::ptrdiff_t down = up - 1;
+  double best2 = std::numeric_limits<double>::infinity();
+  while (up < n || down >= 0) {
+    if (up < n) {
+      const double dk = keys_[static_cast<std::size_t>(up)] - key;
+      if (dk * dk >= best2) {
+        up = n;
+      } else {
+        const double d2 = (q - points_[static_cast<std::size_t>(up)]).squaredNorm();
+        if (d2 < best2) {
+          best2 = d2;
+          if (best2 <= enough) return best2;
+        }
+        ++up;
+      }
+    }
+    if (down >= 0) {
+      const double dk = key - keys_[static_cast<std::size_t>(down)];
+      if (dk * dk >= best2) {
+        down = -1;
+      } else {
+        const double d2 = (q - points_[static_cast<std::size_t>(down)]).squaredNorm();
+        if (d2 < best2) {
+          best2 = d2;
+          if (best2 <= enough) return best2;
+        }
+        --down;
+      }
+    }
+  }
+  return best2;
+}
+
+double mirror_deviation(std::span<const Vec3> queries, const AxisSortedPoints& references, const Vec3& normal,
+                        const Vec3& point) {
+  double worst2 = 0.0;
+  for (const Vec3& q0 : queries) worst2 = std::max(worst2, references.nearest_squared(mirror(q0, normal, point), worst2));
+  return std::sqrt(worst2);
+}
+
 MirrorPlane best_vertical_mirror(std::span<const Vec3> queries, std::span<const Vec3> references) {
   MirrorPlane best;
   best.point = mean_of(references);
@@ -79,10 +166,12 @@ MirrorPlane best_vertical_mirror(std::span<const Vec3> queries, std::span<const 
     const double a = degrees * std::numbers::pi / 180.0;
     return Vec3(std::cos(a), std::sin(a), 0.0);
   };
+  AxisSortedPoints sorted;
+  sorted.assign(references);
   double best_angle = 0.0;
   for (int k = 0; k < 60; ++k) {
     const double angle = 3.0 * k;
-    const double d = mirror_deviation(queries, references, normal_at(angle), best.point);
+    const double d = mirror_deviation(queries, sorted, normal_at(angle), best.point);
     if (d < best.deviation) {
       best.deviation = d;
       best_angle = angle;
@@ -91,7 +180,7 @@ MirrorPlane best_vertical_mirror(std::span<const Vec3> queries, std::span<const 
   const double coarse = best_angle;
   for (int k = -12; k <= 12; ++k) {
     const double angle = coarse + 0.25 * k;
-    const double d = mirror_deviation(queries, references, normal_at(angle), best.point);
+    const double d = mirror_deviation(queries, sorted, normal_at(angle), best.point);
     if (d < best.deviation) {
       best.deviation = d;
       best_angle = angle;

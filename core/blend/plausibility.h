@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <span>
+#include <utility>
 #include <vector>
 
 #include "core/common/math.h"
@@ -56,6 +57,32 @@ namespace detail {
 
 /// Directed Hausdorff distance of `queries` to the mirror image of `references` in the plane.
 [[nodiscard]] double mirror_deviation(std::span<const Vec3> queries, std::span<const Vec3> references, const Vec3& normal,
+                                      const Vec3& point);
+
+/// A point set sorted along the coordinate axis of its largest extent, for nearest-point searches
+/// that skip every point whose distance along that axis alone already exceeds the best found. The
+/// skip is exact: a rounded squared distance is never below its rounded squared axis term, so the
+/// searches return bit for bit what a full scan returns. Reusable: assign() keeps the buffers.
+class AxisSortedPoints {
+ public:
+  /// Replaces the set (O(n log n)).
+  void assign(std::span<const Vec3> points);
+  [[nodiscard]] bool empty() const { return points_.empty(); }
+  /// min over the set of |q − r|², or stops at the first value ≤ `enough` (returning it): a caller
+  /// maximising over queries needs no smaller value than its current maximum.
+  [[nodiscard]] double nearest_squared(const Vec3& q, double enough) const;
+
+ private:
+  int axis_ = 0;
+  bool linear_ = false;       // non-finite points: unsorted, scanned in full
+  std::vector<double> keys_;  // points_[i][axis_], ascending
+  std::vector<Vec3> points_;
+  std::vector<std::pair<double, std::size_t>> order_;  // sorting scratch
+};
+
+/// mirror_deviation against a sorted reference set: the same value, without scanning every
+/// reference for every query.
+[[nodiscard]] double mirror_deviation(std::span<const Vec3> queries, const AxisSortedPoints& references, const Vec3& normal,
                                       const Vec3& point);
 
 /// The best mirror plane parallel to the up axis z (horizontal normal, through the centroid of the
