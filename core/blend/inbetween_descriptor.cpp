@@ -5,6 +5,9 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <vector>
+
+#include "core/geometry/bspline_basis.h"
 
 namespace topomorph {
 
@@ -29,33 +32,80 @@ InBetweenDescriptor describe_shape(const StructureGraph& graph) {
     total += p.is_curve() ? e : 2.0 * e;  // a sheet of side e takes about (e/h)² ≈ 2e/h of the budget here
   }
   const double h = std::max(total / kBudget, 1e-12);
-  std::vector<Vec3> points;
+  // Samples at the parameters BSplineCurve::sample / BSplineSheet::sample use, with the basis of each
+  // (control count, sample count) evaluated once per graph (parts share a few counts), stored by
+  // coordinate so the pair loop below runs over flat arrays.
+  struct Table {
+    std::size_t controls = 0, e = 0;
+    bool sheet = false;
+    std::vector<BasisAtParameter> basis;
+  };
+  std::vector<Table> tables;
+  const auto table = [&](std::size_t controls, std::size_t e, bool sheet) -> const std::vector<BasisAtParameter>& {
+    for (const Table& t : tables)
+      if (t.controls == controls && t.e == e && t.sheet == sheet) return t.basis;
+    Table t{controls, e, sheet, {}};
+    const double step = 1.0 / static_cast<double>(e - 1);
+    for (std::size_t i = 0; i < e; ++i)
+      t.basis.push_back(
+          clamped_basis(controls, sheet ? static_cast<double>(i) * step : static_cast<double>(i) / static_cast<double>(e - 1)));
+    tables.push_back(std::move(t));
+    return tables.back().basis;
+  };
+  std::vector<double> xs, ys, zs;
+  const auto add = [&](const Vec3& p) {
+    xs.push_back(p.x());
+    ys.push_back(p.y());
+    zs.push_back(p.z());
+  };
   for (std::size_t k = 0; k < graph.part_count(); ++k) {
     const Part& p = graph.parts[PartId(k)];
     if (p.is_curve()) {
       const auto e = static_cast<std::size_t>(std::clamp(std::lround(extent[k] / h) + 1, 2L, 12L));
-      for (const Vec3& x : p.curve().sample(e)) points.push_back(x);
+      const std::vector<Vec3>& c = p.curve().controls();
+      for (const BasisAtParameter& b : table(c.size(), e, false)) {
+        Vec3 x = Vec3::Zero();
+        for (std::size_t i = 0; i < b.count; ++i) x += b.weight[i] * c[b.first + i];
+        add(x);
+      }
     } else {
       const auto e = static_cast<std::size_t>(std::clamp(std::lround(std::sqrt(2.0 * extent[k] / h)) + 1, 2L, 6L));
-      for (const Vec3& x : p.sheet().sample(e)) points.push_back(x);
+      const BSplineSheet& sheet = p.sheet();
+      const std::vector<BasisAtParameter>& bu = table(sheet.count_u(), e, true);
+      const std::vector<BasisAtParameter>& bv = table(sheet.count_v(), e, true);
+      for (std::size_t i = 0; i < e; ++i)
+        for (std::size_t j = 0; j < e; ++j) {
+          Vec3 x = Vec3::Zero();
+          for (std::size_t a = 0; a < bu[i].count; ++a) {
+            Vec3 row = Vec3::Zero();
+            for (std::size_t b = 0; b < bv[j].count; ++b)
+              row += bv[j].weight[b] * sheet.control(bu[i].first + a, bv[j].first + b);
+            x += bu[i].weight[a] * row;
+          }
+          add(x);
+        }
     }
   }
-  std::vector<double> d;
-  d.reserve(points.size() * (points.size() - 1) / 2);
+  // Squared distances of all pairs, twice (the largest, then the bins): recomputing is cheaper than
+  // storing n²/2 values, and yields the same numbers.
+  const std::size_t np = xs.size();
+  const auto squared = [&](std::size_t i, std::size_t j) {
+    const double dx = xs[i] - xs[j], dy = ys[i] - ys[j], dz = zs[i] - zs[j];
+    return dx * dx + dy * dy + dz * dz;
+  };
   double largest = 0.0;
-  for (std::size_t i = 0; i < points.size(); ++i)
-    for (std::size_t j = i + 1; j < points.size(); ++j) {
-      d.push_back((points[i] - points[j]).squaredNorm());
-      largest = std::max(largest, d.back());
-    }
-  if (!d.empty() && largest > 0.0) {
+  for (std::size_t i = 0; i < np; ++i)
+    for (std::size_t j = i + 1; j < np; ++j) largest = std::max(largest, squared(i, j));
+  const std::size_t pairs = np * (np - 1) / 2;
+  if (pairs > 0 && largest > 0.0) {
     const double bins = static_cast<double>(out.d2.size());
     const double scale = 1.0 / std::sqrt(largest);
-    const float weight = 1.0f / static_cast<float>(d.size());
-    for (double x : d) {
-      const auto b = static_cast<std::size_t>(std::min(bins - 1.0, std::sqrt(x) * scale * bins));
-      out.d2[b] += weight;
-    }
+    const float weight = 1.0f / static_cast<float>(pairs);
+    for (std::size_t i = 0; i < np; ++i)
+      for (std::size_t j = i + 1; j < np; ++j) {
+        const auto b = static_cast<std::size_t>(std::min(bins - 1.0, std::sqrt(squared(i, j)) * scale * bins));
+        out.d2[b] += weight;
+      }
   }
 
   const auto n = static_cast<Eigen::Index>(graph.part_count());
