@@ -17,6 +17,7 @@ namespace topomorph::detail {
 namespace {
 
 constexpr double kTiny = 1e-12;
+constexpr std::size_t kUnsampled = std::numeric_limits<std::size_t>::max();
 // A relinked part counts as touching a neighbour within this fraction of ℓ.
 constexpr double kTouch = 0.01;
 
@@ -82,8 +83,12 @@ BlendEvaluator::BlendEvaluator(const BlendPlan& plan, const BlendOrder& order, B
   for (BlendNodeId id : plan.graph().nodes.ids()) geometry_[id.index()].controls.reserve(plan.max_controls(id));
   placed_.assign(n, 0);
   phase_key_.assign(nops, 0);
-  query_offset_.assign(n + 1, 0);
-  reference_offset_.assign(n + 1, 0);
+  query_begin_.assign(n, 0);
+  query_count_.assign(n, 0);
+  reference_begin_.assign(n, 0);
+  reference_count_.assign(n, kUnsampled);
+  queries_.reserve(n * std::max(kFilterQueryCurve, kFilterQuerySheet * kFilterQuerySheet));
+  references_.reserve(n * std::max(kFilterReferenceCurve, kFilterReferenceSheet * kFilterReferenceSheet));
 }
 
 void BlendEvaluator::set_times(double t) {
@@ -686,39 +691,52 @@ void BlendEvaluator::load(const InBetween& ib) {
   }
 }
 
-void BlendEvaluator::sample(BlendNodeId n, bool dense, std::vector<Vec3>& out) const {
+// The sparse queries are every (R−1)/(Q−1)-th dense reference: j/(Q−1) and j·k/(R−1) are the same
+// rational, so the same double, the same basis and the same point.
+static_assert((kFilterReferenceCurve - 1) % (kFilterQueryCurve - 1) == 0);
+static_assert((kFilterReferenceSheet - 1) % (kFilterQuerySheet - 1) == 0);
+
+void BlendEvaluator::sample(BlendNodeId n) {
   const NodeGeometry& g = geometry_[n.index()];
   const bool curve = g.count_v == 1;
-  const std::size_t e =
-      curve ? (dense ? kFilterReferenceCurve : kFilterQueryCurve) : (dense ? kFilterReferenceSheet : kFilterQuerySheet);
+  const std::size_t e = curve ? kFilterReferenceCurve : kFilterReferenceSheet;
   const auto table = [&](std::size_t count, std::vector<BasisAtParameter>& local) -> const std::vector<BasisAtParameter>& {
     if (const auto* t = plan_.basis_table(count, e)) return *t;
     local.resize(e);
     for (std::size_t j = 0; j < e; ++j) local[j] = clamped_basis(count, static_cast<double>(j) / static_cast<double>(e - 1));
     return local;
   };
-  std::vector<BasisAtParameter> local_u, local_v;
-  const auto& bu = table(g.count_u, local_u);
+  const std::size_t r0 = references_.size(), q0 = queries_.size();
+  reference_begin_[n.index()] = r0;
+  query_begin_[n.index()] = q0;
+  const auto& bu = table(g.count_u, local_u_);
   if (curve) {
     for (std::size_t j = 0; j < e; ++j) {
       Vec3 p = Vec3::Zero();
       for (std::size_t k = 0; k < bu[j].count; ++k) p += bu[j].weight[k] * g.controls[bu[j].first + k];
-      out.push_back(p);
+      references_.push_back(p);
     }
-    return;
-  }
-  const auto& bv = table(g.count_v, local_v);
-  for (std::size_t i = 0; i < e; ++i)
-    for (std::size_t j = 0; j < e; ++j) {
-      Vec3 p = Vec3::Zero();
-      for (std::size_t a = 0; a < bu[i].count; ++a) {
-        Vec3 row = Vec3::Zero();
-        const std::size_t base = (bu[i].first + a) * g.count_v + bv[j].first;
-        for (std::size_t b = 0; b < bv[j].count; ++b) row += bv[j].weight[b] * g.controls[base + b];
-        p += bu[i].weight[a] * row;
+    constexpr std::size_t stride = (kFilterReferenceCurve - 1) / (kFilterQueryCurve - 1);
+    for (std::size_t j = 0; j < kFilterQueryCurve; ++j) queries_.push_back(references_[r0 + stride * j]);
+  } else {
+    const auto& bv = table(g.count_v, local_v_);
+    for (std::size_t i = 0; i < e; ++i)
+      for (std::size_t j = 0; j < e; ++j) {
+        Vec3 p = Vec3::Zero();
+        for (std::size_t a = 0; a < bu[i].count; ++a) {
+          Vec3 row = Vec3::Zero();
+          const std::size_t base = (bu[i].first + a) * g.count_v + bv[j].first;
+          for (std::size_t b = 0; b < bv[j].count; ++b) row += bv[j].weight[b] * g.controls[base + b];
+          p += bu[i].weight[a] * row;
+        }
+        references_.push_back(p);
       }
-      out.push_back(p);
-    }
+    constexpr std::size_t stride = (kFilterReferenceSheet - 1) / (kFilterQuerySheet - 1);
+    for (std::size_t i = 0; i < kFilterQuerySheet; ++i)
+      for (std::size_t j = 0; j < kFilterQuerySheet; ++j) queries_.push_back(references_[r0 + (stride * i) * e + stride * j]);
+  }
+  reference_count_[n.index()] = references_.size() - r0;
+  query_count_[n.index()] = queries_.size() - q0;
 }
 
 PlausibilityScores BlendEvaluator::score() {
@@ -728,26 +746,26 @@ PlausibilityScores BlendEvaluator::score() {
   PlausibilityScores s;
   queries_.clear();
   references_.clear();
-  for (BlendNodeId id : g.nodes.ids()) {
-    query_offset_[id.index()] = queries_.size();
-    reference_offset_[id.index()] = references_.size();
-    if (present(id)) {
-      sample(id, false, queries_);
-      sample(id, true, references_);
-    }
-  }
-  query_offset_[g.nodes.size()] = queries_.size();
-  reference_offset_[g.nodes.size()] = references_.size();
+  std::fill(reference_count_.begin(), reference_count_.end(), kUnsampled);
+  // Every present node when the global check runs (in node order: the centre below sums them in
+  // it); otherwise only the members of groups that are checked, when first needed. The buffers are
+  // reserved for every node at once, so the spans handed out stay valid.
+  const GlobalSymmetryReference& global = plan_.global_symmetry();
+  if (global.both_symmetric)
+    for (BlendNodeId id : g.nodes.ids())
+      if (present(id)) sample(id);
+  const auto ensure = [&](BlendNodeId id) {
+    if (reference_count_[id.index()] == kUnsampled) sample(id);
+  };
   const auto queries_of = [&](BlendNodeId id) {
-    return std::span<const Vec3>(queries_.data() + query_offset_[id.index()],
-                                 query_offset_[id.index() + 1] - query_offset_[id.index()]);
+    ensure(id);
+    return std::span<const Vec3>(queries_.data() + query_begin_[id.index()], query_count_[id.index()]);
   };
   const auto references_of = [&](BlendNodeId id) {
-    return std::span<const Vec3>(references_.data() + reference_offset_[id.index()],
-                                 reference_offset_[id.index() + 1] - reference_offset_[id.index()]);
+    ensure(id);
+    return std::span<const Vec3>(references_.data() + reference_begin_[id.index()], reference_count_[id.index()]);
   };
 
-  const GlobalSymmetryReference& global = plan_.global_symmetry();
   if (global.both_symmetric && !queries_.empty()) {
     Vec3 centre = Vec3::Zero();
     for (const Vec3& r : references_) centre += r;

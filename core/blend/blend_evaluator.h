@@ -74,7 +74,8 @@ class BlendEvaluator {
   [[nodiscard]] Vec3 point(BlendNodeId n, PartCoord c) const;
   [[nodiscard]] Vec3 path_point(const StructurePath& path, double s, NodePoint* nearest) const;
   [[nodiscard]] bool crossing_owner_sliding(BlendNodeId n, int* crossing) const;
-  void sample(BlendNodeId n, bool dense, std::vector<Vec3>& out) const;
+  /// Appends node n's dense references and sparse queries (the filters' samples) to the buffers.
+  void sample(BlendNodeId n);
 
   const BlendPlan& plan_;
   BlendAnchor anchor_;
@@ -97,8 +98,9 @@ class BlendEvaluator {
   std::vector<Constraint> constraints_;
   std::vector<BlendNodeId> frontier_, neighbours_;
   std::vector<Vec3> queries_, references_;
-  std::vector<std::size_t> query_offset_, reference_offset_;
-  AxisSortedPoints sorted_references_;  // references_ for the global mirror check
+  std::vector<std::size_t> query_begin_, query_count_, reference_begin_, reference_count_;  // per node
+  std::vector<BasisAtParameter> local_u_, local_v_;  // basis of counts the plan has no table for
+  AxisSortedPoints sorted_references_;               // references_ for the global mirror check
 };
 
 }  // namespace topomorph::detail
