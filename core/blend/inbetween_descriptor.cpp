@@ -5,6 +5,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <tuple>
 #include <vector>
 
 #include "core/geometry/bspline_basis.h"
@@ -87,25 +88,34 @@ InBetweenDescriptor describe_shape(const StructureGraph& graph) {
     }
   }
   // Squared distances of all pairs, twice (the largest, then the bins): recomputing is cheaper than
-  // storing n²/2 values, and yields the same numbers.
+  // storing n²/2 values, and yields the same numbers. Each bin receives the same float weight once
+  // per pair in it, so counting first and adding the weight that many times gives its sum bit for
+  // bit as adding pair by pair.
   const std::size_t np = xs.size();
-  const auto squared = [&](std::size_t i, std::size_t j) {
-    const double dx = xs[i] - xs[j], dy = ys[i] - ys[j], dz = zs[i] - zs[j];
-    return dx * dx + dy * dy + dz * dz;
-  };
   double largest = 0.0;
-  for (std::size_t i = 0; i < np; ++i)
-    for (std::size_t j = i + 1; j < np; ++j) largest = std::max(largest, squared(i, j));
+  for (std::size_t i = 0; i < np; ++i) {
+    const double xi = xs[i], yi = ys[i], zi = zs[i];
+    for (std::size_t j = i + 1; j < np; ++j) {
+      const double dx = xi - xs[j], dy = yi - ys[j], dz = zi - zs[j];
+      const double d = dx * dx + dy * dy + dz * dz;
+      largest = largest < d ? d : largest;  // std::max(largest, d)
+    }
+  }
   const std::size_t pairs = np * (np - 1) / 2;
   if (pairs > 0 && largest > 0.0) {
     const double bins = static_cast<double>(out.d2.size());
     const double scale = 1.0 / std::sqrt(largest);
-    const float weight = 1.0f / static_cast<float>(pairs);
-    for (std::size_t i = 0; i < np; ++i)
+    std::array<std::size_t, std::tuple_size_v<decltype(out.d2)>> counts{};
+    for (std::size_t i = 0; i < np; ++i) {
+      const double xi = xs[i], yi = ys[i], zi = zs[i];
       for (std::size_t j = i + 1; j < np; ++j) {
-        const auto b = static_cast<std::size_t>(std::min(bins - 1.0, std::sqrt(squared(i, j)) * scale * bins));
-        out.d2[b] += weight;
+        const double dx = xi - xs[j], dy = yi - ys[j], dz = zi - zs[j];
+        ++counts[static_cast<std::size_t>(std::min(bins - 1.0, std::sqrt(dx * dx + dy * dy + dz * dz) * scale * bins))];
       }
+    }
+    const float weight = 1.0f / static_cast<float>(pairs);
+    for (std::size_t b = 0; b < counts.size(); ++b)
+      for (std::size_t k = 0; k < counts[b]; ++k) out.d2[b] += weight;
   }
 
   const auto n = static_cast<Eigen::Index>(graph.part_count());
