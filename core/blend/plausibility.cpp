@@ -24,6 +24,25 @@ Vec3 mean_of(std::span<const Vec3> p) {
   return p.empty() ? c : Vec3(c / static_cast<double>(p.size()));
 }
 
+// min over r of |q − r|², scanning from references[hint] round to references[hint − 1] and stopping
+// at the first value ≤ enough; hint becomes the index of the smallest value seen.
+double nearest_from(const Vec3& q, std::span<const Vec3> references, std::size_t& hint, double enough) {
+  const std::size_t n = references.size();
+  if (hint >= n) hint = 0;
+  double best2 = std::numeric_limits<double>::infinity();
+  std::size_t best = hint;
+  for (std::size_t k = 0, i = hint; k < n; ++k, i = i + 1 == n ? 0 : i + 1) {
+    const double d2 = (q - references[i]).squaredNorm();
+    if (d2 < best2) {
+      best2 = d2;
+      best = i;
+      if (best2 <= enough) break;
+    }
+  }
+  hint = best;
+  return best2;
+}
+
 double symmetric_hausdorff(std::span<const Vec3> qa, std::span<const Vec3> ra, std::span<const Vec3> qb,
                            std::span<const Vec3> rb) {
   return std::max(directed_hausdorff(qa, rb), directed_hausdorff(qb, ra));
@@ -33,18 +52,14 @@ double symmetric_hausdorff(std::span<const Vec3> qa, std::span<const Vec3> ra, s
 
 double directed_hausdorff(std::span<const Vec3> queries, std::span<const Vec3> references, double stop_above) {
   // Early exit in the inner loop: once a query is closer to some reference than the current maximum,
-  // it cannot raise the maximum (Taha & Hanbury 2015's EARLYBREAK).
+  // it cannot raise the maximum (Taha & Hanbury 2015's EARLYBREAK). Each scan starts at the reference
+  // nearest to the previous query (neighbouring samples have neighbouring nearest points), which only
+  // changes how soon the exit comes: the minimum over all references is the same.
   double worst2 = 0.0;
   const double stop2 = stop_above * stop_above;
+  std::size_t hint = 0;
   for (const Vec3& q : queries) {
-    double best2 = std::numeric_limits<double>::infinity();
-    for (const Vec3& r : references) {
-      const double d2 = (q - r).squaredNorm();
-      if (d2 < best2) {
-        best2 = d2;
-        if (best2 <= worst2) break;
-      }
-    }
+    const double best2 = nearest_from(q, references, hint, worst2);
     if (best2 > worst2) {
       worst2 = best2;
       if (worst2 > stop2) break;
@@ -55,18 +70,9 @@ double directed_hausdorff(std::span<const Vec3> queries, std::span<const Vec3> r
 
 double mirror_deviation(std::span<const Vec3> queries, std::span<const Vec3> references, const Vec3& normal, const Vec3& point) {
   double worst2 = 0.0;
-  for (const Vec3& q0 : queries) {
-    const Vec3 q = mirror(q0, normal, point);  // |m(q) − r| = |q − m(r)|: mirror the query instead
-    double best2 = std::numeric_limits<double>::infinity();
-    for (const Vec3& r : references) {
-      const double d2 = (q - r).squaredNorm();
-      if (d2 < best2) {
-        best2 = d2;
-        if (best2 <= worst2) break;
-      }
-    }
-    worst2 = std::max(worst2, best2);
-  }
+  std::size_t hint = 0;
+  for (const Vec3& q0 : queries)  // |m(q) − r| = |q − m(r)|: mirror the query instead
+    worst2 = std::max(worst2, nearest_from(mirror(q0, normal, point), references, hint, worst2));
   return std::sqrt(worst2);
 }
 
@@ -100,51 +106,42 @@ void AxisSortedPoints::assign(std::span<const Vec3> points) {
   }
 }
 
-double AxisSortedPoints::nearest_squared(const Vec3& q, double enough) const {
-  // Outward from q's place along the axis, alternating sides; a side ends once its axis term alone
-  // reaches the best squared distance (every further point on it is at least as far).
-  if (linear_) {
-    double best2 = std::numeric_limits<double>::infinity();
-    for (const Vec3& r : points_) {
-      const double d2 = (q - r).squaredNorm();
-      if (d2 < best2) {
-        best2 = d2;
-        if (best2 <= enough) break;
-      }
-    }
-    return best2;
+double AxisSortedPoints::nearest_squared(const Vec3& q, double enough, std::size_t& hint) const {
+  if (linear_) return nearest_from(q, points_, hint, enough);
+  // First the point nearest to the previous query (hint), then outward from q's place along the axis,
+  // alternating sides; a side ends once its axis term alone reaches the best squared distance (every
+  // further point on it is at least as far).
+  const auto n = static_cast<std::ptrdiff_t>(keys_.size());
+  double best2 = std::numeric_limits<double>::infinity();
+  if (hint < keys_.size()) {
+    best2 = (q - points_[hint]).squaredNorm();
+    if (best2 <= enough) return best2;
   }
   const double key = q[axis_];
-  const auto n = static_cast<std::ptrdiff_t>(keys_.size());
   std::ptrdiff_t up = std::lower_bound(keys_.begin(), keys_.end(), key) - keys_.begin();
   std::ptrdiff_t down = up - 1;
-  double best2 = std::numeric_limits<double>::infinity();
+  const auto visit = [&](std::ptrdiff_t i) {
+    const double d2 = (q - points_[static_cast<std::size_t>(i)]).squaredNorm();
+    if (d2 < best2) {
+      best2 = d2;
+      hint = static_cast<std::size_t>(i);
+    }
+    return best2 <= enough;
+  };
   while (up < n || down >= 0) {
     if (up < n) {
       const double dk = keys_[static_cast<std::size_t>(up)] - key;
-      if (dk * dk >= best2) {
+      if (dk * dk >= best2)
         up = n;
-      } else {
-        const double d2 = (q - points_[static_cast<std::size_t>(up)]).squaredNorm();
-        if (d2 < best2) {
-          best2 = d2;
-          if (best2 <= enough) return best2;
-        }
-        ++up;
-      }
+      else if (visit(up++))
+        return best2;
     }
     if (down >= 0) {
       const double dk = key - keys_[static_cast<std::size_t>(down)];
-      if (dk * dk >= best2) {
+      if (dk * dk >= best2)
         down = -1;
-      } else {
-        const double d2 = (q - points_[static_cast<std::size_t>(down)]).squaredNorm();
-        if (d2 < best2) {
-          best2 = d2;
-          if (best2 <= enough) return best2;
-        }
-        --down;
-      }
+      else if (visit(down--))
+        return best2;
     }
   }
   return best2;
@@ -153,7 +150,8 @@ double AxisSortedPoints::nearest_squared(const Vec3& q, double enough) const {
 double mirror_deviation(std::span<const Vec3> queries, const AxisSortedPoints& references, const Vec3& normal,
                         const Vec3& point) {
   double worst2 = 0.0;
-  for (const Vec3& q0 : queries) worst2 = std::max(worst2, references.nearest_squared(mirror(q0, normal, point), worst2));
+  std::size_t hint = std::numeric_limits<std::size_t>::max();
+  for (const Vec3& q0 : queries) worst2 = std::max(worst2, references.nearest_squared(mirror(q0, normal, point), worst2, hint));
   return std::sqrt(worst2);
 }
 

@@ -69,8 +69,10 @@ class AxisSortedPoints {
   void assign(std::span<const Vec3> points);
   [[nodiscard]] bool empty() const { return points_.empty(); }
   /// min over the set of |q − r|², or stops at the first value ≤ `enough` (returning it): a caller
-  /// maximising over queries needs no smaller value than its current maximum.
-  [[nodiscard]] double nearest_squared(const Vec3& q, double enough) const;
+  /// maximising over queries needs no smaller value than its current maximum. `hint` (any value at
+  /// first) is tried first and becomes the index of the nearest point found: successive queries
+  /// along a part find their neighbour at once.
+  [[nodiscard]] double nearest_squared(const Vec3& q, double enough, std::size_t& hint) const;
 
  private:
   int axis_ = 0;
