@@ -20,6 +20,7 @@ BlendPath blend_path(const BlendPlan& plan, const BlendOrder& order, std::size_t
   path.index = path_index;
   path.order = order;
   detail::BlendEvaluator evaluator(plan, order, BlendAnchor::Floor);
+  DescriptorCache descriptors;
   double loss_global = 0.0, loss_group = 0.0, loss_contact = 0.0;
   const std::size_t b = options.inbetweens;
   for (std::size_t j = 0; j < b; ++j) {
@@ -39,7 +40,7 @@ BlendPath blend_path(const BlendPlan& plan, const BlendOrder& order, std::size_t
     InBetween ib = evaluator.emit(scores);
     ib.path = path_index;
     ib.index = j;
-    if (keep && options.describe) ib.descriptor = describe_shape(ib.graph);
+    if (keep && options.describe) ib.descriptor = describe_shape(ib.graph, descriptors);
     path.inbetweens.push_back(std::move(ib));
   }
   if (path.sampled > 0) {

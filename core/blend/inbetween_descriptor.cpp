@@ -5,6 +5,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <tuple>
 #include <vector>
 
@@ -12,8 +13,9 @@
 
 namespace topomorph {
 
-InBetweenDescriptor describe_shape(const StructureGraph& graph) {
-  InBetweenDescriptor out;
+namespace {
+
+void describe_geometry(const StructureGraph& graph, InBetweenDescriptor& out) {
   // Extents from the control polygons (upper bounds of the true lengths, enough to spread samples):
   // a curve's polygon length, a sheet's corner-parallelogram side; about kBudget samples in all.
   constexpr double kBudget = 96.0;
@@ -87,37 +89,43 @@ InBetweenDescriptor describe_shape(const StructureGraph& graph) {
         }
     }
   }
-  // Squared distances of all pairs, twice (the largest, then the bins): recomputing is cheaper than
-  // storing n²/2 values, and yields the same numbers. Each bin receives the same float weight once
-  // per pair in it, so counting first and adding the weight that many times gives its sum bit for
-  // bit as adding pair by pair.
+  // Squared distances of all pairs into one flat array, then their bins. Each bin receives the same
+  // float weight once per pair in it, so counting first and adding the weight that many times gives
+  // its sum bit for bit as adding pair by pair. The loops are branch-free so the compiler vectorises
+  // them (this file is built with -fno-math-errno: sqrt gives the same values without an errno path).
   const std::size_t np = xs.size();
-  double largest = 0.0;
-  for (std::size_t i = 0; i < np; ++i) {
-    const double xi = xs[i], yi = ys[i], zi = zs[i];
-    for (std::size_t j = i + 1; j < np; ++j) {
-      const double dx = xi - xs[j], dy = yi - ys[j], dz = zi - zs[j];
-      const double d = dx * dx + dy * dy + dz * dz;
-      largest = largest < d ? d : largest;  // std::max(largest, d)
-    }
-  }
   const std::size_t pairs = np * (np - 1) / 2;
+  std::vector<double> d(pairs);
+  for (std::size_t i = 0, k = 0; i < np; ++i) {
+    const double xi = xs[i], yi = ys[i], zi = zs[i];
+    const std::size_t m = np - i - 1;
+    const double* xj = xs.data() + i + 1;
+    const double* yj = ys.data() + i + 1;
+    const double* zj = zs.data() + i + 1;
+    double* row = d.data() + k;
+    for (std::size_t j = 0; j < m; ++j) {
+      const double dx = xi - xj[j], dy = yi - yj[j], dz = zi - zj[j];
+      row[j] = dx * dx + dy * dy + dz * dz;
+    }
+    k += m;
+  }
+  double largest = 0.0;
+  for (const double x : d) largest = std::max(largest, x);
   if (pairs > 0 && largest > 0.0) {
     const double bins = static_cast<double>(out.d2.size());
     const double scale = 1.0 / std::sqrt(largest);
+    std::vector<std::int32_t> bin(pairs);
+    for (std::size_t k = 0; k < pairs; ++k)
+      bin[k] = static_cast<std::int32_t>(std::min(bins - 1.0, std::sqrt(d[k]) * scale * bins));
     std::array<std::size_t, std::tuple_size_v<decltype(out.d2)>> counts{};
-    for (std::size_t i = 0; i < np; ++i) {
-      const double xi = xs[i], yi = ys[i], zi = zs[i];
-      for (std::size_t j = i + 1; j < np; ++j) {
-        const double dx = xi - xs[j], dy = yi - ys[j], dz = zi - zs[j];
-        ++counts[static_cast<std::size_t>(std::min(bins - 1.0, std::sqrt(dx * dx + dy * dy + dz * dz) * scale * bins))];
-      }
-    }
+    for (const std::int32_t b : bin) ++counts[static_cast<std::size_t>(b)];
     const float weight = 1.0f / static_cast<float>(pairs);
     for (std::size_t b = 0; b < counts.size(); ++b)
       for (std::size_t k = 0; k < counts[b]; ++k) out.d2[b] += weight;
   }
+}
 
+void describe_contacts(const StructureGraph& graph, InBetweenDescriptor& out) {
   const auto n = static_cast<Eigen::Index>(graph.part_count());
   Eigen::MatrixXd a = Eigen::MatrixXd::Zero(n, n);
   for (const Contact& c : graph.contacts) {
@@ -142,6 +150,42 @@ InBetweenDescriptor describe_shape(const StructureGraph& graph) {
     const double w = pos - static_cast<double>(lo);
     out.spectrum[k] = static_cast<float>(std::clamp((1.0 - w) * lambda(lo) + w * lambda(hi), 0.0, 2.0));
   }
+}
+
+// The contact graph as the spectrum reads it: unordered pairs of distinct parts, sorted, unique.
+void contact_pairs(const StructureGraph& graph, std::vector<std::pair<std::uint32_t, std::uint32_t>>& out) {
+  out.clear();
+  for (const Contact& c : graph.contacts) {
+    if (c.a == c.b) continue;
+    const auto a = static_cast<std::uint32_t>(c.a.index()), b = static_cast<std::uint32_t>(c.b.index());
+    out.emplace_back(std::min(a, b), std::max(a, b));
+  }
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+}
+
+}  // namespace
+
+InBetweenDescriptor describe_shape(const StructureGraph& graph) {
+  InBetweenDescriptor out;
+  describe_geometry(graph, out);
+  describe_contacts(graph, out);
+  return out;
+}
+
+InBetweenDescriptor describe_shape(const StructureGraph& graph, DescriptorCache& cache) {
+  InBetweenDescriptor out;
+  describe_geometry(graph, out);
+  contact_pairs(graph, cache.scratch_);
+  if (cache.valid_ && cache.parts_ == graph.part_count() && cache.scratch_ == cache.pairs_) {
+    out.spectrum = cache.spectrum_;  // the same adjacency: the same Laplacian, the same eigenvalues
+    return out;
+  }
+  describe_contacts(graph, out);
+  cache.valid_ = true;
+  cache.parts_ = graph.part_count();
+  std::swap(cache.pairs_, cache.scratch_);
+  cache.spectrum_ = out.spectrum;
   return out;
 }
 

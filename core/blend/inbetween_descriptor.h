@@ -4,6 +4,9 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
+#include <utility>
+#include <vector>
 
 #include "core/graph/structure_graph.h"
 
@@ -32,6 +35,26 @@ struct DescriptorOptions {
 
 /// The descriptor of a graph. \pre the graph has parts.
 [[nodiscard]] InBetweenDescriptor describe_shape(const StructureGraph& graph);
+
+/// What successive describe_shape calls share: the spectrum of the last contact graph described.
+/// The in-betweens of one path mostly keep their parts and contacts from one sample to the next, and
+/// equal contact graphs have equal spectra, so the eigen-decomposition runs only when it changes.
+/// One per thread (blend_path keeps one per path).
+class DescriptorCache {
+ public:
+  DescriptorCache() = default;
+
+ private:
+  friend InBetweenDescriptor describe_shape(const StructureGraph& graph, DescriptorCache& cache);
+  bool valid_ = false;
+  std::size_t parts_ = 0;
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs_, scratch_;
+  std::array<float, 16> spectrum_{};
+};
+
+/// describe_shape(graph), the same bytes, reusing the spectrum `cache` holds when the contact graph
+/// (part count, pairs of distinct parts in contact) is the one it was computed for.
+[[nodiscard]] InBetweenDescriptor describe_shape(const StructureGraph& graph, DescriptorCache& cache);
 
 /// geometry_weight · ½ L1(d2) + spectral_weight · ½ mean |Δ quantile|; each part lies in [0, 1].
 [[nodiscard]] double descriptor_distance(const InBetweenDescriptor& a, const InBetweenDescriptor& b,

@@ -94,10 +94,29 @@ void AxisSortedPoints::assign(std::span<const Vec3> points) {
     return;
   }
   const Vec3 extent = hi - lo;
-  axis_ = extent.x() >= extent.y() ? (extent.x() >= extent.z() ? 0 : 2) : (extent.y() >= extent.z() ? 1 : 2);
-  order_.resize(points.size());
-  for (std::size_t i = 0; i < points.size(); ++i) order_[i] = {points[i][axis_], i};
-  std::sort(order_.begin(), order_.end());
+  const int axis = extent.x() >= extent.y() ? (extent.x() >= extent.z() ? 0 : 2) : (extent.y() >= extent.z() ? 1 : 2);
+  if (axis == axis_ && order_.size() == points.size()) {
+    // The same layout as the last set (the next in-between of a path): its order is nearly right, and
+    // an insertion sort fixes it in about linear time. Any order of equal keys serves the searches.
+    // A set laid out otherwise (as many points, other parts) is sorted afresh once the shifts exceed
+    // a few per point.
+    for (auto& [key, i] : order_) key = points[i][axis_];
+    std::size_t shifts = 0;
+    const std::size_t budget = 8 * order_.size();
+    for (std::size_t k = 1; k < order_.size() && shifts <= budget; ++k) {
+      const auto item = order_[k];
+      std::size_t m = k;
+      for (; m > 0 && order_[m - 1].first > item.first; --m) order_[m] = order_[m - 1];
+      shifts += k - m;
+      order_[m] = item;
+    }
+    if (shifts > budget) std::sort(order_.begin(), order_.end());
+  } else {
+    axis_ = axis;
+    order_.resize(points.size());
+    for (std::size_t i = 0; i < points.size(); ++i) order_[i] = {points[i][axis_], i};
+    std::sort(order_.begin(), order_.end());
+  }
   keys_.reserve(points.size());
   points_.reserve(points.size());
   for (const auto& [key, i] : order_) {

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <ctime>
 #include <map>
 #include <mutex>
 #include <vector>
@@ -22,6 +23,13 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+// CPU seconds of the calling thread / of the whole process: on a shared machine, paths per CPU second
+// is the per-core rate other jobs do not dilute (wall-clock rates are printed beside it).
+double cpu_seconds(clockid_t clock) {
+  timespec ts{};
+  clock_gettime(clock, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
 double pct(std::size_t a, std::size_t b) { return b ? 100.0 * static_cast<double>(a) / static_cast<double>(b) : 0.0; }
 
 std::string row(const std::string& name, const BlendQualityTally& t) {
@@ -217,6 +225,7 @@ std::string run_blend_bench(const BlendBenchOptions& o, nlohmann::json& json) {
     filtered.describe = true;
     std::size_t nodes = 0;
     const auto t_serial = Clock::now();
+    const double cpu_serial = cpu_seconds(CLOCK_THREAD_CPUTIME_ID);
     for (std::size_t m = 0; m < mid.size(); ++m) {
       nodes += plans[m]->graph().nodes.size();
       for (std::size_t p = 0; p < o.paths; ++p) {
@@ -226,6 +235,7 @@ std::string run_blend_bench(const BlendBenchOptions& o, nlohmann::json& json) {
       }
     }
     const double serial = seconds_since(t_serial);
+    const double serial_cpu = cpu_seconds(CLOCK_THREAD_CPUTIME_ID) - cpu_serial;
     std::sort(path_ms.begin(), path_ms.end());
     std::sort(plan_ms.begin(), plan_ms.end());
     const std::size_t units = mid.size() * o.paths;
@@ -235,9 +245,11 @@ std::string run_blend_bench(const BlendBenchOptions& o, nlohmann::json& json) {
     nlohmann::json speed = {{"pairs", mid.size()}, {"paths", units}, {"inbetweens", o.inbetweens}};
     if (!path_ms.empty()) {
       out += fmt::format("  plan: median {:.2f} ms, max {:.2f} ms per pair\n", plan_ms[plan_ms.size() / 2], plan_ms.back());
-      out += fmt::format("  path: median {:.2f} ms, p90 {:.2f} ms, max {:.2f} ms; serial: {:.1f} paths/s\n",
-                         path_ms[path_ms.size() / 2], path_ms[path_ms.size() * 9 / 10], path_ms.back(),
-                         static_cast<double>(units) / serial);
+      out +=
+          fmt::format("  path: median {:.2f} ms, p90 {:.2f} ms, max {:.2f} ms; serial: {:.1f} paths/s ({:.1f} per CPU second)\n",
+                      path_ms[path_ms.size() / 2], path_ms[path_ms.size() * 9 / 10], path_ms.back(),
+                      static_cast<double>(units) / serial, static_cast<double>(units) / serial_cpu);
+      speed["serial_paths_per_cpu_second"] = static_cast<double>(units) / serial_cpu;
       speed["plan_ms_median"] = plan_ms[plan_ms.size() / 2];
       speed["path_ms_median"] = path_ms[path_ms.size() / 2];
       speed["path_ms_p90"] = path_ms[path_ms.size() * 9 / 10];
@@ -245,15 +257,18 @@ std::string run_blend_bench(const BlendBenchOptions& o, nlohmann::json& json) {
       for (std::size_t threads : {1u, 2u}) {
         const scheduler::LocalExecutor executor(threads);
         const auto t0 = Clock::now();
+        const double c0 = cpu_seconds(CLOCK_PROCESS_CPUTIME_ID);
         executor.for_each_index(units, [&](std::size_t u) {
           const std::size_t m = u / o.paths, p = u % o.paths;
           (void)blend_path(*plans[m], p, path_seed(spec.seed, p), filtered);
         });
         const double s = seconds_since(t0);
+        const double cpu = cpu_seconds(CLOCK_PROCESS_CPUTIME_ID) - c0;
         const double rate = static_cast<double>(units) / s;
-        out += fmt::format("  {} thread{}: {:.1f} paths/s ({:.1f} per thread)\n", threads, threads > 1 ? "s" : "", rate,
-                           rate / static_cast<double>(threads));
+        out += fmt::format("  {} thread{}: {:.1f} paths/s ({:.1f} per thread; {:.1f} per CPU second)\n", threads,
+                           threads > 1 ? "s" : "", rate, rate / static_cast<double>(threads), static_cast<double>(units) / cpu);
         speed[fmt::format("paths_per_second_{}_threads", threads)] = rate;
+        speed[fmt::format("paths_per_cpu_second_{}_threads", threads)] = static_cast<double>(units) / cpu;
       }
     }
     json["speed"] = speed;

@@ -2,16 +2,19 @@
 // Blending speed micro-benchmark (issue 10 "Speed"): filtered paths (b* in-betweens, filters, kept ones
 // described) on generated pairs of 12-24 parts, for profiling under callgrind. Pairs are consecutive
 // shapes of one category (no all-pairs GeoTopo search, so the set-up stays cheap under valgrind); the
-// measured section is only blend_path, and between the markers printed on stderr nothing else runs.
-// A digest of every kept in-between (graph text, scores, descriptor) is printed, so two builds can be
-// checked to produce the same paths.
+// measured section is only blend_path (between the markers printed on stderr). A digest of every kept
+// in-between (graph text, controls, placements, scores, descriptor) is printed, so two builds can be
+// checked to produce the same paths; it comes from a second, untimed run (--digest 0 skips it).
 // Usage: topomorph_blend_path_bench [--count N = 8] [--seed S = 2026] [--category C|all = all]
-//        [--pairs P = 4] [--paths N = 20] [--inbetweens B = 20] [--repeat R = 1]
-// Profile: valgrind --tool=callgrind --toggle-collect='topomorph::blend_path(*' topomorph_blend_path_bench
+//        [--pairs P = 4] [--paths N = 20] [--inbetweens B = 20] [--repeat R = 1] [--digest 1|0]
+// Profile: valgrind --tool=callgrind
+//   --toggle-collect='topomorph::blend_path(topomorph::BlendPlan const&, topomorph::BlendOrder const&*'
+//   topomorph_blend_path_bench --digest 0
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <ctime>
 #include <exception>
 #include <string>
 #include <vector>
@@ -37,6 +40,7 @@ struct Digest {
 int main(int argc, char** argv) {
   using namespace topomorph;
   std::size_t count = 8, pairs_wanted = 4, paths = 20, inbetweens = 20, repeat = 1;
+  bool with_digest = true;
   std::uint64_t seed = 2026;
   std::string category = "all";
   for (int i = 1; i + 1 < argc; i += 2) {
@@ -54,6 +58,8 @@ int main(int argc, char** argv) {
       paths = std::strtoull(value, nullptr, 10);
     else if (flag == "--inbetweens")
       inbetweens = std::strtoull(value, nullptr, 10);
+    else if (flag == "--digest")
+      with_digest = std::strtoull(value, nullptr, 10) != 0;
     else if (flag == "--repeat")
       repeat = std::strtoull(value, nullptr, 10);
     else {
@@ -103,35 +109,46 @@ int main(int argc, char** argv) {
     Digest digest;
     std::size_t kept = 0, sampled = 0;
     std::fprintf(stderr, "-- measured section --\n");
+    const auto cpu = [] {
+      timespec ts{};
+      clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+      return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+    };
+    const double c0 = cpu();
     const auto t0 = std::chrono::steady_clock::now();
     for (std::size_t r = 0; r < repeat; ++r)
       for (const auto& plan : plans)
-        for (std::size_t p = 0; p < paths; ++p) {
-          const BlendPath path = blend_path(*plan, p, path_seed(seed, p), options);
-          if (r > 0) continue;
-          sampled += path.sampled;
-          kept += path.kept;
-          digest.number(path.score);
-          for (const InBetween& ib : path.inbetweens) {
-            const std::string text = storage::format_native_graph(ib.graph);
-            digest.bytes(text.data(), text.size());
-            for (const Part& part : ib.graph.parts) digest.bytes(part.controls().data(), sizeof(Vec3) * part.controls().size());
-            digest.number(ib.scores.global_symmetry);
-            digest.number(ib.scores.group_symmetry);
-            digest.number(ib.scores.contact);
-            for (const Affine3& a : ib.placement) digest.bytes(a.data(), sizeof(double) * 16);
-            if (ib.descriptor) {
-              digest.bytes(ib.descriptor->d2.data(), sizeof(float) * ib.descriptor->d2.size());
-              digest.bytes(ib.descriptor->spectrum.data(), sizeof(float) * ib.descriptor->spectrum.size());
-            }
+        for (std::size_t p = 0; p < paths; ++p) (void)blend_path(*plan, p, path_seed(seed, p), options);
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double c = cpu() - c0;
+    std::fprintf(stderr, "-- end of measured section --\n");
+    // The digest, outside the timing (another run of each path: they are deterministic).
+    for (const auto& plan : plans)
+      for (std::size_t p = 0; p < paths && with_digest; ++p) {
+        const BlendPath path = blend_path(*plan, p, path_seed(seed, p), options);
+        sampled += path.sampled;
+        kept += path.kept;
+        digest.number(path.score);
+        for (const InBetween& ib : path.inbetweens) {
+          const std::string text = storage::format_native_graph(ib.graph);
+          digest.bytes(text.data(), text.size());
+          for (const Part& part : ib.graph.parts) digest.bytes(part.controls().data(), sizeof(Vec3) * part.controls().size());
+          digest.number(ib.scores.global_symmetry);
+          digest.number(ib.scores.group_symmetry);
+          digest.number(ib.scores.contact);
+          for (const Affine3& a : ib.placement) digest.bytes(a.data(), sizeof(double) * 16);
+          if (ib.descriptor) {
+            digest.bytes(ib.descriptor->d2.data(), sizeof(float) * ib.descriptor->d2.size());
+            digest.bytes(ib.descriptor->spectrum.data(), sizeof(float) * ib.descriptor->spectrum.size());
           }
         }
-    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    std::fprintf(stderr, "-- end of measured section --\n");
+      }
     const double units = static_cast<double>(plans.size() * paths * repeat);
     std::printf(
-        "%zu pairs x %zu paths x %zu in-betweens, repeat %zu: %.3f s, %.1f paths/s; sampled %zu, kept %zu, digest %016llx\n",
-        plans.size(), paths, inbetweens, repeat, s, units / s, sampled, kept, static_cast<unsigned long long>(digest.h));
+        "%zu pairs x %zu paths x %zu in-betweens, repeat %zu: %.3f s wall (%.1f paths/s), %.3f s CPU (%.1f paths/s per core); "
+        "sampled %zu, kept %zu, digest %016llx\n",
+        plans.size(), paths, inbetweens, repeat, s, units / s, c, units / c, sampled, kept,
+        static_cast<unsigned long long>(digest.h));
   } catch (const std::exception& e) {
     std::fprintf(stderr, "%s\n", e.what());
     return 70;
