@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <memory>
 #include <tuple>
 #include <vector>
 
@@ -95,14 +96,14 @@ void describe_geometry(const StructureGraph& graph, InBetweenDescriptor& out) {
   // them (this file is built with -fno-math-errno: sqrt gives the same values without an errno path).
   const std::size_t np = xs.size();
   const std::size_t pairs = np * (np - 1) / 2;
-  std::vector<double> d(pairs);
+  const auto d = std::make_unique_for_overwrite<double[]>(pairs);  // every entry written below
   for (std::size_t i = 0, k = 0; i < np; ++i) {
     const double xi = xs[i], yi = ys[i], zi = zs[i];
     const std::size_t m = np - i - 1;
     const double* xj = xs.data() + i + 1;
     const double* yj = ys.data() + i + 1;
     const double* zj = zs.data() + i + 1;
-    double* row = d.data() + k;
+    double* row = d.get() + k;
     for (std::size_t j = 0; j < m; ++j) {
       const double dx = xi - xj[j], dy = yi - yj[j], dz = zi - zj[j];
       row[j] = dx * dx + dy * dy + dz * dz;
@@ -110,15 +111,15 @@ void describe_geometry(const StructureGraph& graph, InBetweenDescriptor& out) {
     k += m;
   }
   double largest = 0.0;
-  for (const double x : d) largest = std::max(largest, x);
+  for (std::size_t k = 0; k < pairs; ++k) largest = std::max(largest, d[k]);
   if (pairs > 0 && largest > 0.0) {
     const double bins = static_cast<double>(out.d2.size());
     const double scale = 1.0 / std::sqrt(largest);
-    std::vector<std::int32_t> bin(pairs);
+    const auto bin = std::make_unique_for_overwrite<std::int32_t[]>(pairs);
     for (std::size_t k = 0; k < pairs; ++k)
       bin[k] = static_cast<std::int32_t>(std::min(bins - 1.0, std::sqrt(d[k]) * scale * bins));
     std::array<std::size_t, std::tuple_size_v<decltype(out.d2)>> counts{};
-    for (const std::int32_t b : bin) ++counts[static_cast<std::size_t>(b)];
+    for (std::size_t k = 0; k < pairs; ++k) ++counts[static_cast<std::size_t>(bin[k])];
     const float weight = 1.0f / static_cast<float>(pairs);
     for (std::size_t b = 0; b < counts.size(); ++b)
       for (std::size_t k = 0; k < counts[b]; ++k) out.d2[b] += weight;
