@@ -22,5 +22,5 @@ list(APPEND core_sources
   blend/select_distinct.cpp
   blend/spline_fit.cpp
   blend/structure_path.cpp)
-# The D2 histogram's pair loops vectorise only when sqrt needs no errno path (values unchanged).
+# The D2 histogram's pair loop: sqrt without an errno branch per pair (the same values).
 set_source_files_properties(blend/inbetween_descriptor.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
