@@ -92,9 +92,8 @@ void describe_geometry(const StructureGraph& graph, InBetweenDescriptor& out) {
   }
   // Squared distances of all pairs into one flat array, then their bins. Each bin receives the same
   // float weight once per pair in it, so counting first and adding the weight that many times gives
-  // its sum bit for bit as adding pair by pair. The loops are branch-free flat-array passes (the
-  // distance pass vectorises; this file is built with -fno-math-errno, so sqrt gives the same values
-  // without an errno branch per pair).
+  // its sum bit for bit as adding pair by pair. The loops are branch-free passes over flat arrays
+  // (this file is built with -fno-math-errno, so sqrt gives the same values without an errno branch).
   const std::size_t np = xs.size();
   const std::size_t pairs = np * (np - 1) / 2;
   const auto d = std::make_unique_for_overwrite<double[]>(pairs);  // every entry written below
