@@ -24,6 +24,25 @@ Vec3 mean_of(std::span<const Vec3> p) {
   return p.empty() ? c : Vec3(c / static_cast<double>(p.size()));
 }
 
+// min over r of |q − r|², scanning from references[hint] round to references[hint − 1] and stopping
+// at the first value ≤ enough; hint becomes the index of the smallest value seen.
+double nearest_from(const Vec3& q, std::span<const Vec3> references, std::size_t& hint, double enough) {
+  const std::size_t n = references.size();
+  if (hint >= n) hint = 0;
+  double best2 = std::numeric_limits<double>::infinity();
+  std::size_t best = hint;
+  for (std::size_t k = 0, i = hint; k < n; ++k, i = i + 1 == n ? 0 : i + 1) {
+    const double d2 = (q - references[i]).squaredNorm();
+    if (d2 < best2) {
+      best2 = d2;
+      best = i;
+      if (best2 <= enough) break;
+    }
+  }
+  hint = best;
+  return best2;
+}
+
 double symmetric_hausdorff(std::span<const Vec3> qa, std::span<const Vec3> ra, std::span<const Vec3> qb,
                            std::span<const Vec3> rb) {
   return std::max(directed_hausdorff(qa, rb), directed_hausdorff(qb, ra));
@@ -33,18 +52,14 @@ double symmetric_hausdorff(std::span<const Vec3> qa, std::span<const Vec3> ra, s
 
 double directed_hausdorff(std::span<const Vec3> queries, std::span<const Vec3> references, double stop_above) {
   // Early exit in the inner loop: once a query is closer to some reference than the current maximum,
-  // it cannot raise the maximum (Taha & Hanbury 2015's EARLYBREAK).
+  // it cannot raise the maximum (Taha & Hanbury 2015's EARLYBREAK). Each scan starts at the reference
+  // nearest to the previous query (neighbouring samples have neighbouring nearest points), which only
+  // changes how soon the exit comes: the minimum over all references is the same.
   double worst2 = 0.0;
   const double stop2 = stop_above * stop_above;
+  std::size_t hint = 0;
   for (const Vec3& q : queries) {
-    double best2 = std::numeric_limits<double>::infinity();
-    for (const Vec3& r : references) {
-      const double d2 = (q - r).squaredNorm();
-      if (d2 < best2) {
-        best2 = d2;
-        if (best2 <= worst2) break;
-      }
-    }
+    const double best2 = nearest_from(q, references, hint, worst2);
     if (best2 > worst2) {
       worst2 = best2;
       if (worst2 > stop2) break;
@@ -55,18 +70,107 @@ double directed_hausdorff(std::span<const Vec3> queries, std::span<const Vec3> r
 
 double mirror_deviation(std::span<const Vec3> queries, std::span<const Vec3> references, const Vec3& normal, const Vec3& point) {
   double worst2 = 0.0;
-  for (const Vec3& q0 : queries) {
-    const Vec3 q = mirror(q0, normal, point);  // |m(q) − r| = |q − m(r)|: mirror the query instead
-    double best2 = std::numeric_limits<double>::infinity();
-    for (const Vec3& r : references) {
-      const double d2 = (q - r).squaredNorm();
-      if (d2 < best2) {
-        best2 = d2;
-        if (best2 <= worst2) break;
-      }
-    }
-    worst2 = std::max(worst2, best2);
+  std::size_t hint = 0;
+  for (const Vec3& q0 : queries)  // |m(q) − r| = |q − m(r)|: mirror the query instead
+    worst2 = std::max(worst2, nearest_from(mirror(q0, normal, point), references, hint, worst2));
+  return std::sqrt(worst2);
+}
+
+void AxisSortedPoints::assign(std::span<const Vec3> points) {
+  points_.clear();
+  keys_.clear();
+  linear_ = false;
+  if (points.empty()) return;
+  Vec3 lo = points[0], hi = points[0];
+  bool finite = true;
+  for (const Vec3& p : points) {
+    finite = finite && p.allFinite();
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
   }
+  linear_ = !finite;
+  if (linear_) {  // non-finite points (an in-between that blew up) cannot be ordered: a full scan
+    points_.assign(points.begin(), points.end());
+    return;
+  }
+  const Vec3 extent = hi - lo;
+  const int axis = extent.x() >= extent.y() ? (extent.x() >= extent.z() ? 0 : 2) : (extent.y() >= extent.z() ? 1 : 2);
+  if (axis == axis_ && order_.size() == points.size()) {
+    // The same layout as the last set (the next in-between of a path): its order is nearly right, and
+    // an insertion sort fixes it in about linear time. Any order of equal keys serves the searches.
+    // A set laid out otherwise (as many points, other parts) is sorted afresh once the shifts exceed
+    // a few per point.
+    for (auto& [key, i] : order_) key = points[i][axis_];
+    std::size_t shifts = 0;
+    const std::size_t budget = 8 * order_.size();
+    for (std::size_t k = 1; k < order_.size() && shifts <= budget; ++k) {
+      const auto item = order_[k];
+      std::size_t m = k;
+      for (; m > 0 && order_[m - 1].first > item.first; --m) order_[m] = order_[m - 1];
+      shifts += k - m;
+      order_[m] = item;
+    }
+    if (shifts > budget) std::sort(order_.begin(), order_.end());
+  } else {
+    axis_ = axis;
+    order_.resize(points.size());
+    for (std::size_t i = 0; i < points.size(); ++i) order_[i] = {points[i][axis_], i};
+    std::sort(order_.begin(), order_.end());
+  }
+  keys_.reserve(points.size());
+  points_.reserve(points.size());
+  for (const auto& [key, i] : order_) {
+    keys_.push_back(key);
+    points_.push_back(points[i]);
+  }
+}
+
+double AxisSortedPoints::nearest_squared(const Vec3& q, double enough, std::size_t& hint) const {
+  if (linear_) return nearest_from(q, points_, hint, enough);
+  // First the point nearest to the previous query (hint), then outward from q's place along the axis,
+  // alternating sides; a side ends once its axis term alone reaches the best squared distance (every
+  // further point on it is at least as far).
+  const auto n = static_cast<std::ptrdiff_t>(keys_.size());
+  double best2 = std::numeric_limits<double>::infinity();
+  if (hint < keys_.size()) {
+    best2 = (q - points_[hint]).squaredNorm();
+    if (best2 <= enough) return best2;
+  }
+  const double key = q[axis_];
+  std::ptrdiff_t up = std::lower_bound(keys_.begin(), keys_.end(), key) - keys_.begin();
+  std::ptrdiff_t down = up - 1;
+  const auto visit = [&](std::ptrdiff_t i) {
+    const double d2 = (q - points_[static_cast<std::size_t>(i)]).squaredNorm();
+    if (d2 < best2) {
+      best2 = d2;
+      hint = static_cast<std::size_t>(i);
+    }
+    return best2 <= enough;
+  };
+  while (up < n || down >= 0) {
+    if (up < n) {
+      const double dk = keys_[static_cast<std::size_t>(up)] - key;
+      if (dk * dk >= best2)
+        up = n;
+      else if (visit(up++))
+        return best2;
+    }
+    if (down >= 0) {
+      const double dk = key - keys_[static_cast<std::size_t>(down)];
+      if (dk * dk >= best2)
+        down = -1;
+      else if (visit(down--))
+        return best2;
+    }
+  }
+  return best2;
+}
+
+double mirror_deviation(std::span<const Vec3> queries, const AxisSortedPoints& references, const Vec3& normal,
+                        const Vec3& point) {
+  double worst2 = 0.0;
+  std::size_t hint = std::numeric_limits<std::size_t>::max();
+  for (const Vec3& q0 : queries) worst2 = std::max(worst2, references.nearest_squared(mirror(q0, normal, point), worst2, hint));
   return std::sqrt(worst2);
 }
 
@@ -79,10 +183,12 @@ MirrorPlane best_vertical_mirror(std::span<const Vec3> queries, std::span<const 
     const double a = degrees * std::numbers::pi / 180.0;
     return Vec3(std::cos(a), std::sin(a), 0.0);
   };
+  AxisSortedPoints sorted;
+  sorted.assign(references);
   double best_angle = 0.0;
   for (int k = 0; k < 60; ++k) {
     const double angle = 3.0 * k;
-    const double d = mirror_deviation(queries, references, normal_at(angle), best.point);
+    const double d = mirror_deviation(queries, sorted, normal_at(angle), best.point);
     if (d < best.deviation) {
       best.deviation = d;
       best_angle = angle;
@@ -91,7 +197,7 @@ MirrorPlane best_vertical_mirror(std::span<const Vec3> queries, std::span<const 
   const double coarse = best_angle;
   for (int k = -12; k <= 12; ++k) {
     const double angle = coarse + 0.25 * k;
-    const double d = mirror_deviation(queries, references, normal_at(angle), best.point);
+    const double d = mirror_deviation(queries, sorted, normal_at(angle), best.point);
     if (d < best.deviation) {
       best.deviation = d;
       best_angle = angle;
