@@ -7,6 +7,7 @@
 #include <grpcpp/health_check_service_interface.h>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <condition_variable>
 #include <filesystem>
 #include <mutex>
@@ -75,6 +76,7 @@ struct QueryServer::Impl {
   bool stopped = false;
   std::thread refresher;
   std::string analysis_stamp = "unread";  ///< size and mtime of analysis.h5 when last loaded
+  std::string failed_analysis_stamp;      ///< the version last found unreadable (warned about once)
 
   /// (Re)opens RESULTS/analysis/analysis.h5 when it changed since the last look (a rerun of
   /// `topomorph analyze` publishes a new one by rename) and hands it to the service.
@@ -102,8 +104,11 @@ struct QueryServer::Impl {
       spdlog::info("analysis: serving {} section(s)", a->manifest().analyses.size());
       service->set_analysis(std::move(a), {});
     } catch (const std::exception& e) {
-      spdlog::warn("analysis not served: {}", e.what());
-      // Looked at again when the file changes (analyze publishes by rename, never in place).
+      // Looked at again on every refresh: the file may have been seen between its rename and the
+      // journal's publish line. Logged once per file version.
+      if (stamp != failed_analysis_stamp) spdlog::warn("analysis not served: {}", e.what());
+      failed_analysis_stamp = stamp;
+      analysis_stamp = "retry";
       service->set_analysis(nullptr, "collection analyses: unreadable or damaged (rerun `topomorph analyze RESULTS`)");
     }
   }
@@ -121,6 +126,7 @@ struct QueryServer::Impl {
         spdlog::warn("store refresh failed (still serving the previous state): {}", e.what());
       }
       load_analysis();
+      service->rescan_blends();
       lock.lock();
     }
   }
@@ -144,7 +150,10 @@ std::unique_ptr<QueryServer> QueryServer::start(const std::filesystem::path& res
   impl->service = std::make_unique<QueryService>(
       impl->reader, QueryService::Options{.token = options.token,
                                           .correspondence_cache_bytes = options.correspondence_cache_bytes,
-                                          .server_version = TOPOMORPH_VERSION});
+                                          .server_version = TOPOMORPH_VERSION,
+                                          .results = results,
+                                          .mesh_chunk_bytes = std::min<std::size_t>(
+                                              std::size_t{1} << 20, static_cast<std::size_t>(options.max_message_bytes) / 2)});
 
   require_service_descriptor();
   impl->load_analysis();

@@ -16,13 +16,19 @@
 #include <unordered_map>
 #include <vector>
 
+#include "core/blend/inbetween.h"
 #include "core/collection/nearest_shapes.h"
 #include "core/common/errors.h"
 #include "core/common/pair_index.h"
+#include "engine/service/blend_runs.h"
+#include "engine/service/live_blends.h"
 #include "storage/analysis_store.h"
 #include "storage/native_graph.h"
+#include "storage/obj_io.h"
+#include "storage/ply_io.h"
 #include "storage/result_schema.h"
 #include "storage/run_parameters.h"
+#include "storage/shape_io.h"
 #include "storage/store_reader.h"
 
 namespace topomorph::engine {
@@ -51,7 +57,9 @@ struct RpcError {
 [[noreturn]] void fail(grpc::StatusCode code, std::string message) { throw RpcError{code, std::move(message)}; }
 
 constexpr const char* kAnalysisMissing = "collection analyses: this store has none (run `topomorph analyze RESULTS`)";
-constexpr const char* kBlendMissing = "blending results: run `topomorph blend` (this store has no blending results)";
+constexpr const char* kBlendMissing =
+    "blending results: this store has no blend runs (run `topomorph blends RESULTS`, or `topomorph blend SRC TGT --out "
+    "RESULTS/blends/NAME`)";
 
 /// What the service knows about one shape, built once from the manifest.
 struct ShapeInfo {
@@ -162,6 +170,10 @@ struct QueryService::Impl {
   mutable std::mutex analysis_mutex;  ///< guards the two below: held to copy the pointer only
   std::shared_ptr<const storage::AnalysisReader> analysis;
   std::string analysis_problem = kAnalysisMissing;
+  fs::path results;
+  std::unique_ptr<BlendRuns> blends;
+  mutable PreparedCache<LivePair> live_plans;
+  mutable PreparedCache<MeshPair> mesh_plans;
 
   /// The analysis being served, holding `section`. \throw RpcError FAILED_PRECONDITION naming the command
   [[nodiscard]] std::shared_ptr<const storage::AnalysisReader> require_analysis(const char* section) const {
@@ -180,7 +192,13 @@ struct QueryService::Impl {
   }  ///< filled by const queries; its shards lock themselves
 
   Impl(std::shared_ptr<const storage::StoreReader> r, Options o)
-      : reader(std::move(r)), options(std::move(o)), cache(options.correspondence_cache_bytes) {
+      : reader(std::move(r)),
+        options(std::move(o)),
+        cache(options.correspondence_cache_bytes),
+        results(options.results.empty() ? reader->dir() : options.results),
+        blends(std::make_unique<BlendRuns>(results / kBlendRunsDir)),
+        live_plans(options.live_plan_capacity),
+        mesh_plans(options.mesh_plan_capacity) {
     if (!options.token.empty()) bearer = "Bearer " + options.token;
     const auto& list = reader->manifest().shapes;
     shapes.reserve(list.size());
@@ -272,6 +290,115 @@ struct QueryService::Impl {
     auto shared = std::make_shared<const storage::PairRecord>(std::move(*fresh));
     cache.insert(key, shared);
     return shared;
+  }
+
+  /// Key of the ordered pair a → b in the plan caches.
+  [[nodiscard]] std::uint64_t ordered_key(std::uint32_t a, std::uint32_t b) const { return std::uint64_t{a} * shapes.size() + b; }
+
+  /// Both shapes of a blend: resolved, and distinct. \throw RpcError INVALID_ARGUMENT / NOT_FOUND
+  [[nodiscard]] std::pair<std::uint32_t, std::uint32_t> blend_shapes(const v1::ShapeSelector& sa, bool has_a,
+                                                                     const v1::ShapeSelector& sb, bool has_b) const {
+    const std::uint32_t a = resolve(sa, has_a, "a");
+    const std::uint32_t b = resolve(sb, has_b, "b");
+    if (a == b) fail(grpc::StatusCode::INVALID_ARGUMENT, fmt::format("b: the same shape as a ({})", shapes[a].name));
+    return {a, b};
+  }
+
+  /// The committed, successful record of a ≠ b. \throw RpcError FAILED_PRECONDITION naming the pair
+  [[nodiscard]] std::shared_ptr<const storage::PairRecord> blend_record(std::uint32_t a, std::uint32_t b) const {
+    auto rec = record(a, b);
+    if (!rec)
+      fail(grpc::StatusCode::FAILED_PRECONDITION,
+           fmt::format("{} -> {}: the pair's correspondence is not committed yet (`topomorph allpairs` is still writing or "
+                       "stopped before it)",
+                       shapes[a].name, shapes[b].name));
+    if (!rec->ok)
+      fail(grpc::StatusCode::FAILED_PRECONDITION,
+           fmt::format("{} -> {}: the pair's correspondence failed ({}), so it cannot be blended", shapes[a].name, shapes[b].name,
+                       rec->error));
+    return rec;
+  }
+
+  /// Shape `id`'s structure graph as the store holds it. \throw StoreError when unreadable
+  [[nodiscard]] StructureGraph stored_graph(std::uint32_t id) const {
+    try {
+      return storage::parse_native_graph(reader->manifest().shapes[id].graph_json, shapes[id].name);
+    } catch (const Error& e) {
+      throw StoreError(fmt::format("shape {}: stored graph unreadable: {}", shapes[id].name, e.what()));
+    }
+  }
+
+  /// The pair a → b prepared for live in-betweens (cached).
+  [[nodiscard]] std::shared_ptr<const LivePair> live_pair(std::uint32_t a, std::uint32_t b) const {
+    const auto rec = blend_record(a, b);
+    return live_plans.get(ordered_key(a, b),
+                          [&] { return prepare_live_pair(stored_graph(a), stored_graph(b), record_correspondence(*rec, a)); });
+  }
+
+  /// Shape `id` read with its meshes from the file the store names (the store keeps graphs, not
+  /// meshes). \throw RpcError FAILED_PRECONDITION when the file is unreadable or changed since
+  [[nodiscard]] StructureGraph shape_with_meshes(std::uint32_t id) const {
+    const fs::path named = reader->manifest().shapes[id].source_path;
+    std::vector<fs::path> candidates{named};
+    if (named.is_relative()) candidates.push_back(results.parent_path() / named);
+    for (const fs::path& file : candidates) {
+      std::error_code ec;
+      if (!fs::is_regular_file(file, ec)) continue;
+      StructureGraph g;
+      try {
+        g = storage::read_shape(file, {.load_meshes = true, .require_meshes = true});
+      } catch (const Error& e) {
+        spdlog::warn("GetMesh: shape {} ({}): {}", shapes[id].name, file.string(), e.what());
+        fail(grpc::StatusCode::FAILED_PRECONDITION,
+             fmt::format("shape {}: its shape file or part meshes are not readable on the server", shapes[id].name));
+      }
+      if (!same_skeletons(g, stored_graph(id), 1e-9))
+        fail(grpc::StatusCode::FAILED_PRECONDITION,
+             fmt::format("shape {}: its shape file changed since the store was made (rerun `topomorph allpairs`)",
+                         shapes[id].name));
+      return g;
+    }
+    spdlog::warn("GetMesh: shape {}: no file at {}", shapes[id].name, named.string());
+    fail(grpc::StatusCode::FAILED_PRECONDITION,
+         fmt::format("shape {}: the shape file the store was made from is not on the server, so it has no meshes",
+                     shapes[id].name));
+  }
+
+  /// The pair a → b prepared for meshes (cached).
+  [[nodiscard]] std::shared_ptr<const MeshPair> mesh_pair(std::uint32_t a, std::uint32_t b) const {
+    const auto rec = blend_record(a, b);
+    return mesh_plans.get(ordered_key(a, b), [&] {
+      const StructureGraph source = shape_with_meshes(a);
+      const StructureGraph target = shape_with_meshes(b);
+      return prepare_mesh_pair(source, target, record_correspondence(*rec, a));
+    });
+  }
+
+  /// The blend run of a → b. \throw RpcError FAILED_PRECONDITION (no runs at all) / NOT_FOUND
+  [[nodiscard]] std::shared_ptr<const BlendRunPair> blend_run(std::uint32_t a, std::uint32_t b) const {
+    if (!blends->any()) fail(grpc::StatusCode::FAILED_PRECONDITION, kBlendMissing);
+    auto run = blends->find(shapes[a].name, shapes[b].name);
+    if (!run) {
+      const bool reverse = blends->find(shapes[b].name, shapes[a].name) != nullptr;
+      fail(grpc::StatusCode::NOT_FOUND,
+           fmt::format("a, b: no blend run blends {} into {}{} (run `topomorph blends` for the pair)", shapes[a].name,
+                       shapes[b].name, reverse ? "; one blends the reverse pair, ask with a and b swapped" : ""));
+    }
+    return run;
+  }
+
+  /// Streams `bytes` as MeshChunks. Stops early when the client has gone.
+  void stream_mesh(const std::string& bytes, v1::MeshFormat format, grpc::ServerWriter<v1::MeshChunk>* writer) const {
+    const std::size_t step = std::max<std::size_t>(options.mesh_chunk_bytes, 1024);
+    for (std::size_t offset = 0; offset < bytes.size() || offset == 0; offset += step) {
+      v1::MeshChunk chunk;
+      chunk.set_data(bytes.substr(offset, step));
+      chunk.set_offset(offset);
+      chunk.set_total_bytes(bytes.size());
+      chunk.set_format(format);
+      if (!writer->Write(chunk)) return;
+      if (bytes.empty()) return;
+    }
   }
 
   void correspondence(std::uint32_t a, std::uint32_t b, v1::Correspondence* out) const {
@@ -397,9 +524,17 @@ grpc::Status QueryService::ListRuns(grpc::ServerContext* context, const v1::List
     run->set_tasks_total(r.pair_total());
     run->set_still_writing(run->tasks_committed() < run->tasks_total());
     run->set_tool_version(r.manifest().tool_version);
-    for (const char* rpc :
-         {"GetStoreStatus", "ListShapes", "GetShape", "GetDistance", "GetDistanceRow", "Nearest", "GetCorrespondence"})
+    for (const char* rpc : {"GetStoreStatus", "ListShapes", "GetShape", "GetDistance", "GetDistanceRow", "Nearest",
+                            "GetCorrespondence", "LiveInBetween", "GetMesh"})
       run->add_served_by(rpc);
+    for (const BlendRunSummary& b : impl_->blends->summaries()) {
+      v1::RunSummary* br = response->add_runs();
+      br->set_kind("blends");
+      br->set_tasks_committed(b.paths_committed);
+      br->set_tasks_total(b.paths_total);
+      br->set_still_writing(!b.complete);
+      for (const char* rpc : {"ListBlendPaths", "GetInBetween", "GetMesh"}) br->add_served_by(rpc);
+    }
     std::shared_ptr<const storage::AnalysisReader> a;
     {
       std::lock_guard lock(impl_->analysis_mutex);
@@ -630,41 +765,146 @@ grpc::Status QueryService::GetTransitiveCorrespondence(grpc::ServerContext* cont
 }
 
 grpc::Status QueryService::ListBlendPaths(grpc::ServerContext* context, const v1::ListBlendPathsRequest* request,
-                                          v1::BlendPaths*) {
+                                          v1::BlendPaths* response) {
   return impl_->answer(context, "ListBlendPaths", [&] {
-    (void)impl_->resolve(request->a(), request->has_a(), "a");
-    (void)impl_->resolve(request->b(), request->has_b(), "b");
-    fail(grpc::StatusCode::FAILED_PRECONDITION, kBlendMissing);
+    const auto [a, b] = impl_->blend_shapes(request->a(), request->has_a(), request->b(), request->has_b());
+    const auto run = impl_->blend_run(a, b);
+    impl_->summary(a, response->mutable_source());
+    impl_->summary(b, response->mutable_target());
+    std::lock_guard lock(run->mutex);
+    const storage::BlendReader& r = run->reader;
+    for (std::uint32_t p : r.ranking()) {
+      if (p >= r.paths().size()) throw StoreError(fmt::format("blend run {}: ranking names path {}", run->run, p));
+      const storage::BlendPathInfo& info = r.paths()[p];
+      v1::BlendPath* out = response->add_paths();
+      out->set_index(p);
+      out->set_score(info.score);
+      double global = 0.0, group = 0.0, contact = 0.0;
+      std::size_t count = 0;
+      if (info.ok) {
+        const std::vector<storage::BlendInBetweenInfo> kept = r.inbetweens(p);
+        count = kept.size();
+        for (const storage::BlendInBetweenInfo& ib : kept) {
+          global = std::max(global, ib.scores.global_symmetry);
+          group = std::max(group, ib.scores.group_symmetry);
+          contact = std::max(contact, ib.scores.contact);
+        }
+      }
+      out->set_inbetween_count(static_cast<std::uint32_t>(count));
+      for (const auto& [filter, deviation] :
+           {std::pair{"global_symmetry", global}, std::pair{"group_symmetry", group}, std::pair{"contact", contact}}) {
+        v1::FilterDeviation* d = out->add_deviations();
+        d->set_filter(filter);
+        d->set_deviation(deviation);
+      }
+    }
   });
 }
 
-grpc::Status QueryService::GetInBetween(grpc::ServerContext* context, const v1::GetInBetweenRequest* request, v1::InBetween*) {
+grpc::Status QueryService::GetInBetween(grpc::ServerContext* context, const v1::GetInBetweenRequest* request,
+                                        v1::InBetween* response) {
   return impl_->answer(context, "GetInBetween", [&] {
-    (void)impl_->resolve(request->a(), request->has_a(), "a");
-    (void)impl_->resolve(request->b(), request->has_b(), "b");
-    fail(grpc::StatusCode::FAILED_PRECONDITION, kBlendMissing);
+    const auto [a, b] = impl_->blend_shapes(request->a(), request->has_a(), request->b(), request->has_b());
+    const auto run = impl_->blend_run(a, b);
+    StructureGraph graph;
+    {
+      std::lock_guard lock(run->mutex);
+      const storage::BlendReader& r = run->reader;
+      if (request->path() >= r.paths().size())
+        fail(grpc::StatusCode::NOT_FOUND,
+             fmt::format("path: no path {} (the blend run has paths 0 .. {})", request->path(), r.paths().size() - 1));
+      const storage::BlendInBetweenInfo info = r.inbetween_info(request->path(), request->index());
+      graph = r.read_inbetween(request->path(), request->index());
+      response->set_t(info.t);
+    }
+    impl_->summary(a, response->mutable_source());
+    impl_->summary(b, response->mutable_target());
+    response->set_part_count(static_cast<std::uint32_t>(graph.part_count()));
+    response->set_graph_json(storage::format_native_graph(graph));
   });
 }
 
-grpc::Status QueryService::LiveInBetween(grpc::ServerContext* context, const v1::LiveInBetweenRequest* request, v1::InBetween*) {
+namespace {
+/// t of a live request. \throw RpcError INVALID_ARGUMENT naming t
+double live_t(double t) {
+  if (!(t >= 0.0 && t <= 1.0)) fail(grpc::StatusCode::INVALID_ARGUMENT, fmt::format("t: {} is outside [0, 1]", t));
+  return t;
+}
+}  // namespace
+
+grpc::Status QueryService::LiveInBetween(grpc::ServerContext* context, const v1::LiveInBetweenRequest* request,
+                                         v1::InBetween* response) {
   return impl_->answer(context, "LiveInBetween", [&] {
-    (void)impl_->resolve(request->a(), request->has_a(), "a");
-    (void)impl_->resolve(request->b(), request->has_b(), "b");
-    if (!(request->t() >= 0.0 && request->t() <= 1.0))
-      fail(grpc::StatusCode::INVALID_ARGUMENT, fmt::format("t: {} is outside [0, 1]", request->t()));
-    fail(grpc::StatusCode::FAILED_PRECONDITION, kBlendMissing);
+    const auto [a, b] = impl_->blend_shapes(request->a(), request->has_a(), request->b(), request->has_b());
+    const double t = live_t(request->t());
+    const auto live = impl_->live_pair(a, b);
+    InBetween ib = evaluate_inbetween(*live->plan, live->order, t);
+    ib.graph.name = fmt::format("{}-{}-t{}", impl_->shapes[a].name, impl_->shapes[b].name, t);
+    impl_->summary(a, response->mutable_source());
+    impl_->summary(b, response->mutable_target());
+    response->set_t(t);
+    response->set_part_count(static_cast<std::uint32_t>(ib.graph.part_count()));
+    response->set_graph_json(storage::format_native_graph(ib.graph));
   });
 }
 
 grpc::Status QueryService::GetMesh(grpc::ServerContext* context, const v1::GetMeshRequest* request,
-                                   grpc::ServerWriter<v1::MeshChunk>*) {
+                                   grpc::ServerWriter<v1::MeshChunk>* writer) {
   return impl_->answer(context, "GetMesh", [&] {
     if (request->source_case() == v1::GetMeshRequest::SOURCE_NOT_SET)
       fail(grpc::StatusCode::INVALID_ARGUMENT, "source: required (stored or live)");
-    if (request->format() == v1::MESH_FORMAT_UNSPECIFIED)
+    if (request->format() != v1::MESH_FORMAT_OBJ && request->format() != v1::MESH_FORMAT_PLY)
       fail(grpc::StatusCode::INVALID_ARGUMENT, "format: required (MESH_FORMAT_OBJ or MESH_FORMAT_PLY)");
-    fail(grpc::StatusCode::FAILED_PRECONDITION, kBlendMissing);
+    std::shared_ptr<const MeshPair> pair;
+    InBetween ib;
+    if (request->has_live()) {
+      const v1::LiveInBetweenRequest& live = request->live();
+      const auto [a, b] = impl_->blend_shapes(live.a(), live.has_a(), live.b(), live.has_b());
+      const double t = live_t(live.t());
+      pair = impl_->mesh_pair(a, b);
+      ib = evaluate_inbetween(*pair->plan, pair->order, t);
+    } else {
+      const v1::GetInBetweenRequest& stored = request->stored();
+      const auto [a, b] = impl_->blend_shapes(stored.a(), stored.has_a(), stored.b(), stored.has_b());
+      const auto run = impl_->blend_run(a, b);
+      StructureGraph graph;
+      BlendOrder order;
+      double t = 0.0;
+      std::vector<std::string> nodes;
+      {
+        std::lock_guard lock(run->mutex);
+        const storage::BlendReader& r = run->reader;
+        if (stored.path() >= r.paths().size())
+          fail(grpc::StatusCode::NOT_FOUND,
+               fmt::format("stored.path: no path {} (the blend run has paths 0 .. {})", stored.path(), r.paths().size() - 1));
+        t = r.inbetween_info(stored.path(), stored.index()).t;
+        graph = r.read_inbetween(stored.path(), stored.index());
+        order = r.paths()[stored.path()].order;
+        nodes = r.node_names();
+      }
+      pair = impl_->mesh_pair(a, b);
+      std::vector<std::string> planned;
+      for (const AugmentedNode& n : pair->plan->graph().nodes) planned.push_back(n.name);
+      if (planned != nodes)
+        fail(grpc::StatusCode::FAILED_PRECONDITION,
+             fmt::format("blend run {}: blended with another correspondence than the store's, so its in-betweens cannot "
+                         "be meshed here (mesh them with `topomorph mesh`)",
+                         run->run));
+      ib = evaluate_inbetween(*pair->plan, order, t);
+      if (!same_skeletons(ib.graph, graph, 1e-6 * pair->plan->scale()))
+        fail(grpc::StatusCode::FAILED_PRECONDITION,
+             fmt::format("blend run {}: path {} in-between {} is not reproduced from the store's shapes (mesh it with "
+                         "`topomorph mesh`)",
+                         run->run, stored.path(), stored.index()));
+    }
+    if (context->IsCancelled()) fail(grpc::StatusCode::CANCELLED, "cancelled by the client");
+    const TriangleMesh mesh = mesh_of_inbetween(*pair, ib);
+    if (context->IsCancelled()) fail(grpc::StatusCode::CANCELLED, "cancelled by the client");
+    const std::string bytes = request->format() == v1::MESH_FORMAT_OBJ ? storage::format_obj(mesh) : storage::format_ply(mesh);
+    impl_->stream_mesh(bytes, request->format(), writer);
   });
 }
+
+void QueryService::rescan_blends() { impl_->blends->rescan(); }
 
 }  // namespace topomorph::engine

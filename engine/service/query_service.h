@@ -13,12 +13,17 @@
 //    of results.h5 is read under StoreReader's HDF5 serialisation (serial HDF5 is not thread-safe).
 //  - The analyses (`topomorph analyze`) are read once into memory by storage::AnalysisReader and
 //    served from it; a re-published analysis is swapped in as a whole (a pointer copy under a mutex).
+//  - Blend runs (RESULTS/blends/<RUN>/, engine/service/blend_runs.h): one storage::BlendReader per
+//    (run, pair), opened on first use, each with its own mutex.
+//  - LiveInBetween prepares a pair once (bounded cache, engine/service/live_blends.h) and evaluates
+//    the in-between per call without a lock; GetMesh likewise caches plans with part surfaces.
 //  - Live writes: QueryServer refreshes the reader on a timer; StoreReader::refresh reads new
 //    batches without a lock and swaps them in under a short exclusive lock, so every answer
 //    reflects a whole number of committed batches.
 #pragma once
 
 #include <cstddef>
+#include <filesystem>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -42,6 +47,15 @@ class QueryService final : public v1::QueryService::Service {
     std::size_t correspondence_cache_bytes = std::size_t{256} << 20;
     /// The version the server reports (StoreStatus.server_version).
     std::string server_version;
+    /// The served RESULTS folder: its blends/ runs answer the blend RPCs, and the shape files its
+    /// manifest names give the meshes of GetMesh. Empty = the store's own folder.
+    std::filesystem::path results;
+    /// Pairs kept prepared for LiveInBetween (plans, about 1 MB each for 20-part shapes).
+    std::size_t live_plan_capacity = 64;
+    /// Pairs kept prepared for GetMesh (plans with their part surfaces, a few MB per blended part).
+    std::size_t mesh_plan_capacity = 4;
+    /// Bytes of mesh file per MeshChunk (kept under the message limit).
+    std::size_t mesh_chunk_bytes = std::size_t{1} << 20;
   };
 
   /// \pre reader != nullptr; it outlives no one: the service shares it with the refresher
@@ -54,6 +68,9 @@ class QueryService final : public v1::QueryService::Service {
   /// analysis RPCs answer FAILED_PRECONDITION with `problem`. Callable while serving: a call holds
   /// the analysis it started with.
   void set_analysis(std::shared_ptr<const storage::AnalysisReader> analysis, std::string problem);
+
+  /// Looks at RESULTS/blends/ again (runs published or republished since). Callable while serving.
+  void rescan_blends();
 
   grpc::Status GetStoreStatus(grpc::ServerContext* context, const v1::GetStoreStatusRequest* request,
                               v1::StoreStatus* response) override;

@@ -389,13 +389,8 @@ TEST(QueryService, AnalysisAndBlendRpcsNameTheCommandThatProducesTheirData) {
   *ir.mutable_b() = by_id(1);
   v1::InBetween inbetween;
   expect_precondition(s.call(&Stub::GetInBetween, ir, inbetween), "topomorph blend");
-  v1::LiveInBetweenRequest live;
-  *live.mutable_a() = by_id(0);
-  *live.mutable_b() = by_id(1);
-  live.set_t(0.5);
-  expect_precondition(s.call(&Stub::LiveInBetween, live, inbetween), "topomorph blend");
   v1::GetMeshRequest mesh;
-  *mesh.mutable_live() = live;
+  *mesh.mutable_stored() = ir;
   mesh.set_format(v1::MESH_FORMAT_OBJ);
   grpc::ClientContext context;
   engine::prepare_call(context, s.client);
