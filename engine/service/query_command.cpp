@@ -1,20 +1,27 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// topomorph: `topomorph query ADDRESS status|shapes|shape|distance|row|nearest|correspondence` — a
-// command-line client of `topomorph serve` (its `nearest` prints what `store nearest --distance energy`
-// prints: the service serves the stored distance).
+// topomorph: `topomorph query ADDRESS status|shapes|shape|distance|row|nearest|correspondence|
+// inbetween|blend-paths` — a command-line client of `topomorph serve` (its `nearest` prints what
+// `store nearest` prints with the same --distance; `inbetween` writes a live or stored in-between
+// as a graph or a mesh).
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
 #include <cmath>
+#include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <optional>
 
+#include "core/common/errors.h"
 #include "engine/cli/exit_codes.h"
 #include "engine/service/client_channel.h"
 #include "engine/service/secret_file.h"
 #include "engine/service/service_commands.h"
+#include "storage/durable_file.h"
 #include "storage/file_util.h"
+#include "storage/native_graph.h"
+#include "storage/shape_io.h"
 #include "topomorph/v1/query_service.grpc.pb.h"
 
 namespace topomorph::engine {
@@ -28,6 +35,11 @@ struct QueryOptions {
   std::string a, b;
   std::size_t k = 3;
   std::uint32_t offset = 0, limit = 0;
+  std::string distance = "covered";
+  std::optional<double> uncovered_weight;
+  std::optional<double> t;
+  std::optional<std::uint32_t> path, index;
+  std::string out;
 };
 
 /// sysexits codes the server's answers map to beyond exit_codes.h.
@@ -102,6 +114,38 @@ class Client {
     if (status.ok()) return kExitOk;
     spdlog::error("{}: {}: {}", rpc, code_name(status.error_code()), status.error_message());
     return exit_code_for(status);
+  }
+
+  /// Reads a GetMesh stream whole; on failure logs the status and returns the exit code.
+  int mesh(const v1::GetMeshRequest& request, std::string& bytes) {
+    grpc::ClientContext context;
+    prepare_call(context, options_);
+    auto reader = stub_->GetMesh(&context, request);
+    v1::MeshChunk chunk;
+    std::uint64_t total = 0;
+    bool first = true;
+    while (reader->Read(&chunk)) {
+      if (chunk.offset() != bytes.size() || (!first && chunk.total_bytes() != total)) {
+        context.TryCancel();
+        (void)reader->Finish();
+        spdlog::error("GetMesh: chunk at offset {} after {} bytes (of {}): the stream is out of order", chunk.offset(),
+                      bytes.size(), total);
+        return kExitSoftware;
+      }
+      first = false;
+      total = chunk.total_bytes();
+      bytes += chunk.data();
+    }
+    const grpc::Status status = reader->Finish();
+    if (!status.ok()) {
+      spdlog::error("GetMesh: {}: {}", code_name(status.error_code()), status.error_message());
+      return exit_code_for(status);
+    }
+    if (bytes.size() != total) {
+      spdlog::error("GetMesh: {} bytes arrived of {}", bytes.size(), total);
+      return kExitSoftware;
+    }
+    return kExitOk;
   }
 
  private:
@@ -227,9 +271,13 @@ int run_nearest(const QueryOptions& o, const GlobalOptions& global) {
   v1::NearestRequest request;
   select(o.a, request.mutable_shape());
   request.set_k(static_cast<std::uint32_t>(o.k));
+  request.set_distance(o.distance == "energy"        ? v1::DISTANCE_KIND_ENERGY
+                       : o.distance == "mean-energy" ? v1::DISTANCE_KIND_MEAN_ENERGY
+                                                     : v1::DISTANCE_KIND_COVERED);
+  if (o.uncovered_weight) request.set_uncovered_weight(*o.uncovered_weight);
   v1::NearestShapes answer;
   if (const int rc = client.call("Nearest", &v1::QueryService::Stub::Nearest, request, answer)) return rc;
-  // The same text and JSON as `topomorph store nearest RESULTS SHAPE -k K --distance energy`.
+  // The same text and JSON as `topomorph store nearest RESULTS SHAPE -k K` with the same --distance.
   if (global.json) {
     nlohmann::json row{{"shape", answer.shape().name()}, {"nearest", nlohmann::json::array()}};
     for (const auto& nb : answer.neighbours())
@@ -348,6 +396,100 @@ int run_correspondence(const QueryOptions& o, const GlobalOptions& global) {
   return kExitOk;
 }
 
+nlohmann::json deviations_json(const google::protobuf::RepeatedPtrField<v1::FilterDeviation>& deviations) {
+  nlohmann::json out = nlohmann::json::object();
+  for (const auto& d : deviations) out[d.filter()] = d.deviation();
+  return out;
+}
+
+int run_inbetween(const QueryOptions& o, const GlobalOptions& global) {
+  const std::string ext = std::filesystem::path(o.out).extension().string();
+  if (!o.out.empty() && ext != ".json" && ext != ".xml" && ext != ".obj" && ext != ".ply")
+    throw InvalidInput("--out " + o.out + ": must end in .json or .xml (graph), .obj or .ply (mesh)");
+  Client client(o);
+  const bool stored = o.path.has_value();
+  v1::GetInBetweenRequest stored_request;
+  v1::LiveInBetweenRequest live_request;
+  if (stored) {
+    select(o.a, stored_request.mutable_a());
+    select(o.b, stored_request.mutable_b());
+    stored_request.set_path(*o.path);
+    stored_request.set_index(o.index.value_or(0));
+  } else {
+    select(o.a, live_request.mutable_a());
+    select(o.b, live_request.mutable_b());
+    live_request.set_t(o.t.value_or(0.5));
+  }
+  if (ext == ".obj" || ext == ".ply") {
+    v1::GetMeshRequest request;
+    if (stored)
+      *request.mutable_stored() = stored_request;
+    else
+      *request.mutable_live() = live_request;
+    request.set_format(ext == ".obj" ? v1::MESH_FORMAT_OBJ : v1::MESH_FORMAT_PLY);
+    std::string bytes;
+    if (const int rc = client.mesh(request, bytes)) return rc;
+    storage::write_file_atomically(o.out, bytes);
+    if (global.json)
+      std::cout << nlohmann::json{{"mesh", o.out}, {"bytes", bytes.size()}}.dump(2) << "\n";
+    else
+      std::cout << fmt::format("{}: mesh of the in-between ({} bytes)\n", o.out, bytes.size());
+    return kExitOk;
+  }
+  v1::InBetween ib;
+  const int rc = stored ? client.call("GetInBetween", &v1::QueryService::Stub::GetInBetween, stored_request, ib)
+                        : client.call("LiveInBetween", &v1::QueryService::Stub::LiveInBetween, live_request, ib);
+  if (rc) return rc;
+  if (o.out.empty()) {
+    // The graph is the data: printed as native JSON (also with --json).
+    std::cout << ib.graph_json() << "\n";
+    return kExitOk;
+  }
+  storage::write_shape(storage::parse_native_graph(ib.graph_json(), "in-between"), o.out);
+  if (global.json) {
+    std::cout << nlohmann::json{{"graph", o.out},
+                                {"source", ib.source().name()},
+                                {"target", ib.target().name()},
+                                {"t", ib.t()},
+                                {"parts", ib.part_count()},
+                                {"plausible", ib.plausible()},
+                                {"deviations", deviations_json(ib.deviations())}}
+                     .dump(2)
+              << "\n";
+  } else {
+    std::cout << fmt::format("{}: in-between of {} -> {} at t = {} ({} parts), {}\n", o.out, ib.source().name(),
+                             ib.target().name(), ib.t(), ib.part_count(), ib.plausible() ? "plausible" : "rejected by a filter");
+  }
+  return kExitOk;
+}
+
+int run_blend_paths(const QueryOptions& o, const GlobalOptions& global) {
+  Client client(o);
+  v1::ListBlendPathsRequest request;
+  select(o.a, request.mutable_a());
+  select(o.b, request.mutable_b());
+  v1::BlendPaths paths;
+  if (const int rc = client.call("ListBlendPaths", &v1::QueryService::Stub::ListBlendPaths, request, paths)) return rc;
+  if (global.json) {
+    nlohmann::json out{{"source", paths.source().name()}, {"target", paths.target().name()}, {"paths", nlohmann::json::array()}};
+    for (const auto& p : paths.paths())
+      out["paths"].push_back({{"path", p.index()},
+                              {"score", p.score()},
+                              {"inbetweens", p.inbetween_count()},
+                              {"deviations", deviations_json(p.deviations())}});
+    std::cout << out.dump(2) << "\n";
+    return kExitOk;
+  }
+  std::cout << fmt::format("{} -> {}: {} path(s), best first\n", paths.source().name(), paths.target().name(),
+                           paths.paths_size());
+  for (const auto& p : paths.paths()) {
+    std::string line = fmt::format("  path {:>3}  score {:.4f}  {} in-between(s)", p.index(), p.score(), p.inbetween_count());
+    for (const auto& d : p.deviations()) line += fmt::format("  {} {:.4g}", d.filter(), d.deviation());
+    std::cout << line << "\n";
+  }
+  return kExitOk;
+}
+
 }  // namespace
 
 void add_query_command(CLI::App& app, const GlobalOptions& global, CommandAction& action) {
@@ -362,7 +504,8 @@ void add_query_command(CLI::App& app, const GlobalOptions& global, CommandAction
       ->capture_default_str();
   query->require_subcommand(1);
   query->footer(examples({"topomorph query 127.0.0.1:50051 nearest chair_01 -k 5", "topomorph query 127.0.0.1:50051 status",
-                          "topomorph --json query 127.0.0.1:50051 correspondence chair_01 chair_02"}));
+                          "topomorph --json query 127.0.0.1:50051 correspondence chair_01 chair_02",
+                          "topomorph query 127.0.0.1:50051 inbetween chair_01 chair_02 --t 0.5 --out mid.json"}));
 
   const auto add = [&](const char* name, const char* help, int (*run)(const QueryOptions&, const GlobalOptions&)) {
     CLI::App* sub = query->add_subcommand(name, help);
@@ -379,12 +522,40 @@ void add_query_command(CLI::App& app, const GlobalOptions& global, CommandAction
   distance->add_option("b", o->b, "Shape name")->required();
   add("row", "A shape's distances to every shape, by shape id", run_row)->add_option("shape", o->a, "Shape name")->required();
   CLI::App* nearest =
-      add("nearest", "A shape's k nearest shapes by the stored distance (as `store nearest --distance energy`)", run_nearest);
+      add("nearest", "A shape's k nearest shapes by a collection distance (the same answer as `store nearest`)", run_nearest);
   nearest->add_option("shape", o->a, "Shape name")->required();
   nearest->add_option("-k", o->k, "Neighbours")->check(CLI::PositiveNumber)->capture_default_str();
+  nearest
+      ->add_option("--distance", o->distance,
+                   "covered (mean directed energy + λ × mean uncovered share), mean-energy, or energy (the stored distance)")
+      ->check(CLI::IsMember({"energy", "mean-energy", "covered"}))
+      ->capture_default_str();
+  nearest->add_option("--uncovered-weight", o->uncovered_weight, "λ of the covered distance (the server's default: 0.5)")
+      ->check(CLI::NonNegativeNumber);
+  nearest->footer(examples({"topomorph query 127.0.0.1:50051 nearest chair_01 -k 5",
+                            "topomorph query 127.0.0.1:50051 nearest chair_01 --distance energy"}));
   CLI::App* corr = add("correspondence", "The part correspondence of a pair, oriented a -> b", run_correspondence);
   corr->add_option("a", o->a, "Source shape name")->required();
   corr->add_option("b", o->b, "Target shape name")->required();
+  CLI::App* ib = add("inbetween",
+                     "A live in-between of a pair at --t (default schedule), or a stored one (--path, --index), "
+                     "as a graph (.json, .xml) or a mesh (.obj, .ply)",
+                     run_inbetween);
+  ib->add_option("a", o->a, "Source shape name")->required();
+  ib->add_option("b", o->b, "Target shape name")->required();
+  CLI::Option* t =
+      ib->add_option("--t", o->t, "Blend time in [0, 1] of a live in-between (default 0.5)")->check(CLI::Range(0.0, 1.0));
+  CLI::Option* path = ib->add_option("--path", o->path, "A stored in-between: its path (`query blend-paths`)")->excludes(t);
+  ib->add_option("--index", o->index, "A stored in-between: its index along the path")->needs(path)->excludes(t);
+  path->needs(ib->get_option("--index"));
+  ib->add_option("--out", o->out, "Write it here: .json or .xml (graph), .obj or .ply (mesh); default: graph JSON on stdout");
+  ib->footer(examples({"topomorph query 127.0.0.1:50051 inbetween chair_01 chair_02 --t 0.5 --out mid.json",
+                       "topomorph query 127.0.0.1:50051 inbetween chair_01 chair_02 --t 0.3 --out mid.obj",
+                       "topomorph query 127.0.0.1:50051 inbetween chair_01 chair_02 --path 0 --index 4 --out stored.xml"}));
+  CLI::App* bp = add("blend-paths", "The stored blend paths of a pair, best first (scores, filter deviations)", run_blend_paths);
+  bp->add_option("a", o->a, "Source shape name")->required();
+  bp->add_option("b", o->b, "Target shape name")->required();
+  bp->footer(examples({"topomorph query 127.0.0.1:50051 blend-paths chair_01 chair_02"}));
 }
 
 }  // namespace topomorph::engine

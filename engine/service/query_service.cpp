@@ -20,6 +20,7 @@
 #include "core/collection/nearest_shapes.h"
 #include "core/common/errors.h"
 #include "core/common/pair_index.h"
+#include "engine/cli/store_distances.h"
 #include "engine/service/blend_runs.h"
 #include "engine/service/live_blends.h"
 #include "storage/analysis_store.h"
@@ -115,6 +116,54 @@ class RecordCache {
   std::array<Shard, kShards> shards_;
 };
 
+/// Rows of a collection distance by (shape, kind, λ), each valid for the committed pair count it
+/// was computed at; 64 independently locked shards.
+class RowCache {
+ public:
+  [[nodiscard]] std::shared_ptr<const std::vector<double>> find(std::uint32_t shape, const CollectionDistanceOptions& d,
+                                                                std::uint64_t committed) const {
+    const Shard& s = shards_[shape % kShards];
+    std::lock_guard lock(s.mutex);
+    const auto it = s.rows.find(key(shape, d));
+    if (it == s.rows.end() || it->second.committed != committed || it->second.weight != d.uncovered_weight) return nullptr;
+    return it->second.row;
+  }
+  void insert(std::uint32_t shape, const CollectionDistanceOptions& d, std::uint64_t committed,
+              std::shared_ptr<const std::vector<double>> row) {
+    Shard& s = shards_[shape % kShards];
+    std::lock_guard lock(s.mutex);
+    s.rows[key(shape, d)] = Entry{committed, d.uncovered_weight, std::move(row)};
+  }
+
+ private:
+  static constexpr std::size_t kShards = 64;
+  static std::uint64_t key(std::uint32_t shape, const CollectionDistanceOptions& d) {
+    return std::uint64_t{shape} * 4 + static_cast<std::uint64_t>(d.kind);
+  }
+  struct Entry {
+    std::uint64_t committed = 0;
+    double weight = 0.0;
+    std::shared_ptr<const std::vector<double>> row;
+  };
+  struct Shard {
+    mutable std::mutex mutex;
+    std::unordered_map<std::uint64_t, Entry> rows;
+  };
+  std::array<Shard, kShards> shards_;
+};
+
+v1::DistanceKind distance_kind(CollectionDistance k) {
+  switch (k) {
+    case CollectionDistance::Energy:
+      return v1::DISTANCE_KIND_ENERGY;
+    case CollectionDistance::MeanEnergy:
+      return v1::DISTANCE_KIND_MEAN_ENERGY;
+    case CollectionDistance::Covered:
+      return v1::DISTANCE_KIND_COVERED;
+  }
+  return v1::DISTANCE_KIND_UNSPECIFIED;
+}
+
 v1::MatchKind match_kind(std::uint8_t stored, bool swapped) {
   using storage::schema::MatchKind;
   switch (static_cast<MatchKind>(stored)) {
@@ -158,6 +207,17 @@ v1::SplitForm split_form(std::uint8_t stored) {
   }
 }
 
+void set_scores(const PlausibilityScores& scores, v1::InBetween* out) {
+  out->set_plausible(scores.is_plausible());
+  for (const auto& [filter, deviation] :
+       {std::pair{"global_symmetry", scores.global_symmetry}, std::pair{"group_symmetry", scores.group_symmetry},
+        std::pair{"contact", scores.contact}}) {
+    v1::FilterDeviation* d = out->add_deviations();
+    d->set_filter(filter);
+    d->set_deviation(deviation);
+  }
+}
+
 }  // namespace
 
 struct QueryService::Impl {
@@ -174,6 +234,8 @@ struct QueryService::Impl {
   std::unique_ptr<BlendRuns> blends;
   mutable PreparedCache<LivePair> live_plans;
   mutable PreparedCache<MeshPair> mesh_plans;
+  std::optional<StoreDistances> distances;  ///< inputs of the collection distances; empty when unreadable
+  mutable RowCache rows;
 
   /// The analysis being served, holding `section`. \throw RpcError FAILED_PRECONDITION naming the command
   [[nodiscard]] std::shared_ptr<const storage::AnalysisReader> require_analysis(const char* section) const {
@@ -217,6 +279,11 @@ struct QueryService::Impl {
       }
       by_name.emplace(list[i].name, static_cast<std::uint32_t>(i));
       shapes.push_back(std::move(info));
+    }
+    try {
+      distances.emplace(reader->manifest(), CoverageRule::Balanced);
+    } catch (const Error& e) {
+      spdlog::warn("collection distances unavailable (Nearest serves the stored distance only): {}", e.what());
     }
   }
 
@@ -289,6 +356,26 @@ struct QueryService::Impl {
     if (!fresh) return nullptr;
     auto shared = std::make_shared<const storage::PairRecord>(std::move(*fresh));
     cache.insert(key, shared);
+    return shared;
+  }
+
+  /// Shape `id`'s row of distance `d` (as `topomorph store nearest` computes it), cached per committed state.
+  [[nodiscard]] std::shared_ptr<const std::vector<double>> distance_row(std::uint32_t id,
+                                                                        const CollectionDistanceOptions& d) const {
+    if (d.kind == CollectionDistance::Energy) return std::make_shared<const std::vector<double>>(reader->distance_row(id));
+    if (!distances) throw StoreError("collection distances: a stored graph is unreadable");
+    const std::uint64_t committed = reader->pairs_committed();
+    if (auto hit = rows.find(id, d, committed)) return hit;
+    const auto n = static_cast<std::uint32_t>(shapes.size());
+    std::vector<double> row(n, std::numeric_limits<double>::quiet_NaN());
+    row[id] = 0.0;
+    for (std::uint32_t j = 0; j < n; ++j) {
+      if (j == id) continue;
+      const auto rec = record(id, j);
+      if (rec && rec->ok) row[j] = collection_distance(distances->inputs(*rec), d);
+    }
+    auto shared = std::make_shared<const std::vector<double>>(std::move(row));
+    rows.insert(id, d, committed, shared);
     return shared;
   }
 
@@ -616,8 +703,31 @@ grpc::Status QueryService::Nearest(grpc::ServerContext* context, const v1::Neare
   return impl_->answer(context, "Nearest", [&] {
     const std::uint32_t id = impl_->resolve(request->shape(), request->has_shape(), "shape");
     if (request->k() == 0) fail(grpc::StatusCode::INVALID_ARGUMENT, "k: must be at least 1");
+    CollectionDistanceOptions d;
+    switch (request->distance()) {
+      case v1::DISTANCE_KIND_UNSPECIFIED:
+      case v1::DISTANCE_KIND_COVERED:
+        d.kind = CollectionDistance::Covered;
+        break;
+      case v1::DISTANCE_KIND_MEAN_ENERGY:
+        d.kind = CollectionDistance::MeanEnergy;
+        break;
+      case v1::DISTANCE_KIND_ENERGY:
+        d.kind = CollectionDistance::Energy;
+        break;
+      default:
+        fail(grpc::StatusCode::INVALID_ARGUMENT, fmt::format("distance: unknown kind {}", static_cast<int>(request->distance())));
+    }
+    if (request->has_uncovered_weight()) {
+      if (!(std::isfinite(request->uncovered_weight()) && request->uncovered_weight() >= 0.0))
+        fail(grpc::StatusCode::INVALID_ARGUMENT,
+             fmt::format("uncovered_weight: {} is not a finite value >= 0", request->uncovered_weight()));
+      d.uncovered_weight = request->uncovered_weight();
+    }
+    response->set_distance(distance_kind(d.kind));
+    if (d.kind == CollectionDistance::Covered) response->set_uncovered_weight(d.uncovered_weight);
     impl_->summary(id, response->mutable_shape());
-    for (const Neighbour& nb : nearest_shapes(impl_->reader->distance_row(id), id, request->k())) {
+    for (const Neighbour& nb : nearest_shapes(*impl_->distance_row(id, d), id, request->k())) {
       v1::Neighbour* out = response->add_neighbours();
       impl_->summary(nb.shape, out->mutable_shape());
       out->set_distance(nb.distance);
@@ -816,6 +926,7 @@ grpc::Status QueryService::GetInBetween(grpc::ServerContext* context, const v1::
       const storage::BlendInBetweenInfo info = r.inbetween_info(request->path(), request->index());
       graph = r.read_inbetween(request->path(), request->index());
       response->set_t(info.t);
+      set_scores(info.scores, response);
     }
     impl_->summary(a, response->mutable_source());
     impl_->summary(b, response->mutable_target());
@@ -845,6 +956,7 @@ grpc::Status QueryService::LiveInBetween(grpc::ServerContext* context, const v1:
     response->set_t(t);
     response->set_part_count(static_cast<std::uint32_t>(ib.graph.part_count()));
     response->set_graph_json(storage::format_native_graph(ib.graph));
+    set_scores(ib.scores, response);
   });
 }
 

@@ -197,6 +197,12 @@ TEST(QueryService, DistancesRowsAndNearestFollowTheStore) {
     nr.set_k(3);
     v1::NearestShapes nearest;
     ASSERT_TRUE(s.call(&Stub::Nearest, nr, nearest).ok());
+    EXPECT_EQ(nearest.distance(), v1::DISTANCE_KIND_COVERED);  // the default of `store nearest`
+    EXPECT_EQ(nearest.uncovered_weight(), 0.5);
+    nr.set_distance(v1::DISTANCE_KIND_ENERGY);  // the stored distance, as the row
+    nearest.Clear();
+    ASSERT_TRUE(s.call(&Stub::Nearest, nr, nearest).ok());
+    EXPECT_EQ(nearest.distance(), v1::DISTANCE_KIND_ENERGY);
     const auto expected = nearest_shapes(want, i, 3);
     ASSERT_EQ(nearest.neighbours_size(), static_cast<int>(expected.size()));
     for (std::size_t k = 0; k < expected.size(); ++k) {
@@ -339,6 +345,16 @@ TEST(QueryService, BadArgumentsAndUnknownIdsGetTheirCodesNamingTheField) {
   st = s.call(&Stub::Nearest, zero, nearest);
   EXPECT_EQ(st.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
   EXPECT_NE(st.error_message().find("k:"), std::string::npos);
+  zero.set_k(2);
+  zero.set_uncovered_weight(-1.0);
+  st = s.call(&Stub::Nearest, zero, nearest);
+  EXPECT_EQ(st.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_EQ(st.error_message().rfind("uncovered_weight: ", 0), 0u) << st.error_message();
+  zero.clear_uncovered_weight();
+  zero.set_distance(static_cast<v1::DistanceKind>(9));
+  st = s.call(&Stub::Nearest, zero, nearest);
+  EXPECT_EQ(st.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_EQ(st.error_message().rfind("distance: ", 0), 0u) << st.error_message();
   v1::Correspondence c;
   st = s.call(&Stub::GetCorrespondence, pair_request(by_id(2), by_name("shape2")), c);
   EXPECT_EQ(st.error_code(), grpc::StatusCode::INVALID_ARGUMENT);

@@ -105,14 +105,15 @@ TEST(QueryCommand, NearestPrintsWhatStoreNearestPrintsAndStopsOnSigterm) {
   const fs::path store = make_store(tmp);
   ServeProcess server(tmp, store, "");
   ASSERT_GT(server.port(), 0) << "the server printed no port";
-  for (const char* json : {"", "--json "}) {
-    const auto via_server = run_command(bin() + " " + json + "query " + server.address() + " nearest shape3 -k 4");
-    // The service serves the store's own distance (the GeoTopo energy): `store nearest --distance energy`.
-    const auto direct = run_command(bin() + " " + json + "store nearest " + q(store) + " shape3 -k 4 --distance energy");
-    ASSERT_EQ(via_server.exit_code, 0) << via_server.err;
-    ASSERT_EQ(direct.exit_code, 0) << direct.err;
-    EXPECT_EQ(via_server.out, direct.out);
-  }
+  // The same flags give the same answer: the default (covered), each kind, and another λ.
+  for (const char* json : {"", "--json "})
+    for (const char* flags : {"", " --distance energy", " --distance mean-energy", " --distance covered --uncovered-weight 2"}) {
+      const auto via_server = run_command(bin() + " " + json + "query " + server.address() + " nearest shape3 -k 4" + flags);
+      const auto direct = run_command(bin() + " " + json + "store nearest " + q(store) + " shape3 -k 4" + flags);
+      ASSERT_EQ(via_server.exit_code, 0) << via_server.err;
+      ASSERT_EQ(direct.exit_code, 0) << direct.err;
+      EXPECT_EQ(via_server.out, direct.out) << flags;
+    }
   const auto status = run_command(bin() + " --json query " + server.address() + " status");
   ASSERT_EQ(status.exit_code, 0) << status.err;
   const auto s = nlohmann::json::parse(status.out);
@@ -158,6 +159,67 @@ TEST(QueryCommand, ATokenFileAuthenticatesAndItsAbsenceIsExit77) {
   const auto with = run_command(bin() + " query " + server.address() + " --token-file " + q(tmp / "token") + " status");
   EXPECT_EQ(with.exit_code, 0) << with.err;
   EXPECT_NE(with.out.find("36 of 36 pairs"), std::string::npos) << with.out;
+}
+
+/// A real pipeline: `generate` three chairs, `allpairs`, `blend` one pair into RESULTS/blends/.
+fs::path make_blend_store(const TempDir& tmp) {
+  const fs::path col = tmp / "col", results = tmp / "results";
+  const auto gen = run_command(bin() + " generate --category chair --count 3 --seed 2026 --out " + q(col));
+  EXPECT_EQ(gen.exit_code, 0) << gen.err;
+  const auto all = run_command(bin() + " allpairs --collection " + q(col) + " --out " + q(results));
+  EXPECT_EQ(all.exit_code, 0) << all.err;
+  const auto blend =
+      run_command(bin() + " blend " + q(col / "chair" / "chair_000.xml") + " " + q(col / "chair" / "chair_001.xml") +
+                  " --paths 3 --inbetweens 4 --out " + q(results / "blends" / "c01"));
+  EXPECT_EQ(blend.exit_code, 0) << blend.err;
+  return results;
+}
+
+TEST(QueryCommand, InBetweenIsBlendAtsAndMeshesArriveWhole) {
+  const TempDir tmp;
+  const fs::path results = make_blend_store(tmp);
+  const fs::path chairs = tmp / "col" / "chair";
+  ServeProcess server(tmp, results, "");
+  ASSERT_GT(server.port(), 0);
+  const std::string query = bin() + " query " + server.address() + " ";
+  // Live: byte for byte what blend-at writes from the shape files (the store's correspondence is
+  // the one GeoTopo gives the pair).
+  const auto live = run_command(query + "inbetween chair_000 chair_001 --t 0.4 --out " + q(tmp / "live.json"));
+  ASSERT_EQ(live.exit_code, 0) << live.err;
+  const auto at = run_command(bin() + " blend-at " + q(chairs / "chair_000.xml") + " " + q(chairs / "chair_001.xml") +
+                              " --t 0.4 --out " + q(tmp / "at.json"));
+  ASSERT_EQ(at.exit_code, 0) << at.err;
+  EXPECT_EQ(testing::read_text(tmp / "live.json"), testing::read_text(tmp / "at.json"));
+  const auto xml = run_command(query + "inbetween chair_000 chair_001 --t 0.4 --out " + q(tmp / "live.xml"));
+  ASSERT_EQ(xml.exit_code, 0) << xml.err;
+  EXPECT_NE(testing::read_text(tmp / "live.xml").find("<"), std::string::npos);
+  // Meshes: the live one at t = 0.4 (parts reconstructed mid-blend) and a stored one.
+  const auto obj = run_command(query + "--timeout 120 inbetween chair_000 chair_001 --t 0.4 --out " + q(tmp / "live.obj"));
+  ASSERT_EQ(obj.exit_code, 0) << obj.err;
+  const std::string obj_text = testing::read_text(tmp / "live.obj");
+  EXPECT_NE(obj_text.find("\nv "), std::string::npos);
+  EXPECT_NE(obj_text.find("\nf "), std::string::npos);
+  const auto paths = run_command(bin() + " --json query " + server.address() + " blend-paths chair_000 chair_001");
+  ASSERT_EQ(paths.exit_code, 0) << paths.err;
+  const auto p = nlohmann::json::parse(paths.out);
+  ASSERT_EQ(p["paths"].size(), 3u);
+  const int best = p["paths"][0]["path"].get<int>();
+  const std::string stored = "inbetween chair_000 chair_001 --path " + std::to_string(best) + " --index 1 --out ";
+  const auto ply = run_command(query + "--timeout 120 " + stored + q(tmp / "stored.ply"));
+  ASSERT_EQ(ply.exit_code, 0) << ply.err;
+  EXPECT_EQ(testing::read_text(tmp / "stored.ply").rfind("ply\n", 0), 0u);
+  const auto graph = run_command(query + stored + q(tmp / "stored.json"));
+  ASSERT_EQ(graph.exit_code, 0) << graph.err;
+  const auto shown = run_command(bin() + " blend-show " + q(results / "blends" / "c01") + " --path " + std::to_string(best) +
+                                 " --index 1 --out " + q(tmp / "shown.json"));
+  ASSERT_EQ(shown.exit_code, 0) << shown.err;
+  EXPECT_EQ(nlohmann::json::parse(testing::read_text(tmp / "stored.json"))["parts"],
+            nlohmann::json::parse(testing::read_text(tmp / "shown.json"))["parts"]);
+  // Errors: t outside [0, 1] is a usage error; a pair without a run is NOT_FOUND (exit 65).
+  EXPECT_EQ(run_command(query + "inbetween chair_000 chair_001 --t 1.5").exit_code, 64);
+  const auto none = run_command(query + "blend-paths chair_000 chair_002");
+  EXPECT_EQ(none.exit_code, 65);
+  EXPECT_NE(none.err.find("NOT_FOUND"), std::string::npos) << none.err;
 }
 
 }  // namespace
