@@ -1,24 +1,34 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // topomorph: `topomorph bench serve RESULTS` — latency (p50 / p99) and throughput of the query
-// service on loopback: GetDistance, Nearest-k and GetCorrespondence at 1, 8 and 32 concurrent
-// clients, each client a thread with its own connection issuing blocking calls back to back on
-// pairs drawn from a seeded generator. The server runs in this process unless --address is given.
+// service on loopback: GetDistance, Nearest-k, GetCorrespondence and LiveInBetween at 1, 8 and 32
+// concurrent clients. The server is a separate `topomorph serve` process this command starts (or
+// the running server at --address), so the load generator never shares the server's threads.
+// Clients are virtual: each has its own connection and exactly one call in flight, issued again
+// as soon as the last one completed; a few driver threads (--driver-threads) run them through
+// completion queues, so 32 clients do not cost 32 client threads on the server's cores.
+// Pairs come from a seeded generator; LiveInBetween explores a small working set of pairs
+// (--live-pairs, prepared by the warm-up) at random t, as an interactive explorer does.
 #include <fmt/format.h>
+#include <signal.h>
 #include <spdlog/spdlog.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <regex>
 #include <thread>
 
 #include "core/common/errors.h"
 #include "core/common/rng.h"
 #include "engine/cli/exit_codes.h"
 #include "engine/service/client_channel.h"
-#include "engine/service/query_server.h"
 #include "engine/service/secret_file.h"
 #include "engine/service/service_commands.h"
 #include "topomorph/v1/query_service.grpc.pb.h"
@@ -30,13 +40,16 @@ using Clock = std::chrono::steady_clock;
 
 struct BenchServeOptions {
   std::string results;
-  std::string address;  ///< empty = an in-process server on 127.0.0.1:0
+  std::string address;  ///< empty = start `topomorph serve RESULTS` on 127.0.0.1:0
   std::string token_file;
+  std::vector<std::string> server_flags;  ///< extra flags of the started server
   std::vector<std::size_t> clients{1, 8, 32};
   double seconds = 2.0;
   std::uint32_t k = 5;
   std::uint64_t seed = 2026;
-  std::vector<std::string> rpcs{"GetDistance", "Nearest", "GetCorrespondence"};
+  std::size_t driver_threads = 2;
+  std::size_t live_pairs = 4;
+  std::vector<std::string> rpcs{"GetDistance", "Nearest", "GetCorrespondence", "LiveInBetween"};
 };
 
 struct Figures {
@@ -46,56 +59,181 @@ struct Figures {
   std::uint64_t errors = 0;
   double seconds = 0;
   double p50_ms = 0, p99_ms = 0, max_ms = 0;
+  std::string first_error;
   [[nodiscard]] double rate() const { return seconds > 0 ? static_cast<double>(calls) / seconds : 0.0; }
 };
 
-/// One call of `rpc` on a pair drawn from `rng`; returns whether it succeeded.
-bool one_call(v1::QueryService::Stub& stub, const ClientOptions& client, const std::string& rpc, std::uint32_t n, std::uint32_t k,
-              Rng& rng) {
-  const auto a = static_cast<std::uint32_t>(rng.next() % n);
-  auto b = static_cast<std::uint32_t>(rng.next() % (n - 1));
-  if (b >= a) ++b;
+/// A `topomorph serve` child process on an ephemeral loopback port, stopped with SIGTERM.
+class ServerProcess {
+ public:
+  ServerProcess(const std::string& results, const std::string& token_file, const std::vector<std::string>& flags) {
+    int out[2];
+    if (::pipe(out) != 0) throw IoError("bench serve: cannot make a pipe to the server");
+    std::vector<std::string> args{"/proc/self/exe", "serve", results, "--listen", "127.0.0.1:0"};
+    if (!token_file.empty()) args.insert(args.end(), {"--token-file", token_file});
+    args.insert(args.end(), flags.begin(), flags.end());
+    const std::string exe = std::filesystem::read_symlink("/proc/self/exe").string();
+    pid_ = ::fork();
+    if (pid_ < 0) throw IoError("bench serve: cannot start the server (fork failed)");
+    if (pid_ == 0) {
+      ::dup2(out[1], STDOUT_FILENO);
+      ::close(out[0]);
+      ::close(out[1]);
+      std::vector<char*> argv;
+      for (std::string& a : args) argv.push_back(a.data());
+      argv.push_back(nullptr);
+      ::execv(exe.c_str(), argv.data());
+      ::_exit(127);
+    }
+    ::close(out[1]);
+    std::string text;
+    const std::regex line("listening 127\\.0\\.0\\.1:0 port ([0-9]+)");
+    char buffer[512];
+    std::smatch m;
+    while (!std::regex_search(text, m, line)) {
+      const ssize_t got = ::read(out[0], buffer, sizeof buffer);
+      if (got <= 0) break;
+      text.append(buffer, static_cast<std::size_t>(got));
+    }
+    ::close(out[0]);
+    if (!std::regex_search(text, m, line)) {
+      stop();
+      throw IoError("bench serve: the server did not start (see its log above)");
+    }
+    address_ = "127.0.0.1:" + m[1].str();
+  }
+  ~ServerProcess() { stop(); }
+  ServerProcess(const ServerProcess&) = delete;
+  ServerProcess& operator=(const ServerProcess&) = delete;
+  [[nodiscard]] const std::string& address() const { return address_; }
+  void stop() {
+    if (pid_ <= 0) return;
+    ::kill(pid_, SIGTERM);
+    int status = 0;
+    ::waitpid(pid_, &status, 0);
+    pid_ = -1;
+  }
+
+ private:
+  pid_t pid_ = -1;
+  std::string address_;
+};
+
+/// What the calls are about: the shape count and the working set of LiveInBetween.
+struct Workload {
+  std::uint32_t n = 0;
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> live_pairs;
+};
+
+/// One call in flight.
+struct Pending {
+  std::size_t client = 0;
+  Clock::time_point start;
   grpc::ClientContext context;
-  prepare_call(context, client);
+  grpc::Status status;
+  virtual ~Pending() = default;
+};
+template <class Response>
+struct PendingOf final : Pending {
+  Response response;
+  std::unique_ptr<grpc::ClientAsyncResponseReader<Response>> reader;
+};
+
+template <class Response, class Request, class Prepare>
+void launch(std::unique_ptr<PendingOf<Response>> p, const Request& request, Prepare prepare, grpc::CompletionQueue* cq) {
+  p->reader = prepare(&p->context, request, cq);
+  p->reader->StartCall();
+  PendingOf<Response>* raw = p.release();
+  raw->reader->Finish(&raw->response, &raw->status, static_cast<Pending*>(raw));
+}
+
+/// Starts one call of `rpc` for `client` on `cq`, its arguments drawn from `rng`.
+void start_call(v1::QueryService::Stub& stub, const ClientOptions& options, const std::string& rpc, const Workload& w,
+                std::uint32_t k, Rng& rng, std::size_t client, grpc::CompletionQueue* cq) {
+  const auto a = static_cast<std::uint32_t>(rng.next() % w.n);
+  auto b = static_cast<std::uint32_t>(rng.next() % (w.n - 1));
+  if (b >= a) ++b;
+  const auto init = [&](Pending& p) {
+    p.client = client;
+    prepare_call(p.context, options);
+    p.start = Clock::now();
+  };
   if (rpc == "GetDistance") {
+    auto p = std::make_unique<PendingOf<v1::Distance>>();
+    init(*p);
     v1::GetDistanceRequest request;
     request.mutable_a()->set_id(a);
     request.mutable_b()->set_id(b);
-    v1::Distance response;
-    return stub.GetDistance(&context, request, &response).ok();
-  }
-  if (rpc == "Nearest") {
+    launch(
+        std::move(p), request, [&](auto* c, const auto& r, auto* q) { return stub.PrepareAsyncGetDistance(c, r, q); }, cq);
+  } else if (rpc == "Nearest") {
+    auto p = std::make_unique<PendingOf<v1::NearestShapes>>();
+    init(*p);
     v1::NearestRequest request;
     request.mutable_shape()->set_id(a);
     request.set_k(k);
-    v1::NearestShapes response;
-    return stub.Nearest(&context, request, &response).ok();
+    launch(
+        std::move(p), request, [&](auto* c, const auto& r, auto* q) { return stub.PrepareAsyncNearest(c, r, q); }, cq);
+  } else if (rpc == "GetCorrespondence") {
+    auto p = std::make_unique<PendingOf<v1::Correspondence>>();
+    init(*p);
+    v1::GetCorrespondenceRequest request;
+    request.mutable_a()->set_id(a);
+    request.mutable_b()->set_id(b);
+    launch(
+        std::move(p), request, [&](auto* c, const auto& r, auto* q) { return stub.PrepareAsyncGetCorrespondence(c, r, q); }, cq);
+  } else {
+    auto p = std::make_unique<PendingOf<v1::InBetween>>();
+    init(*p);
+    const auto& [s, t] = w.live_pairs[rng.next() % w.live_pairs.size()];
+    v1::LiveInBetweenRequest request;
+    request.mutable_a()->set_id(s);
+    request.mutable_b()->set_id(t);
+    request.set_t(rng.uniform());
+    launch(
+        std::move(p), request, [&](auto* c, const auto& r, auto* q) { return stub.PrepareAsyncLiveInBetween(c, r, q); }, cq);
   }
-  v1::GetCorrespondenceRequest request;
-  request.mutable_a()->set_id(a);
-  request.mutable_b()->set_id(b);
-  v1::Correspondence response;
-  return stub.GetCorrespondence(&context, request, &response).ok();
 }
 
-Figures measure(const std::string& address, const ClientOptions& client, const std::string& rpc, std::size_t clients,
-                std::uint32_t n, const BenchServeOptions& o) {
-  std::vector<std::vector<double>> latencies(clients);
-  std::vector<std::uint64_t> errors(clients, 0);
+Figures measure(const std::string& address, const ClientOptions& options, const std::string& rpc, std::size_t clients,
+                const Workload& w, const BenchServeOptions& o) {
+  const std::size_t drivers = std::max<std::size_t>(1, std::min(o.driver_threads, clients));
+  std::vector<std::unique_ptr<v1::QueryService::Stub>> stubs;
+  for (std::size_t c = 0; c < clients; ++c) stubs.push_back(v1::QueryService::NewStub(connect_channel(address, options)));
+  std::vector<std::vector<double>> latencies(drivers);
+  std::vector<std::uint64_t> errors(drivers, 0);
+  std::vector<std::string> first_error(drivers);
   std::atomic<bool> measuring{false}, stop{false};
   std::vector<std::thread> threads;
-  for (std::size_t c = 0; c < clients; ++c)
-    threads.emplace_back([&, c] {
-      auto stub = v1::QueryService::NewStub(connect_channel(address, client));
-      Rng rng(task_seed(o.seed, c));
-      while (!stop.load(std::memory_order_relaxed)) {
-        const auto t0 = Clock::now();
-        const bool ok = one_call(*stub, client, rpc, n, o.k, rng);
-        const auto t1 = Clock::now();
-        if (!measuring.load(std::memory_order_relaxed)) continue;  // warm-up: connection, caches
-        if (!ok) ++errors[c];
-        latencies[c].push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
+  for (std::size_t d = 0; d < drivers; ++d)
+    threads.emplace_back([&, d] {
+      grpc::CompletionQueue cq;
+      std::vector<Rng> rngs;
+      std::size_t in_flight = 0;
+      for (std::size_t c = d; c < clients; c += drivers) {
+        rngs.emplace_back(task_seed(o.seed, c));
+        start_call(*stubs[c], options, rpc, w, o.k, rngs.back(), c, &cq);
+        ++in_flight;
       }
+      void* tag = nullptr;
+      bool ok = false;
+      while (in_flight > 0 && cq.Next(&tag, &ok)) {
+        std::unique_ptr<Pending> p(static_cast<Pending*>(tag));
+        const auto t1 = Clock::now();
+        --in_flight;
+        if (measuring.load(std::memory_order_relaxed)) {  // else warm-up: connections, caches
+          latencies[d].push_back(std::chrono::duration<double, std::milli>(t1 - p->start).count());
+          if (!ok || !p->status.ok()) {
+            if (errors[d]++ == 0) first_error[d] = p->status.error_message();
+          }
+        }
+        if (!stop.load(std::memory_order_relaxed)) {
+          start_call(*stubs[p->client], options, rpc, w, o.k, rngs[p->client / drivers], p->client, &cq);
+          ++in_flight;
+        }
+      }
+      cq.Shutdown();
+      while (cq.Next(&tag, &ok)) delete static_cast<Pending*>(tag);
     });
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   const auto start = Clock::now();
@@ -106,11 +244,12 @@ Figures measure(const std::string& address, const ClientOptions& client, const s
   stop = true;
   for (auto& t : threads) t.join();
 
-  Figures f{rpc, clients, 0, 0, elapsed, 0, 0, 0};
+  Figures f{rpc, clients, 0, 0, elapsed, 0, 0, 0, {}};
   std::vector<double> all;
-  for (std::size_t c = 0; c < clients; ++c) {
-    all.insert(all.end(), latencies[c].begin(), latencies[c].end());
-    f.errors += errors[c];
+  for (std::size_t d = 0; d < drivers; ++d) {
+    all.insert(all.end(), latencies[d].begin(), latencies[d].end());
+    f.errors += errors[d];
+    if (f.first_error.empty()) f.first_error = first_error[d];
   }
   f.calls = all.size();
   if (!all.empty()) {
@@ -125,33 +264,63 @@ Figures measure(const std::string& address, const ClientOptions& client, const s
   return f;
 }
 
+/// The working set of LiveInBetween: `count` seeded pairs whose live in-between the server answers
+/// (each asked once here, which also prepares it).
+std::vector<std::pair<std::uint32_t, std::uint32_t>> live_working_set(v1::QueryService::Stub& stub, const ClientOptions& options,
+                                                                      std::uint32_t n, std::size_t count, std::uint64_t seed) {
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
+  Rng rng(task_seed(seed, 0xb1e9d));
+  std::string last_error;
+  for (std::size_t tries = 0; pairs.size() < count && tries < 20 * count; ++tries) {
+    const auto a = static_cast<std::uint32_t>(rng.next() % n);
+    auto b = static_cast<std::uint32_t>(rng.next() % (n - 1));
+    if (b >= a) ++b;
+    if (std::find(pairs.begin(), pairs.end(), std::pair{a, b}) != pairs.end()) continue;
+    grpc::ClientContext context;
+    ClientOptions slow = options;
+    slow.timeout = std::chrono::seconds(120);
+    prepare_call(context, slow);
+    v1::LiveInBetweenRequest request;
+    request.mutable_a()->set_id(a);
+    request.mutable_b()->set_id(b);
+    request.set_t(0.5);
+    v1::InBetween response;
+    const grpc::Status s = stub.LiveInBetween(&context, request, &response);
+    if (s.ok())
+      pairs.emplace_back(a, b);
+    else
+      last_error = s.error_message();
+  }
+  if (pairs.empty()) throw InvalidInput("bench serve: no pair of the store has a live in-between (" + last_error + ")");
+  return pairs;
+}
+
 int run_bench_serve(const BenchServeOptions& o, const GlobalOptions& global) {
   ClientOptions client;
   if (!o.token_file.empty()) client.token = read_secret_file(o.token_file, "--token-file");
   client.own_connection = true;
-  std::unique_ptr<QueryServer> server;
+  std::unique_ptr<ServerProcess> server;
   std::string address = o.address;
   if (address.empty()) {
-    QueryServer::Options so;
-    so.listen = "127.0.0.1:0";
-    so.token = client.token;
-    server = QueryServer::start(o.results, so);
-    address = fmt::format("127.0.0.1:{}", server->port());
+    server = std::make_unique<ServerProcess>(o.results, o.token_file, o.server_flags);
+    address = server->address();
   }
-  // The shape count, from the server itself.
-  std::uint32_t n = 0;
+  Workload w;
+  auto stub = v1::QueryService::NewStub(connect_channel(address, client));
   {
-    auto stub = v1::QueryService::NewStub(connect_channel(address, client));
     grpc::ClientContext context;
     prepare_call(context, client);
     v1::StoreStatus status;
     const grpc::Status s = stub->GetStoreStatus(&context, v1::GetStoreStatusRequest{}, &status);
     if (!s.ok()) throw IoError(fmt::format("{}: GetStoreStatus failed: {}", address, s.error_message()));
-    n = status.shape_count();
-    spdlog::info("bench serve: {} shapes, {} of {} pairs committed, {} cores, {:.1f} s per step", n, status.pairs_committed(),
-                 status.pairs_total(), std::thread::hardware_concurrency(), o.seconds);
+    w.n = status.shape_count();
+    spdlog::info("bench serve: {} shapes, {} of {} pairs committed, {} cores, server {}, {:.1f} s per step", w.n,
+                 status.pairs_committed(), status.pairs_total(), std::thread::hardware_concurrency(),
+                 server ? "started as a separate process" : address, o.seconds);
   }
-  if (n < 2) throw InvalidInput(o.results + ": the store needs at least 2 shapes");
+  if (w.n < 2) throw InvalidInput(o.results + ": the store needs at least 2 shapes");
+  if (std::find(o.rpcs.begin(), o.rpcs.end(), "LiveInBetween") != o.rpcs.end())
+    w.live_pairs = live_working_set(*stub, client, w.n, o.live_pairs, o.seed);
 
   std::vector<Figures> rows;
   if (!global.json)
@@ -160,8 +329,9 @@ int run_bench_serve(const BenchServeOptions& o, const GlobalOptions& global) {
               << std::flush;
   for (const std::string& rpc : o.rpcs)
     for (std::size_t c : o.clients) {
-      const Figures f = measure(address, client, rpc, c, n, o);
+      const Figures f = measure(address, client, rpc, c, w, o);
       rows.push_back(f);
+      if (f.errors > 0) spdlog::warn("{} at {} clients: {} errors, the first: {}", f.rpc, f.clients, f.errors, f.first_error);
       if (!global.json)
         std::cout << fmt::format("{:<18} {:>7} {:>9} {:>10.0f} {:>9.3f} {:>9.3f} {:>9.3f} {:>7}\n", f.rpc, f.clients, f.calls,
                                  f.rate(), f.p50_ms, f.p99_ms, f.max_ms, f.errors)
@@ -179,9 +349,15 @@ int run_bench_serve(const BenchServeOptions& o, const GlobalOptions& global) {
                      {"p99_ms", f.p99_ms},
                      {"max_ms", f.max_ms},
                      {"errors", f.errors}});
-    std::cout << nlohmann::json{{"shapes", n}, {"cores", std::thread::hardware_concurrency()}, {"rows", out}}.dump(2) << "\n";
+    std::cout << nlohmann::json{{"shapes", w.n},
+                                {"cores", std::thread::hardware_concurrency()},
+                                {"server", server ? "process" : "address"},
+                                {"live_pairs", w.live_pairs.size()},
+                                {"rows", out}}
+                     .dump(2)
+              << "\n";
   }
-  if (server) server->shutdown(std::chrono::seconds(2));
+  if (server) server->stop();
   const bool any_error = std::any_of(rows.begin(), rows.end(), [](const Figures& f) { return f.errors > 0; });
   return any_error ? kExitSoftware : kExitOk;
 }
@@ -192,20 +368,30 @@ void add_bench_serve_command(CLI::App& bench, const GlobalOptions& global, Comma
   auto o = std::make_shared<BenchServeOptions>();
   CLI::App* cmd = bench.add_subcommand("serve", "Latency and throughput of the gRPC query service on loopback");
   cmd->add_option("results", o->results, "Result store folder to serve")->required();
-  cmd->add_option("--address", o->address, "Measure a running server instead of one started in this process");
+  cmd->add_option("--address", o->address, "Measure this running server instead of starting `topomorph serve RESULTS`");
   cmd->add_option("--token-file", o->token_file, "The server's bearer token")->check(CLI::ExistingFile);
+  cmd->add_option("--server-flag", o->server_flags,
+                  "A flag for the started server (repeatable), e.g. --server-flag=--refresh-ms=500")
+      ->allow_extra_args(false);
   cmd->add_option("--clients", o->clients, "Concurrent clients of each step")->delimiter(',')->capture_default_str();
   cmd->add_option("--seconds", o->seconds, "Measured seconds per step (after 0.3 s of warm-up)")
       ->check(CLI::Range(0.1, 600.0))
       ->capture_default_str();
   cmd->add_option("-k", o->k, "Neighbours per Nearest call")->check(CLI::PositiveNumber)->capture_default_str();
   cmd->add_option("--seed", o->seed, "Seed of the pairs the clients ask for")->capture_default_str();
+  cmd->add_option("--driver-threads", o->driver_threads, "Load-generator threads driving the clients")
+      ->check(CLI::Range(1, 64))
+      ->capture_default_str();
+  cmd->add_option("--live-pairs", o->live_pairs, "Pairs LiveInBetween explores (prepared by the warm-up)")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
   cmd->add_option("--rpcs", o->rpcs, "RPCs to measure")
       ->delimiter(',')
-      ->check(CLI::IsMember({"GetDistance", "Nearest", "GetCorrespondence"}))
+      ->check(CLI::IsMember({"GetDistance", "Nearest", "GetCorrespondence", "LiveInBetween"}))
       ->capture_default_str();
-  cmd->footer(
-      examples({"topomorph bench serve chairs.results", "topomorph --json bench serve chairs.results --clients 32 --seconds 5"}));
+  cmd->footer(examples({"topomorph bench serve chairs.results",
+                        "topomorph --json bench serve chairs.results --clients 32 --seconds 5 --rpcs GetDistance",
+                        "topomorph bench serve chairs.results --address 127.0.0.1:50051"}));
   cmd->callback([o, &global, &action] { action = [o, &global] { return run_bench_serve(*o, global); }; });
 }
 
