@@ -6,6 +6,8 @@
 // Clients are virtual: each has its own connection and exactly one call in flight, issued again
 // as soon as the last one completed; a few driver threads (--driver-threads) run them through
 // completion queues, so 32 clients do not cost 32 client threads on the server's cores.
+// Besides latency and rate, each step reports the CPU time per call of the server and of the load
+// generator (from /proc), which the machine's other load does not change.
 // Pairs come from a seeded generator; LiveInBetween explores a small working set of pairs
 // (--live-pairs, prepared by the warm-up) at random t, as an interactive explorer does.
 #include <fmt/format.h>
@@ -19,6 +21,7 @@
 #include <atomic>
 #include <chrono>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -37,6 +40,21 @@ namespace topomorph::engine {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+/// CPU seconds (user + system) process `pid` used so far, from /proc/PID/stat; -1 when unreadable.
+double process_cpu_seconds(pid_t pid) {
+  std::FILE* f = std::fopen(fmt::format("/proc/{}/stat", pid).c_str(), "r");
+  if (f == nullptr) return -1;
+  char text[1024] = {};
+  const std::size_t got = std::fread(text, 1, sizeof text - 1, f);
+  std::fclose(f);
+  // Fields after the command name (which may hold spaces) begin after its closing parenthesis.
+  const char* p = std::strrchr(text, ')');
+  if (got == 0 || p == nullptr) return -1;
+  unsigned long long utime = 0, stime = 0;
+  if (std::sscanf(p + 1, " %*c %*d %*d %*d %*d %*d %*u %*u %*u %*u %*u %llu %llu", &utime, &stime) != 2) return -1;
+  return static_cast<double>(utime + stime) / static_cast<double>(::sysconf(_SC_CLK_TCK));
+}
 
 struct BenchServeOptions {
   std::string results;
@@ -60,6 +78,8 @@ struct Figures {
   double seconds = 0;
   double p50_ms = 0, p99_ms = 0, max_ms = 0;
   std::string first_error;
+  double server_cpu_us = -1;  ///< server CPU (user + system) per call, µs; -1 when not measured
+  double client_cpu_us = 0;   ///< this load generator's CPU per call, µs
   [[nodiscard]] double rate() const { return seconds > 0 ? static_cast<double>(calls) / seconds : 0.0; }
 };
 
@@ -106,6 +126,7 @@ class ServerProcess {
   ServerProcess(const ServerProcess&) = delete;
   ServerProcess& operator=(const ServerProcess&) = delete;
   [[nodiscard]] const std::string& address() const { return address_; }
+  [[nodiscard]] pid_t pid() const { return pid_; }
   void stop() {
     if (pid_ <= 0) return;
     ::kill(pid_, SIGTERM);
@@ -196,7 +217,7 @@ void start_call(v1::QueryService::Stub& stub, const ClientOptions& options, cons
 }
 
 Figures measure(const std::string& address, const ClientOptions& options, const std::string& rpc, std::size_t clients,
-                const Workload& w, const BenchServeOptions& o) {
+                const Workload& w, const BenchServeOptions& o, pid_t server_pid) {
   const std::size_t drivers = std::max<std::size_t>(1, std::min(o.driver_threads, clients));
   std::vector<std::unique_ptr<v1::QueryService::Stub>> stubs;
   for (std::size_t c = 0; c < clients; ++c) stubs.push_back(v1::QueryService::NewStub(connect_channel(address, options)));
@@ -236,11 +257,15 @@ Figures measure(const std::string& address, const ClientOptions& options, const 
       while (cq.Next(&tag, &ok)) delete static_cast<Pending*>(tag);
     });
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  const double server_cpu0 = server_pid > 0 ? process_cpu_seconds(server_pid) : -1;
+  const double client_cpu0 = process_cpu_seconds(::getpid());
   const auto start = Clock::now();
   measuring = true;
   std::this_thread::sleep_for(std::chrono::duration<double>(o.seconds));
   measuring = false;
   const double elapsed = std::chrono::duration<double>(Clock::now() - start).count();
+  const double server_cpu = server_pid > 0 ? process_cpu_seconds(server_pid) - server_cpu0 : -1;
+  const double client_cpu = process_cpu_seconds(::getpid()) - client_cpu0;
   stop = true;
   for (auto& t : threads) t.join();
 
@@ -252,6 +277,10 @@ Figures measure(const std::string& address, const ClientOptions& options, const 
     if (f.first_error.empty()) f.first_error = first_error[d];
   }
   f.calls = all.size();
+  if (f.calls > 0) {
+    if (server_cpu0 >= 0 && server_cpu >= 0) f.server_cpu_us = 1e6 * server_cpu / static_cast<double>(f.calls);
+    f.client_cpu_us = 1e6 * client_cpu / static_cast<double>(f.calls);
+  }
   if (!all.empty()) {
     std::sort(all.begin(), all.end());
     const auto at = [&](double q) {
@@ -324,17 +353,18 @@ int run_bench_serve(const BenchServeOptions& o, const GlobalOptions& global) {
 
   std::vector<Figures> rows;
   if (!global.json)
-    std::cout << fmt::format("{:<18} {:>7} {:>9} {:>10} {:>9} {:>9} {:>9} {:>7}\n", "rpc", "clients", "calls", "calls/s",
-                             "p50 ms", "p99 ms", "max ms", "errors")
+    std::cout << fmt::format("{:<18} {:>7} {:>9} {:>10} {:>9} {:>9} {:>9} {:>7} {:>12} {:>12}\n", "rpc", "clients", "calls",
+                             "calls/s", "p50 ms", "p99 ms", "max ms", "errors", "server µs/call", "client µs/call")
               << std::flush;
   for (const std::string& rpc : o.rpcs)
     for (std::size_t c : o.clients) {
-      const Figures f = measure(address, client, rpc, c, w, o);
+      const Figures f = measure(address, client, rpc, c, w, o, server ? server->pid() : -1);
       rows.push_back(f);
       if (f.errors > 0) spdlog::warn("{} at {} clients: {} errors, the first: {}", f.rpc, f.clients, f.errors, f.first_error);
       if (!global.json)
-        std::cout << fmt::format("{:<18} {:>7} {:>9} {:>10.0f} {:>9.3f} {:>9.3f} {:>9.3f} {:>7}\n", f.rpc, f.clients, f.calls,
-                                 f.rate(), f.p50_ms, f.p99_ms, f.max_ms, f.errors)
+        std::cout << fmt::format("{:<18} {:>7} {:>9} {:>10.0f} {:>9.3f} {:>9.3f} {:>9.3f} {:>7} {:>12.1f} {:>12.1f}\n", f.rpc,
+                                 f.clients, f.calls, f.rate(), f.p50_ms, f.p99_ms, f.max_ms, f.errors, f.server_cpu_us,
+                                 f.client_cpu_us)
                   << std::flush;
     }
   if (global.json) {
@@ -348,7 +378,9 @@ int run_bench_serve(const BenchServeOptions& o, const GlobalOptions& global) {
                      {"p50_ms", f.p50_ms},
                      {"p99_ms", f.p99_ms},
                      {"max_ms", f.max_ms},
-                     {"errors", f.errors}});
+                     {"errors", f.errors},
+                     {"server_cpu_us_per_call", f.server_cpu_us < 0 ? nlohmann::json(nullptr) : nlohmann::json(f.server_cpu_us)},
+                     {"client_cpu_us_per_call", f.client_cpu_us}});
     std::cout << nlohmann::json{{"shapes", w.n},
                                 {"cores", std::thread::hardware_concurrency()},
                                 {"server", server ? "process" : "address"},

@@ -287,7 +287,7 @@ struct QueryService::Impl {
     }
   }
 
-  [[nodiscard]] bool authorized(const grpc::ServerContext& context) const {
+  [[nodiscard]] bool authorized(const grpc::ServerContextBase& context) const {
     if (bearer.empty()) return true;
     const auto& md = context.client_metadata();
     const auto it = md.find("authorization");
@@ -295,9 +295,17 @@ struct QueryService::Impl {
     return equal_in_constant_time(std::string_view(it->second.data(), it->second.size()), bearer);
   }
 
+  /// A callback RPC: answer() finished on the call's default reactor.
+  template <class Body>
+  grpc::ServerUnaryReactor* react(grpc::CallbackServerContext* context, const char* rpc, Body&& body) const {
+    grpc::ServerUnaryReactor* reactor = context->DefaultReactor();
+    reactor->Finish(answer(context, rpc, std::forward<Body>(body)));
+    return reactor;
+  }
+
   /// Runs one RPC body: authentication, deadline, and the one mapping of errors to a status.
   template <class Body>
-  grpc::Status answer(grpc::ServerContext* context, const char* rpc, Body&& body) const {
+  grpc::Status answer(grpc::ServerContextBase* context, const char* rpc, Body&& body) const {
     if (!authorized(*context))
       return {grpc::StatusCode::UNAUTHENTICATED, "missing or wrong `authorization: Bearer <token>` metadata"};
     if (context->deadline() <= std::chrono::system_clock::now())
@@ -575,9 +583,9 @@ void QueryService::set_analysis(std::shared_ptr<const storage::AnalysisReader> a
   impl_->analysis_problem = impl_->analysis ? std::string() : std::move(problem);
 }
 
-grpc::Status QueryService::GetStoreStatus(grpc::ServerContext* context, const v1::GetStoreStatusRequest*,
-                                          v1::StoreStatus* response) {
-  return impl_->answer(context, "GetStoreStatus", [&] {
+grpc::ServerUnaryReactor* QueryService::GetStoreStatus(grpc::CallbackServerContext* context, const v1::GetStoreStatusRequest*,
+                                                       v1::StoreStatus* response) {
+  return impl_->react(context, "GetStoreStatus", [&] {
     const storage::StoreReader& r = *impl_->reader;
     const auto& m = r.manifest();
     response->set_run_kind(storage::schema::kRunAllPairs);
@@ -668,9 +676,9 @@ grpc::Status QueryService::GetShape(grpc::ServerContext* context, const v1::GetS
   });
 }
 
-grpc::Status QueryService::GetDistance(grpc::ServerContext* context, const v1::GetDistanceRequest* request,
-                                       v1::Distance* response) {
-  return impl_->answer(context, "GetDistance", [&] {
+grpc::ServerUnaryReactor* QueryService::GetDistance(grpc::CallbackServerContext* context, const v1::GetDistanceRequest* request,
+                                                    v1::Distance* response) {
+  return impl_->react(context, "GetDistance", [&] {
     const std::uint32_t a = impl_->resolve(request->a(), request->has_a(), "a");
     const std::uint32_t b = impl_->resolve(request->b(), request->has_b(), "b");
     response->set_a(a);
@@ -687,9 +695,9 @@ grpc::Status QueryService::GetDistance(grpc::ServerContext* context, const v1::G
   });
 }
 
-grpc::Status QueryService::GetDistanceRow(grpc::ServerContext* context, const v1::GetDistanceRowRequest* request,
-                                          v1::DistanceRow* response) {
-  return impl_->answer(context, "GetDistanceRow", [&] {
+grpc::ServerUnaryReactor* QueryService::GetDistanceRow(grpc::CallbackServerContext* context,
+                                                       const v1::GetDistanceRowRequest* request, v1::DistanceRow* response) {
+  return impl_->react(context, "GetDistanceRow", [&] {
     const std::uint32_t id = impl_->resolve(request->shape(), request->has_shape(), "shape");
     const std::vector<double> row = impl_->reader->distance_row(id);
     response->set_shape(id);
@@ -699,8 +707,9 @@ grpc::Status QueryService::GetDistanceRow(grpc::ServerContext* context, const v1
   });
 }
 
-grpc::Status QueryService::Nearest(grpc::ServerContext* context, const v1::NearestRequest* request, v1::NearestShapes* response) {
-  return impl_->answer(context, "Nearest", [&] {
+grpc::ServerUnaryReactor* QueryService::Nearest(grpc::CallbackServerContext* context, const v1::NearestRequest* request,
+                                                v1::NearestShapes* response) {
+  return impl_->react(context, "Nearest", [&] {
     const std::uint32_t id = impl_->resolve(request->shape(), request->has_shape(), "shape");
     if (request->k() == 0) fail(grpc::StatusCode::INVALID_ARGUMENT, "k: must be at least 1");
     CollectionDistanceOptions d;
@@ -735,9 +744,10 @@ grpc::Status QueryService::Nearest(grpc::ServerContext* context, const v1::Neare
   });
 }
 
-grpc::Status QueryService::GetCorrespondence(grpc::ServerContext* context, const v1::GetCorrespondenceRequest* request,
-                                             v1::Correspondence* response) {
-  return impl_->answer(context, "GetCorrespondence", [&] {
+grpc::ServerUnaryReactor* QueryService::GetCorrespondence(grpc::CallbackServerContext* context,
+                                                          const v1::GetCorrespondenceRequest* request,
+                                                          v1::Correspondence* response) {
+  return impl_->react(context, "GetCorrespondence", [&] {
     const std::uint32_t a = impl_->resolve(request->a(), request->has_a(), "a");
     const std::uint32_t b = impl_->resolve(request->b(), request->has_b(), "b");
     if (a == b) fail(grpc::StatusCode::INVALID_ARGUMENT, fmt::format("b: the same shape as a ({})", impl_->shapes[a].name));

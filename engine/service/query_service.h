@@ -37,7 +37,15 @@ class AnalysisReader;
 
 namespace topomorph::engine {
 
-class QueryService final : public v1::QueryService::Service {
+/// The hot RPCs (GetDistance, GetDistanceRow, Nearest, GetCorrespondence, GetStoreStatus) use the
+/// callback API: they run on gRPC's own polling threads without a hand-off to the sync thread pool
+/// (they never block: memory reads, at most one cached record decode). The others, which may
+/// compute for milliseconds to seconds (LiveInBetween, GetMesh) or read files, stay synchronous.
+using QueryServiceBase = v1::QueryService::WithCallbackMethod_GetStoreStatus<v1::QueryService::WithCallbackMethod_GetDistance<
+    v1::QueryService::WithCallbackMethod_GetDistanceRow<v1::QueryService::WithCallbackMethod_Nearest<
+        v1::QueryService::WithCallbackMethod_GetCorrespondence<v1::QueryService::Service>>>>>;
+
+class QueryService final : public QueryServiceBase {
  public:
   struct Options {
     /// Bearer token every QueryService call must carry (`authorization: Bearer <token>`); empty =
@@ -72,17 +80,19 @@ class QueryService final : public v1::QueryService::Service {
   /// Looks at RESULTS/blends/ again (runs published or republished since). Callable while serving.
   void rescan_blends();
 
-  grpc::Status GetStoreStatus(grpc::ServerContext* context, const v1::GetStoreStatusRequest* request,
-                              v1::StoreStatus* response) override;
+  grpc::ServerUnaryReactor* GetStoreStatus(grpc::CallbackServerContext* context, const v1::GetStoreStatusRequest* request,
+                                           v1::StoreStatus* response) override;
   grpc::Status ListRuns(grpc::ServerContext* context, const v1::ListRunsRequest* request, v1::RunList* response) override;
   grpc::Status ListShapes(grpc::ServerContext* context, const v1::ListShapesRequest* request, v1::ShapeList* response) override;
   grpc::Status GetShape(grpc::ServerContext* context, const v1::GetShapeRequest* request, v1::Shape* response) override;
-  grpc::Status GetDistance(grpc::ServerContext* context, const v1::GetDistanceRequest* request, v1::Distance* response) override;
-  grpc::Status GetDistanceRow(grpc::ServerContext* context, const v1::GetDistanceRowRequest* request,
-                              v1::DistanceRow* response) override;
-  grpc::Status Nearest(grpc::ServerContext* context, const v1::NearestRequest* request, v1::NearestShapes* response) override;
-  grpc::Status GetCorrespondence(grpc::ServerContext* context, const v1::GetCorrespondenceRequest* request,
-                                 v1::Correspondence* response) override;
+  grpc::ServerUnaryReactor* GetDistance(grpc::CallbackServerContext* context, const v1::GetDistanceRequest* request,
+                                        v1::Distance* response) override;
+  grpc::ServerUnaryReactor* GetDistanceRow(grpc::CallbackServerContext* context, const v1::GetDistanceRowRequest* request,
+                                           v1::DistanceRow* response) override;
+  grpc::ServerUnaryReactor* Nearest(grpc::CallbackServerContext* context, const v1::NearestRequest* request,
+                                    v1::NearestShapes* response) override;
+  grpc::ServerUnaryReactor* GetCorrespondence(grpc::CallbackServerContext* context, const v1::GetCorrespondenceRequest* request,
+                                              v1::Correspondence* response) override;
   grpc::Status GetMedoids(grpc::ServerContext* context, const v1::GetMedoidsRequest* request, v1::Medoids* response) override;
   grpc::Status GetClusters(grpc::ServerContext* context, const v1::GetClustersRequest* request, v1::Clusters* response) override;
   grpc::Status GetPartClasses(grpc::ServerContext* context, const v1::GetPartClassesRequest* request,
