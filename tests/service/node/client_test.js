@@ -130,7 +130,8 @@ check('GetShape returns the native graph JSON', async () => {
 check('GetDistance, GetDistanceRow and Nearest agree with `store nearest`', async () => {
   for (const row of expected.nearest) {
     const id = expected.names.indexOf(row.shape);
-    const answer = await ok(plain, 'Nearest', { shape: byName(row.shape), k: expected.k });
+    const answer = await ok(plain, 'Nearest', { shape: byName(row.shape), k: expected.k, distance: 'DISTANCE_KIND_ENERGY' });
+    assert.equal(answer.distance, 'DISTANCE_KIND_ENERGY');
     assert.deepEqual(
       answer.neighbours.map((n) => [n.shape.name, n.distance]),
       row.nearest.map((n) => [n.shape, n.distance]),
@@ -145,6 +146,19 @@ check('GetDistance, GetDistanceRow and Nearest agree with `store nearest`', asyn
       assert.equal(distances.distances[expected.names.indexOf(n.shape)], n.distance);
     }
   }
+});
+
+check('Nearest ranks by the covered distance unless asked otherwise, as `store nearest` does', async () => {
+  for (const row of expected.nearest_covered) {
+    const answer = await ok(plain, 'Nearest', { shape: byName(row.shape), k: expected.k });
+    assert.equal(answer.distance, 'DISTANCE_KIND_COVERED');
+    assert.equal(answer.uncovered_weight, 0.5);
+    assert.deepEqual(
+      answer.neighbours.map((n) => [n.shape.name, n.distance]),
+      row.nearest.map((n) => [n.shape, n.distance]),
+    );
+  }
+  await fails(plain, 'Nearest', { shape: byId(0), k: 1, uncovered_weight: -1 }, grpc.status.INVALID_ARGUMENT, 'uncovered_weight:');
 });
 
 check('GetCorrespondence is oriented as asked', async () => {
@@ -182,7 +196,18 @@ check('unknown ids are NOT_FOUND and malformed requests INVALID_ARGUMENT naming 
   await fails(plain, 'LiveInBetween', { a: byId(0), b: byId(1), t: -0.5 }, grpc.status.INVALID_ARGUMENT, 't:');
 });
 
-check('analysis and blend RPCs answer FAILED_PRECONDITION naming the command', async () => {
+/// Reads a GetMesh stream: resolves to {chunks, error}.
+function readMesh(client, request, metadata = new grpc.Metadata()) {
+  return new Promise((resolve) => {
+    const chunks = [];
+    const stream = client.GetMesh(request, metadata, { deadline: deadline(120) });
+    stream.on('data', (c) => chunks.push(c));
+    stream.on('error', (error) => resolve({ chunks, error }));
+    stream.on('end', () => resolve({ chunks, error: null }));
+  });
+}
+
+check('analysis and stored-blend RPCs answer FAILED_PRECONDITION naming the command', async () => {
   const pair = { a: byId(0), b: byId(1) };
   for (const [method, request] of [
     ['GetMedoids', {}],
@@ -192,22 +217,75 @@ check('analysis and blend RPCs answer FAILED_PRECONDITION naming the command', a
     ['GetTransitiveCorrespondence', pair],
   ])
     await fails(plain, method, request, grpc.status.FAILED_PRECONDITION, 'topomorph analyze');
+  // The TLS server's store has no blend runs.
+  const auth = bearer(`Bearer ${token}`);
   for (const [method, request] of [
     ['ListBlendPaths', pair],
     ['GetInBetween', { ...pair, path: 0, index: 0 }],
-    ['LiveInBetween', { ...pair, t: 0.5 }],
   ])
-    await fails(plain, method, request, grpc.status.FAILED_PRECONDITION, 'topomorph blend');
-  const stream = plain.GetMesh({ live: { ...pair, t: 0.5 }, format: 'MESH_FORMAT_OBJ' }, new grpc.Metadata(), {
-    deadline: deadline(),
+    await fails(tls, method, request, grpc.status.FAILED_PRECONDITION, 'topomorph blends', auth);
+  const { chunks, error } = await readMesh(tls, { stored: { ...pair, path: 0, index: 0 }, format: 'MESH_FORMAT_OBJ' }, auth);
+  assert.equal(chunks.length, 0);
+  assert.ok(error, 'GetMesh of a stored in-between without runs should fail');
+  assert.equal(error.code, grpc.status.FAILED_PRECONDITION, String(error.details));
+  assert.ok(error.details.includes('topomorph blends'));
+});
+
+check('LiveInBetween is what `blend-at` writes for the pair', async () => {
+  const ib = await ok(plain, 'LiveInBetween', { a: byName('chair_000'), b: byName('chair_001'), t: 0.5 });
+  assert.equal(ib.source.name, 'chair_000');
+  assert.equal(ib.target.name, 'chair_001');
+  assert.equal(ib.t, 0.5);
+  assert.deepEqual(JSON.parse(ib.graph_json), expected.live_graph);
+  assert.equal(ib.part_count, expected.live_graph.parts.length);
+  assert.deepEqual(
+    ib.deviations.map((d) => d.filter),
+    ['global_symmetry', 'group_symmetry', 'contact'],
+  );
+  await fails(plain, 'LiveInBetween', { a: byId(0), b: byId(1), t: 1.5 }, grpc.status.INVALID_ARGUMENT, 't:');
+  await fails(plain, 'LiveInBetween', { a: byId(0), b: byId(0), t: 0.5 }, grpc.status.INVALID_ARGUMENT, 'b:');
+  await fails(plain, 'LiveInBetween', { b: byId(0), t: 0.5 }, grpc.status.INVALID_ARGUMENT, 'a:');
+  await fails(plain, 'LiveInBetween', { a: byName('nope'), b: byId(0), t: 0.5 }, grpc.status.NOT_FOUND, 'nope');
+});
+
+check('ListBlendPaths and GetInBetween serve the stored blend run', async () => {
+  const paths = await ok(plain, 'ListBlendPaths', { a: byName('chair_000'), b: byName('chair_001') });
+  assert.equal(paths.paths.length, 2);
+  assert.ok(paths.paths[0].score >= paths.paths[1].score, 'best first');
+  const best = paths.paths[0];
+  assert.ok(best.inbetween_count > 0);
+  const ib = await ok(plain, 'GetInBetween', { a: byName('chair_000'), b: byName('chair_001'), path: best.index, index: 0 });
+  const graph = JSON.parse(ib.graph_json);
+  assert.equal(graph.parts.length, ib.part_count);
+  assert.ok(ib.t >= 0 && ib.t <= 1);
+  assert.equal(ib.plausible, true);
+  await fails(plain, 'GetInBetween', { a: byName('chair_000'), b: byName('chair_001'), path: 99, index: 0 },
+    grpc.status.NOT_FOUND, 'path:');
+  await fails(plain, 'ListBlendPaths', { a: byName('chair_001'), b: byName('chair_000') }, grpc.status.NOT_FOUND, 'reverse');
+  const runs = await ok(plain, 'ListRuns', {});
+  assert.ok(runs.runs.some((r) => r.kind === 'blends' && r.served_by.includes('ListBlendPaths')));
+});
+
+check('GetMesh streams a whole OBJ in order, and names a missing format', async () => {
+  const { chunks, error } = await readMesh(plain, {
+    live: { a: byName('chair_000'), b: byName('chair_001'), t: 0 },
+    format: 'MESH_FORMAT_OBJ',
   });
-  const error = await new Promise((resolve) => {
-    stream.on('data', () => resolve(new Error('GetMesh sent data')));
-    stream.on('error', resolve);
-    stream.on('end', () => resolve(new Error('GetMesh ended without a status')));
-  });
-  assert.equal(error.code, grpc.status.FAILED_PRECONDITION, String(error.details || error.message));
-  assert.ok(error.details.includes('topomorph blend'));
+  assert.equal(error, null, String(error && error.details));
+  assert.ok(chunks.length >= 1);
+  let offset = 0;
+  for (const c of chunks) {
+    assert.equal(c.offset, offset);
+    assert.equal(c.total_bytes, chunks[0].total_bytes);
+    assert.equal(c.format, 'MESH_FORMAT_OBJ');
+    offset += c.data.length;
+  }
+  assert.equal(offset, chunks[0].total_bytes);
+  const text = Buffer.concat(chunks.map((c) => c.data)).toString('utf8');
+  assert.ok(text.includes('\nv ') && text.includes('\nf '), 'an OBJ with vertices and faces');
+  const bad = await readMesh(plain, { live: { a: byId(0), b: byId(1), t: 0.5 } });
+  assert.equal(bad.error.code, grpc.status.INVALID_ARGUMENT);
+  assert.ok(bad.error.details.includes('format:'));
 });
 
 check('deadlines are honoured', async () => {

@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: GPL-3.0-or-later
 # The Node.js client test (ctest service.node_client): installs the pinned npm packages with
-# `npm ci` into WORK, makes a small store with the topomorph CLI, starts two servers (plaintext;
-# TLS + token, with a certificate made here by openssl), runs client_test.js, stops the servers.
+# `npm ci` into WORK, makes a small store with the topomorph CLI (and a copy with a blend run),
+# starts two servers (plaintext on the copy; TLS + token on the store, with a certificate made here
+# by openssl), runs client_test.js, stops the servers.
 # Exit 77 (skipped) with the reason when node, npm, openssl or the npm registry is unavailable.
 #   run.sh TOPOMORPH_BINARY WORK
 set -euo pipefail
@@ -36,7 +37,13 @@ cleanup() {
 trap cleanup EXIT
 
 "$bin" --log-level warn generate --category chair --count 3 --seed 7 --out "$tmp/collection" >/dev/null
-"$bin" --log-level warn allpairs --collection "$tmp/collection" --out "$tmp/store" --method baseline --threads 1 >/dev/null
+"$bin" --log-level warn allpairs --collection "$tmp/collection" --out "$tmp/store" --threads 1 >/dev/null
+# The plain server serves a copy with a blend run of chair_000 -> chair_001 (the TLS one has none).
+cp -r "$tmp/store" "$tmp/blendstore"
+chairs="$tmp/collection/chair"
+"$bin" --log-level warn blend "$chairs/chair_000.xml" "$chairs/chair_001.xml" --paths 2 --inbetweens 3 \
+  --out "$tmp/blendstore/blends/c01" >/dev/null
+"$bin" --log-level warn blend-at "$chairs/chair_000.xml" "$chairs/chair_001.xml" --t 0.5 --out "$tmp/live.json" >/dev/null
 openssl req -x509 -newkey rsa:2048 -nodes -days 1 -subj /CN=localhost \
   -addext subjectAltName=DNS:localhost,IP:127.0.0.1 -keyout "$tmp/server.key" -out "$tmp/server.crt" 2>/dev/null
 head -c 24 /dev/urandom | base64 >"$tmp/token"
@@ -46,8 +53,9 @@ chmod 600 "$tmp/token" "$tmp/server.key"
 # a $(...) subshell), so its pid reaches `pids` and the trap stops it.
 start() {
   local name=$1
-  shift
-  "$bin" serve "$tmp/store" --listen 127.0.0.1:0 "$@" >"$tmp/$name.out" 2>"$tmp/$name.err" &
+  local store=$2
+  shift 2
+  "$bin" serve "$store" --listen 127.0.0.1:0 "$@" >"$tmp/$name.out" 2>"$tmp/$name.err" &
   pids+=($!)
   port=
   for _ in $(seq 1 1000); do
@@ -58,18 +66,20 @@ start() {
   cat "$tmp/$name.err" >&2
   return 1
 }
-start plain
+start plain "$tmp/blendstore"
 plain_port=$port
-start tls --tls-cert "$tmp/server.crt" --tls-key "$tmp/server.key" --token-file "$tmp/token"
+start tls "$tmp/store" --tls-cert "$tmp/server.crt" --tls-key "$tmp/server.key" --token-file "$tmp/token"
 tls_port=$port
 
 info=$("$bin" --json store info "$tmp/store")
 nearest=$("$bin" --json store nearest "$tmp/store" -k 2 --distance energy)
+covered=$("$bin" --json store nearest "$tmp/store" -k 2)
 node -e '
-  const [info, nearest, dir] = process.argv.slice(1);
+  const [info, nearest, covered, live, dir] = process.argv.slice(1);
   const n = JSON.parse(nearest);
-  process.stdout.write(JSON.stringify({info: JSON.parse(info), nearest: n, names: n.map((r) => r.shape), k: 2, store_dir: dir}));
-' "$info" "$nearest" "$tmp/store" >"$tmp/expected.json"
+  process.stdout.write(JSON.stringify({info: JSON.parse(info), nearest: n, nearest_covered: JSON.parse(covered),
+    names: n.map((r) => r.shape), k: 2, live_graph: JSON.parse(live), store_dir: dir}));
+' "$info" "$nearest" "$covered" "$(cat "$tmp/live.json")" "$tmp/store" >"$tmp/expected.json"
 
 cd "$work"
 node client_test.js "$repo/proto" "127.0.0.1:$plain_port" "localhost:$tls_port" "$tmp/server.crt" "$tmp/token" "$tmp/expected.json"
