@@ -77,7 +77,8 @@ for t in 0.25 0.5 0.75; do
 done
 
 # The query service (issue 13; README "Query service"): serve the store on loopback, ask it the
-# nearest neighbours of one shape and one correspondence with `topomorph query`, then stop it.
+# nearest neighbours of one shape, one correspondence and one live in-between with `topomorph query`,
+# then stop it.
 echo
 echo "== the query service: topomorph serve on loopback, asked with topomorph query"
 serve_out="$build/demo/serve.out"
@@ -94,6 +95,7 @@ done
 "$topomorph" query "127.0.0.1:$port" status
 "$topomorph" query "127.0.0.1:$port" nearest chair_000 -k 3
 "$topomorph" query "127.0.0.1:$port" correspondence chair_000 chair_001
+"$topomorph" query "127.0.0.1:$port" inbetween chair_000 chair_001 --t 0.5 --out "$build/demo/live-inbetween.json"
 kill -TERM "$serve_pid"
 wait "$serve_pid"
 trap - EXIT
