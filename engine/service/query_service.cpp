@@ -625,6 +625,7 @@ grpc::Status QueryService::ListRuns(grpc::ServerContext* context, const v1::List
     for (const BlendRunSummary& b : impl_->blends->summaries()) {
       v1::RunSummary* br = response->add_runs();
       br->set_kind("blends");
+      br->set_name(b.run);
       br->set_tasks_committed(b.paths_committed);
       br->set_tasks_total(b.paths_total);
       br->set_still_writing(!b.complete);

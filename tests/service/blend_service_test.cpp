@@ -304,6 +304,7 @@ TEST(BlendRuns, PathsAndInBetweensAreTheStoredOnes) {
   ASSERT_TRUE(s.call(&Stub::ListRuns, v1::ListRunsRequest{}, runs).ok());
   ASSERT_EQ(runs.runs_size(), 2);
   EXPECT_EQ(runs.runs(1).kind(), "blends");
+  EXPECT_EQ(runs.runs(1).name(), "chair-table");
   EXPECT_EQ(runs.runs(1).tasks_committed(), 4u);
   EXPECT_EQ(runs.runs(1).tasks_total(), 4u);
   EXPECT_FALSE(runs.runs(1).still_writing());
