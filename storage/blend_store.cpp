@@ -4,7 +4,9 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <nlohmann/json.hpp>
+#include <tuple>
 
 #include "core/common/errors.h"
 #include "core/graph/structure_graph.h"
@@ -48,14 +50,29 @@ void write_column(H5File& f, const std::string& name, hid_t type, const std::vec
 
 std::string BlendManifest::fingerprint() const {
   std::string identity;
-  for (const std::string* s :
-       {&source_name, &target_name, &source_graph_json, &target_graph_json, &correspondence_json, &parameters}) {
-    identity += std::to_string(s->size()) + ":" + *s + "\n";
+  const auto text = [&identity](const std::string& s) { identity += std::to_string(s.size()) + ":" + s + "\n"; };
+  for (const BlendShapeEntry& shape : shapes) {
+    text(shape.name);
+    text(shape.graph_json);
   }
+  for (const BlendPairManifest& pair : pairs) {
+    identity += fmt::format("pair {} {}\n", pair.source, pair.target);
+    text(pair.correspondence_json);
+    text(pair.error);
+    for (const std::string& n : pair.nodes) identity += "node " + n + "\n";
+    for (const BlendManifestOp& op : pair.ops)
+      identity += "op " + op.kind + " " + fmt::format("{}", fmt::join(op.nodes, ",")) + "\n";
+  }
+  text(parameters);
   identity += fmt::format("seed={} paths={} inbetweens={} distinct={}\n", seed, paths, inbetweens, distinct);
-  for (const std::string& n : nodes) identity += "node " + n + "\n";
-  for (const BlendManifestOp& op : ops) identity += "op " + op.kind + " " + fmt::format("{}", fmt::join(op.nodes, ",")) + "\n";
   return content_hash(identity);
+}
+
+std::uint32_t BlendManifest::add_shape(const std::string& name, const std::string& path, const std::string& graph_json) {
+  for (std::size_t i = 0; i < shapes.size(); ++i)
+    if (shapes[i].name == name) return static_cast<std::uint32_t>(i);
+  shapes.push_back({name, path, graph_json});
+  return static_cast<std::uint32_t>(shapes.size() - 1);
 }
 
 std::string format_blend_correspondence(const Correspondence& c, const StructureGraph& source, const StructureGraph& target) {
@@ -71,23 +88,58 @@ std::string format_blend_correspondence(const Correspondence& c, const Structure
   return json({{"matches", matches}}).dump();
 }
 
+Correspondence parse_blend_correspondence(std::string_view text, const StructureGraph& source, const StructureGraph& target,
+                                          std::string_view name) {
+  Correspondence c;
+  try {
+    const json j = json::parse(text);
+    for (const json& jm : j.at("matches")) {
+      PartMatch m;
+      m.origin = MatchOrigin::Given;
+      for (const auto& [side, graph, key] : {std::tuple{&m.source, &source, "source"}, std::tuple{&m.target, &target, "target"}})
+        for (const json& n : jm.at(key)) {
+          const std::string part = n.get<std::string>();
+          const auto id = graph->find_part(part);
+          if (!id) throw NotFound(fmt::format("{}: shape {} has no part '{}'", name, graph->name, part));
+          side->push_back(*id);
+        }
+      const std::string split = jm.at("split").get<std::string>();
+      m.split = split == "clone" ? SplitForm::Clone : split == "cut" ? SplitForm::Cut : SplitForm::None;
+      if (split != "clone" && split != "cut" && split != "none") throw FormatError(fmt::format("{}: split '{}'", name, split));
+      if (jm.contains("pieces")) m.pieces = jm.at("pieces").get<std::vector<std::uint16_t>>();
+      c.matches.push_back(std::move(m));
+    }
+  } catch (const json::exception& e) {
+    throw FormatError(fmt::format("{}: malformed correspondence ({})", name, e.what()));
+  }
+  return c;
+}
+
 std::string format_blend_manifest(const BlendManifest& m) {
   json j;
   j["format"] = schema::kBlendFormatName;
   j["schema_version"] = schema::kBlendVersion;
   j["run_kind"] = schema::kRunBlend;
   j["run_fingerprint"] = m.fingerprint();
-  j["source"] = {{"name", m.source_name}, {"path", m.source_path}, {"graph", m.source_graph_json}};
-  j["target"] = {{"name", m.target_name}, {"path", m.target_path}, {"graph", m.target_graph_json}};
-  j["correspondence"] = {{"origin", m.correspondence_origin}, {"json", m.correspondence_json}};
+  j["pair_selection"] = m.pair_selection;
   j["seed"] = m.seed;
   j["paths"] = m.paths;
   j["inbetweens"] = m.inbetweens;
   j["distinct"] = m.distinct;
   j[schema::kManifestParameters] = parameter_lines(m.parameters);
-  j["nodes"] = m.nodes;
-  j["ops"] = json::array();
-  for (const BlendManifestOp& op : m.ops) j["ops"].push_back({{"kind", op.kind}, {"nodes", op.nodes}});
+  j["shapes"] = json::array();
+  for (const BlendShapeEntry& s : m.shapes) j["shapes"].push_back({{"name", s.name}, {"path", s.path}, {"graph", s.graph_json}});
+  j["pairs"] = json::array();
+  for (const BlendPairManifest& p : m.pairs) {
+    json jp = {{"source", p.source},
+               {"target", p.target},
+               {"correspondence", {{"origin", p.correspondence_origin}, {"json", p.correspondence_json}}},
+               {"error", p.error},
+               {"nodes", p.nodes},
+               {"ops", json::array()}};
+    for (const BlendManifestOp& op : p.ops) jp["ops"].push_back({{"kind", op.kind}, {"nodes", op.nodes}});
+    j["pairs"].push_back(std::move(jp));
+  }
   j["topomorph_version"] = m.tool_version;
   return j.dump(1) + "\n";
 }
@@ -109,33 +161,69 @@ BlendManifest read_blend_manifest(const fs::path& dir) {
                                  schema::kBlendVersion));
   BlendManifest m;
   try {
-    m.source_name = j.at("source").at("name").get<std::string>();
-    m.source_path = j.at("source").at("path").get<std::string>();
-    m.source_graph_json = j.at("source").at("graph").get<std::string>();
-    m.target_name = j.at("target").at("name").get<std::string>();
-    m.target_path = j.at("target").at("path").get<std::string>();
-    m.target_graph_json = j.at("target").at("graph").get<std::string>();
-    m.correspondence_origin = j.at("correspondence").at("origin").get<std::string>();
-    m.correspondence_json = j.at("correspondence").at("json").get<std::string>();
+    m.pair_selection = j.value("pair_selection", "");
     m.seed = j.at("seed").get<std::uint64_t>();
     m.paths = j.at("paths").get<std::uint32_t>();
     m.inbetweens = j.at("inbetweens").get<std::uint32_t>();
     m.distinct = j.at("distinct").get<std::uint32_t>();
     for (const json& line : j.at(schema::kManifestParameters)) m.parameters += line.get<std::string>() + "\n";
-    m.nodes = j.at("nodes").get<std::vector<std::string>>();
-    for (const json& op : j.at("ops"))
-      m.ops.push_back({op.at("kind").get<std::string>(), op.at("nodes").get<std::vector<std::uint32_t>>()});
+    for (const json& s : j.at("shapes"))
+      m.shapes.push_back({s.at("name").get<std::string>(), s.at("path").get<std::string>(), s.at("graph").get<std::string>()});
+    for (const json& jp : j.at("pairs")) {
+      BlendPairManifest p;
+      p.source = jp.at("source").get<std::uint32_t>();
+      p.target = jp.at("target").get<std::uint32_t>();
+      p.correspondence_origin = jp.at("correspondence").at("origin").get<std::string>();
+      p.correspondence_json = jp.at("correspondence").at("json").get<std::string>();
+      p.error = jp.at("error").get<std::string>();
+      p.nodes = jp.at("nodes").get<std::vector<std::string>>();
+      for (const json& op : jp.at("ops"))
+        p.ops.push_back({op.at("kind").get<std::string>(), op.at("nodes").get<std::vector<std::uint32_t>>()});
+      if (p.source >= m.shapes.size() || p.target >= m.shapes.size())
+        throw StoreError(fmt::format("{}: pair {} names shape {} or {} of {}", path.string(), m.pairs.size(), p.source, p.target,
+                                     m.shapes.size()));
+      m.pairs.push_back(std::move(p));
+    }
     m.tool_version = j.value("topomorph_version", "");
   } catch (const json::exception& e) {
     throw StoreError(path.string() + ": malformed manifest (" + e.what() + ")");
   }
+  if (m.pairs.empty()) throw StoreError(path.string() + ": a blend run without pairs");
   if (m.fingerprint() != j.value("run_fingerprint", ""))
     throw StoreError(path.string() + ": run fingerprint does not match its content (edited or damaged)");
   return m;
 }
 
+namespace {
+
+/// Why two manifests of different fingerprints differ, for people.
+std::string manifest_difference(const fs::path& dir, const BlendManifest& old, const BlendManifest& now) {
+  if (old.pairs.size() != now.pairs.size())
+    return fmt::format("it blends {} pairs, this run {}", old.pairs.size(), now.pairs.size());
+  for (std::size_t q = 0; q < old.pairs.size(); ++q)
+    if (old.source_name(q) != now.source_name(q) || old.target_name(q) != now.target_name(q))
+      return fmt::format("its pair {} is {} -> {}, in this run {} -> {}", q, old.source_name(q), old.target_name(q),
+                         now.source_name(q), now.target_name(q));
+  if (old.seed != now.seed || old.paths != now.paths || old.inbetweens != now.inbetweens || old.distinct != now.distinct)
+    return fmt::format("it has seed {}, {} paths, {} in-betweens, k {}; this run seed {}, {} paths, {} in-betweens, k {}",
+                       old.seed, old.paths, old.inbetweens, old.distinct, now.seed, now.paths, now.inbetweens, now.distinct);
+  if (const std::string p = parameter_mismatch("run " + dir.string(), old.parameters, now.parameters); !p.empty()) return p;
+  for (std::size_t q = 0; q < old.pairs.size(); ++q)
+    if (old.pairs[q] != now.pairs[q] || old.shapes[old.pairs[q].source] != now.shapes[now.pairs[q].source] ||
+        old.shapes[old.pairs[q].target] != now.shapes[now.pairs[q].target])
+      return fmt::format("pair {} ({} -> {}): its shapes, correspondence or plan differ", q, old.source_name(q),
+                         old.target_name(q));
+  return "its shapes, correspondences or plans differ";
+}
+
+}  // namespace
+
 BlendStore BlendStore::open(const fs::path& dir, BlendManifest manifest, bool resume) {
-  TOPOMORPH_CHECK(manifest.paths >= 1, "a blend run needs at least one path");
+  TOPOMORPH_CHECK(manifest.paths >= 1, "a blend run needs at least one path per pair");
+  TOPOMORPH_CHECK(!manifest.pairs.empty(), "a blend run needs at least one pair");
+  for (const BlendPairManifest& p : manifest.pairs)
+    TOPOMORPH_CHECK(p.source < manifest.shapes.size() && p.target < manifest.shapes.size(),
+                    fmt::format("pair names shape {} or {} of {}", p.source, p.target, manifest.shapes.size()));
   BlendStore store;
   std::error_code ec;
   if (!fs::exists(dir / schema::kManifestFile, ec)) {
@@ -147,119 +235,184 @@ BlendStore BlendStore::open(const fs::path& dir, BlendManifest manifest, bool re
     write_file_atomically(dir / schema::kManifestFile, format_blend_manifest(manifest));
   } else {
     const BlendManifest old = read_blend_manifest(dir);
-    if (old.fingerprint() != manifest.fingerprint()) {
-      std::string why = "its pair, correspondence or plan differ";
-      if (old.source_name != manifest.source_name || old.target_name != manifest.target_name)
-        why = fmt::format("it blends {} -> {}, this run {} -> {}", old.source_name, old.target_name, manifest.source_name,
-                          manifest.target_name);
-      else if (old.seed != manifest.seed || old.paths != manifest.paths || old.inbetweens != manifest.inbetweens ||
-               old.distinct != manifest.distinct)
-        why = fmt::format("it has seed {}, {} paths, {} in-betweens, k {}; this run seed {}, {} paths, {} in-betweens, k {}",
-                          old.seed, old.paths, old.inbetweens, old.distinct, manifest.seed, manifest.paths, manifest.inbetweens,
-                          manifest.distinct);
-      else if (const std::string p = parameter_mismatch("run " + dir.string(), old.parameters, manifest.parameters); !p.empty())
-        why = p;
-      throw StoreError(fmt::format("{}: refusing to mix runs: {}; use a new --out folder", dir.string(), why));
-    }
+    if (old.fingerprint() != manifest.fingerprint())
+      throw StoreError(fmt::format("{}: refusing to mix runs: {}; use a new run folder", dir.string(),
+                                   manifest_difference(dir, old, manifest)));
     if (!resume)
-      throw StoreError(dir.string() + ": already holds this blend run; pass --resume to continue it, or choose another --out");
+      throw StoreError(dir.string() + ": already holds this blend run; pass --resume to continue it, or choose another folder");
     manifest = old;
   }
   store.manifest_ = std::move(manifest);
-  store.log_.emplace(BatchLog::open(dir, {schema::kRunBlend, store.manifest_.fingerprint(), 0}, store.manifest_.paths));
+  store.log_.emplace(BatchLog::open(dir, {schema::kRunBlend, store.manifest_.fingerprint(), 0}, store.manifest_.task_total()));
   return store;
 }
 
 void BlendStore::commit(std::vector<TaskRecord> records) { log_->commit(std::move(records)); }
 
+namespace {
+
+BlendRecord decode_checked(std::uint64_t task, std::string_view bytes, std::uint32_t paths) {
+  BlendRecord r = decode_blend_record(bytes);
+  if (static_cast<std::uint64_t>(r.pair) * paths + r.path != task || r.path >= paths)
+    throw StoreError(fmt::format("record of task {} is pair {} path {}", task, r.pair, r.path));
+  return r;
+}
+
+}  // namespace
+
 std::vector<BlendRecord> BlendStore::records() const {
   std::vector<BlendRecord> out;
   log_->for_each_in_task_order(0, [&](std::uint64_t task, std::string_view bytes, double) {
-    BlendRecord r = decode_blend_record(bytes);
-    if (r.path != task) throw StoreError(fmt::format("record of task {} is path {}", task, r.path));
-    out.push_back(std::move(r));
+    out.push_back(decode_checked(task, bytes, manifest_.paths));
   });
   return out;
 }
 
-void BlendStore::consolidate(const BlendSelection& selection) const {
-  const BlendManifest& m = manifest_;
-  const std::vector<BlendRecord> records = this->records();
-  const std::size_t nodes = m.nodes.size();
-  // Path columns, indexed by path (paths not committed have status failed and no rows).
-  const std::size_t n = m.paths;
-  std::vector<std::uint64_t> seed(n, 0), ib_offsets(n + 1, 0), slot_offsets(n + 1, 0), slot_op_offsets{0};
-  std::vector<std::uint8_t> status(n, 1);
-  std::vector<double> score(n, 0.0);
-  std::vector<std::uint32_t> rank(n, 0xffffffffu), sampled(n, 0), kept(n, 0), rg(n, 0), rp(n, 0), rc(n, 0), slot_ops;
-  std::vector<std::string> errors(n, "not computed");
-  for (std::size_t r = 0; r < selection.ranking.size(); ++r) {
-    TOPOMORPH_CHECK(selection.ranking[r] < n, fmt::format("ranked path {} out of range", selection.ranking[r]));
-    rank[selection.ranking[r]] = static_cast<std::uint32_t>(r);
+void BlendStore::for_each_pair(
+    const std::function<void(std::uint32_t pair, const std::vector<BlendRecord>& records)>& visit) const {
+  std::vector<BlendRecord> current;
+  std::uint32_t next = 0;  // the next pair to visit
+  const auto flush_until = [&](std::uint32_t pair) {
+    for (; next < pair; ++next) {
+      visit(next, current);
+      current.clear();
+    }
+  };
+  // Windows of whole pairs' worth of tasks keep memory at about one pair's records.
+  log_->for_each_in_task_order(std::max<std::size_t>(manifest_.paths, 1),
+                               [&](std::uint64_t task, std::string_view bytes, double) {
+                                 BlendRecord r = decode_checked(task, bytes, manifest_.paths);
+                                 flush_until(r.pair);
+                                 current.push_back(std::move(r));
+                               });
+  flush_until(static_cast<std::uint32_t>(manifest_.pairs.size()));
+}
+
+namespace {
+
+/// uint8 texts back to back and their n+1 offsets.
+void write_texts(H5File& f, const char* offsets_name, const char* bytes_name, const std::vector<const std::string*>& texts) {
+  std::string bytes;
+  std::vector<std::uint64_t> offsets{0};
+  for (const std::string* t : texts) {
+    bytes += *t;
+    offsets.push_back(bytes.size());
   }
-  // In-between columns, by (path, index).
-  std::vector<std::uint32_t> ib_path, ib_index, groups_checked, contacts_checked;
+  write_column(f, offsets_name, H5T_NATIVE_UINT64, offsets);
+  f.write_array(bytes_name, H5T_NATIVE_UINT8, bytes.data(), bytes.size(), 1);
+}
+
+}  // namespace
+
+void BlendStore::consolidate(const BlendSelector& select) const {
+  const BlendManifest& m = manifest_;
+  const std::size_t pair_count = m.pairs.size();
+  const std::size_t n = m.paths;
+  const std::size_t tasks = pair_count * n;
+  // Path columns, one row per task (tasks not committed have status 2 and no rows).
+  std::vector<std::uint64_t> seed(tasks, 0), ib_offsets(tasks + 1, 0), slot_offsets(tasks + 1, 0), slot_op_offsets{0};
+  std::vector<std::uint8_t> status(tasks, schema::kBlendPathNotCommitted);
+  std::vector<double> score(tasks, 0.0);
+  std::vector<std::uint32_t> rank(tasks, 0xffffffffu), sampled(tasks, 0), kept(tasks, 0), rg(tasks, 0), rp(tasks, 0),
+      rc(tasks, 0), slot_ops;
+  std::vector<std::string> errors(tasks, "not computed");
+  std::vector<std::uint32_t> ranking;
+  std::vector<std::uint64_t> ranking_offsets{0}, distinct_offsets{0}, local_t_offsets{0};
+  // In-between columns, by (pair, path, index).
+  std::vector<std::uint32_t> ib_pair, ib_path, ib_index, groups_checked, contacts_checked;
   std::vector<double> ib_t, deviations, ib_score, local_t;
   std::vector<std::uint8_t> flags, distinct;
   std::string graphs;
   std::vector<std::uint64_t> graph_offsets{0}, distinct_rows;
-  std::size_t next = 0;  // selection.distinct position
-  for (const BlendRecord& rec : records) {
-    const std::size_t p = rec.path;
-    seed[p] = rec.seed;
-    status[p] = rec.ok ? 0 : 1;
-    score[p] = rec.score;
-    sampled[p] = rec.sampled;
-    kept[p] = rec.kept;
-    rg[p] = rec.rejected_global;
-    rp[p] = rec.rejected_group;
-    rc[p] = rec.rejected_contact;
-    errors[p] = rec.ok ? "" : rec.error;
-    for (const auto& slot : rec.order.slots) {
-      for (BlendOpId op : slot) slot_ops.push_back(op.value);
-      slot_op_offsets.push_back(slot_ops.size());
+  std::uint64_t committed = 0;
+
+  for_each_pair([&](std::uint32_t q, const std::vector<BlendRecord>& records) {
+    const std::size_t nodes = m.pairs[q].nodes.size();
+    const BlendSelection selection = select(q, records);
+    for (std::size_t r = 0; r < selection.ranking.size(); ++r) {
+      TOPOMORPH_CHECK(selection.ranking[r] < n, fmt::format("pair {}: ranked path {} out of range", q, selection.ranking[r]));
+      rank[q * n + selection.ranking[r]] = static_cast<std::uint32_t>(r);
     }
-    slot_offsets[p + 1] = rec.order.slots.size();
-    ib_offsets[p + 1] = rec.inbetweens.size();
-    for (const BlendInBetweenRecord& b : rec.inbetweens) {
-      TOPOMORPH_CHECK(b.local_t.size() == nodes,
-                      fmt::format("path {} in-between {}: {} local times for {} nodes", p, b.index, b.local_t.size(), nodes));
-      const std::uint64_t row = ib_path.size();
-      ib_path.push_back(rec.path);
-      ib_index.push_back(b.index);
-      ib_t.push_back(b.t);
-      deviations.insert(deviations.end(), {b.scores.global_symmetry, b.scores.group_symmetry, b.scores.contact});
-      groups_checked.push_back(b.scores.groups_checked);
-      contacts_checked.push_back(b.scores.contacts_checked);
-      flags.push_back(static_cast<std::uint8_t>((b.scores.global_checked ? 1 : 0) | (b.scores.global_rejected ? 2 : 0) |
-                                                (b.scores.group_rejected ? 4 : 0) | (b.scores.contact_rejected ? 8 : 0)));
-      ib_score.push_back(b.scores.score());
-      local_t.insert(local_t.end(), b.local_t.begin(), b.local_t.end());
-      graphs += b.graph_json;
-      graph_offsets.push_back(graphs.size());
-      const bool is_distinct = next < selection.distinct.size() && selection.distinct[next].first == rec.path &&
-                               selection.distinct[next].second == b.index;
-      distinct.push_back(is_distinct ? 1 : 0);
-      if (is_distinct) {
-        distinct_rows.push_back(row);
-        ++next;
+    ranking.insert(ranking.end(), selection.ranking.begin(), selection.ranking.end());
+    ranking_offsets.push_back(ranking.size());
+    std::size_t next = 0;  // selection.distinct position
+    committed += records.size();
+    for (const BlendRecord& rec : records) {
+      const std::size_t row_of_path = q * n + rec.path;
+      seed[row_of_path] = rec.seed;
+      status[row_of_path] = rec.ok ? 0 : 1;
+      score[row_of_path] = rec.score;
+      sampled[row_of_path] = rec.sampled;
+      kept[row_of_path] = rec.kept;
+      rg[row_of_path] = rec.rejected_global;
+      rp[row_of_path] = rec.rejected_group;
+      rc[row_of_path] = rec.rejected_contact;
+      errors[row_of_path] = rec.ok ? "" : rec.error;
+      for (const auto& slot : rec.order.slots) {
+        for (BlendOpId op : slot) slot_ops.push_back(op.value);
+        slot_op_offsets.push_back(slot_ops.size());
+      }
+      slot_offsets[row_of_path + 1] = rec.order.slots.size();
+      ib_offsets[row_of_path + 1] = rec.inbetweens.size();
+      for (const BlendInBetweenRecord& b : rec.inbetweens) {
+        TOPOMORPH_CHECK(b.local_t.size() == nodes, fmt::format("pair {} path {} in-between {}: {} local times for {} nodes", q,
+                                                               rec.path, b.index, b.local_t.size(), nodes));
+        const std::uint64_t row = ib_path.size();
+        ib_pair.push_back(q);
+        ib_path.push_back(rec.path);
+        ib_index.push_back(b.index);
+        ib_t.push_back(b.t);
+        deviations.insert(deviations.end(), {b.scores.global_symmetry, b.scores.group_symmetry, b.scores.contact});
+        groups_checked.push_back(b.scores.groups_checked);
+        contacts_checked.push_back(b.scores.contacts_checked);
+        flags.push_back(static_cast<std::uint8_t>((b.scores.global_checked ? 1 : 0) | (b.scores.global_rejected ? 2 : 0) |
+                                                  (b.scores.group_rejected ? 4 : 0) | (b.scores.contact_rejected ? 8 : 0)));
+        ib_score.push_back(b.scores.score());
+        local_t.insert(local_t.end(), b.local_t.begin(), b.local_t.end());
+        graphs += b.graph_json;
+        graph_offsets.push_back(graphs.size());
+        const bool is_distinct = next < selection.distinct.size() && selection.distinct[next].first == rec.path &&
+                                 selection.distinct[next].second == b.index;
+        distinct.push_back(is_distinct ? 1 : 0);
+        if (is_distinct) {
+          distinct_rows.push_back(row);
+          ++next;
+        }
       }
     }
+    if (next != selection.distinct.size())
+      throw StoreError(
+          fmt::format("pair {}: distinct in-between {} of {} is not a committed in-between (or not in (path, index) order)", q,
+                      next + 1, selection.distinct.size()));
+    distinct_offsets.push_back(distinct_rows.size());
+    local_t_offsets.push_back(local_t.size());
+  });
+  for (std::size_t t = 0; t < tasks; ++t) {
+    ib_offsets[t + 1] += ib_offsets[t];
+    slot_offsets[t + 1] += slot_offsets[t];
   }
-  if (next != selection.distinct.size())
-    throw StoreError(fmt::format("distinct in-between {} of {} is not a committed in-between (or not in (path, index) order)",
-                                 next + 1, selection.distinct.size()));
-  for (std::size_t p = 0; p < n; ++p) {
-    ib_offsets[p + 1] += ib_offsets[p];
-    slot_offsets[p + 1] += slot_offsets[p];
+  std::vector<std::string> shape_names, node_names, op_kinds, origins, pair_errors;
+  std::vector<const std::string*> shape_graphs, correspondences;
+  std::vector<std::uint32_t> pair_source, pair_target, op_nodes;
+  std::vector<std::uint64_t> node_offsets{0}, op_offsets{0}, op_node_offsets{0};
+  for (const BlendShapeEntry& s : m.shapes) {
+    shape_names.push_back(s.name);
+    shape_graphs.push_back(&s.graph_json);
   }
-  std::vector<std::string> op_kinds;
-  std::vector<std::uint64_t> op_offsets{0};
-  std::vector<std::uint32_t> op_nodes;
-  for (const BlendManifestOp& op : m.ops) {
-    op_kinds.push_back(op.kind);
-    op_nodes.insert(op_nodes.end(), op.nodes.begin(), op.nodes.end());
-    op_offsets.push_back(op_nodes.size());
+  for (const BlendPairManifest& p : m.pairs) {
+    pair_source.push_back(p.source);
+    pair_target.push_back(p.target);
+    origins.push_back(p.correspondence_origin);
+    pair_errors.push_back(p.error);
+    correspondences.push_back(&p.correspondence_json);
+    node_names.insert(node_names.end(), p.nodes.begin(), p.nodes.end());
+    node_offsets.push_back(node_names.size());
+    for (const BlendManifestOp& op : p.ops) {
+      op_kinds.push_back(op.kind);
+      op_nodes.insert(op_nodes.end(), op.nodes.begin(), op.nodes.end());
+      op_node_offsets.push_back(op_nodes.size());
+    }
+    op_offsets.push_back(op_kinds.size());
   }
 
   const fs::path tmp = temporary_path(dir() / schema::kBlendsFile);
@@ -268,28 +421,38 @@ void BlendStore::consolidate(const BlendSelection& selection) const {
     f.attr_string("/", schema::kAttrFormat, schema::kBlendFormatName);
     f.attr_u64("/", schema::kAttrVersion, schema::kBlendVersion);
     f.attr_string("/", schema::kAttrRunFingerprintRoot, m.fingerprint());
-    f.attr_string("/", schema::kAttrSourceName, m.source_name);
-    f.attr_string("/", schema::kAttrTargetName, m.target_name);
-    f.attr_string("/", schema::kAttrCorrespondenceOrigin, m.correspondence_origin);
+    f.attr_string("/", schema::kAttrPairSelection, m.pair_selection);
     f.attr_u64("/", schema::kAttrSeed, m.seed);
+    f.attr_u64("/", schema::kAttrBlendPairCount, pair_count);
     f.attr_u64("/", schema::kAttrPathCount, m.paths);
     f.attr_u64("/", schema::kAttrInBetweensPerPath, m.inbetweens);
     f.attr_u64("/", schema::kAttrDistinctK, m.distinct);
-    f.attr_u64("/", schema::kAttrPathsCommitted, records.size());
-    f.attr_u64("/", schema::kAttrComplete, records.size() == n ? 1 : 0);
+    f.attr_u64("/", schema::kAttrPathsCommitted, committed);
+    f.attr_u64("/", schema::kAttrComplete, committed == tasks ? 1 : 0);
     f.attr_string("/", schema::kAttrParameters, json({{schema::kManifestParameters, parameter_lines(m.parameters)}}).dump());
     f.attr_string("/", schema::kAttrToolVersion, m.tool_version);
     f.attr_string("/", schema::kAttrHdf5Version, hdf5_version());
 
     f.create_group(schema::kBlendInputsGroup);
-    f.write_array(schema::kBlendSourceGraph, H5T_NATIVE_UINT8, m.source_graph_json.data(), m.source_graph_json.size(), 1);
-    f.write_array(schema::kBlendTargetGraph, H5T_NATIVE_UINT8, m.target_graph_json.data(), m.target_graph_json.size(), 1);
-    f.write_array(schema::kBlendCorrespondence, H5T_NATIVE_UINT8, m.correspondence_json.data(), m.correspondence_json.size(), 1);
+    f.write_strings(schema::kBlendShapeNames, shape_names);
+    write_texts(f, schema::kBlendGraphOffsets, schema::kBlendGraphs, shape_graphs);
+
+    f.create_group(schema::kBlendPairsGroup);
+    write_column(f, schema::kBlendPairSource, H5T_NATIVE_UINT32, pair_source);
+    write_column(f, schema::kBlendPairTarget, H5T_NATIVE_UINT32, pair_target);
+    f.write_strings(schema::kBlendPairOrigins, origins);
+    f.write_strings(schema::kBlendPairErrors, pair_errors);
+    write_texts(f, schema::kBlendCorrespondenceOffsets, schema::kBlendCorrespondences, correspondences);
+    write_column(f, schema::kBlendPairNodeOffsets, H5T_NATIVE_UINT64, node_offsets);
+    write_column(f, schema::kBlendPairOpOffsets, H5T_NATIVE_UINT64, op_offsets);
+    write_column(f, schema::kBlendPairRankingOffsets, H5T_NATIVE_UINT64, ranking_offsets);
+    write_column(f, schema::kBlendPairDistinctOffsets, H5T_NATIVE_UINT64, distinct_offsets);
+    write_column(f, schema::kBlendPairLocalTOffsets, H5T_NATIVE_UINT64, local_t_offsets);
 
     f.create_group(schema::kBlendPlanGroup);
-    f.write_strings(schema::kBlendNodeNames, m.nodes);
+    f.write_strings(schema::kBlendNodeNames, node_names);
     f.write_strings(schema::kBlendOpKinds, op_kinds);
-    write_column(f, schema::kBlendOpNodeOffsets, H5T_NATIVE_UINT64, op_offsets);
+    write_column(f, schema::kBlendOpNodeOffsets, H5T_NATIVE_UINT64, op_node_offsets);
     write_column(f, schema::kBlendOpNodes, H5T_NATIVE_UINT32, op_nodes);
 
     f.create_group(schema::kBlendPathsGroup);
@@ -303,13 +466,14 @@ void BlendStore::consolidate(const BlendSelection& selection) const {
     write_column(f, schema::kBlendPathRejectedGroup, H5T_NATIVE_UINT32, rp);
     write_column(f, schema::kBlendPathRejectedContact, H5T_NATIVE_UINT32, rc);
     f.write_strings(schema::kBlendPathErrors, errors);
-    write_column(f, schema::kBlendRanking, H5T_NATIVE_UINT32, selection.ranking);
+    write_column(f, schema::kBlendRanking, H5T_NATIVE_UINT32, ranking);
     write_column(f, schema::kBlendPathInBetweenOffsets, H5T_NATIVE_UINT64, ib_offsets);
     write_column(f, schema::kBlendPathSlotOffsets, H5T_NATIVE_UINT64, slot_offsets);
     write_column(f, schema::kBlendSlotOpOffsets, H5T_NATIVE_UINT64, slot_op_offsets);
     write_column(f, schema::kBlendSlotOps, H5T_NATIVE_UINT32, slot_ops);
 
     f.create_group(schema::kBlendInBetweensGroup);
+    write_column(f, schema::kBlendIbPair, H5T_NATIVE_UINT32, ib_pair);
     write_column(f, schema::kBlendIbPath, H5T_NATIVE_UINT32, ib_path);
     write_column(f, schema::kBlendIbIndex, H5T_NATIVE_UINT32, ib_index);
     write_column(f, schema::kBlendIbT, H5T_NATIVE_DOUBLE, ib_t);
@@ -319,7 +483,7 @@ void BlendStore::consolidate(const BlendSelection& selection) const {
     write_column(f, schema::kBlendIbContactsChecked, H5T_NATIVE_UINT32, contacts_checked);
     write_column(f, schema::kBlendIbScore, H5T_NATIVE_DOUBLE, ib_score);
     write_column(f, schema::kBlendIbDistinct, H5T_NATIVE_UINT8, distinct);
-    f.write_matrix(schema::kBlendIbLocalT, local_t.data(), ib_path.size(), nodes);
+    write_column(f, schema::kBlendIbLocalT, H5T_NATIVE_DOUBLE, local_t);
     write_column(f, schema::kBlendIbGraphOffsets, H5T_NATIVE_UINT64, graph_offsets);
     f.write_array(schema::kBlendIbGraphs, H5T_NATIVE_UINT8, graphs.data(), graphs.size(), 1);
     write_column(f, schema::kBlendDistinctRows, H5T_NATIVE_UINT64, distinct_rows);

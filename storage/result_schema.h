@@ -91,51 +91,71 @@ inline constexpr const char* kAttrRanks = "ranks";
 inline constexpr const char* kAttrThreads = "threads_per_rank";
 
 // ---- blend runs (storage/blend_store.h): RUN/manifest.json, batches/, journal.log, blends.h5 ------
+// A blend run holds the paths of a list of pairs (P ≥ 1; `topomorph blend` writes P = 1, `topomorph
+// blends RESULTS` writes RESULTS/blends/<RUN>/). Task id of path p of pair q = q · N + p (N paths per
+// pair); every table below is ordered by (pair, path, in-between index). No variable-length HDF5
+// types: texts are uint8 bytes back to back with uint64 offsets (CSR), names are fixed strings.
 inline constexpr const char* kRunBlend = "blend";
-inline constexpr int kBlendVersion = 1;
+inline constexpr int kBlendVersion = 2;
 inline constexpr const char* kBlendFormatName = "topomorph-blends";
 inline constexpr const char* kBlendsFile = "blends.h5";  ///< the consolidated, deterministic file
+inline constexpr const char* kBlendRunsDir = "blends";   ///< RESULTS/blends/<RUN>/: the blend runs of a store
+inline constexpr const char* kDefaultBlendRun = "default";
 // blends.h5 root attributes (besides kAttrFormat, kAttrVersion, kAttrSeed, kAttrToolVersion,
-// kAttrHdf5Version, kAttrParameters): the pair, the run's size and completeness.
-inline constexpr const char* kAttrSourceName = "source_name";
-inline constexpr const char* kAttrTargetName = "target_name";
-inline constexpr const char* kAttrCorrespondenceOrigin = "correspondence_origin";  ///< "geotopo" or the file
+// kAttrHdf5Version, kAttrParameters, kAttrComplete): the run's size and completeness.
 inline constexpr const char* kAttrRunFingerprintRoot = "run_fingerprint";
-inline constexpr const char* kAttrPathCount = "path_count";
+inline constexpr const char* kAttrBlendPairCount = "pair_count";  ///< P
+inline constexpr const char* kAttrPathCount = "path_count";       ///< N, paths per pair
 inline constexpr const char* kAttrInBetweensPerPath = "inbetweens_per_path";  ///< b*
-inline constexpr const char* kAttrDistinctK = "distinct_k";
-inline constexpr const char* kAttrPathsCommitted = "paths_committed";
-// inputs: native graph JSON texts of the source and target as given, the correspondence as JSON
-// {"matches": [{"source": [names], "target": [names], "split": "none|clone|cut", "pieces": [...]}]}
+inline constexpr const char* kAttrDistinctK = "distinct_k";                   ///< k per pair
+inline constexpr const char* kAttrPathsCommitted = "paths_committed";         ///< of P · N
+inline constexpr const char* kAttrPairSelection = "pair_selection";  ///< how the pairs were chosen (text)
+// inputs: the S shapes the pairs name (native graph JSON texts as given)
 inline constexpr const char* kBlendInputsGroup = "/inputs";
-inline constexpr const char* kBlendSourceGraph = "/inputs/source_graph_json";       ///< uint8 text
-inline constexpr const char* kBlendTargetGraph = "/inputs/target_graph_json";       ///< uint8 text
-inline constexpr const char* kBlendCorrespondence = "/inputs/correspondence_json";  ///< uint8 text
-// plan: the augmented node set every in-between is a subset of, and the ops paths order
+inline constexpr const char* kBlendShapeNames = "/inputs/shape_names";          ///< S fixed strings
+inline constexpr const char* kBlendGraphOffsets = "/inputs/graph_offsets";      ///< S+1 uint64 into graph_json
+inline constexpr const char* kBlendGraphs = "/inputs/graph_json";               ///< uint8 native graph texts
+// pairs: one row per pair q; its correspondence as JSON {"matches": [{"source": [names], "target":
+// [names], "split": "none|clone|cut", "pieces": [...]}]}
+inline constexpr const char* kBlendPairsGroup = "/pairs";
+inline constexpr const char* kBlendPairSource = "/pairs/source";  ///< P uint32 shape index (/inputs)
+inline constexpr const char* kBlendPairTarget = "/pairs/target";  ///< P uint32 shape index
+inline constexpr const char* kBlendPairOrigins = "/pairs/correspondence_origin";  ///< P fixed strings: geotopo, store, a file
+inline constexpr const char* kBlendPairErrors = "/pairs/errors";  ///< P fixed strings: why the pair could not be blended, ""
+inline constexpr const char* kBlendCorrespondenceOffsets = "/pairs/correspondence_offsets";  ///< P+1 uint64
+inline constexpr const char* kBlendCorrespondences = "/pairs/correspondence_json";           ///< uint8 texts
+inline constexpr const char* kBlendPairNodeOffsets = "/pairs/node_offsets";  ///< P+1 uint64 into /plan/node_names
+inline constexpr const char* kBlendPairOpOffsets = "/pairs/op_offsets";      ///< P+1 uint64 into /plan/op_kinds
+inline constexpr const char* kBlendPairRankingOffsets = "/pairs/ranking_offsets";  ///< P+1 uint64 into /paths/ranking
+inline constexpr const char* kBlendPairDistinctOffsets = "/pairs/distinct_offsets";  ///< P+1 uint64 into distinct_rows
+inline constexpr const char* kBlendPairLocalTOffsets = "/pairs/local_t_offsets";  ///< P+1 uint64 into /inbetweens/local_t
+// plan: per pair, the augmented node set every in-between is a subset of, and the ops paths order
 inline constexpr const char* kBlendPlanGroup = "/plan";
-inline constexpr const char* kBlendNodeNames = "/plan/node_names";  ///< N fixed strings (= part names in in-betweens)
-inline constexpr const char* kBlendOpKinds = "/plan/op_kinds";      ///< O fixed strings: morph, split, merge, grow, shrink
-inline constexpr const char* kBlendOpNodeOffsets = "/plan/op_node_offsets";  ///< O+1 uint64 into op_nodes
-inline constexpr const char* kBlendOpNodes = "/plan/op_nodes";               ///< uint32 node indices
-// paths: one row per path index (columns), its order as CSR slots of op ids
+inline constexpr const char* kBlendNodeNames = "/plan/node_names";  ///< fixed strings (= part names in in-betweens)
+inline constexpr const char* kBlendOpKinds = "/plan/op_kinds";      ///< fixed strings: morph, split, merge, grow, shrink
+inline constexpr const char* kBlendOpNodeOffsets = "/plan/op_node_offsets";  ///< ops+1 uint64 into op_nodes
+inline constexpr const char* kBlendOpNodes = "/plan/op_nodes";               ///< uint32 node indices within the pair
+// paths: one row per task (row = q · N + p), its order as CSR slots of op ids (ids within the pair)
 inline constexpr const char* kBlendPathsGroup = "/paths";
-inline constexpr const char* kBlendPathSeed = "/paths/seed";                           ///< uint64 path seed
-inline constexpr const char* kBlendPathStatus = "/paths/status";                       ///< uint8 PairStatus (0 ok, 1 failed)
-inline constexpr const char* kBlendPathScore = "/paths/score";                         ///< float64, 1 = every in-between perfect
-inline constexpr const char* kBlendPathRank = "/paths/rank";                           ///< uint32, 0 = best
-inline constexpr const char* kBlendPathSampled = "/paths/sampled";                     ///< uint32 b* sampled
-inline constexpr const char* kBlendPathKept = "/paths/kept";                           ///< uint32 kept by the filters
-inline constexpr const char* kBlendPathRejectedGlobal = "/paths/rejected_global";      ///< uint32 in-betweens the filter rejected
-inline constexpr const char* kBlendPathRejectedGroup = "/paths/rejected_group";        ///< uint32
-inline constexpr const char* kBlendPathRejectedContact = "/paths/rejected_contact";    ///< uint32
-inline constexpr const char* kBlendPathErrors = "/paths/errors";                       ///< P fixed strings ("" when ok)
-inline constexpr const char* kBlendRanking = "/paths/ranking";                         ///< P uint32 path indices, best first
-inline constexpr const char* kBlendPathInBetweenOffsets = "/paths/inbetween_offsets";  ///< P+1 uint64 into /inbetweens rows
-inline constexpr const char* kBlendPathSlotOffsets = "/paths/slot_offsets";            ///< P+1 uint64 into slot rows
+inline constexpr const char* kBlendPathSeed = "/paths/seed";      ///< uint64 path seed
+inline constexpr const char* kBlendPathStatus = "/paths/status";  ///< uint8: 0 ok, 1 failed, 2 not committed
+inline constexpr std::uint8_t kBlendPathNotCommitted = 2;
+inline constexpr const char* kBlendPathScore = "/paths/score";                       ///< float64, 1 = every in-between perfect
+inline constexpr const char* kBlendPathRank = "/paths/rank";                         ///< uint32 within the pair, 0 = best
+inline constexpr const char* kBlendPathSampled = "/paths/sampled";                   ///< uint32 b* sampled
+inline constexpr const char* kBlendPathKept = "/paths/kept";                         ///< uint32 kept by the filters
+inline constexpr const char* kBlendPathRejectedGlobal = "/paths/rejected_global";    ///< uint32 in-betweens the filter rejected
+inline constexpr const char* kBlendPathRejectedGroup = "/paths/rejected_group";      ///< uint32
+inline constexpr const char* kBlendPathRejectedContact = "/paths/rejected_contact";  ///< uint32
+inline constexpr const char* kBlendPathErrors = "/paths/errors";                     ///< P·N fixed strings ("" when ok)
+inline constexpr const char* kBlendRanking = "/paths/ranking";  ///< per pair (ranking_offsets) path indices, best first
+inline constexpr const char* kBlendPathInBetweenOffsets = "/paths/inbetween_offsets";  ///< P·N+1 uint64 into /inbetweens rows
+inline constexpr const char* kBlendPathSlotOffsets = "/paths/slot_offsets";            ///< P·N+1 uint64 into slot rows
 inline constexpr const char* kBlendSlotOpOffsets = "/paths/slot_op_offsets";           ///< slots+1 uint64 into slot_ops
 inline constexpr const char* kBlendSlotOps = "/paths/slot_ops";                        ///< uint32 op ids
-// inbetweens: one row per kept in-between, by (path, index)
+// inbetweens: one row per kept in-between, by (pair, path, index)
 inline constexpr const char* kBlendInBetweensGroup = "/inbetweens";
+inline constexpr const char* kBlendIbPair = "/inbetweens/pair";    ///< uint32
 inline constexpr const char* kBlendIbPath = "/inbetweens/path";    ///< uint32
 inline constexpr const char* kBlendIbIndex = "/inbetweens/index";  ///< uint32 sample index I along the path
 inline constexpr const char* kBlendIbT = "/inbetweens/t";          ///< float64 global time
@@ -146,11 +166,12 @@ inline constexpr const char* kBlendIbFlags =
 inline constexpr const char* kBlendIbGroupsChecked = "/inbetweens/groups_checked";      ///< uint32
 inline constexpr const char* kBlendIbContactsChecked = "/inbetweens/contacts_checked";  ///< uint32
 inline constexpr const char* kBlendIbScore = "/inbetweens/score";        ///< float64 min over criteria of 1 / (1 + deviation)
-inline constexpr const char* kBlendIbDistinct = "/inbetweens/distinct";  ///< uint8 1 for the k distinct
-inline constexpr const char* kBlendIbLocalT = "/inbetweens/local_t";     ///< R × N float64: each node's local time
+inline constexpr const char* kBlendIbDistinct = "/inbetweens/distinct";  ///< uint8 1 for the k distinct of its pair
+/// float64, each row's node local times back to back (its pair's node count per row; local_t_offsets)
+inline constexpr const char* kBlendIbLocalT = "/inbetweens/local_t";
 inline constexpr const char* kBlendIbGraphOffsets = "/inbetweens/graph_offsets";  ///< R+1 uint64 into graph_json
 inline constexpr const char* kBlendIbGraphs = "/inbetweens/graph_json";           ///< uint8 native graph texts back to back
-inline constexpr const char* kBlendDistinctRows = "/inbetweens/distinct_rows";    ///< k uint64 rows, by (path, index)
+inline constexpr const char* kBlendDistinctRows = "/inbetweens/distinct_rows";    ///< uint64 rows, by (pair, path, index)
 
 // ---- chunking and compression -------------------------------------------------------------------
 inline constexpr std::size_t kMatrixChunk = 256;      ///< square chunks of 256 × 256 doubles (512 KiB)

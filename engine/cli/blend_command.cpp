@@ -17,6 +17,7 @@
 #include "core/blend/select_distinct.h"
 #include "core/common/errors.h"
 #include "core/geotopo/correspond.h"
+#include "engine/cli/blend_run.h"
 #include "engine/cli/command.h"
 #include "engine/cli/exit_codes.h"
 #include "scheduler/interrupt.h"
@@ -90,65 +91,11 @@ struct BlendCommandOptions {
 };
 
 storage::BlendManifest make_manifest(const BlendCommandOptions& o, const BlendInputs& in, const BlendPlan& plan) {
-  storage::BlendManifest m;
-  m.source_name = in.source.name;
-  m.target_name = in.target.name;
-  m.source_path = o.source.string();
-  m.target_path = o.target.string();
-  m.source_graph_json = storage::format_native_graph(in.source);
-  m.target_graph_json = storage::format_native_graph(in.target);
-  m.correspondence_origin = in.origin;
-  m.correspondence_json = storage::format_blend_correspondence(in.correspondence, in.source, in.target);
-  m.seed = o.seed;
-  m.paths = static_cast<std::uint32_t>(o.paths);
-  m.inbetweens = static_cast<std::uint32_t>(o.inbetweens);
-  m.distinct = static_cast<std::uint32_t>(o.distinct);
-  const BlendPlanOptions& p = plan.options();
-  const PlausibilityThresholds& th = p.thresholds;
-  m.parameters = fmt::format(
-      "blend.filter=1\nplan.align_turns={}\nplan.relink_max_scale={}\nplan.relink_min_parameter_gap={}\n"
-      "plan.relink_min_scale={}\nplan.relink_sweeps={}\nthresholds.contact={}\nthresholds.global_symmetry={}\n"
-      "thresholds.group_symmetry={}\nthresholds.symmetric_input={}\n",
-      p.align_turns ? 1 : 0, p.relink_max_scale, p.relink_min_parameter_gap, p.relink_min_scale, p.relink_sweeps, th.contact,
-      th.global_symmetry, th.group_symmetry, th.symmetric_input);
-  for (const AugmentedNode& n : plan.graph().nodes) m.nodes.push_back(n.name);
-  for (const BlendOp& op : plan.ops()) {
-    storage::BlendManifestOp mo{to_string(op.kind), {}};
-    for (BlendNodeId n : op.nodes) mo.nodes.push_back(n.value);
-    m.ops.push_back(std::move(mo));
-  }
-  m.tool_version = TOPOMORPH_VERSION;
+  storage::BlendManifest m = make_blend_run_manifest(plan.options(), o.seed, o.paths, o.inbetweens, o.distinct);
+  m.pair_selection = "blend " + o.source.string() + " " + o.target.string();
+  m.pairs.push_back(make_blend_pair_manifest(m, in.source, o.source.string(), in.target, o.target.string(), in.correspondence,
+                                             in.origin, &plan, ""));
   return m;
-}
-
-/// Ranking and distinct selection from the committed records (the kept in-betweens carry their
-/// descriptors, so nothing is re-described).
-storage::BlendSelection select_from_records(const std::vector<storage::BlendRecord>& records, std::size_t k) {
-  std::vector<BlendPath> paths;
-  for (const storage::BlendRecord& r : records) {
-    BlendPath p;
-    p.index = r.path;
-    p.kept = r.ok ? r.kept : 0;
-    p.score = r.ok ? r.score : -1.0;  // failed paths rank last
-    for (const storage::BlendInBetweenRecord& b : r.inbetweens) {
-      InBetween ib;
-      ib.path = r.path;
-      ib.index = b.index;
-      ib.t = b.t;
-      ib.scores = b.scores;
-      ib.descriptor = b.descriptor;
-      if (!ib.descriptor) ib.graph = storage::parse_native_graph(b.graph_json, "in-between");
-      p.inbetweens.push_back(std::move(ib));
-    }
-    paths.push_back(std::move(p));
-  }
-  storage::BlendSelection s;
-  for (std::size_t position : rank_paths(paths)) s.ranking.push_back(static_cast<std::uint32_t>(paths[position].index));
-  for (const InBetweenRef& ref : select_distinct_inbetweens(paths, k))
-    s.distinct.emplace_back(static_cast<std::uint32_t>(paths[ref.path].index),
-                            static_cast<std::uint32_t>(paths[ref.path].inbetweens[ref.index].index));
-  std::sort(s.distinct.begin(), s.distinct.end());
-  return s;
 }
 
 int blend_action(const BlendCommandOptions& o, const GlobalOptions& global) {
@@ -216,7 +163,7 @@ int blend_action(const BlendCommandOptions& o, const GlobalOptions& global) {
   }
   const std::vector<storage::BlendRecord> records = store->records();
   const storage::BlendSelection selection = select_from_records(records, o.distinct);
-  store->consolidate(selection);
+  store->consolidate([&](std::uint32_t, const std::vector<storage::BlendRecord>&) { return selection; });
 
   std::size_t kept = 0, sampled = 0, failed = 0;
   for (const auto& r : records) {
@@ -336,6 +283,7 @@ int blend_at_action(const BlendAtOptions& o, const GlobalOptions& global) {
 
 struct BlendShowOptions {
   fs::path run;
+  std::vector<std::string> pair;  ///< SOURCE TARGET of a run of many pairs
   std::int64_t path = -1, index = -1;  ///< -1: not given
   fs::path out;
 };
@@ -353,7 +301,8 @@ nlohmann::json inbetween_json(const storage::BlendInBetweenInfo& b) {
 }
 
 int blend_show_action(const BlendShowOptions& o, const GlobalOptions& global) {
-  const storage::BlendReader reader = storage::BlendReader::open(o.run);
+  const storage::BlendReader reader =
+      o.pair.empty() ? storage::BlendReader::open(o.run) : storage::BlendReader::open(o.run, o.pair[0], o.pair[1]);
   if (o.index >= 0 && o.path < 0) throw InvalidInput("--index needs --path");
   const auto path = static_cast<std::uint32_t>(o.path), index = static_cast<std::uint32_t>(o.index);
   if (o.path >= 0 && o.index >= 0) {
@@ -374,8 +323,9 @@ int blend_show_action(const BlendShowOptions& o, const GlobalOptions& global) {
     return kExitOk;
   }
   nlohmann::json j;
-  std::string text = fmt::format("{} -> {}, seed {}, {} paths{}\n", reader.source_name(), reader.target_name(), reader.seed(),
-                                 reader.paths().size(), reader.complete() ? "" : " (incomplete)");
+  std::string text = fmt::format("{} -> {}, seed {}, {} paths{}{}\n", reader.source_name(), reader.target_name(), reader.seed(),
+                                 reader.paths().size(), reader.complete() ? "" : " (incomplete)",
+                                 reader.pair_error().empty() ? "" : "; cannot be blended: " + reader.pair_error());
   j["source"] = reader.source_name();
   j["target"] = reader.target_name();
   j["seed"] = reader.seed();
@@ -451,7 +401,9 @@ void add_blend_commands(CLI::App& app, const GlobalOptions& global, CommandActio
   auto s = std::make_shared<BlendShowOptions>();
   CLI::App* show =
       app.add_subcommand("blend-show", "List a blend run's ranked paths, a path's in-betweens, or write one in-between");
-  show->add_option("run", s->run, "Blend run folder (topomorph blend --out)")->required();
+  show->add_option("run", s->run, "Blend run folder (topomorph blend --out, or RESULTS/blends/RUN of topomorph blends)")
+      ->required();
+  show->add_option("--pair", s->pair, "The pair SOURCE TARGET (needed when the run holds several)")->expected(2);
   show->add_option("--path", s->path, "Path index P: list its kept in-betweens")->check(CLI::NonNegativeNumber);
   show->add_option("--index", s->index, "In-between index I of path P: print (or --out) its graph")
       ->check(CLI::NonNegativeNumber);

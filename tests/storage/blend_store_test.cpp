@@ -47,36 +47,52 @@ struct Fixture {
   [[nodiscard]] storage::BlendRecord record(std::size_t path) const {
     return storage::make_blend_record(0, blend_path(*plan, path, path_seed(9, path), options));
   }
-  [[nodiscard]] storage::BlendManifest manifest(std::uint64_t seed = 9) const {
+  [[nodiscard]] storage::BlendPairManifest pair_manifest(storage::BlendManifest& m, const StructureGraph& a,
+                                                         const StructureGraph& b) const {
+    storage::BlendPairManifest p;
+    p.source = m.add_shape(a.name, "", storage::format_native_graph(a));
+    p.target = m.add_shape(b.name, "", storage::format_native_graph(b));
+    p.correspondence_origin = "test";
+    p.correspondence_json = storage::format_blend_correspondence(correspondence, source, target);
+    for (const AugmentedNode& n : plan->graph().nodes) p.nodes.push_back(n.name);
+    for (const BlendOp& op : plan->ops()) {
+      storage::BlendManifestOp mo{to_string(op.kind), {}};
+      for (BlendNodeId n : op.nodes) mo.nodes.push_back(n.value);
+      p.ops.push_back(mo);
+    }
+    return p;
+  }
+  /// The run of the chair → table pair, and with `pairs` = 2 a second pair (the same plan under
+  /// other shape names, so its records are valid).
+  [[nodiscard]] storage::BlendManifest manifest(std::uint64_t seed = 9, std::size_t pairs = 1) const {
     storage::BlendManifest m;
-    m.source_name = source.name;
-    m.target_name = target.name;
-    m.source_graph_json = storage::format_native_graph(source);
-    m.target_graph_json = storage::format_native_graph(target);
-    m.correspondence_origin = "test";
-    m.correspondence_json = storage::format_blend_correspondence(correspondence, source, target);
     m.seed = seed;
     m.paths = static_cast<std::uint32_t>(options.paths);
     m.inbetweens = static_cast<std::uint32_t>(options.inbetweens);
     m.distinct = static_cast<std::uint32_t>(options.distinct);
     m.parameters = "blend.filter=1\n";
-    for (const AugmentedNode& n : plan->graph().nodes) m.nodes.push_back(n.name);
-    for (const BlendOp& op : plan->ops()) {
-      storage::BlendManifestOp mo{to_string(op.kind), {}};
-      for (BlendNodeId n : op.nodes) mo.nodes.push_back(n.value);
-      m.ops.push_back(mo);
+    m.pairs.push_back(pair_manifest(m, source, target));
+    if (pairs == 2) {
+      StructureGraph a = source, b = target;
+      a.name = "chair_b";
+      b.name = "table_b";
+      m.pairs.push_back(pair_manifest(m, a, b));
     }
     return m;
   }
-  [[nodiscard]] std::vector<storage::TaskRecord> tasks(std::initializer_list<std::size_t> paths) const {
+  [[nodiscard]] std::vector<storage::TaskRecord> tasks(std::initializer_list<std::size_t> paths, std::uint32_t pair = 0) const {
     std::vector<storage::TaskRecord> out;
-    for (std::size_t p : paths) out.push_back({p, storage::encode_blend_record(record(p)), 0.001 * static_cast<double>(p)});
+    for (std::size_t p : paths) {
+      storage::BlendRecord r = record(p);
+      r.pair = pair;
+      out.push_back({pair * options.paths + p, storage::encode_blend_record(r), 0.001 * static_cast<double>(p)});
+    }
     return out;
   }
 };
 
 /// Ranking (score, then kept, then index) and two distinct in-betweens: the first and last kept ones.
-storage::BlendSelection selection_of(const std::vector<storage::BlendRecord>& records) {
+storage::BlendSelection selection_of(std::uint32_t, const std::vector<storage::BlendRecord>& records) {
   storage::BlendSelection s;
   std::vector<BlendPath> paths;
   for (const auto& r : records) {
@@ -132,7 +148,7 @@ TEST(BlendStore, ConsolidatesAndTheReaderListsPathsAndInBetweens) {
     store.commit(f.tasks({3, 1}));
     store.commit(f.tasks({0, 4, 2}));
     EXPECT_EQ(store.committed_count(), 5u);
-    store.consolidate(selection_of(store.records()));
+    store.consolidate(selection_of);
   }
   const storage::BlendReader reader = storage::BlendReader::open(dir);
   EXPECT_NO_THROW(reader.check_pair("simple_chair", "simple_table"));
@@ -178,7 +194,7 @@ TEST(BlendStore, AKilledRunResumesToIdenticalBytes) {
   {
     storage::BlendStore clean = storage::BlendStore::open(tmp / "clean", f.manifest(), false);
     clean.commit(f.tasks({0, 1, 2, 3, 4}));
-    clean.consolidate(selection_of(clean.records()));
+    clean.consolidate(selection_of);
   }
   const fs::path dir = tmp / "killed";
   {
@@ -204,7 +220,7 @@ TEST(BlendStore, AKilledRunResumesToIdenticalBytes) {
     EXPECT_FALSE(store.is_committed(0));
     store.commit(f.tasks({2, 0}));
     store.commit(f.tasks({3}));
-    store.consolidate(selection_of(store.records()));
+    store.consolidate(selection_of);
   }
   EXPECT_EQ(bytes_of(dir / storage::schema::kBlendsFile), bytes_of(tmp / "clean" / storage::schema::kBlendsFile));
   EXPECT_NO_THROW((void)storage::BlendReader::open(dir));
@@ -215,6 +231,87 @@ TEST(BlendStore, AKilledRunResumesToIdenticalBytes) {
     out.put('\x5a');
   }
   EXPECT_THROW((void)storage::BlendReader::open(dir), StoreError);
+}
+
+TEST(BlendStore, HoldsManyPairsAndTheReaderIsAViewOfOne) {
+  const Fixture f;
+  const TempDir tmp;
+  const fs::path dir = tmp / "run";
+  {
+    storage::BlendStore store = storage::BlendStore::open(dir, f.manifest(9, 2), false);
+    EXPECT_EQ(store.task_total(), 10u);
+    store.commit(f.tasks({1, 3}, 1));
+    store.commit(f.tasks({0, 1, 2, 3, 4}, 0));
+    store.consolidate(selection_of);
+  }
+  // The first pair is complete, the second has paths 1 and 3.
+  const auto pairs = storage::list_blend_pairs(dir);
+  ASSERT_EQ(pairs.size(), 2u);
+  EXPECT_EQ(pairs[0].source, "simple_chair");
+  EXPECT_EQ(pairs[1].target, "table_b");
+  EXPECT_EQ(pairs[0].committed, 5u);
+  EXPECT_EQ(pairs[1].committed, 2u);
+  EXPECT_EQ(pairs[1].paths, 5u);
+  try {
+    (void)storage::BlendReader::open(dir);
+    ADD_FAILURE() << "a run of two pairs opened without naming one";
+  } catch (const InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("2 pairs"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("chair_b table_b"), std::string::npos) << e.what();
+  }
+  try {
+    (void)storage::BlendReader::open(dir, "table_b", "chair_b");
+    ADD_FAILURE() << "an unknown pair opened";
+  } catch (const NotFound& e) {
+    EXPECT_NE(std::string(e.what()).find("no pair table_b -> chair_b"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("reverse pair"), std::string::npos) << e.what();
+  }
+  const storage::BlendReader second = storage::BlendReader::open(dir, "chair_b", "table_b");
+  EXPECT_EQ(second.pair_index(), 1u);
+  EXPECT_EQ(second.pair_count(), 2u);
+  EXPECT_FALSE(second.complete());
+  ASSERT_EQ(second.paths().size(), 5u);
+  EXPECT_FALSE(second.paths()[0].ok);
+  EXPECT_TRUE(second.paths()[1].ok);
+  EXPECT_EQ(second.ranking().size(), 2u);
+  const storage::BlendRecord r3 = f.record(3);
+  EXPECT_EQ(second.paths()[3].order, r3.order);
+  const auto ibs = second.inbetweens(3);
+  ASSERT_EQ(ibs.size(), r3.inbetweens.size());
+  ASSERT_FALSE(ibs.empty());
+  EXPECT_EQ(ibs.back().local_t, r3.inbetweens.back().local_t);
+  EXPECT_EQ(storage::format_native_graph(second.read_inbetween(3, ibs.back().index)), r3.inbetweens.back().graph_json);
+  EXPECT_EQ(second.read_source().name, "chair_b");
+  EXPECT_THROW((void)second.inbetweens(0).at(0), std::out_of_range);  // not committed: no rows
+  const storage::BlendReader first = storage::BlendReader::open(dir, "simple_chair", "simple_table");
+  EXPECT_EQ(first.distinct().size(), 2u);
+  EXPECT_EQ(second.distinct().size(), 2u);
+  EXPECT_EQ(storage::format_native_graph(first.read_target()), storage::format_native_graph(f.target));
+}
+
+TEST(BlendCorrespondence, RoundTripsByNamesAndNamesUnknownParts) {
+  const Fixture f;
+  Correspondence c = f.correspondence;
+  c.matches.push_back({{part_named(f.source, "back")}, {part_named(f.target, "leg_a"), part_named(f.target, "leg_b")}});
+  c.matches.back().split = SplitForm::Cut;
+  c.matches.back().pieces = {1, 0};
+  const std::string text = storage::format_blend_correspondence(c, f.source, f.target);
+  const Correspondence back = storage::parse_blend_correspondence(text, f.source, f.target, "test");
+  ASSERT_EQ(back.matches.size(), c.matches.size());
+  for (std::size_t m = 0; m < c.matches.size(); ++m) {
+    EXPECT_EQ(back.matches[m].source, c.matches[m].source);
+    EXPECT_EQ(back.matches[m].target, c.matches[m].target);
+    EXPECT_EQ(back.matches[m].split, c.matches[m].split);
+    EXPECT_EQ(back.matches[m].pieces, c.matches[m].pieces);
+  }
+  EXPECT_EQ(storage::format_blend_correspondence(back, f.source, f.target), text);
+  try {
+    (void)storage::parse_blend_correspondence(text, f.target, f.source, "run x");
+    ADD_FAILURE() << "swapped shapes accepted";
+  } catch (const NotFound& e) {
+    EXPECT_NE(std::string(e.what()).find("run x: shape simple_table has no part"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW((void)storage::parse_blend_correspondence("{\"matches\": 3", f.source, f.target, "x"), FormatError);
 }
 
 TEST(BlendProvenance, RoundTripsAndNamesBadMembers) {

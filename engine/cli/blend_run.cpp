@@ -1,0 +1,81 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// topomorph: the shared parts of `blend` and `blends`.
+#include "engine/cli/blend_run.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+
+#include "core/blend/select_distinct.h"
+#include "storage/native_graph.h"
+
+namespace topomorph::engine {
+
+storage::BlendManifest make_blend_run_manifest(const BlendPlanOptions& p, std::uint64_t seed, std::size_t paths,
+                                               std::size_t inbetweens, std::size_t distinct) {
+  storage::BlendManifest m;
+  m.seed = seed;
+  m.paths = static_cast<std::uint32_t>(paths);
+  m.inbetweens = static_cast<std::uint32_t>(inbetweens);
+  m.distinct = static_cast<std::uint32_t>(distinct);
+  const PlausibilityThresholds& th = p.thresholds;
+  m.parameters = fmt::format(
+      "blend.filter=1\nplan.align_turns={}\nplan.relink_max_scale={}\nplan.relink_min_parameter_gap={}\n"
+      "plan.relink_min_scale={}\nplan.relink_sweeps={}\nthresholds.contact={}\nthresholds.global_symmetry={}\n"
+      "thresholds.group_symmetry={}\nthresholds.symmetric_input={}\n",
+      p.align_turns ? 1 : 0, p.relink_max_scale, p.relink_min_parameter_gap, p.relink_min_scale, p.relink_sweeps, th.contact,
+      th.global_symmetry, th.group_symmetry, th.symmetric_input);
+  m.tool_version = TOPOMORPH_VERSION;
+  return m;
+}
+
+storage::BlendPairManifest make_blend_pair_manifest(storage::BlendManifest& m, const StructureGraph& source,
+                                                    const std::string& source_path, const StructureGraph& target,
+                                                    const std::string& target_path, const Correspondence& c,
+                                                    const std::string& origin, const BlendPlan* plan, std::string error) {
+  storage::BlendPairManifest p;
+  p.source = m.add_shape(source.name, source_path, storage::format_native_graph(source));
+  p.target = m.add_shape(target.name, target_path, storage::format_native_graph(target));
+  p.correspondence_origin = origin;
+  p.correspondence_json = storage::format_blend_correspondence(c, source, target);
+  p.error = std::move(error);
+  if (plan != nullptr) {
+    for (const AugmentedNode& n : plan->graph().nodes) p.nodes.push_back(n.name);
+    for (const BlendOp& op : plan->ops()) {
+      storage::BlendManifestOp mo{to_string(op.kind), {}};
+      for (BlendNodeId n : op.nodes) mo.nodes.push_back(n.value);
+      p.ops.push_back(std::move(mo));
+    }
+  }
+  return p;
+}
+
+storage::BlendSelection select_from_records(const std::vector<storage::BlendRecord>& records, std::size_t k) {
+  std::vector<BlendPath> paths;
+  for (const storage::BlendRecord& r : records) {
+    BlendPath p;
+    p.index = r.path;
+    p.kept = r.ok ? r.kept : 0;
+    p.score = r.ok ? r.score : -1.0;  // failed paths rank last
+    for (const storage::BlendInBetweenRecord& b : r.inbetweens) {
+      InBetween ib;
+      ib.path = r.path;
+      ib.index = b.index;
+      ib.t = b.t;
+      ib.scores = b.scores;
+      ib.descriptor = b.descriptor;
+      if (!ib.descriptor) ib.graph = storage::parse_native_graph(b.graph_json, "in-between");
+      p.inbetweens.push_back(std::move(ib));
+    }
+    paths.push_back(std::move(p));
+  }
+  storage::BlendSelection s;
+  for (std::size_t position : rank_paths(paths)) s.ranking.push_back(static_cast<std::uint32_t>(paths[position].index));
+  for (const InBetweenRef& ref : select_distinct_inbetweens(paths, k))
+    s.distinct.emplace_back(static_cast<std::uint32_t>(paths[ref.path].index),
+                            static_cast<std::uint32_t>(paths[ref.path].inbetweens[ref.index].index));
+  std::sort(s.distinct.begin(), s.distinct.end());
+  return s;
+}
+
+}  // namespace topomorph::engine
