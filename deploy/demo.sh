@@ -60,9 +60,37 @@ echo
 echo "== collection analyses of the store (topomorph analyze): medoids per category and the other figures"
 "$topomorph" analyze "$store"
 
+# Blends at scale (issue 11; README "Blends at scale"): every shape with its nearest one in the store,
+# 4 paths x 6 in-betweens per pair with the stored correspondences, into $store/blends/demo (rerun:
+# made afresh); then the distinct in-betweens on the best path of the first pair, meshed from the
+# store (topomorph mesh RESULTS --pair A B --path P --index I).
+echo
+echo "== blends over the store's nearest pairs (topomorph blends --pairs nearest:1) into $store/blends/demo"
+rm -rf "$store/blends/demo"
+blends_status=0
+blends_out=$("$topomorph" blends "$store" --pairs nearest:1 --paths 4 --inbetweens 6 -k 2 --seed 2026 --run demo) ||
+  blends_status=$?
+printf '%s\n' "$blends_out" | sed -n 1,8p
+# Exit 2: some pair could not be blended (each named above); the others are in the run.
+[ "$blends_status" -eq 0 ] || [ "$blends_status" -eq 2 ] || exit "$blends_status"
+first_pair=$(echo "$blends_out" | awk '/ -> .* kept, best path/ {sub(":", "", $3); print $1, $3; exit}')
+if [ -n "$first_pair" ]; then
+  set -- $first_pair
+  best=$("$topomorph" blend-show "$store/blends/demo" --pair "$1" "$2" | awk '$1 == "rank" && $2 == 0 {print $4; exit}')
+  indices=$("$topomorph" blend-show "$store/blends/demo" --pair "$1" "$2" --path "$best" | awk '$1 == "index" && $NF == "distinct" {print $2}')
+  # No distinct one on the best path: its first kept in-between.
+  [ -n "$indices" ] ||
+    indices=$("$topomorph" blend-show "$store/blends/demo" --pair "$1" "$2" --path "$best" | awk '$1 == "index" {print $2; exit}')
+  for index in $indices; do
+    "$topomorph" mesh "$store" --run demo --pair "$1" "$2" --path "$best" --index "$index" \
+      --out "$build/demo/blends_${1}_${2}_path${best}_$index.obj"
+  done
+  set --
+fi
+
 # Blending (issue 10; README "Blending"): chair_000 and its nearest shape in the store, 8 stochastic
 # paths x 8 in-betweens, filtered, ranked, the 3 distinct ones marked; then the default schedule at
-# three times, each meshed on demand.
+# t = 0.5 (blend-at), meshed on demand from its graph file.
 nearest=$("$topomorph" store nearest "$store" chair_000 -k 1 | awk '{print $2}')
 blend_dir="$build/demo/blend"
 source_shape="$build/demo/benchmark/chair/chair_000.xml"
@@ -71,10 +99,8 @@ echo
 echo "== blending chair_000 with its nearest shape $nearest (topomorph blend, blend-at, mesh) into $blend_dir"
 rm -rf "$blend_dir"
 "$topomorph" blend "$source_shape" "$target_shape" --paths 8 --inbetweens 8 --seed 2026 -k 3 --out "$blend_dir/run"
-for t in 0.25 0.5 0.75; do
-  "$topomorph" blend-at "$source_shape" "$target_shape" --t "$t" --out "$blend_dir/inbetween_$t.json"
-  "$topomorph" mesh "$blend_dir/inbetween_$t.json" --out "$blend_dir/inbetween_$t.obj"
-done
+"$topomorph" blend-at "$source_shape" "$target_shape" --t 0.5 --out "$blend_dir/inbetween_0.5.json"
+"$topomorph" mesh "$blend_dir/inbetween_0.5.json" --out "$blend_dir/inbetween_0.5.obj"
 
 # The query service (issue 13; README "Query service"): serve the store on loopback, ask it the
 # nearest neighbours of one shape and one correspondence with `topomorph query`, then stop it.

@@ -5,6 +5,7 @@ add_library(topomorph_engine STATIC
   cli/analysis_run.cpp cli/analysis_scale.cpp cli/analyze_command.cpp cli/bench_analyze_command.cpp
   cli/store_distances.cpp
   cli/bench_blend_command.cpp cli/blend_bench.cpp cli/blend_command.cpp
+  cli/blend_run.cpp cli/blends_command.cpp cli/bench_blends_command.cpp
   cli/bench_correspond_command.cpp
   cli/bench_ingest_command.cpp
   cli/command.cpp

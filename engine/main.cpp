@@ -56,6 +56,7 @@ int main(int argc, char** argv) {
   add_ingest_command(app, global, action);
   add_render_command(app, global, action);
   add_blend_commands(app, global, action);
+  add_blends_command(app, global, action);
   add_serve_command(app, global, action);
   add_query_command(app, global, action);
   // Benchmarks print figures (percentiles, rates, peak memory); each adds itself under `bench`.
@@ -67,6 +68,7 @@ int main(int argc, char** argv) {
   add_bench_ingest_command(*bench, global, action);
   add_bench_render_command(*bench, global, action);
   add_bench_blend_command(*bench, global, action);
+  add_bench_blends_command(*bench, global, action);
   add_bench_serve_command(*bench, global, action);
   (void)bench;
   // The top-level examples go on last: CLI11 copies a parent's footer into subcommands created

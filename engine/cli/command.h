@@ -41,6 +41,9 @@ void add_bench_render_command(CLI::App& bench, const GlobalOptions& global, Comm
 /// `blend`, `blend-at` and `blend-show` (engine/cli/blend_command.cpp); `bench blend`.
 void add_blend_commands(CLI::App& app, const GlobalOptions& global, CommandAction& action);
 void add_bench_blend_command(CLI::App& bench, const GlobalOptions& global, CommandAction& action);
+/// `blends RESULTS` (engine/cli/blends_command.cpp): blends at scale over an all-pairs store; `bench blends`.
+void add_blends_command(CLI::App& app, const GlobalOptions& global, CommandAction& action);
+void add_bench_blends_command(CLI::App& bench, const GlobalOptions& global, CommandAction& action);
 void add_transfer_command(CLI::App& app, const GlobalOptions& global, CommandAction& action);
 void add_mesh_command(CLI::App& app, const GlobalOptions& global, CommandAction& action);
 

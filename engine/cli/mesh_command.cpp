@@ -1,13 +1,17 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // topomorph: `topomorph mesh GRAPH_FILE --out x.obj|x.ply` — the surface of an in-between written
 // by `blend-at` (rebuilt from its provenance sidecar: meshes on demand), or of any graph file whose
-// parts carry meshes.
+// parts carry meshes; `topomorph mesh DIR|RESULTS --pair A B --path P --index I --out x.obj` — the
+// surface of an in-between stored in a blend run (`blend --out DIR`, or RESULTS/blends/RUN of
+// `blends RESULTS`).
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <iostream>
+#include <memory>
 #include <nlohmann/json.hpp>
 
 #include "core/blend/blend_order.h"
@@ -17,10 +21,13 @@
 #include "core/geotopo/correspond.h"
 #include "engine/cli/command.h"
 #include "storage/blend_provenance.h"
+#include "storage/blend_reader.h"
+#include "storage/blend_store.h"
 #include "storage/correspondence_json.h"
 #include "storage/correspondence_txt.h"
 #include "storage/obj_io.h"
 #include "storage/ply_io.h"
+#include "storage/result_schema.h"
 #include "storage/shape_io.h"
 
 namespace topomorph::engine {
@@ -29,6 +36,9 @@ namespace {
 struct MeshOptions {
   std::string graph;
   std::string out;
+  std::vector<std::string> pair;  ///< blend runs: SOURCE TARGET
+  std::int64_t path = -1, index = -1;
+  std::string run = storage::schema::kDefaultBlendRun;
   std::string method = "implicit";
   std::size_t depth = 7;
 };
@@ -65,6 +75,24 @@ Correspondence load_correspondence(const std::filesystem::path& file, const Stru
   return resolve_names(storage::read_correspondence_txt(file), source, target);
 }
 
+// Throws InvalidInput unless `written` (what `what` names) has the parts of the recomputed `ib`, each
+// within 1e-4 of the plan's scale.
+void check_same_inbetween(const BlendPlan& plan, const InBetween& ib, const StructureGraph& written, const std::string& what,
+                          const std::string& source) {
+  if (written.part_count() != ib.graph.part_count())
+    throw InvalidInput(what + ": has " + std::to_string(written.part_count()) + " parts but " + source + " an in-between of " +
+                       std::to_string(ib.graph.part_count()));
+  const double tolerance = 1e-4 * plan.scale();
+  for (const Part& part : ib.graph.parts) {
+    const auto id = written.find_part(part.name);
+    if (!id) throw InvalidInput(what + ": lacks part '" + part.name + "' of the in-between " + source);
+    const Part& w = written.parts[*id];
+    bool same = w.control_count() == part.control_count() && w.is_curve() == part.is_curve();
+    for (std::size_t i = 0; same && i < w.control_count(); ++i) same = (w.controls()[i] - part.controls()[i]).norm() <= tolerance;
+    if (!same) throw InvalidInput(what + ": part '" + part.name + "' differs from the in-between " + source);
+  }
+}
+
 // The in-between the provenance describes, checked against the graph file's parts.
 InBetween rebuild_inbetween(const BlendPlan& plan, const storage::BlendProvenance& p, const std::string& graph_file) {
   InBetween ib;
@@ -81,23 +109,116 @@ InBetween rebuild_inbetween(const BlendPlan& plan, const storage::BlendProvenanc
     ib = blend_parts(plan, ids, p.t);
   }
   const StructureGraph written = storage::read_shape(graph_file, {.load_meshes = false, .require_meshes = false});
-  if (written.part_count() != ib.graph.part_count())
-    throw InvalidInput(graph_file + ": has " + std::to_string(written.part_count()) +
-                       " parts but its provenance gives an in-between of " + std::to_string(ib.graph.part_count()));
-  const double tolerance = 1e-4 * plan.scale();
-  for (const Part& part : ib.graph.parts) {
-    const auto id = written.find_part(part.name);
-    if (!id) throw InvalidInput(graph_file + ": lacks part '" + part.name + "' of the in-between its provenance gives");
-    const Part& w = written.parts[*id];
-    bool same = w.control_count() == part.control_count() && w.is_curve() == part.is_curve();
-    for (std::size_t i = 0; same && i < w.control_count(); ++i) same = (w.controls()[i] - part.controls()[i]).norm() <= tolerance;
-    if (!same) throw InvalidInput(graph_file + ": part '" + part.name + "' differs from the in-between its provenance gives");
-  }
+  check_same_inbetween(plan, ib, written, graph_file, "its provenance gives");
   return ib;
+}
+
+/// A shape of a blend run with its meshes: read again from the file its manifest records (relative
+/// paths as given, from the current folder), checked against the graph the run stored.
+StructureGraph read_run_shape(const storage::BlendManifest& m, const std::string& name, const StructureGraph& stored,
+                              const std::filesystem::path& run) {
+  const auto it = std::find_if(m.shapes.begin(), m.shapes.end(), [&](const auto& s) { return s.name == name; });
+  if (it == m.shapes.end()) throw StoreError(run.string() + ": manifest lacks shape " + name);
+  std::error_code ec;
+  if (it->path.empty() || !std::filesystem::exists(it->path, ec))
+    throw MissingInput(
+        fmt::format("{}: the meshes of shape {} are read from its file '{}', which does not exist (run from the "
+                    "folder the run was made in)",
+                    run.string(), name, it->path));
+  StructureGraph g = storage::read_shape(it->path);
+  bool same = g.part_count() == stored.part_count();
+  for (std::size_t p = 0; same && p < g.part_count(); ++p) {
+    const Part& a = g.parts[PartId(p)];
+    const Part& b = stored.parts[PartId(p)];
+    same = a.name == b.name && a.control_count() == b.control_count();
+    for (std::size_t i = 0; same && i < a.control_count(); ++i) same = (a.controls()[i] - b.controls()[i]).norm() <= 1e-9;
+  }
+  if (!same)
+    throw InvalidInput(fmt::format("{}: shape file '{}' differs from the graph of {} the run stored (changed since the run)",
+                                   run.string(), it->path, name));
+  for (const Part& part : g.parts)
+    if (part.mesh) check_part_mesh(*part.mesh, it->path, part.name);
+  return g;
+}
+
+/// `mesh DIR|RESULTS --pair A B --path P --index I`: the blend run folder, the pair's reader, the
+/// in-between recomputed from the stored order at its stored t and checked against the stored graph.
+struct StoredInBetween {
+  std::unique_ptr<BlendPlan> plan;
+  InBetween inbetween;
+  std::string what;  ///< "RUN: A -> B path P in-between I"
+};
+
+StoredInBetween stored_inbetween(const MeshOptions& o) {
+  namespace fs = std::filesystem;
+  fs::path run = o.graph;
+  std::error_code ec;
+  if (!fs::exists(run / storage::schema::kBlendsFile, ec) && fs::is_directory(run / storage::schema::kBlendRunsDir, ec))
+    run = run / storage::schema::kBlendRunsDir / o.run;
+  if (o.path < 0 || o.index < 0) throw InvalidInput(run.string() + ": a blend run needs --path P and --index I");
+  const storage::BlendReader reader =
+      o.pair.empty() ? storage::BlendReader::open(run) : storage::BlendReader::open(run, o.pair[0], o.pair[1]);
+  const auto path = static_cast<std::uint32_t>(o.path), index = static_cast<std::uint32_t>(o.index);
+  if (path >= reader.paths().size())
+    throw NotFound(fmt::format("{}: pair {} -> {} has no path {} (its paths are 0 to {})", run.string(), reader.source_name(),
+                               reader.target_name(), path, reader.paths().size() - 1));
+  const storage::BlendPathInfo& info = reader.paths()[path];
+  if (!info.ok)
+    throw NotFound(fmt::format("{}: pair {} -> {} path {} has no in-betweens ({})", run.string(), reader.source_name(),
+                               reader.target_name(), path, info.error));
+  const storage::BlendInBetweenInfo facts = reader.inbetween_info(path, index);  // NotFound with the kept indices
+  const StructureGraph stored = reader.read_inbetween(path, index);
+  const storage::BlendManifest m = storage::read_blend_manifest(run);
+  const StructureGraph source = read_run_shape(m, reader.source_name(), reader.read_source(), run);
+  const StructureGraph target = read_run_shape(m, reader.target_name(), reader.read_target(), run);
+  const Correspondence c = storage::parse_blend_correspondence(reader.correspondence_json(), source, target,
+                                                               run.string() + " correspondence of " + reader.source_name());
+  StoredInBetween out;
+  out.what =
+      fmt::format("{}: {} -> {} path {} in-between {}", run.string(), reader.source_name(), reader.target_name(), path, index);
+  out.plan = std::make_unique<BlendPlan>(source, target, c);
+  out.inbetween = evaluate_inbetween(*out.plan, info.order, facts.t);
+  check_same_inbetween(*out.plan, out.inbetween, stored, out.what, "recomputed from its stored order is");
+  return out;
 }
 
 int run_mesh(const MeshOptions& o, const GlobalOptions& global) {
   const auto start = std::chrono::steady_clock::now();
+  if (std::filesystem::is_directory(o.graph)) {
+    const StoredInBetween s = stored_inbetween(o);
+    const std::vector<BlendNodeId> nodes = nodes_to_reconstruct(*s.plan, s.inbetween);
+    const BlendSurfaces surfaces = prepare_blend_surfaces(*s.plan, nodes);
+    InBetweenMeshOptions options;
+    options.reconstruct.method = o.method == "poisson" ? SurfaceMethod::Poisson : SurfaceMethod::ImplicitMesh;
+    options.reconstruct.depth = o.depth;
+    std::vector<TriangleMesh> meshes;
+    std::size_t reconstructed = 0;
+    for (InBetweenPartResult& r : mesh_inbetween(*s.plan, surfaces, s.inbetween, options)) {
+      reconstructed += r.how == InBetweenPartMesh::Reconstructed ? 1 : 0;
+      meshes.push_back(std::move(r.mesh));
+    }
+    const TriangleMesh mesh = merge_meshes(meshes);
+    write_mesh(mesh, o.out);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (global.json)
+      std::cout << nlohmann::json{{"input", o.graph},
+                                  {"inbetween", s.what},
+                                  {"output", o.out},
+                                  {"mode", "stored in-between"},
+                                  {"parts", meshes.size()},
+                                  {"reconstructed", reconstructed},
+                                  {"vertices", mesh.vertices.size()},
+                                  {"faces", mesh.faces.size()},
+                                  {"seconds", seconds}}
+                       .dump()
+                << "\n";
+    else
+      std::cerr << fmt::format("wrote {} ({}: {} parts, {} reconstructed, {} vertices, {} faces, {:.2f} s)\n", o.out, s.what,
+                               meshes.size(), reconstructed, mesh.vertices.size(), mesh.faces.size(), seconds);
+    return 0;
+  }
+  if (!o.pair.empty() || o.path >= 0 || o.index >= 0)
+    throw InvalidInput(o.graph + ": --pair, --path and --index select an in-between of a blend run folder, not of a graph file");
   const std::filesystem::path sidecar = storage::blend_provenance_path(o.graph);
   TriangleMesh mesh;
   std::size_t parts = 0, reconstructed = 0;
@@ -175,7 +296,15 @@ void add_mesh_command(CLI::App& app, const GlobalOptions& global, CommandAction&
   CLI::App* cmd = app.add_subcommand("mesh",
                                      "The surface of an in-between written by blend-at (rebuilt from FILE.blend.json beside it), "
                                      "or of a graph file whose parts carry meshes");
-  cmd->add_option("graph", options->graph, "Graph file (.xml or .json)")->required();
+  cmd->add_option("graph", options->graph,
+                  "Graph file (.xml or .json), a blend run folder (blend --out), or a result store with blend runs")
+      ->required();
+  cmd->add_option("--pair", options->pair, "Blend runs: the pair SOURCE TARGET (optional when the run holds one pair)")
+      ->expected(2);
+  cmd->add_option("--path", options->path, "Blend runs: path index P")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--index", options->index, "Blend runs: in-between index I along path P (a kept one)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--run", options->run, "Result stores: the blend run RESULTS/blends/NAME")->capture_default_str();
   cmd->add_option("--out", options->out, "Output mesh: .obj or .ply")->required()->check([](const std::string& s) {
     const auto ext = std::filesystem::path(s).extension();
     return ext == ".obj" || ext == ".ply" ? std::string() : std::string("the output must end in .obj or .ply");
@@ -185,7 +314,9 @@ void add_mesh_command(CLI::App& app, const GlobalOptions& global, CommandAction&
       ->check(CLI::IsMember({"implicit", "poisson"}));
   cmd->add_option("--depth", options->depth, "Resolution as a Poisson octree depth (the thesis: 7)")->check(CLI::Range(1, 10));
   cmd->footer(
-      examples({"topomorph mesh inbetween.json --out inbetween.obj", "topomorph mesh transferred.json --out transferred.ply"}));
+      examples({"topomorph mesh inbetween.json --out inbetween.obj", "topomorph mesh transferred.json --out transferred.ply",
+                "topomorph mesh ab.blend --path 3 --index 7 --out ib.obj",
+                "topomorph mesh chairs.results --pair chair_000 chair_004 --path 0 --index 2 --out ib.ply"}));
   cmd->callback([options, &global, &action] { action = [options, &global] { return run_mesh(*options, global); }; });
 }
 

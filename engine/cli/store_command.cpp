@@ -19,6 +19,7 @@
 #include "engine/cli/command.h"
 #include "engine/cli/exit_codes.h"
 #include "engine/cli/store_distances.h"
+#include "storage/blend_run_check.h"
 #include "storage/labels_io.h"
 #include "storage/native_graph.h"
 #include "storage/result_schema.h"
@@ -68,8 +69,68 @@ std::vector<std::string> non_default_parameters(const storage::AllPairsManifest&
   return out;
 }
 
+/// The blend runs under RESULTS/blends as `store info` shows them (JSON and text).
+nlohmann::json blend_runs_json(const std::vector<storage::BlendRunInfo>& runs) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const storage::BlendRunInfo& r : runs) {
+    nlohmann::json j{{"name", r.name},
+                     {"dir", r.dir.string()},
+                     {"pair_count", r.pair_count},
+                     {"paths_per_pair", r.paths_per_pair},
+                     {"inbetweens_per_path", r.inbetweens_per_path},
+                     {"seed", r.seed},
+                     {"paths_total", r.task_total},
+                     {"paths_committed", r.committed},
+                     {"batches", r.batches},
+                     {"has_blends", r.has_blends},
+                     {"complete", r.complete},
+                     {"blends_bytes", r.blends_bytes},
+                     {"inbetweens_kept", r.kept_inbetweens},
+                     {"problem", r.problem},
+                     {"pairs", nlohmann::json::array()}};
+    for (const storage::BlendPairSummary& p : r.pairs)
+      j["pairs"].push_back({{"source", p.source},
+                            {"target", p.target},
+                            {"paths", p.paths},
+                            {"committed", p.committed},
+                            {"failed", p.failed},
+                            {"kept", p.kept},
+                            {"error", p.error}});
+    out.push_back(std::move(j));
+  }
+  return out;
+}
+
+std::string blend_runs_text(const std::vector<storage::BlendRunInfo>& runs) {
+  if (runs.empty()) return "  blend runs: none (`topomorph blends` makes one)\n";
+  std::string out;
+  for (const storage::BlendRunInfo& r : runs) {
+    out +=
+        fmt::format("  blend run {}: {} pairs x {} paths x {} in-betweens, seed {}; {} of {} paths committed in {} batches",
+                    r.name, r.pair_count, r.paths_per_pair, r.inbetweens_per_path, r.seed, r.committed, r.task_total, r.batches);
+    if (r.has_blends)
+      out += fmt::format("; blends.h5 {}, {} in-betweens kept, {:.1f} MB{}\n", r.complete ? "complete" : "partial",
+                         r.kept_inbetweens, static_cast<double>(r.blends_bytes) / 1e6,
+                         r.problem.empty() ? "" : " (" + r.problem + ")");
+    else
+      out += fmt::format("; blends.h5 not served: {}\n", r.problem);
+    std::size_t failed_pairs = 0;
+    for (const storage::BlendPairSummary& p : r.pairs) failed_pairs += p.error.empty() ? 0 : 1;
+    if (failed_pairs > 0)
+      out += fmt::format("    {} pairs could not be blended (`--json store info` names them)\n", failed_pairs);
+  }
+  return out;
+}
+
+std::vector<storage::BlendRunInfo> read_blend_runs(const std::string& dir) {
+  std::vector<storage::BlendRunInfo> runs;
+  for (const auto& run : storage::blend_run_dirs(dir)) runs.push_back(storage::read_blend_run_info(run));
+  return runs;
+}
+
 int run_info(const StoreOptions& o, const GlobalOptions& global) {
   const storage::StoreInfo info = storage::read_store_info(o.dir);
+  const std::vector<storage::BlendRunInfo> blend_runs = read_blend_runs(o.dir);
   const auto& m = info.manifest;
   if (global.json) {
     nlohmann::json j{{"store", o.dir},
@@ -109,6 +170,7 @@ int run_info(const StoreOptions& o, const GlobalOptions& global) {
       j["analysis"] = nullptr;
     }
     if (!info.analysis_problem.empty()) j["analysis_problem"] = info.analysis_problem;
+    j["blend_runs"] = blend_runs_json(blend_runs);
     std::cout << j.dump(2) << "\n";
     return 0;
   }
@@ -159,11 +221,24 @@ int run_info(const StoreOptions& o, const GlobalOptions& global) {
   } else {
     std::cout << "  analysis: none (`topomorph analyze` computes it)\n";
   }
+  std::cout << blend_runs_text(blend_runs);
   return 0;
 }
 
 int run_check(const StoreOptions& o, const GlobalOptions& global) {
-  const storage::StoreCheck check = storage::check_store(o.dir);
+  storage::StoreCheck check = storage::check_store(o.dir);
+  nlohmann::json blend_json = nlohmann::json::array();
+  std::string blend_text;
+  for (const auto& run : storage::blend_run_dirs(o.dir)) {
+    const storage::BlendRunCheck b = storage::check_blend_run(run);
+    check.problems.insert(check.problems.end(), b.problems.begin(), b.problems.end());
+    blend_json.push_back({{"name", run.filename().string()},
+                          {"ok", b.problems.empty()},
+                          {"paths_checked", b.paths_checked},
+                          {"batches_checked", b.batches_checked}});
+    blend_text += fmt::format("blend run {}: {} ({} paths in {} batches checked)\n", run.filename().string(),
+                              b.problems.empty() ? "consistent" : "INCONSISTENT", b.paths_checked, b.batches_checked);
+  }
   if (global.json) {
     std::cout << nlohmann::json{{"store", o.dir},
                                 {"ok", check.problems.empty()},
@@ -171,7 +246,8 @@ int run_check(const StoreOptions& o, const GlobalOptions& global) {
                                 {"notes", check.notes},
                                 {"pairs_checked", check.pairs_checked},
                                 {"batches_checked", check.batches_checked},
-                                {"analysis_checked", check.analysis_checked}}
+                                {"analysis_checked", check.analysis_checked},
+                                {"blend_runs", blend_json}}
                      .dump(2)
               << "\n";
   } else {
@@ -180,6 +256,7 @@ int run_check(const StoreOptions& o, const GlobalOptions& global) {
     std::cout << fmt::format("{}: {} ({} pairs in {} batches checked{})\n", o.dir,
                              check.problems.empty() ? "consistent" : "INCONSISTENT", check.pairs_checked, check.batches_checked,
                              check.analysis_checked ? ", and the analysis" : "");
+    std::cout << blend_text;
   }
   return check.problems.empty() ? 0 : 1;
 }

@@ -15,3 +15,10 @@ topomorph_add_test_binary(topomorph_analyze_tests LABEL fast
   SOURCES integration/analyze_process_test.cpp
   LIBS topomorph::storage nlohmann_json::nlohmann_json)
 add_dependencies(topomorph_analyze_tests topomorph)
+
+# `topomorph blends` on a real store (issue 11): threads and mpirun ranks byte-identical, kill -9 of
+# a rank then --resume, pairs files, store info / check of blend runs, mesh --pair.
+topomorph_add_test_binary(topomorph_blends_tests LABEL mpi
+  SOURCES integration/blends_process_test.cpp
+  LIBS topomorph::storage topomorph::core nlohmann_json::nlohmann_json)
+add_dependencies(topomorph_blends_tests topomorph)
