@@ -261,8 +261,9 @@ TEST_F(BlendsProcess, PairsFilesAreReadInOrderAndTheirErrorsNameTheLine) {
 TEST_F(BlendsProcess, MeshPairOfABlendsRunAndItsErrors) {
   const auto show = run_command(bin() + " --json store info " + q(store()));
   ASSERT_EQ(show.exit_code, 0) << show.err;
+  const auto info = nlohmann::json::parse(show.out);
   nlohmann::json pair;
-  for (const auto& run : nlohmann::json::parse(show.out)["blend_runs"])
+  for (const auto& run : info["blend_runs"])
     if (run["name"] == "reference") pair = run["pairs"][0];
   ASSERT_FALSE(pair.is_null()) << show.out;
   const std::string a = pair["source"], b = pair["target"];
