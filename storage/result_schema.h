@@ -104,35 +104,35 @@ inline constexpr const char* kDefaultBlendRun = "default";
 // blends.h5 root attributes (besides kAttrFormat, kAttrVersion, kAttrSeed, kAttrToolVersion,
 // kAttrHdf5Version, kAttrParameters, kAttrComplete): the run's size and completeness.
 inline constexpr const char* kAttrRunFingerprintRoot = "run_fingerprint";
-inline constexpr const char* kAttrBlendPairCount = "pair_count";  ///< P
-inline constexpr const char* kAttrPathCount = "path_count";       ///< N, paths per pair
+inline constexpr const char* kAttrBlendPairCount = "pair_count";              ///< P
+inline constexpr const char* kAttrPathCount = "path_count";                   ///< N, paths per pair
 inline constexpr const char* kAttrInBetweensPerPath = "inbetweens_per_path";  ///< b*
 inline constexpr const char* kAttrDistinctK = "distinct_k";                   ///< k per pair
 inline constexpr const char* kAttrPathsCommitted = "paths_committed";         ///< of P · N
-inline constexpr const char* kAttrPairSelection = "pair_selection";  ///< how the pairs were chosen (text)
+inline constexpr const char* kAttrPairSelection = "pair_selection";           ///< how the pairs were chosen (text)
 // inputs: the S shapes the pairs name (native graph JSON texts as given)
 inline constexpr const char* kBlendInputsGroup = "/inputs";
-inline constexpr const char* kBlendShapeNames = "/inputs/shape_names";          ///< S fixed strings
-inline constexpr const char* kBlendGraphOffsets = "/inputs/graph_offsets";      ///< S+1 uint64 into graph_json
-inline constexpr const char* kBlendGraphs = "/inputs/graph_json";               ///< uint8 native graph texts
+inline constexpr const char* kBlendShapeNames = "/inputs/shape_names";      ///< S fixed strings
+inline constexpr const char* kBlendGraphOffsets = "/inputs/graph_offsets";  ///< S+1 uint64 into graph_json
+inline constexpr const char* kBlendGraphs = "/inputs/graph_json";           ///< uint8 native graph texts
 // pairs: one row per pair q; its correspondence as JSON {"matches": [{"source": [names], "target":
 // [names], "split": "none|clone|cut", "pieces": [...]}]}
 inline constexpr const char* kBlendPairsGroup = "/pairs";
-inline constexpr const char* kBlendPairSource = "/pairs/source";  ///< P uint32 shape index (/inputs)
-inline constexpr const char* kBlendPairTarget = "/pairs/target";  ///< P uint32 shape index
+inline constexpr const char* kBlendPairSource = "/pairs/source";                  ///< P uint32 shape index (/inputs)
+inline constexpr const char* kBlendPairTarget = "/pairs/target";                  ///< P uint32 shape index
 inline constexpr const char* kBlendPairOrigins = "/pairs/correspondence_origin";  ///< P fixed strings: geotopo, store, a file
 inline constexpr const char* kBlendPairErrors = "/pairs/errors";  ///< P fixed strings: why the pair could not be blended, ""
 inline constexpr const char* kBlendCorrespondenceOffsets = "/pairs/correspondence_offsets";  ///< P+1 uint64
 inline constexpr const char* kBlendCorrespondences = "/pairs/correspondence_json";           ///< uint8 texts
-inline constexpr const char* kBlendPairNodeOffsets = "/pairs/node_offsets";  ///< P+1 uint64 into /plan/node_names
-inline constexpr const char* kBlendPairOpOffsets = "/pairs/op_offsets";      ///< P+1 uint64 into /plan/op_kinds
-inline constexpr const char* kBlendPairRankingOffsets = "/pairs/ranking_offsets";  ///< P+1 uint64 into /paths/ranking
-inline constexpr const char* kBlendPairDistinctOffsets = "/pairs/distinct_offsets";  ///< P+1 uint64 into distinct_rows
+inline constexpr const char* kBlendPairNodeOffsets = "/pairs/node_offsets";                  ///< P+1 uint64 into /plan/node_names
+inline constexpr const char* kBlendPairOpOffsets = "/pairs/op_offsets";                      ///< P+1 uint64 into /plan/op_kinds
+inline constexpr const char* kBlendPairRankingOffsets = "/pairs/ranking_offsets";            ///< P+1 uint64 into /paths/ranking
+inline constexpr const char* kBlendPairDistinctOffsets = "/pairs/distinct_offsets";          ///< P+1 uint64 into distinct_rows
 inline constexpr const char* kBlendPairLocalTOffsets = "/pairs/local_t_offsets";  ///< P+1 uint64 into /inbetweens/local_t
 // plan: per pair, the augmented node set every in-between is a subset of, and the ops paths order
 inline constexpr const char* kBlendPlanGroup = "/plan";
-inline constexpr const char* kBlendNodeNames = "/plan/node_names";  ///< fixed strings (= part names in in-betweens)
-inline constexpr const char* kBlendOpKinds = "/plan/op_kinds";      ///< fixed strings: morph, split, merge, grow, shrink
+inline constexpr const char* kBlendNodeNames = "/plan/node_names";           ///< fixed strings (= part names in in-betweens)
+inline constexpr const char* kBlendOpKinds = "/plan/op_kinds";               ///< fixed strings: morph, split, merge, grow, shrink
 inline constexpr const char* kBlendOpNodeOffsets = "/plan/op_node_offsets";  ///< ops+1 uint64 into op_nodes
 inline constexpr const char* kBlendOpNodes = "/plan/op_nodes";               ///< uint32 node indices within the pair
 // paths: one row per task (row = q · N + p), its order as CSR slots of op ids (ids within the pair)

@@ -283,7 +283,7 @@ int blend_at_action(const BlendAtOptions& o, const GlobalOptions& global) {
 
 struct BlendShowOptions {
   fs::path run;
-  std::vector<std::string> pair;  ///< SOURCE TARGET of a run of many pairs
+  std::vector<std::string> pair;       ///< SOURCE TARGET of a run of many pairs
   std::int64_t path = -1, index = -1;  ///< -1: not given
   fs::path out;
 };
