@@ -290,14 +290,15 @@ GeoTopoResult correspond(const PreparedShape& source, const PreparedShape& targe
     if (search_turned) trials.push_back({&target.upright(), quarter ? &*q_source_turned : &source.turned(), true, true, quarter});
   }
 
-  std::optional<DirectedSearchResult> best;
-  std::size_t best_index = 0;
-  // Best (key, energy) per direction; the key is what the direction rule compares.
+  // The answer: the best upright and the best turned run by the direction rule's key (near-ties,
+  // rounding noise of symmetric shapes, keep the earlier run: forward before backward, so identity
+  // stays the identity), then the turned one only when it is lower — by the margin when the
+  // pre-test was ambiguous (AlignmentOptions::turn_energy_margin), else by rounding noise.
   const auto direction_key = [&](const SearchRun& run) {
     return options.direction_rule == DirectionRule::SummedEnergy ? run.terms.summed : run.energy;
   };
-  constexpr double kNone = std::numeric_limits<double>::infinity();
-  std::pair<double, double> forward{kNone, kNone}, backward{kNone, kNone};
+  std::optional<DirectedSearchResult> best_of[2];  // [turned]
+  std::size_t index_of[2] = {0, 0};
   for (std::size_t i = 0; i < trials.size(); ++i) {
     const Trial& tr = trials[i];
     std::vector<SearchGroupId> only;
@@ -311,18 +312,31 @@ GeoTopoResult correspond(const PreparedShape& source, const PreparedShape& targe
     result.trace.runs.push_back(r.run);
     result.trace.energy_evaluations += r.run.energy_evaluations;
     result.trace.fallback_levels += r.run.fallback_levels;
-    // Per direction and overall, a clearly lower key wins: near-ties (rounding noise of symmetric
-    // shapes) keep the earlier run (forward before backward, upright before turned), so identity
-    // stays the identity.
-    const double key = direction_key(r.run);
-    auto& [directed_key, directed] = tr.reversed ? backward : forward;
-    if (key < directed_key - 1e-12) {
-      directed_key = key;
-      directed = r.run.energy;
+    auto& slot = best_of[tr.turned ? 1 : 0];
+    if (!slot || direction_key(r.run) < direction_key(slot->run) - 1e-12) {
+      slot = std::move(r);
+      index_of[tr.turned ? 1 : 0] = i;
     }
-    if (!best || key < direction_key(best->run) - 1e-12) {
-      best = std::move(r);
-      best_index = i;
+  }
+  const bool ambiguous_turn =
+      options.alignment.try_turn && options.alignment.turn_by_alignment && search_upright && search_turned;
+  bool take_turned = !best_of[0].has_value();
+  if (best_of[0] && best_of[1]) {
+    const double up_key = direction_key(best_of[0]->run), turned_key = direction_key(best_of[1]->run);
+    take_turned =
+        ambiguous_turn ? turned_key < (1.0 - options.alignment.turn_energy_margin) * up_key - 1e-12 : turned_key < up_key - 1e-12;
+  }
+  std::optional<DirectedSearchResult>& best = best_of[take_turned ? 1 : 0];
+  const std::size_t best_index = index_of[take_turned ? 1 : 0];
+  // Energy per direction among the runs of the answer's alignment (the lowest key per direction).
+  constexpr double kNone = std::numeric_limits<double>::infinity();
+  std::pair<double, double> forward{kNone, kNone}, backward{kNone, kNone};
+  for (const SearchRun& run : result.trace.runs) {
+    if (run.turned != take_turned) continue;
+    auto& [directed_key, directed] = run.reversed ? backward : forward;
+    if (const double key = direction_key(run); key < directed_key - 1e-12) {
+      directed_key = key;
+      directed = run.energy;
     }
   }
   const Trial& win = trials[best_index];
@@ -351,6 +365,16 @@ GeoTopoResult correspond(const PreparedShape& source, const PreparedShape& targe
     std::vector<PartId> open = win.reversed ? unmatched_source(result.correspondence, source.input())
                                             : unmatched_target(result.correspondence, target.input());
     for (auto [s, t] : cover_unmatched_targets(*win.source, *win.target, open, options.reporting.cover_distance)) {
+      if (win.reversed) std::swap(s, t);
+      result.correspondence.matches.push_back(PartMatch{{s}, {t}, MatchOrigin::Coverage});
+    }
+    merge_matches(result.correspondence.matches);
+  }
+  if (options.reporting.reflection_cover_distance > 0.0) {
+    std::vector<PartId> open = win.reversed ? unmatched_source(result.correspondence, source.input())
+                                            : unmatched_target(result.correspondence, target.input());
+    for (auto [s, t] :
+         cover_unmatched_by_reflection(*win.source, *win.target, open, options.reporting.reflection_cover_distance)) {
       if (win.reversed) std::swap(s, t);
       result.correspondence.matches.push_back(PartMatch{{s}, {t}, MatchOrigin::Coverage});
     }

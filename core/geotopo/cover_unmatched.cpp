@@ -146,4 +146,109 @@ std::vector<std::pair<PartId, PartId>> cover_unmatched_targets(const ShapeSample
   return out;
 }
 
+namespace {
+
+// The mean distance of `points` to `part` when every point is within `max_single` of it and the
+// mean at most `limit`; nullopt otherwise (the test of cover_unmatched_targets).
+std::optional<double> covering_mean(const std::vector<Vec3>& points, const Part& part, std::optional<FineSurface>& surface,
+                                    double limit, double max_single) {
+  if (points.empty()) return std::nullopt;
+  const Box3 box = part.bounding_box();
+  if (std::any_of(points.begin(), points.end(), [&](const Vec3& q) { return box.exteriorDistance(q) > max_single; }))
+    return std::nullopt;
+  if (!surface) surface.emplace(part);
+  double sum = 0.0;
+  for (const Vec3& q : points) {
+    const double d = surface->distance(q);
+    sum += d;
+    if (d > max_single || sum > limit * static_cast<double>(points.size())) return std::nullopt;
+  }
+  return sum / static_cast<double>(points.size());
+}
+
+// Whether a box is centred on the mirror plane `plane` across axis k, within 5 % of the shape's
+// extent along k.
+bool centred_on(const Box3& box, int k, double plane, double extent) {
+  return std::abs(box.center()[k] - plane) <= 0.05 * extent;
+}
+
+// A two-member reflection group centred on the mirror plane (a left / right pair) whose members
+// keep their shape when folded onto the plane: each reaches no farther across the plane than along
+// it (a wheel, a fin, a V-tail's fin; not a wing or a stabilizer, which fold into a line that lies
+// on whatever runs along the plane).
+bool is_mirror_pair(const SearchGroup& g, const StructureGraph& graph, int k, double plane, double extent) {
+  if (g.kind != SymmetryKind::Reflection || g.members.size() != 2 || !centred_on(g.box, k, plane, extent)) return false;
+  return std::all_of(g.members.begin(), g.members.end(), [&](PartId p) {
+    const Vec3 size = graph.parts[p].bounding_box().sizes();
+    return size[k] <= std::max(size[(k + 1) % 3], size[(k + 2) % 3]);
+  });
+}
+
+}  // namespace
+
+std::vector<std::pair<PartId, PartId>> cover_unmatched_by_reflection(const ShapeSamples& source, const ShapeSamples& target,
+                                                                     std::span<const PartId> unmatched, double max_distance) {
+  std::vector<std::pair<PartId, PartId>> out;
+  const int k = source.mirror_axis();
+  if (max_distance <= 0.0 || k < 0 || k != target.mirror_axis()) return out;
+  const Box3 source_box = source.graph().bounding_box(), target_box = target.graph().bounding_box();
+  const BoxMap onto_source{target_box, source_box};
+  const double source_plane = source_box.center()[k], target_plane = target_box.center()[k];
+  const double source_extent = source_box.sizes()[k], target_extent = target_box.sizes()[k];
+  const double max_single = 2.5 * max_distance;
+  std::vector<std::optional<FineSurface>> fine(source.graph().parts.size());
+  std::vector<std::optional<FineSurface>> folded(source.graph().parts.size());
+  std::vector<std::optional<Part>> folded_part(source.graph().parts.size());
+  std::vector<Vec3> mapped;
+  for (const PartId t : unmatched) {
+    const SearchGroup& tg = target.groups()[target.group_of(t)];
+    const Part& tpart = target.graph().parts[t];
+    mapped.clear();
+    if (is_mirror_pair(tg, target.graph(), k, target_plane, target_extent)) {
+      // A member of a left / right pair: folded onto the plane, it lies on a single part there.
+      for (Vec3 x : target.original_samples(t)) {
+        x[k] = target_plane;
+        mapped.push_back(onto_source(x));
+      }
+      PartId best;
+      double best_mean = max_distance;
+      for (const PartId s : source.graph().parts.ids()) {
+        const Part& part = source.graph().parts[s];
+        if (!source.groups()[source.group_of(s)].is_single() || !centred_on(part.bounding_box(), k, source_plane, source_extent))
+          continue;
+        if (const auto mean = covering_mean(mapped, part, fine[s.index()], best_mean, max_single); mean && *mean <= best_mean) {
+          best_mean = *mean;
+          best = s;
+        }
+      }
+      if (best.is_valid()) out.emplace_back(best, t);
+    } else if (tg.is_single() && centred_on(tpart.bounding_box(), k, target_plane, target_extent)) {
+      // A single part on the plane: it lies on the fold of a source left / right pair.
+      for (const Vec3& x : target.original_samples(t)) mapped.push_back(onto_source(x));
+      SearchGroupId best;
+      double best_mean = max_distance;
+      for (const SearchGroupId g : source.groups().ids()) {
+        const SearchGroup& sg = source.groups()[g];
+        if (!is_mirror_pair(sg, source.graph(), k, source_plane, source_extent)) continue;
+        const PartId m = sg.members[0];
+        if (!folded_part[m.index()]) {
+          Part p = source.graph().parts[m];
+          for (Vec3& c : p.controls()) c[k] = source_plane;
+          folded_part[m.index()] = std::move(p);
+        }
+        if (const auto mean = covering_mean(mapped, *folded_part[m.index()], folded[m.index()], best_mean, max_single);
+            mean && *mean <= best_mean) {
+          best_mean = *mean;
+          best = g;
+        }
+      }
+      if (best.is_valid())
+        for (const PartId m : source.groups()[best].members) out.emplace_back(m, t);
+    }
+  }
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
+
 }  // namespace topomorph

@@ -27,4 +27,25 @@ namespace topomorph {
                                                                              std::span<const PartId> unmatched,
                                                                              double max_distance);
 
+/// Reflection completion of unmatched target parts (issue 15 class 3; the thesis' split of one
+/// part onto a reflection pair): a single part lying on its shape's global mirror plane stands for
+/// both members of the other shape's left / right pair (one tail fin for a V-tail's two, one rear
+/// wheel for a tricycle's two), yet the one-to-one group search often spends the pair on another
+/// pair (the V-tail on the stabilizers) or the single part elsewhere, and the part or the pair is
+/// left out. Both shapes must have the same clear global mirror plane (ShapeSamples::mirror_axis).
+/// Each shape is stretched onto the other's box, then the pair is folded onto the mirror plane
+/// (every point's coordinate across the plane set to the plane's):
+///  - an unmatched target part of a two-member reflection group is matched to the single source
+///    part (a group of its own, centred on the plane) that covers its folded samples;
+///  - an unmatched single target part centred on the plane is matched to both members of the
+///    source reflection pair whose folded member covers its samples.
+/// Pairs count only when each member reaches no farther across the plane than along it (wheels,
+/// fins; a wing or stabilizer would fold into a line lying on the fuselage). "Covers" is the test
+/// of cover_unmatched_targets with `max_distance`.
+/// \return (source part, target part) pairs in the searched direction, ascending, unique.
+[[nodiscard]] std::vector<std::pair<PartId, PartId>> cover_unmatched_by_reflection(const ShapeSamples& source,
+                                                                                   const ShapeSamples& target,
+                                                                                   std::span<const PartId> unmatched,
+                                                                                   double max_distance);
+
 }  // namespace topomorph

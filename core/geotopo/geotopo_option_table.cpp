@@ -14,6 +14,7 @@ GeoTopoOptions geotopo_preset(GeoTopoPreset preset) {
     o.alignment.turn_by_alignment = false;
     o.reporting.expand_repeated_groups = false;
     o.reporting.cover_distance = 0.0;
+    o.reporting.reflection_cover_distance = 0.0;
     o.splits.sheet_splits_onto_arrays_only = false;
   }
   return o;

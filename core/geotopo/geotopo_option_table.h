@@ -157,6 +157,11 @@ void visit_geotopo_fields(Visitor&& visit) {
       OptionInfo{"alignment.profile_bins", "--profile-bins", "Bins per horizontal axis of the height-profile test", 1, Ours},
       [](auto& o) -> auto& { return o.alignment.profile_bins; });
   visit(
+      OptionInfo{"alignment.turn_energy_margin", "--turn-margin",
+                 "When the turn pre-test is ambiguous, a turned answer must beat the upright one's energy by this fraction", 0,
+                 Ours},
+      [](auto& o) -> auto& { return o.alignment.turn_energy_margin; });
+  visit(
       OptionInfo{"reporting.expand_repeated_groups", "--no-expand",
                  "Report matched repeated arrays (bars, spokes, feet) member × member", 0, Ours},
       [](auto& o) -> auto& { return o.reporting.expand_repeated_groups; });
@@ -171,6 +176,12 @@ void visit_geotopo_fields(Visitor&& visit) {
                  "Also match a target part left unmatched to the source part it lies on within X (unit height); 0 = off", 0,
                  Ours},
       [](auto& o) -> auto& { return o.reporting.cover_distance; });
+  visit(
+      OptionInfo{"reporting.reflection_cover_distance", "--reflection-cover-distance",
+                 "Also match a part left unmatched onto a left / right pair (or its pair onto a single part) whose fold "
+                 "onto the mirror plane lies on it within X (unit height); 0 = off",
+                 0, Ours},
+      [](auto& o) -> auto& { return o.reporting.reflection_cover_distance; });
   visit(
       OptionInfo{"splits.sheet_splits_onto_arrays_only", "--any-sheet-split",
                  "A sheet splits onto several curves only when they are a translational array (the code: any group)", 0, Ours},

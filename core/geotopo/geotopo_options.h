@@ -83,6 +83,13 @@ struct AlignmentOptions {
   TurnTest turn_test = TurnTest::ProfileThenChamfer;
   double turn_ambiguity = 0.9;
   std::size_t profile_bins = 8;  ///< bins per horizontal axis of the HeightProfile test
+  /// When the pre-test left the turn ambiguous (both alignments searched), the upright answer is
+  /// preferred: a turned search wins only when its direction-rule key (DirectionRule) is below
+  /// (1 − turn_energy_margin) times the best upright one. Collections are usually consistently
+  /// oriented, and where the silhouettes cannot tell the ends apart small energy differences are
+  /// noise, not evidence. 0 = the lower energy decides (the code's and thesis' rule). Only with
+  /// turn_by_alignment; a clear pre-test verdict is never overruled.
+  double turn_energy_margin = 0.1;
 };
 
 /// What the reported correspondence adds to the search's one-to-one group assignment (ours; the
@@ -105,6 +112,12 @@ struct ReportingOptions {
   /// that part once each shape is stretched onto the other's box (unit-height units); 0 = off, the
   /// thesis' and the code's output, where such parts stay unmatched.
   double cover_distance = 0.05;
+  /// Reflection completion (cover_unmatched_by_reflection, after coverage): a target part still
+  /// unmatched is matched onto the other shape's left / right pair, or its pair onto the single
+  /// part, when the pair folded onto the common mirror plane lies on the single part within this
+  /// distance (the coverage test, unit-height units): the thesis' one-to-many split of one fin onto
+  /// two, one rear wheel onto a tricycle's two. 0 = off.
+  double reflection_cover_distance = 0.05;
 };
 
 /// Which one-to-many assignments the search may try (thesis §3.5 "split").

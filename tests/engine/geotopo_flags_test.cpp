@@ -70,11 +70,15 @@ TEST(GeoTopoFlags, EachFlagSetsItsField) {
                                   "0.8",
                                   "--profile-bins",
                                   "5",
+                                  "--turn-margin",
+                                  "0.2",
                                   "--no-expand",
                                   "--position-pairing",
                                   "0.4",
                                   "--cover-distance",
                                   "0.02",
+                                  "--reflection-cover-distance",
+                                  "0.03",
                                   "--any-sheet-split",
                                   "--no-cuts",
                                   "--max-cut-pieces",
@@ -103,6 +107,8 @@ TEST(GeoTopoFlags, EachFlagSetsItsField) {
   EXPECT_EQ(o.alignment.turn_ambiguity, 0.8);
   EXPECT_EQ(o.alignment.profile_bins, 5u);
   EXPECT_EQ(o.reporting.cover_distance, 0.02);
+  EXPECT_EQ(o.alignment.turn_energy_margin, 0.2);
+  EXPECT_EQ(o.reporting.reflection_cover_distance, 0.03);
   EXPECT_FALSE(o.reporting.expand_repeated_groups);
   EXPECT_EQ(o.reporting.position_pairing_tolerance, 0.4);
   EXPECT_FALSE(o.splits.sheet_splits_onto_arrays_only);

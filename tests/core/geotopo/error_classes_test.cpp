@@ -1,0 +1,132 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Issue 15 error classes 2-4 on constructed shapes (tests/support/geotopo_pairs.h): a pair that
+// the matcher got wrong before each fix, with the option that fixes it on and off.
+#include <gtest/gtest.h>
+
+#include <set>
+#include <string>
+#include <utility>
+
+#include "core/geotopo/correspond.h"
+#include "core/geotopo/cover_unmatched.h"
+#include "tests/support/geotopo_pairs.h"
+
+namespace topomorph {
+namespace {
+
+using testing::AirplaneTail;
+using testing::constructed_airplane;
+using testing::constructed_velocipede;
+using testing::inset_leg_table;
+
+using NamePairs = std::set<std::pair<std::string, std::string>>;
+
+NamePairs name_pairs(const GeoTopoResult& r, const StructureGraph& s, const StructureGraph& t) {
+  NamePairs out;
+  for (const auto& [x, y] : r.correspondence.pairs()) out.emplace(s.parts[x].name, t.parts[y].name);
+  return out;
+}
+
+std::string listing(const NamePairs& pairs) {
+  std::string text;
+  for (const auto& [a, b] : pairs) text += a + "->" + b + " ";
+  return text;
+}
+
+bool has(const NamePairs& pairs, const std::string& a, const std::string& b) { return pairs.contains({a, b}); }
+
+// Class 2: two tables whose halves differ only in where the legs stand, by less than a millimetre
+// (b's legs 0.8 mm and 0.1 mm from a's): the turn pre-test cannot tell front from back, so both
+// turns are searched, and the turned fit comes out 0.7 % lower in energy by the sub-millimetre
+// differences alone. Neither table is turned: front ↔ front is the answer.
+TEST(TurnMargin, AnAmbiguousTurnKeepsTheUprightAnswerUnlessTheEnergyIsClearlyLower) {
+  const StructureGraph a = inset_leg_table(0.05, 0.051), b = inset_leg_table(0.0508, 0.0501);
+  GeoTopoOptions lower_energy_decides;
+  lower_energy_decides.alignment.turn_energy_margin = 0.0;
+  const GeoTopoResult before = correspond(a, b, lower_energy_decides);
+  ASSERT_EQ(before.trace.runs.size(), 4u) << "the pre-test must leave the turn ambiguous";
+  EXPECT_TRUE(before.turned) << "without the margin the turned fit wins (else this test shows nothing)";
+  const GeoTopoResult r = correspond(a, b);
+  EXPECT_FALSE(r.turned);
+  const NamePairs p = name_pairs(r, a, b);
+  for (const char* leg : {"leg.front.left", "leg.front.right", "leg.back.left", "leg.back.right"})
+    EXPECT_TRUE(has(p, leg, leg)) << leg << ": " << listing(p);
+}
+
+TEST(TurnMargin, AClearlyBetterTurnStillWins) {
+  // Legs 28 cm apart between the ends: the pre-test (or the energy) still turns the target.
+  const StructureGraph a = inset_leg_table(0.02, 0.3), b = inset_leg_table(0.3, 0.02);
+  const GeoTopoResult r = correspond(a, b);
+  EXPECT_TRUE(r.turned) << listing(name_pairs(r, a, b));
+}
+
+// Class 3: a single part against a left / right pair maps onto both members. Reflection completion
+// reads what the search left unmatched; these are the two ways a search leaves it.
+TEST(ReflectionCompletion, AnUnmatchedFinMapsOntoBothFinsOfAVTail) {
+  const StructureGraph three = constructed_airplane(AirplaneTail::FinAndStabilizers);
+  const StructureGraph vee = constructed_airplane(AirplaneTail::VTail);
+  const ShapeSamples s(vee), t(three);
+  const PartId fin = three.part_id("tail.fin");
+  // Coverage alone leaves the fin out (it lies on neither fin of the V); the fold puts it on both.
+  EXPECT_TRUE(cover_unmatched_targets(s, t, std::vector<PartId>{fin}, 0.05).empty());
+  const auto pairs = cover_unmatched_by_reflection(s, t, std::vector<PartId>{fin}, 0.05);
+  EXPECT_EQ(pairs,
+            (std::vector<std::pair<PartId, PartId>>{{vee.part_id("tail.fin.left"), fin}, {vee.part_id("tail.fin.right"), fin}}));
+}
+
+TEST(ReflectionCompletion, AFlatPairIsNeverFoldedOntoTheFuselage) {
+  // Stabilizers fold into a line along the fuselage: no evidence of a split, so never matched so.
+  const StructureGraph three = constructed_airplane(AirplaneTail::FinAndStabilizers),
+                       fin = constructed_airplane(AirplaneTail::Fin);
+  const std::vector<PartId> stabilizers{three.part_id("tail.stabilizer.left"), three.part_id("tail.stabilizer.right")};
+  EXPECT_TRUE(cover_unmatched_by_reflection(ShapeSamples(fin), ShapeSamples(three), stabilizers, 0.05).empty());
+  // Velocipedes have no clear global mirror plane (their cranks are point-symmetric), so their
+  // rear wheels are outside this completion (a known limit: the search's own split must do).
+  const StructureGraph bike = constructed_velocipede(false), trike = constructed_velocipede(true);
+  const ShapeSamples s(bike), t(trike);
+  EXPECT_LT(s.mirror_axis(), 0);
+  const std::vector<PartId> rims{trike.part_id("wheel.rear.left.rim"), trike.part_id("wheel.rear.right.rim")};
+  EXPECT_TRUE(cover_unmatched_by_reflection(s, t, rims, 0.2).empty());
+}
+
+TEST(ReflectionCompletion, CorrespondMatchesTheSinglePartOntoThePairBothWays) {
+  const StructureGraph three = constructed_airplane(AirplaneTail::FinAndStabilizers),
+                       vee = constructed_airplane(AirplaneTail::VTail);
+  for (const auto& [s, t] : {std::pair{&three, &vee}, std::pair{&vee, &three}}) {
+    const NamePairs p = name_pairs(correspond(*s, *t), *s, *t);
+    for (const char* side : {"tail.fin.left", "tail.fin.right"})
+      EXPECT_TRUE(s == &three ? has(p, "tail.fin", side) : has(p, side, "tail.fin")) << listing(p);
+    for (const auto& [a, b] : p) EXPECT_FALSE(a.starts_with("tail.stabilizer") && b == "fuselage") << listing(p);
+    for (const auto& [a, b] : p) EXPECT_FALSE(b.starts_with("tail.stabilizer") && a == "fuselage") << listing(p);
+  }
+}
+
+// Class 4 (traced, not a defect of the code): a T-tail's stabilizers sit on the fin's top, a low
+// tail's on the fuselage — a full box height apart, beyond the code's centre gate (0.5 in the
+// normalised box), so no search may pair them and they go to the pair at their height, the wings.
+TEST(ErrorTrace, TTailStabilizersLieBeyondTheCentreGateOfLowOnes) {
+  const StructureGraph high = constructed_airplane(AirplaneTail::TTail),
+                       low = constructed_airplane(AirplaneTail::FinAndStabilizers);
+  const ShapeSamples a(high), b(low);
+  const auto centre = [](const ShapeSamples& s, const StructureGraph& g) {
+    return s.groups()[s.group_of(g.part_id("tail.stabilizer.left"))].normalized_centre;
+  };
+  EXPECT_GT((centre(a, high) - centre(b, low)).norm(), GeoTopoOptions{}.search.centre_gate);
+  const NamePairs p = name_pairs(correspond(high, low), high, low);
+  EXPECT_FALSE(has(p, "tail.stabilizer.left", "tail.stabilizer.left")) << listing(p);
+  EXPECT_TRUE(has(p, "wing.main.left", "tail.stabilizer.left")) << listing(p);
+}
+
+// Class 4, velocipedes: a bicycle's chain stays have no counterpart on a tricycle; the search must
+// place them, and puts both on a crank (a curve leaving the seat tube's foot, as they do); the rear
+// hub they hold then follows their far ends onto the pedal. The wrong pedal ↔ rear wheel pair is
+// the connectivity term keeping a forced match's contacts.
+TEST(ErrorTrace, AForcedChainStayMatchDragsTheRearHubOntoAPedal) {
+  const StructureGraph bike = constructed_velocipede(false), trike = constructed_velocipede(true);
+  const NamePairs p = name_pairs(correspond(bike, trike), bike, trike);
+  EXPECT_TRUE(has(p, "frame.stay.chain.left", "crank.right") && has(p, "frame.stay.chain.right", "crank.right")) << listing(p);
+  EXPECT_TRUE(has(p, "wheel.rear.hub", "pedal.right")) << listing(p);
+}
+
+}  // namespace
+}  // namespace topomorph
