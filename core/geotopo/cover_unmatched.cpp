@@ -200,6 +200,19 @@ std::vector<std::pair<PartId, PartId>> cover_unmatched_by_reflection(const Shape
   std::vector<std::optional<FineSurface>> folded(source.graph().parts.size());
   std::vector<std::optional<Part>> folded_part(source.graph().parts.size());
   std::vector<Vec3> mapped;
+  // The cover test both ways: `part`'s samples on the target part too (mapped onto the source box,
+  // folded when `fold`), so a long single part (a fuselage) does not take a short folded pair (the
+  // engines) that lies along it, nor a folded strip (a T-tail's stabilizers) a fin it lies on.
+  const auto covers_back = [&](const Part& part, const Part& target_part, bool fold) {
+    Part mapped_target = target_part;
+    for (Vec3& c : mapped_target.controls()) {
+      if (fold) c[k] = target_plane;
+      c = onto_source(c);
+    }
+    std::optional<FineSurface> surface;
+    return covering_mean(part.sample(source.samples_per_direction()), mapped_target, surface, max_distance, max_single)
+        .has_value();
+  };
   for (const PartId t : unmatched) {
     const SearchGroup& tg = target.groups()[target.group_of(t)];
     const Part& tpart = target.graph().parts[t];
@@ -221,7 +234,7 @@ std::vector<std::pair<PartId, PartId>> cover_unmatched_by_reflection(const Shape
           best = s;
         }
       }
-      if (best.is_valid()) out.emplace_back(best, t);
+      if (best.is_valid() && covers_back(source.graph().parts[best], tpart, true)) out.emplace_back(best, t);
     } else if (tg.is_single() && centred_on(tpart.bounding_box(), k, target_plane, target_extent)) {
       // A single part on the plane: it lies on the fold of a source left / right pair.
       for (const Vec3& x : target.original_samples(t)) mapped.push_back(onto_source(x));
@@ -242,7 +255,7 @@ std::vector<std::pair<PartId, PartId>> cover_unmatched_by_reflection(const Shape
           best = g;
         }
       }
-      if (best.is_valid())
+      if (best.is_valid() && covers_back(*folded_part[source.groups()[best].members[0].index()], tpart, false))
         for (const PartId m : source.groups()[best].members) out.emplace_back(m, t);
     }
   }
