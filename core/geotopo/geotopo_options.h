@@ -87,9 +87,11 @@ struct AlignmentOptions {
   /// preferred: a turned search wins only when its direction-rule key (DirectionRule) is below
   /// (1 − turn_energy_margin) times the best upright one. Collections are usually consistently
   /// oriented, and where the silhouettes cannot tell the ends apart small energy differences are
-  /// noise, not evidence. 0 = the lower energy decides (the code's and thesis' rule). Only with
+  /// noise, not evidence. 0 = the lower energy decides (the code's and thesis' rule): the default,
+  /// because 0.1, which fixes the constructed pairs of issue 15 class 2, lowered held-out table
+  /// fine P / R by 0.020 / 0.020 (seeds 7, 11, 23; tuning seed 2026 unchanged). Only with
   /// turn_by_alignment; a clear pre-test verdict is never overruled.
-  double turn_energy_margin = 0.1;
+  double turn_energy_margin = 0.0;
 };
 
 /// What the reported correspondence adds to the search's one-to-one group assignment (ours; the

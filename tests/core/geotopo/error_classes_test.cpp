@@ -41,12 +41,12 @@ bool has(const NamePairs& pairs, const std::string& a, const std::string& b) { r
 // differences alone. Neither table is turned: front ↔ front is the answer.
 TEST(TurnMargin, AnAmbiguousTurnKeepsTheUprightAnswerUnlessTheEnergyIsClearlyLower) {
   const StructureGraph a = inset_leg_table(0.05, 0.051), b = inset_leg_table(0.0508, 0.0501);
-  GeoTopoOptions lower_energy_decides;
-  lower_energy_decides.alignment.turn_energy_margin = 0.0;
-  const GeoTopoResult before = correspond(a, b, lower_energy_decides);
+  const GeoTopoResult before = correspond(a, b);  // the default: the lower energy decides
   ASSERT_EQ(before.trace.runs.size(), 4u) << "the pre-test must leave the turn ambiguous";
   EXPECT_TRUE(before.turned) << "without the margin the turned fit wins (else this test shows nothing)";
-  const GeoTopoResult r = correspond(a, b);
+  GeoTopoOptions margin;
+  margin.alignment.turn_energy_margin = 0.1;
+  const GeoTopoResult r = correspond(a, b, margin);
   EXPECT_FALSE(r.turned);
   const NamePairs p = name_pairs(r, a, b);
   for (const char* leg : {"leg.front.left", "leg.front.right", "leg.back.left", "leg.back.right"})
@@ -56,7 +56,9 @@ TEST(TurnMargin, AnAmbiguousTurnKeepsTheUprightAnswerUnlessTheEnergyIsClearlyLow
 TEST(TurnMargin, AClearlyBetterTurnStillWins) {
   // Legs 28 cm apart between the ends: the pre-test (or the energy) still turns the target.
   const StructureGraph a = inset_leg_table(0.02, 0.3), b = inset_leg_table(0.3, 0.02);
-  const GeoTopoResult r = correspond(a, b);
+  GeoTopoOptions margin;
+  margin.alignment.turn_energy_margin = 0.1;
+  const GeoTopoResult r = correspond(a, b, margin);
   EXPECT_TRUE(r.turned) << listing(name_pairs(r, a, b));
 }
 
