@@ -36,11 +36,13 @@ struct DetectContactsOptions {
 /// (samples of either part within the tolerance of, or inside, the other's mesh, split into places
 /// by single linkage at split_distance tolerances) becomes one contact named "A : B" (a = the lower
 /// part id) — except places entirely inside a third part (drop_hidden). Its coordinates are the
-/// closest points of each part's abstraction to the place's centre; LINE contacts (sheet–sheet seams) carry line_points
-/// coordinates per side along the seam. Contacts are ordered by (a, b), then by the place's lowest sample. \param graph    parts
-/// with abstractions and meshes (Part::mesh set, ≥ 1 face each) \param samples  per part, points on its surface (vertices and
-/// area samples), metres \param diagonal the shape's bounding-box diagonal, metres (> 0) \throw InvalidInput when a part has no
-/// mesh or sizes disagree.
+/// closest points of each part's abstraction to the place's centre; LINE contacts (sheet–sheet
+/// seams) carry line_points coordinates per side along the seam.
+/// Contacts are ordered by (a, b), then by the place's lowest sample.
+/// \param graph    parts with abstractions and meshes (Part::mesh set, ≥ 1 face each)
+/// \param samples  per part, points on its surface (vertices and area samples), metres
+/// \param diagonal the shape's bounding-box diagonal, metres (> 0)
+/// \throw InvalidInput when a part has no mesh or sizes disagree.
 [[nodiscard]] std::vector<Contact> detect_contacts(const StructureGraph& graph,
                                                    const IdVector<PartId, std::vector<Vec3>>& samples, double diagonal,
                                                    const DetectContactsOptions& options = {});

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <numeric>
 
 #include "core/common/errors.h"
@@ -56,7 +57,46 @@ BSplineSheet fit_sheet(const std::vector<Vec3>& samples, const FitSheetOptions& 
   Mat3 cov = Mat3::Zero();
   for (const Vec3& p : samples) cov += (p - c) * (p - c).transpose();
   const Eigen::SelfAdjointEigenSolver<Mat3> pca(cov);
-  const Vec3 e1 = canonical(pca.eigenvectors().col(2)), e2 = canonical(pca.eigenvectors().col(1));
+  Vec3 e1 = canonical(pca.eigenvectors().col(2)), e2 = canonical(pca.eigenvectors().col(1));
+  if (options.frame_box_slack > 0.0) {
+    const Vec3 normal = e1.cross(e2);
+    std::vector<Vec2> plane(samples.size());
+    for (std::size_t k = 0; k < samples.size(); ++k) plane[k] = Vec2((samples[k] - c).dot(e1), (samples[k] - c).dot(e2));
+    const auto box_area = [&](double angle) {
+      const Vec2 a(std::cos(angle), std::sin(angle)), b(-a.y(), a.x());
+      double lo_a = std::numeric_limits<double>::infinity(), hi_a = -lo_a, lo_b = lo_a, hi_b = -lo_a;
+      for (const Vec2& f : plane) {
+        lo_a = std::min(lo_a, f.dot(a));
+        hi_a = std::max(hi_a, f.dot(a));
+        lo_b = std::min(lo_b, f.dot(b));
+        hi_b = std::max(hi_b, f.dot(b));
+      }
+      return std::pair{(hi_a - lo_a) * (hi_b - lo_b), hi_a - lo_a >= hi_b - lo_b};
+    };
+    constexpr int kSteps = 180;  // 0.5° over a quarter turn
+    double best_angle = 0.0, best = box_area(0.0).first;
+    for (int k = 1; k < kSteps; ++k) {
+      const double angle = 0.5 * std::numbers::pi * k / kSteps;
+      if (const double area = box_area(angle).first; area < best) {
+        best = area;
+        best_angle = angle;
+      }
+    }
+    if (box_area(0.0).first > options.frame_box_slack * best) {
+      const Vec3 a = std::cos(best_angle) * e1 + std::sin(best_angle) * e2;
+      const Vec3 b = normal.cross(a);
+      const bool a_longer = box_area(best_angle).second;
+      e1 = canonical(a_longer ? a : b);
+      e2 = canonical(a_longer ? b : a);
+    }
+  }
+
+  if (options.frame == FitSheetOptions::Frame::Upright) {
+    const Vec3 normal = e1.cross(e2);
+    const bool swap = std::abs(normal.z()) < options.upright_normal_z ? std::abs(e1.z()) > std::abs(e2.z())
+                                                                      : std::abs(e2.x()) > std::abs(e1.x());
+    if (swap) std::swap(e1, e2);
+  }
 
   std::vector<Vec2> flat(samples.size());
   Vec2 lo = Vec2::Constant(std::numeric_limits<double>::infinity()), hi = -lo;

@@ -18,11 +18,27 @@ struct FitSheetOptions {
   double control_spacing = 0.0;
   /// Weight of the second-difference penalty (along u and along v) relative to the data term.
   double smoothing = 1e-3;
+  /// When the outline's box in the principal frame is more than this factor larger than the
+  /// smallest box over in-plane rotations (0.5° steps), the smallest box's frame is used instead:
+  /// the principal axes of a round or square plate are arbitrary, its smallest box is not (a
+  /// rounded square top gets its sides as u and v, as its generator or modeller laid it out).
+  /// ≤ 0 keeps the principal frame always.
+  double frame_box_slack = 1.01;
+  /// Which in-plane axis is u. Upright (inputs are z up): on a sheet tilted more than ~25° from
+  /// horizontal (|normal · z| < upright_normal_z), v is the axis that climbs most (v = 1 at the top
+  /// edge) and u runs across; on a near-horizontal sheet u is the axis closest to x. Shapes of one
+  /// category then lay out their panels, backs and tops alike whatever each one's aspect (a trestle
+  /// panel wider than tall and one taller than wide get the same u), which GeoTopo's sheet fitting
+  /// and contact coordinates rely on. Longest: u along the longer axis.
+  enum class Frame { Upright, Longest } frame = Frame::Upright;
+  double upright_normal_z = 0.9;
 };
 
 /// Fits a sheet to the surface samples of a plate-like part (N × 3, metres; both faces sampled
 /// alike, e.g. vertices plus area-proportional samples). The principal plane of the samples is the
-/// parameter plane: u runs along the longest principal axis, v along the second. A quadrilateral is
+/// parameter plane, its axes the principal ones (or the sides of the outline's smallest box, see
+/// frame_box_slack), u and v assigned by `frame`, each pointing along its largest world component's
+/// positive direction. A quadrilateral is
 /// fitted to the outline (the samples extreme along the four diagonals of the outline's box), each
 /// sample gets (u, v) by inverting the quad's bilinear map (samples up to 0.3 outside are clamped
 /// onto its border, so rounded outlines bulge the border; farther ones are dropped), and the controls

@@ -6,13 +6,17 @@
 // ordered pairs within each category is computed on the original and on the ingested graphs. With
 // --chair-pair, the authors' CB1_CB2 pair is measured the same way against their correspondence.txt.
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <spdlog/spdlog.h>
 
+#include <array>
 #include <chrono>
 #include <filesystem>
 #include <iostream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <numeric>
+#include <set>
 
 #include "core/common/errors.h"
 #include "core/evaluation/ground_truth.h"
@@ -42,11 +46,16 @@ struct BenchIngestOptions {
   std::string category = "all";
   std::size_t count = 15;  ///< generated shapes per category
   std::uint64_t seed = kDefaultSeed;
+  bool no_turns = false;    ///< generated shapes keep their front at −y (no random 180° turns about z)
   std::size_t threads = 0;  ///< for the GeoTopo runs; ingestion is timed on one thread
   bool no_geotopo = false;
   bool no_skeleton = false;
   double contact_tolerance = IngestOptions{}.contacts.tolerance;
   std::string chair_pair;  ///< the authors' CB1_CB2 folder, measured when given
+  bool details = false;    ///< print, per shape, what the ingested graph does differently
+  // Ablations of the ingestion heuristics (defaults: IngestOptions{}).
+  std::string sheet_frame = "upright";
+  double frame_box_slack = FitSheetOptions{}.frame_box_slack;
 };
 
 // Part meshes of a graph, named by part id: what ingestion gets to see.
@@ -96,6 +105,53 @@ std::string agreement_row(const std::string& name, const IngestAgreement& a) {
 constexpr const char* kAgreementHead =
     "category     parts  kinds curves      sheets      cont P cont R grp P  grp R  curve d  sheet d\n";
 
+// What an ingested graph does differently from its reference, one line per difference: part kinds,
+// contacts (extra "+", missing "-"), groups (by member names, with kinds).
+std::string differences(const StructureGraph& ours, const StructureGraph& ref, const PartLabels& labels) {
+  std::string out;
+  std::map<std::string, std::string> label;
+  for (PartId p : ref.parts.ids()) label[ref.parts[p].name] = ref.parts[p].name + "[" + labels[p] + "]";
+  for (const Part& r : ref.parts)
+    if (const auto id = ours.find_part(r.name); id && ours.parts[*id].is_curve() != r.is_curve())
+      out += fmt::format("  kind  {} is a {} (reference: {})\n", label[r.name], ours.parts[*id].is_curve() ? "curve" : "sheet",
+                         r.is_curve() ? "curve" : "sheet");
+  const auto contacts = [&](const StructureGraph& g) {
+    std::map<std::pair<std::string, std::string>, std::vector<std::string>> m;
+    for (const Contact& c : g.contacts)
+      m[std::minmax(label[g.parts[c.a].name], label[g.parts[c.b].name])].push_back(c.kind == ContactKind::Line ? "line"
+                                                                                                               : "point");
+    return m;
+  };
+  const auto co = contacts(ours), cr = contacts(ref);
+  for (const auto& [k, kinds] : co)
+    if (!cr.count(k)) out += fmt::format("  +cont {} : {} ({})\n", k.first, k.second, fmt::join(kinds, ","));
+  for (const auto& [k, kinds] : cr)
+    if (!co.count(k)) out += fmt::format("  -cont {} : {} ({})\n", k.first, k.second, fmt::join(kinds, ","));
+  for (const auto& [k, kinds] : co)
+    if (cr.count(k) && cr.at(k) != kinds)
+      out += fmt::format("  ~cont {} : {} ({} vs reference {})\n", k.first, k.second, fmt::join(kinds, ","),
+                         fmt::join(cr.at(k), ","));
+  const auto groups = [&](const StructureGraph& g) {
+    std::map<std::vector<std::string>, std::string> m;
+    for (const SymmetryGroup& grp : g.groups) {
+      std::vector<std::string> names;
+      for (PartId p : grp.members) names.push_back(label[g.parts[p].name]);
+      std::sort(names.begin(), names.end());
+      m[names] = to_string(grp.kind);
+    }
+    return m;
+  };
+  const auto go = groups(ours), gr = groups(ref);
+  for (const auto& [k, kind] : go)
+    if (!gr.count(k)) out += fmt::format("  +grp  {} {{{}}}\n", kind, fmt::join(k, ", "));
+  for (const auto& [k, kind] : gr)
+    if (!go.count(k)) out += fmt::format("  -grp  {} {{{}}}\n", kind, fmt::join(k, ", "));
+  for (const auto& [k, kind] : go)
+    if (gr.count(k) && gr.at(k) != kind)
+      out += fmt::format("  ~grp  {} {{{}}} (reference {})\n", kind, fmt::join(k, ", "), gr.at(k));
+  return out;
+}
+
 struct ShapeRun {
   storage::LabelledShape ingested;
   IngestAgreement agreement;
@@ -108,6 +164,8 @@ int run_bench_ingest(const BenchIngestOptions& o, const GlobalOptions& global) {
   IngestOptions options;
   options.use_skeleton = !o.no_skeleton;
   options.contacts.tolerance = o.contact_tolerance;
+  options.sheet.frame = o.sheet_frame == "longest" ? FitSheetOptions::Frame::Longest : FitSheetOptions::Frame::Upright;
+  options.sheet.frame_box_slack = o.frame_box_slack;
   options.allow_disconnected = true;  // a loose part is counted (issues), not fatal to the run
   ordered_json report;
 
@@ -159,6 +217,7 @@ int run_bench_ingest(const BenchIngestOptions& o, const GlobalOptions& global) {
     }
     spec.count = o.count;
     spec.seed = o.seed;
+    spec.shape.random_turns = !o.no_turns;
     for (CollectionShape& s : generate_collection(spec))
       originals.push_back(
           {to_string(s.category), fs::path(s.name + ".xml"), std::move(s.shape.graph), std::move(s.shape.labels)});
@@ -177,6 +236,10 @@ int run_bench_ingest(const BenchIngestOptions& o, const GlobalOptions& global) {
     for (const PartReport& p : r.parts) runs[i].fallbacks += p.path == PathMethod::PrincipalAxis ? 1 : 0;
     runs[i].loose = r.issues.size();
     runs[i].agreement = compare_to_reference(r.graph, g);
+    if (o.details && !global.json) {
+      const std::string d = differences(r.graph, g, originals[i].labels);
+      if (!d.empty()) std::cout << g.name << " (" << originals[i].category << ")\n" << d;
+    }
     runs[i].ingested = {originals[i].category, originals[i].file, std::move(r.graph), {}};
     runs[i].ingested.labels = labels_by_name(runs[i].ingested.graph, g, originals[i].labels);
     progress.update(i + 1);
@@ -248,6 +311,7 @@ int run_bench_ingest(const BenchIngestOptions& o, const GlobalOptions& global) {
     const workers::CorrespondenceParameters parameters;
     ordered_json geo = ordered_json::array();
     EvaluationTable tables[2];
+    std::vector<ScoredPair> per_pair[2];
     for (int k = 0; k < 2; ++k) {
       const auto& shapes = k == 0 ? originals : ingested;
       const auto records = run_tasks(shapes, tasks, parameters, o.threads);
@@ -259,7 +323,32 @@ int run_bench_ingest(const BenchIngestOptions& o, const GlobalOptions& global) {
         scored.push_back(
             score(s, d, records[t].ok ? records[t].correspondence.pairs() : std::vector<PartPair>{}, !records[t].ok));
       }
+      per_pair[k] = scored;
       tables[k] = tabulate(scored);
+    }
+    if (o.details) {  // the shapes whose pairs lose most: mean fine P / R loss over the pairs each is in
+      std::vector<std::array<double, 3>> loss(originals.size(), {0.0, 0.0, 0.0});
+      for (std::size_t t = 0; t < tasks.size(); ++t) {
+        const auto& a = per_pair[0][t].evaluation.fine;
+        const auto& b = per_pair[1][t].evaluation.fine;
+        for (const std::size_t s : {tasks[t].source.index(), tasks[t].target.index()}) {
+          loss[s][0] += a.precision - b.precision;
+          loss[s][1] += a.recall - b.recall;
+          loss[s][2] += 1.0;
+        }
+      }
+      std::vector<std::size_t> order(originals.size());
+      std::iota(order.begin(), order.end(), 0);
+      std::stable_sort(order.begin(), order.end(),
+                       [&](std::size_t x, std::size_t y) { return loss[x][0] + loss[x][1] > loss[y][0] + loss[y][1]; });
+      text += "\nshapes by mean fine P + R loss over their pairs\n";
+      for (std::size_t k = 0; k < std::min<std::size_t>(order.size(), 12); ++k) {
+        const auto& l = loss[order[k]];
+        std::set<std::string> kinds(originals[order[k]].labels.begin(), originals[order[k]].labels.end());
+        if (l[2] > 0.0)
+          text += fmt::format("  {:<16} {:<11} loss P {:>6.3f} R {:>6.3f}  {}\n", originals[order[k]].graph.name,
+                              originals[order[k]].category, l[0] / l[2], l[1] / l[2], fmt::join(kinds, " "));
+      }
     }
     text += "\nGeoTopo P / R over ordered pairs within each category: original graphs vs ingested\n";
     text +=
@@ -300,12 +389,21 @@ void add_bench_ingest_command(CLI::App& bench, const GlobalOptions& global, Comm
       ->capture_default_str();
   cmd->add_option("--count", o->count, "Generated shapes per category")->capture_default_str()->check(CLI::Range(1, 1000));
   cmd->add_option("--seed", o->seed, "Generator seed")->capture_default_str();
+  cmd->add_flag("--no-turns", o->no_turns, "Generated shapes without the random 180° turns about z");
   cmd->add_option("--threads", o->threads, "Threads for the GeoTopo runs (ingestion is timed on one)")->check(thread_count());
   cmd->add_flag("--no-geotopo", o->no_geotopo, "Skip the GeoTopo P/R comparison");
   cmd->add_flag("--no-skeleton", o->no_skeleton, "Principal-axis paths only (no mean-curvature-flow skeleton)");
   cmd->add_option("--contact-tolerance", o->contact_tolerance, "Parts touch within this fraction of the shape's diagonal")
       ->capture_default_str()
       ->check(finite_in(0.0, 0.2));
+  cmd->add_option("--sheet-frame", o->sheet_frame, "Ablation: sheet u/v axes upright (v climbs, u closest to x) or longest (u)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"upright", "longest"}));
+  cmd->add_option("--frame-box-slack", o->frame_box_slack,
+                  "Ablation: smallest-box sheet frame when the principal box is this factor larger (0 = principal always)")
+      ->capture_default_str()
+      ->check(finite_in(0.0, 10.0));
+  cmd->add_flag("--details", o->details, "Print, per shape, the kinds, contacts and groups that differ from its graph");
   cmd->add_option("--chair-pair", o->chair_pair,
                   "Also measure the authors' CB1_CB2 folder (its meshes, XML and correspondence.txt)");
   cmd->footer(examples({"topomorph bench ingest --chair-pair ../shared/data/topoblend-CB1_CB2",

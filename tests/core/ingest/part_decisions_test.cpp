@@ -3,6 +3,9 @@
 // curve, curve and sheet fits, contacts, symmetry groups.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <numbers>
+
 #include "core/common/errors.h"
 #include "core/geometry/cgal/mesh_proximity.h"
 #include "core/geometry/cgal/skeletonize.h"
@@ -132,6 +135,38 @@ TEST(FitSheet, FindsTheMidSurfaceOfAPlateAndItsOutline) {
   EXPECT_NEAR(y_span, 0.2, 0.03);
   EXPECT_GT(std::abs((s.point(1, 0.5) - s.point(0, 0.5)).x()), 0.5);
   EXPECT_THROW((void)fit_sheet({{0, 0, 0}, {1, 0, 0}, {2, 0, 0}, {3, 0, 0}}), InvalidInput);
+}
+
+TEST(FitSheet, UprightFrameClimbsWithVWhateverThePanelsAspect) {
+  // Vertical panels in the x = 0 plane, one wider than tall and one taller than wide: v climbs on
+  // both (v = 1 at the top edge), u runs across along +y. With Frame::Longest u follows the longer side.
+  for (const double height : {0.4, 0.8}) {
+    const TriangleMesh panel = slab_mesh({0, -0.3, 0.1}, {0, 0.6, 0}, {0, 0, height}, 0.03);
+    const std::vector<Vec3> samples = sample_surface(panel, 800);
+    const BSplineSheet s = fit_sheet(samples, {.control_spacing = 0.12});
+    const Vec3 du = s.point(1, 0.5) - s.point(0, 0.5), dv = s.point(0.5, 1) - s.point(0.5, 0);
+    EXPECT_NEAR(du.y(), 0.6, 0.05) << "height " << height;
+    EXPECT_NEAR(dv.z(), height, 0.05) << "height " << height;
+    FitSheetOptions longest{.control_spacing = 0.12};
+    longest.frame = FitSheetOptions::Frame::Longest;
+    const BSplineSheet l = fit_sheet(samples, longest);
+    const Vec3 lu = l.point(1, 0.5) - l.point(0, 0.5);
+    EXPECT_NEAR(lu.norm(), std::max(0.6, height), 0.05) << "height " << height;
+  }
+}
+
+TEST(FitSheet, ASquarePlateGetsItsSidesAsAxesNotArbitraryPrincipalOnes) {
+  // A square's principal axes are arbitrary (equal extents); the smallest box of its outline is
+  // not: turned 30° about z, the fitted u and v run along its sides and its corners are the square's.
+  const double a = std::numbers::pi / 6;
+  const Vec3 side_u = 0.5 * Vec3(std::cos(a), std::sin(a), 0), side_v = 0.5 * Vec3(-std::sin(a), std::cos(a), 0);
+  const TriangleMesh plate = slab_mesh(Vec3(0, 0, 0.7) - 0.5 * (side_u + side_v), side_u, side_v, 0.03);
+  const BSplineSheet s = fit_sheet(sample_surface(plate, 1200), {.control_spacing = 0.12});
+  const Vec3 du = s.point(1, 0.5) - s.point(0, 0.5);
+  const double angle = std::fmod(std::atan2(du.y(), du.x()) + 2 * std::numbers::pi, std::numbers::pi / 2);
+  EXPECT_NEAR(angle, a, 0.02);
+  for (const double u : {0.0, 1.0})
+    for (const double v : {0.0, 1.0}) EXPECT_NEAR((s.point(u, v) - Vec3(0, 0, 0.7)).head<2>().norm(), 0.5 / std::sqrt(2.0), 0.02);
 }
 
 TEST(MeshProximity, ClosestPointsAndInsideTests) {
