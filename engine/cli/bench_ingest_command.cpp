@@ -54,7 +54,7 @@ struct BenchIngestOptions {
   std::string chair_pair;  ///< the authors' CB1_CB2 folder, measured when given
   bool details = false;    ///< print, per shape, what the ingested graph does differently
   // Ablations of the ingestion heuristics (defaults: IngestOptions{}).
-  std::string sheet_frame = "upright";
+  std::string sheet_frame = "longest";
   double frame_box_slack = FitSheetOptions{}.frame_box_slack;
 };
 
@@ -164,7 +164,7 @@ int run_bench_ingest(const BenchIngestOptions& o, const GlobalOptions& global) {
   IngestOptions options;
   options.use_skeleton = !o.no_skeleton;
   options.contacts.tolerance = o.contact_tolerance;
-  options.sheet.frame = o.sheet_frame == "longest" ? FitSheetOptions::Frame::Longest : FitSheetOptions::Frame::Upright;
+  options.sheet.frame = o.sheet_frame == "upright" ? FitSheetOptions::Frame::Upright : FitSheetOptions::Frame::Longest;
   options.sheet.frame_box_slack = o.frame_box_slack;
   options.allow_disconnected = true;  // a loose part is counted (issues), not fatal to the run
   ordered_json report;
@@ -396,7 +396,8 @@ void add_bench_ingest_command(CLI::App& bench, const GlobalOptions& global, Comm
   cmd->add_option("--contact-tolerance", o->contact_tolerance, "Parts touch within this fraction of the shape's diagonal")
       ->capture_default_str()
       ->check(finite_in(0.0, 0.2));
-  cmd->add_option("--sheet-frame", o->sheet_frame, "Ablation: sheet u/v axes upright (v climbs, u closest to x) or longest (u)")
+  cmd->add_option("--sheet-frame", o->sheet_frame,
+                  "Ablation: sheet u along the longer axis (longest) or upright (v climbs, u closest to x)")
       ->capture_default_str()
       ->check(CLI::IsMember({"upright", "longest"}));
   cmd->add_option("--frame-box-slack", o->frame_box_slack,

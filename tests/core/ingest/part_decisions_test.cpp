@@ -138,18 +138,19 @@ TEST(FitSheet, FindsTheMidSurfaceOfAPlateAndItsOutline) {
 }
 
 TEST(FitSheet, UprightFrameClimbsWithVWhateverThePanelsAspect) {
-  // Vertical panels in the x = 0 plane, one wider than tall and one taller than wide: v climbs on
-  // both (v = 1 at the top edge), u runs across along +y. With Frame::Longest u follows the longer side.
+  // Vertical panels in the x = 0 plane, one wider than tall and one taller than wide: with
+  // Frame::Upright v climbs on both (v = 1 at the top edge) and u runs across along +y; with
+  // Frame::Longest (the default) u follows the longer side.
   for (const double height : {0.4, 0.8}) {
     const TriangleMesh panel = slab_mesh({0, -0.3, 0.1}, {0, 0.6, 0}, {0, 0, height}, 0.03);
     const std::vector<Vec3> samples = sample_surface(panel, 800);
-    const BSplineSheet s = fit_sheet(samples, {.control_spacing = 0.12});
+    FitSheetOptions upright{.control_spacing = 0.12};
+    upright.frame = FitSheetOptions::Frame::Upright;
+    const BSplineSheet s = fit_sheet(samples, upright);
     const Vec3 du = s.point(1, 0.5) - s.point(0, 0.5), dv = s.point(0.5, 1) - s.point(0.5, 0);
     EXPECT_NEAR(du.y(), 0.6, 0.05) << "height " << height;
     EXPECT_NEAR(dv.z(), height, 0.05) << "height " << height;
-    FitSheetOptions longest{.control_spacing = 0.12};
-    longest.frame = FitSheetOptions::Frame::Longest;
-    const BSplineSheet l = fit_sheet(samples, longest);
+    const BSplineSheet l = fit_sheet(samples, {.control_spacing = 0.12});
     const Vec3 lu = l.point(1, 0.5) - l.point(0, 0.5);
     EXPECT_NEAR(lu.norm(), std::max(0.6, height), 0.05) << "height " << height;
   }
