@@ -83,7 +83,7 @@ BlendInputs load_blend_inputs(const fs::path& source, const fs::path& target, co
 struct BlendCommandOptions {
   fs::path source, target, out, correspondence;
   std::size_t paths = 20, inbetweens = 20, distinct = 4;
-  std::uint64_t seed = 0;
+  std::uint64_t seed = kDefaultSeed;
   std::size_t threads = 0;
   bool resume = false;
   std::size_t batch_paths = 64;

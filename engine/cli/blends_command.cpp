@@ -49,7 +49,7 @@ struct BlendsOptions {
   std::string pairs = "nearest:1";
   std::string run = storage::schema::kDefaultBlendRun;
   std::size_t paths = 20, inbetweens = 20, distinct = 4;
-  std::uint64_t seed = 0;
+  std::uint64_t seed = kDefaultSeed;
   std::size_t threads = 0;
   bool resume = false;
   std::size_t batch_paths = 64;

@@ -90,8 +90,9 @@ void check_destination(const fs::path& dir, const nlohmann::ordered_json& wanted
     throw CannotCreate(manifest.string() + ": not a readable collection manifest; pass --force to overwrite the collection");
   }
   if (!existing.is_object() || !same_spec(existing, wanted))
-    throw CannotCreate(dir.string() + ": holds a different collection (" + storage::member_or<std::string>(existing, "format", "?") +
-                       ", seed " + (existing.contains("seed") ? existing["seed"].dump() : std::string("?")) + ", count " +
+    throw CannotCreate(dir.string() + ": holds a different collection (" +
+                       storage::member_or<std::string>(existing, "format", "?") + ", seed " +
+                       (existing.contains("seed") ? existing["seed"].dump() : std::string("?")) + ", count " +
                        (existing.contains("count") ? existing["count"].dump() : std::string("?")) +
                        "); choose another --out, or pass --force to overwrite it");
 }

@@ -58,17 +58,14 @@ std::vector<fs::path> blend_run_folders(const fs::path& dir, const std::string& 
 }
 
 storage::BlendReader open_blend_run(const fs::path& run, const std::string& source, const std::string& target) {
-  storage::BlendReader reader = storage::BlendReader::open(run);
-  reader.check_pair(source, target);
-  return reader;
+  return storage::BlendReader::open(run, source, target);
 }
 
 std::vector<BlendRunPair> blend_run_pairs(const std::vector<fs::path>& runs) {
   std::vector<BlendRunPair> out;
   for (const auto& run : runs) {
     try {
-      const storage::BlendReader reader = storage::BlendReader::open(run);
-      out.push_back({run, reader.source_name(), reader.target_name()});
+      for (const storage::BlendPairSummary& pair : storage::list_blend_pairs(run)) out.push_back({run, pair.source, pair.target});
     } catch (const Error& e) {
       out.push_back({.run = run, .error = e.what()});
     }

@@ -13,25 +13,23 @@
 namespace topomorph::engine {
 namespace fs = std::filesystem;
 
-// The only two places the service opens a blend run (a multi-pair BlendReader::open(dir, source,
-// target) replaces the first body; the second reads what ListRuns shows).
+// The only two places the service reads a blend run: the view of one of its pairs, and the listing
+// of all of them that ListRuns shows.
 storage::BlendReader open_run_pair(const fs::path& dir, const std::string& source, const std::string& target) {
-  storage::BlendReader reader = storage::BlendReader::open(dir);
-  reader.check_pair(source, target);
-  return reader;
+  return storage::BlendReader::open(dir, source, target);
 }
 
 namespace {
 
 BlendRunSummary summarize_run(const std::string& name, const fs::path& dir) {
-  const storage::BlendReader reader = storage::BlendReader::open(dir);
   BlendRunSummary s;
   s.run = name;
-  s.source = reader.source_name();
-  s.target = reader.target_name();
-  s.paths_total = reader.paths().size();
-  s.paths_committed = reader.ranking().size();
-  s.complete = reader.complete();
+  for (const storage::BlendPairSummary& pair : storage::list_blend_pairs(dir)) {
+    ++s.pairs;
+    s.paths_total += pair.paths;
+    s.paths_committed += pair.committed;
+  }
+  s.complete = s.paths_committed == s.paths_total;
   return s;
 }
 
@@ -74,8 +72,7 @@ void BlendRuns::rescan() {
     if (fresh.count(r.name) == 0) {
       try {
         fresh.emplace(r.name, summarize_run(r.name, r.dir));
-        spdlog::info("blend run {}: {} -> {}, {} path(s)", r.name, fresh.at(r.name).source, fresh.at(r.name).target,
-                     fresh.at(r.name).paths_committed);
+        spdlog::info("blend run {}: {} pair(s), {} path(s)", r.name, fresh.at(r.name).pairs, fresh.at(r.name).paths_committed);
       } catch (const std::exception& e) {
         spdlog::warn("blend run {} not served: {}", r.name, e.what());
         continue;

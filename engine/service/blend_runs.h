@@ -41,7 +41,7 @@ struct BlendRunPair {
 /// What one run is, for ListRuns.
 struct BlendRunSummary {
   std::string run;
-  std::string source, target;
+  std::uint64_t pairs = 0;
   std::uint64_t paths_committed = 0, paths_total = 0;
   bool complete = false;
 };

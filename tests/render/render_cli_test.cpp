@@ -184,7 +184,8 @@ TEST(RenderCli, BlendStripOfAPathAndOfTheDistinctOnesFromARunOrAStore) {
   const auto other =
       topomorph("render blend " + quoted(store_runs) + " --pair chair_000 table_000 --out " + quoted(tmp / "x.png"));
   EXPECT_EQ(other.exit_code, 65) << other.err;
-  EXPECT_NE(other.err.find("chair_000 -> chair_001"), std::string::npos) << other.err;
+  EXPECT_NE(other.err.find("chair_000 -> table_000"), std::string::npos) << other.err;  // what was asked
+  EXPECT_NE(other.err.find("chair_001"), std::string::npos) << other.err;               // what the run holds
   const auto no_path =
       topomorph("render blend " + quoted(store_runs) + " --pair chair_000 chair_001 --path 9 --out " + quoted(tmp / "x.png"));
   EXPECT_EQ(no_path.exit_code, 65) << no_path.err;

@@ -203,23 +203,23 @@ void write_blend_run(const fs::path& store, const std::string& name) {
   BlendOptions options{.paths = 4, .inbetweens = 5, .distinct = 2};
   options.describe = true;
   storage::BlendManifest m;
-  m.source_name = source.name;
-  m.target_name = target.name;
-  m.source_graph_json = storage::format_native_graph(source);
-  m.target_graph_json = storage::format_native_graph(target);
-  m.correspondence_origin = "test";
-  m.correspondence_json = storage::format_blend_correspondence(c, source, target);
+  storage::BlendPairManifest pair;
+  pair.source = m.add_shape(source.name, "", storage::format_native_graph(source));
+  pair.target = m.add_shape(target.name, "", storage::format_native_graph(target));
+  pair.correspondence_origin = "test";
+  pair.correspondence_json = storage::format_blend_correspondence(c, source, target);
+  for (const AugmentedNode& n : plan->graph().nodes) pair.nodes.push_back(n.name);
+  for (const BlendOp& op : plan->ops()) {
+    storage::BlendManifestOp mo{to_string(op.kind), {}};
+    for (BlendNodeId n : op.nodes) mo.nodes.push_back(n.value);
+    pair.ops.push_back(mo);
+  }
+  m.pairs.push_back(std::move(pair));
   m.seed = 11;
   m.paths = 4;
   m.inbetweens = 5;
   m.distinct = 2;
   m.parameters = "blend.filter=1\n";
-  for (const AugmentedNode& n : plan->graph().nodes) m.nodes.push_back(n.name);
-  for (const BlendOp& op : plan->ops()) {
-    storage::BlendManifestOp mo{to_string(op.kind), {}};
-    for (BlendNodeId n : op.nodes) mo.nodes.push_back(n.value);
-    m.ops.push_back(mo);
-  }
   storage::BlendStore run = storage::BlendStore::open(store / "blends" / name, m, false);
   std::vector<storage::TaskRecord> tasks;
   std::vector<BlendPath> paths;
@@ -231,7 +231,7 @@ void write_blend_run(const fs::path& store, const std::string& name) {
   run.commit(std::move(tasks));
   storage::BlendSelection selection;
   for (std::size_t i : rank_paths(paths)) selection.ranking.push_back(static_cast<std::uint32_t>(i));
-  run.consolidate(selection);
+  run.consolidate([&](std::uint32_t, const std::vector<storage::BlendRecord>&) { return selection; });
 }
 
 v1::GetInBetweenRequest stored_request(std::uint32_t a, std::uint32_t b, std::uint32_t path, std::uint32_t index) {
