@@ -32,6 +32,11 @@ option(TOPOMORPH_SANITIZE "Build with ASan + UBSan (use a separate build folder)
 if(TOPOMORPH_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
+  # GCC 12's -Wmaybe-uninitialized fires inside CGAL's and Boost's headers (boost::optional in
+  # Labeled_mesh_domain_3) once ASan instruments them: false positives of this configuration only.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    add_compile_options(-Wno-maybe-uninitialized)
+  endif()
 endif()
 
 # libFuzzer targets (tests/fuzz; deploy/fuzz.sh SECONDS configures build-fuzz with clang and runs
