@@ -27,7 +27,6 @@ std::vector<T> column(const H5File& f, const char* name, hid_t type, std::size_t
     throw StoreError(fmt::format("{}: {} has {} values, expected {}", f.path().string(), name, v.size(), expected));
   return v;
 }
-constexpr std::size_t kAny = static_cast<std::size_t>(-1);
 
 std::string text_at(const H5File& f, const char* name, std::uint64_t begin, std::uint64_t end) {
   std::string s(end - begin, '\0');

@@ -14,6 +14,7 @@
 #include "storage/file_util.h"
 #include "storage/hdf5_file.h"
 #include "storage/hdf5_library.h"
+#include "storage/json_fields.h"
 #include "storage/result_schema.h"
 #include "storage/run_parameters.h"
 
@@ -154,14 +155,15 @@ BlendManifest read_blend_manifest(const fs::path& dir) {
   } catch (const json::exception& e) {
     throw StoreError(path.string() + ": unreadable manifest (" + e.what() + ")");
   }
-  if (!j.is_object() || j.value("format", "") != schema::kBlendFormatName || j.value("run_kind", "") != schema::kRunBlend)
+  if (!j.is_object() || member_or<std::string>(j, "format", "") != schema::kBlendFormatName ||
+      member_or<std::string>(j, "run_kind", "") != schema::kRunBlend)
     throw StoreError(path.string() + ": not a topomorph blend run manifest");
-  if (const int version = j.value("schema_version", 0); version != schema::kBlendVersion)
+  if (const int version = member_or<int>(j, "schema_version", 0); version != schema::kBlendVersion)
     throw StoreError(fmt::format("{}: blend run of schema version {}, this topomorph reads version {}", path.string(), version,
                                  schema::kBlendVersion));
   BlendManifest m;
   try {
-    m.pair_selection = j.value("pair_selection", "");
+    m.pair_selection = member_or<std::string>(j, "pair_selection", "");
     m.seed = j.at("seed").get<std::uint64_t>();
     m.paths = j.at("paths").get<std::uint32_t>();
     m.inbetweens = j.at("inbetweens").get<std::uint32_t>();
@@ -184,12 +186,12 @@ BlendManifest read_blend_manifest(const fs::path& dir) {
                                      m.shapes.size()));
       m.pairs.push_back(std::move(p));
     }
-    m.tool_version = j.value("topomorph_version", "");
+    m.tool_version = member_or<std::string>(j, "topomorph_version", "");
   } catch (const json::exception& e) {
     throw StoreError(path.string() + ": malformed manifest (" + e.what() + ")");
   }
   if (m.pairs.empty()) throw StoreError(path.string() + ": a blend run without pairs");
-  if (m.fingerprint() != j.value("run_fingerprint", ""))
+  if (m.fingerprint() != member_or<std::string>(j, "run_fingerprint", ""))
     throw StoreError(path.string() + ": run fingerprint does not match its content (edited or damaged)");
   return m;
 }

@@ -294,7 +294,7 @@ int run_report(const ReportOptions& o, const GlobalOptions& global) {
                                                    number(record->energy), number(record->energy_forward),
                                                    number(record->energy_backward), record->reversed ? "backward" : "forward")};
       const std::string file = "pairs/" + stems[a] + "--" + stems[b] + ".png";
-      jobs.push_back({.file = file, .draw = [&graphs, a, b, correspondence, caption] {
+      jobs.push_back({.file = file, .draw = [&graphs, a = a, b = b, correspondence, caption] {
                         return correspondence_picture(graphs[a], graphs[b], correspondence,
                                                       {.width = 1200, .height = 640, .caption = caption});
                       }});
