@@ -22,11 +22,6 @@ using nlohmann::json;
 
 namespace {
 
-bool is_empty_dir(const fs::path& dir) {
-  std::error_code ec;
-  return fs::is_directory(dir, ec) && fs::directory_iterator(dir, ec) == fs::directory_iterator();
-}
-
 schema::ErrorRow error_row(std::uint64_t row, const std::string& message) {
   schema::ErrorRow e;
   std::memset(e.message, 0, sizeof e.message);

@@ -162,4 +162,9 @@ void BatchLog::publish(const fs::path& tmp, const std::string& name) const {
   append_durably(journal_path(dir_), publish_line(name, size, hash));
 }
 
+bool is_empty_dir(const fs::path& dir) {
+  std::error_code ec;
+  return fs::is_directory(dir, ec) && fs::directory_iterator(dir, ec) == fs::directory_iterator();
+}
+
 }  // namespace topomorph::storage

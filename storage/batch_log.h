@@ -79,5 +79,8 @@ class BatchLog {
 [[nodiscard]] std::filesystem::path batch_path(const std::filesystem::path& dir, const std::string& name);
 /// "batch-00000042.h5".
 [[nodiscard]] std::string batch_name(std::uint64_t seq);
+/// True when `dir` is an existing folder with nothing in it: a run folder every run kind may start
+/// a new run in (anything else is continued only with --resume).
+[[nodiscard]] bool is_empty_dir(const std::filesystem::path& dir);
 
 }  // namespace topomorph::storage

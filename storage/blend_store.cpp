@@ -25,11 +25,6 @@ using nlohmann::json;
 
 namespace {
 
-bool is_empty_dir(const fs::path& dir) {
-  std::error_code ec;
-  return fs::is_directory(dir, ec) && fs::directory_iterator(dir, ec) == fs::directory_iterator();
-}
-
 const char* split_name(SplitForm s) {
   switch (s) {
     case SplitForm::Clone:
