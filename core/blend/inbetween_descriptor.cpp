@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <deque>
 #include <memory>
 #include <tuple>
 #include <vector>
@@ -44,7 +45,8 @@ void describe_geometry(const StructureGraph& graph, InBetweenDescriptor& out) {
     bool sheet = false;
     std::vector<BasisAtParameter> basis;
   };
-  std::vector<Table> tables;
+  // A deque, so the reference a sheet holds to its u table survives adding its v table.
+  std::deque<Table> tables;
   const auto table = [&](std::size_t controls, std::size_t e, bool sheet) -> const std::vector<BasisAtParameter>& {
     for (const Table& t : tables)
       if (t.controls == controls && t.e == e && t.sheet == sheet) return t.basis;

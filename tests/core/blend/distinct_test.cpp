@@ -2,6 +2,9 @@
 // Distinct in-betweens (thesis §4.4.7): k-medoids over a D2 + spectral descriptor.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <vector>
+
 #include "core/blend/inbetween_descriptor.h"
 #include "core/blend/sample_blend_paths.h"
 #include "core/blend/select_distinct.h"
@@ -28,6 +31,32 @@ TEST(InBetweenDescriptor, SeparatesShapeAndStructureAndIgnoresScale) {
   // A disconnected graph has a zero eigenvalue per component in its spectrum.
   const InBetweenDescriptor apart = describe_shape(testing::disconnected_graph());
   EXPECT_FLOAT_EQ(apart.spectrum.front(), 0.0f);
+}
+
+// A sheet whose u and v control counts differ needs two sample tables; after three other parts
+// have filled the table store to its capacity, adding the v table must leave the u table valid
+// (it once did not: blends crashed with SIGSEGV on in-betweens with such sheets).
+TEST(InBetweenDescriptor, RectangularSheetAfterOtherPartsIsDescribedLikeAlone) {
+  std::vector<Vec3> controls;
+  for (std::size_t i = 0; i < 5; ++i)
+    for (std::size_t j = 0; j < 7; ++j) controls.emplace_back(0.1 * double(i), 0.07 * double(j), 0.0);
+  const BSplineSheet sheet(5, 7, controls);
+  testing::GraphBuilder alone("alone");
+  alone.add_sheet("s", sheet);
+  testing::GraphBuilder crowded("crowded");
+  crowded.add_curve("a", testing::line_curve(Vec3(0, 0, 1), Vec3(1, 0, 1), 4));
+  crowded.add_curve("b", testing::line_curve(Vec3(0, 0, 2), Vec3(0.5, 0, 2), 6));
+  crowded.add_curve("c", testing::line_curve(Vec3(0, 0, 3), Vec3(0.2, 0, 3), 9));
+  crowded.add_sheet("s", sheet);
+  const InBetweenDescriptor one = describe_shape(alone.build()), all = describe_shape(crowded.build());
+  float total = 0.0f;
+  for (float v : all.d2) {
+    ASSERT_TRUE(std::isfinite(v));
+    total += v;
+  }
+  EXPECT_NEAR(total, 1.0f, 1e-5f);
+  EXPECT_GT(descriptor_distance(one, all), 0.0);  // the curves add far pairs
+  EXPECT_EQ(describe_shape(alone.build()).d2, one.d2);
 }
 
 TEST(SelectDistinct, PicksKKeptInBetweensOfThePair) {
