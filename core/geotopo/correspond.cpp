@@ -215,6 +215,14 @@ int clear_alignment(double up, double down, double ambiguity) {
   return 0;
 }
 
+// Which alignment a test's distances lean to at all, beyond the same 1 mm margin: +1 upright, −1
+// turned, 0 neither.
+int leaning(double up, double down) {
+  if (down < up - 1e-3) return -1;
+  if (up < down - 1e-3) return 1;
+  return 0;
+}
+
 struct Trial {
   const ShapeSamples* source;
   const ShapeSamples* target;
@@ -268,14 +276,24 @@ GeoTopoResult correspond(const PreparedShape& source, const PreparedShape& targe
   if (options.alignment.try_turn && options.alignment.turn_by_alignment) {
     const ShapeSamples& up_target = quarter ? *q_target : target.upright();
     const ShapeSamples& down_target = quarter ? *q_target_turned : target.turned();
-    const TurnTest first =
-        options.alignment.turn_test == TurnTest::ProfileThenChamfer ? TurnTest::HeightProfile : options.alignment.turn_test;
+    const TurnTest test = options.alignment.turn_test;
+    const bool both_tests = test == TurnTest::ProfileThenChamfer || test == TurnTest::Consensus;
+    const TurnTest first = both_tests ? TurnTest::HeightProfile : test;
     auto [up, down] = alignment_distances(source.upright(), up_target, down_target, first, options.alignment.profile_bins);
     int verdict = clear_alignment(up, down, options.alignment.turn_ambiguity);
-    if (verdict == 0 && options.alignment.turn_test == TurnTest::ProfileThenChamfer) {
+    if (both_tests && (verdict == 0 || test == TurnTest::Consensus)) {
+      const auto [profile_up, profile_down] = std::pair{up, down};
       std::tie(up, down) =
           alignment_distances(source.upright(), up_target, down_target, TurnTest::Chamfer, options.alignment.profile_bins);
-      verdict = clear_alignment(up, down, options.alignment.turn_ambiguity);
+      if (verdict == 0) {
+        verdict = clear_alignment(up, down, options.alignment.turn_ambiguity);
+        // Consensus: a chamfer verdict needs a profile that does not lean the other way.
+        if (test == TurnTest::Consensus && leaning(profile_up, profile_down) == -verdict) verdict = 0;
+      } else {
+        // Consensus: a profile verdict needs a chamfer that does not lean the other way.
+        if (leaning(up, down) == -verdict) verdict = 0;
+        std::tie(up, down) = std::pair{profile_up, profile_down};
+      }
     }
     result.trace.alignment_upright = up;
     result.trace.alignment_turned = down;

@@ -48,10 +48,11 @@ struct EnumNames<DirectionRule> {
 };
 template <>
 struct EnumNames<TurnTest> {
-  static constexpr std::array<std::pair<TurnTest, std::string_view>, 3> values{
+  static constexpr std::array<std::pair<TurnTest, std::string_view>, 4> values{
       {{TurnTest::HeightProfile, "height_profile"},
        {TurnTest::ProfileThenChamfer, "profile_then_chamfer"},
-       {TurnTest::Chamfer, "chamfer"}}};
+       {TurnTest::Chamfer, "chamfer"},
+       {TurnTest::Consensus, "consensus"}}};
 };
 
 template <class E>
@@ -146,8 +147,8 @@ void visit_geotopo_fields(Visitor&& visit) {
                  Ours},
       [](auto& o) -> auto& { return o.alignment.turn_by_alignment; });
   visit(
-      OptionInfo{"alignment.turn_test", "--turn-test", "The turn pre-test: height_profile, profile_then_chamfer or chamfer", 0,
-                 Ours},
+      OptionInfo{"alignment.turn_test", "--turn-test",
+                 "The turn pre-test: height_profile, profile_then_chamfer, chamfer or consensus", 0, Ours},
       [](auto& o) -> auto& { return o.alignment.turn_test; });
   visit(
       OptionInfo{"alignment.turn_ambiguity", "--turn-ambiguity",

@@ -39,6 +39,17 @@ enum class TurnTest {
   /// Mean nearest-sample distance of the box-normalised sample clouds (a chamfer distance): weighs
   /// every sample, so densely sampled regions (bar boards) dominate whichever end they are at.
   Chamfer,
+  /// Both tests, and a verdict only where they do not disagree: ProfileThenChamfer's verdict stands
+  /// unless the other test leans the other way (its distances differ by more than 1 mm at unit
+  /// height towards the other alignment); then both alignments are searched and the energy decides.
+  /// The silhouette reads one feature, the top, and shapes with a tall part at each end (a
+  /// velocipede's saddle and handlebar) swap which end is taller from design to design: on the
+  /// tuning seed 7 all 14 velocipede pairs the profile put on the wrong side had the chamfer on the
+  /// right one, and on chairs, beds and airplanes the two tests never disagreed. Not the default:
+  /// on held-out seeds 11, 23, 31 it raised velocipede fine P / R from .744 / .444 to .807 / .477,
+  /// but on seed 31 eight bed pairs whose silhouettes were right and chamfer leaned the other way
+  /// went to the energy, which turned them wrongly (bed P / R .916 / .923 → .831 / .820).
+  Consensus,
 };
 
 /// Which directed search's correspondence is returned (thesis §3.5, "Both directions").

@@ -30,6 +30,7 @@ int main(int argc, char** argv) {
   bool ablation = true;                // also run GeoTopo without symmetry
   bool direction_study = false;        // also score each direction alone and the better of the two
   std::size_t wrong_pair_listing = 0;  // list the most frequent wrong (source label, target label) pairs
+  bool turn_study = false;             // print both turn pre-tests' distances of every pair
   std::map<std::pair<std::string, std::string>, std::size_t> wrong_pairs, missed_pairs;
   CLI::App app{"GeoTopo quality and speed on the procedural benchmark (thesis Table 3.3 layout)"};
   std::size_t count = spec.count;
@@ -41,6 +42,8 @@ int main(int argc, char** argv) {
   app.add_flag(
       "--no-ablation", [&ablation](std::int64_t) { ablation = false; }, "Skip GeoTopo without symmetry");
   app.add_flag("--direction-study", direction_study, "Score each direction alone and the better of the two");
+  app.add_flag("--turn-study", turn_study,
+               "Print per pair 'turn-study CATEGORY up down (height profile) up down (chamfer) TRUTH_TURNED'");
   app.add_option("--wrong-pairs", wrong_pair_listing, "List the N most frequent wrong (source label, target label) pairs");
   engine::add_geotopo_flags(&app, with_sym);
   CLI11_PARSE(app, argc, argv);
@@ -71,6 +74,24 @@ int main(int argc, char** argv) {
       if (!only_category.empty() && cat != only_category) continue;
       const auto& li = shapes[i].shape.labels;
       const auto& lj = shapes[j].shape.labels;
+      if (turn_study) {
+        // Only the pre-test matters here: a one-group, one-beam, one-direction search keeps it cheap.
+        GeoTopoOptions probe = with_sym;
+        probe.search.local_width = probe.search.global_width = 1;
+        probe.coarse_part_count = 1;
+        probe.both_directions = false;
+        probe.alignment.try_turn = probe.alignment.turn_by_alignment = true;
+        double d[4];
+        for (int k = 0; k < 2; ++k) {
+          probe.alignment.turn_test = k == 0 ? TurnTest::HeightProfile : TurnTest::Chamfer;
+          const GeoTopoResult g = correspond(prepared[i], prepared[j], probe);
+          d[2 * k] = g.trace.alignment_upright;
+          d[2 * k + 1] = g.trace.alignment_turned;
+        }
+        std::printf("turn-study %s %.6f %.6f %.6f %.6f %d\n", cat.c_str(), d[0], d[1], d[2], d[3],
+                    shapes[i].shape.turned != shapes[j].shape.turned ? 1 : 0);
+        continue;
+      }
       const BaselineResult b = correspond_baseline(baseline[i], baseline[j]);
       base_scores.push_back({cat, evaluate_pair(b.correspondence.pairs(), li, lj), false});
       const auto t0 = std::chrono::steady_clock::now();

@@ -3,12 +3,15 @@
 // the matcher got wrong before each fix, with the option that fixes it on and off.
 #include <gtest/gtest.h>
 
+#include <numbers>
 #include <set>
 #include <string>
 #include <utility>
 
+#include "core/evaluation/precision_recall.h"
 #include "core/geotopo/correspond.h"
 #include "core/geotopo/cover_unmatched.h"
+#include "core/synthetic/collection.h"
 #include "tests/support/geotopo_pairs.h"
 
 namespace topomorph {
@@ -128,6 +131,46 @@ TEST(ErrorTrace, AForcedChainStayMatchDragsTheRearHubOntoAPedal) {
   const NamePairs p = name_pairs(correspond(bike, trike), bike, trike);
   EXPECT_TRUE(has(p, "frame.stay.chain.left", "crank.right") && has(p, "frame.stay.chain.right", "crank.right")) << listing(p);
   EXPECT_TRUE(has(p, "wheel.rear.hub", "pedal.right")) << listing(p);
+}
+
+// Velocipede turns (issue 15, velocipede precision). Two tricycles of the tuning seed 7
+// (velocipede_002 and velocipede_000 of its collection), neither turned: the silhouette test reads
+// the top only, and with a tall part at each end (saddle, handlebar) it clearly prefers the turn,
+// so ProfileThenChamfer searches the turned alignment alone and matches rear wheels to the front
+// one (fine precision 0.05). The sample clouds lean upright; TurnTest::Consensus sees the two tests
+// disagree, searches both alignments, and the energy keeps the upright one.
+TEST(TurnConsensus, DisagreeingTestsLeaveTheTurnToTheEnergy) {
+  const ShapeOptions shape = CollectionSpec{}.shape;
+  const GeneratedShape a = generate_shape(Category::Velocipede, shape, shape_seed(7, Category::Velocipede, 2));
+  const GeneratedShape b = generate_shape(Category::Velocipede, shape, shape_seed(7, Category::Velocipede, 0));
+  ASSERT_EQ(a.turned, b.turned) << "neither or both turned: the upright alignment is the truth";
+  const GeoTopoResult before = correspond(a.graph, b.graph);  // the default: ProfileThenChamfer
+  EXPECT_TRUE(before.turned) << "the silhouette verdict turns the target (else this test shows nothing)";
+  EXPECT_EQ(before.trace.runs.size(), 2u) << "one alignment searched";
+  GeoTopoOptions consensus;
+  consensus.alignment.turn_test = TurnTest::Consensus;
+  const GeoTopoResult r = correspond(a.graph, b.graph, consensus);
+  EXPECT_EQ(r.trace.runs.size(), 4u) << "the tests disagree: both alignments searched";
+  EXPECT_FALSE(r.turned);
+  const PairEvaluation e = evaluate_pair(r.correspondence.pairs(), a.labels, b.labels);
+  const PairEvaluation e0 = evaluate_pair(before.correspondence.pairs(), a.labels, b.labels);
+  EXPECT_GT(e.fine.precision, e0.fine.precision + 0.5) << e0.fine.precision << " -> " << e.fine.precision;
+}
+
+TEST(TurnConsensus, AgreeingTestsStillTurnATurnedCopy) {
+  const StructureGraph a = constructed_velocipede(false);
+  StructureGraph b = constructed_velocipede(false);
+  Affine3 turn = Affine3::Identity();
+  turn.rotate(Eigen::AngleAxisd(std::numbers::pi, Vec3::UnitZ()));
+  b.transform(turn);
+  GeoTopoOptions consensus;
+  consensus.alignment.turn_test = TurnTest::Consensus;
+  const GeoTopoResult r = correspond(a, b, consensus);
+  EXPECT_TRUE(r.turned);
+  EXPECT_EQ(r.trace.runs.size(), 2u) << "a clear verdict both tests share: one alignment searched";
+  const NamePairs p = name_pairs(r, a, b);
+  for (const char* part : {"wheel.front.rim", "handlebar.bar", "seat.saddle", "wheel.rear.rim"})
+    EXPECT_TRUE(has(p, part, part)) << part << ": " << listing(p);
 }
 
 }  // namespace
