@@ -1,6 +1,7 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 # scheduler: sharding, oneTBB inside a rank, MPI across ranks, checkpoints and progress.
 add_library(topomorph_scheduler STATIC
+  commit_writer.cpp
   interrupt.cpp
   local_executor.cpp
   mpi_session.cpp

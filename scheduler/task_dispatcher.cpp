@@ -23,6 +23,7 @@
 #include <thread>
 
 #include "core/common/errors.h"
+#include "scheduler/commit_writer.h"
 #include "scheduler/interrupt.h"
 #include "scheduler/local_executor.h"
 
@@ -157,6 +158,8 @@ class MpiMaster {
     // Keep a couple of tasks per thread queued so no thread waits for the main loop.
     const std::size_t low = 2 * executor.threads();
     last_commit_ = Clock::now();
+    CommitWriter writer(sink_);
+    writer_ = &writer;
     {
       LocalPool local(task_, executor);
       while (true) {
@@ -171,13 +174,21 @@ class MpiMaster {
         bool progressed = false;
         if (workers > finished) progressed = serve_workers(next, s.interrupted, finished);
         for (auto& r : local.take(std::chrono::milliseconds(progressed ? 0 : 2))) pending_.push_back(std::move(r));
+        writer.check();
         maybe_commit(s, false);
-        progress.update(s.tasks_done + pending_.size());
+        progress.update(writer.committed_tasks() + writer.queued_tasks() + pending_.size());
         const bool left = !s.interrupted && next < plan_.shards.size();
         if (!left && local.idle() && finished == workers) break;
       }
     }
     maybe_commit(s, true);
+    const auto wait_start = Clock::now();
+    writer.drain();
+    s.store_wait_seconds = since(wait_start);
+    s.tasks_done = writer.committed_tasks();
+    s.store_seconds = writer.sink_seconds();
+    s.store_cpu_seconds = writer.sink_cpu_seconds();
+    writer_ = nullptr;
     progress.finish();
     s.wall_seconds = since(start);
     return s;
@@ -228,7 +239,6 @@ class MpiMaster {
     incoming_.clear();
     if (pending_.empty()) return;
     if (!final && pending_.size() < options_.commit_tasks && since(last_commit_) < options_.commit_seconds) return;
-    const auto t0 = Clock::now();
     std::vector<TaskOutcome> batch;
     batch.reserve(pending_.size());
     for (auto& r : pending_) {
@@ -240,10 +250,7 @@ class MpiMaster {
       batch.push_back(std::move(r));
     }
     pending_.clear();
-    const std::size_t count = batch.size();
-    sink_(std::move(batch));
-    s.tasks_done += count;
-    s.store_seconds += since(t0);
+    writer_->submit(std::move(batch));  // written and made durable on the writer thread
     last_commit_ = Clock::now();
   }
 
@@ -256,6 +263,7 @@ class MpiMaster {
   std::vector<TaskOutcome> pending_;
   std::vector<std::vector<TaskOutcome>> incoming_;
   Clock::time_point last_commit_;
+  CommitWriter* writer_ = nullptr;  ///< run()'s writer thread while it runs
 };
 
 class MpiWorker {

@@ -3,7 +3,8 @@
 // for every run kind. Dynamic master/worker (DynamicDispatch): rank 0 hands out shards on demand to
 // whichever rank asks (MPI_ANY_SOURCE), computes shards itself on its own oneTBB arena, and alone
 // passes finished tasks to the commit sink (the single writer of the store). Without MPI the same
-// code runs with rank 0 alone. Tasks are 64-bit ids in, encoded records out (task_outcome.h): the
+// code runs with rank 0 alone. The sink runs on rank 0's writer thread (commit_writer.h), batch
+// after batch, while the main thread keeps dispatching. Tasks are 64-bit ids in, encoded records out (task_outcome.h): the
 // dispatcher knows nothing of shapes, pairs or store rows.
 #pragma once
 
@@ -37,7 +38,9 @@ struct RunSummary {
   std::uint64_t tasks_failed = 0;
   std::vector<std::string> failures;  ///< first messages of failed tasks
   double wall_seconds = 0;            ///< dispatch start to last commit
-  double store_seconds = 0;           ///< rank 0 main-thread time in the commit sink
+  double store_seconds = 0;           ///< wall time of rank 0's writer thread in the commit sink (overlaps compute)
+  double store_cpu_seconds = 0;       ///< CPU time of that thread in the sink (getrusage RUSAGE_THREAD)
+  double store_wait_seconds = 0;      ///< after the last task: rank 0 waiting for the batches still being written
   std::vector<double> task_seconds;   ///< per computed task
   int ranks = 1;
   std::size_t threads_per_rank = 1;

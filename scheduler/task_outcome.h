@@ -22,8 +22,9 @@ struct TaskOutcome {
 
 /// Runs one task: called concurrently on oneTBB threads, reads only shared inputs, never throws.
 using TaskFunction = std::function<TaskOutcome(std::uint64_t task)>;
-/// Receives finished tasks on rank 0's main thread, in batches, and makes them durable; a throw
-/// stops the run (rank 0 reports it, committed batches stay).
+/// Receives finished tasks on rank 0's writer thread (commit_writer.h: one call at a time, in
+/// submission order), in batches, and makes them durable; a throw stops the run (rank 0 reports it,
+/// committed batches stay).
 using CommitSink = std::function<void(std::vector<TaskOutcome>&& batch)>;
 
 /// Little-endian, length-prefixed bytes of a list of outcomes (core/common/byte_codec.h).

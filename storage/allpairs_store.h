@@ -60,8 +60,8 @@ class AllPairsStore {
   void commit_records(const std::vector<PairRecord>& records);
 
   /// Writes results.h5 (and timing.h5) from every committed batch, each under a temporary name then
-  /// published with its hash in the journal. Tables are merged `window_pairs` canonical pairs at a
-  /// time (0 = 2^20); the bytes written do not depend on it. \throw IoError, StoreError
+  /// published with its hash in the journal. Records are read one at a time with at most
+  /// `window_pairs` batch files open (0 = 64); the bytes written do not depend on it. \throw IoError, StoreError
   void consolidate(const RunTiming& timing, std::size_t window_pairs = 0) const;
 
  private:

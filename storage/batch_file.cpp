@@ -34,7 +34,10 @@ void write_batch_file(const fs::path& path, const BatchHeader& header, std::vect
     f.attr_u64("/", schema::kAttrBatchSeq, header.seq);
     f.write_array(schema::kBatchTasks, H5T_NATIVE_UINT64, tasks.data(), tasks.size(), sizeof(std::uint64_t));
     f.write_array(schema::kBatchRecordOffsets, H5T_NATIVE_UINT64, offsets.data(), offsets.size(), sizeof(std::uint64_t));
-    f.write_array(schema::kBatchRecords, H5T_NATIVE_UINT8, bytes.data(), bytes.size(), 1);
+    // The records are most of a batch's bytes (a blend path's in-between graphs: ~16 KB each) and
+    // are read back once, by consolidation, right after: deflating them in 4 KiB chunks cost more
+    // CPU than computing the paths (README "Blends at scale"), so they are stored contiguous.
+    f.write_raw_array(schema::kBatchRecords, H5T_NATIVE_UINT8, bytes.data(), bytes.size());
     f.write_array(schema::kBatchSeconds, H5T_NATIVE_DOUBLE, seconds.data(), seconds.size(), sizeof(double));
     f.close();
   } catch (const Error& e) {
@@ -63,25 +66,31 @@ void check_tasks(const fs::path& path, const std::vector<std::uint64_t>& tasks) 
     if (tasks[i] <= tasks[i - 1]) throw StoreError(path.string() + ": task ids not ascending at row " + std::to_string(i));
 }
 
+/// Reads and checks the index of a batch (everything but the record bytes); the records' length.
+std::size_t read_index(const H5File& f, BatchHeader& header, std::vector<std::uint64_t>& tasks,
+                       std::vector<std::uint64_t>& offsets, std::vector<double>& seconds) {
+  const fs::path& path = f.path();
+  header = read_header(f);
+  tasks = f.read_vector<std::uint64_t>(schema::kBatchTasks, H5T_NATIVE_UINT64);
+  offsets = f.read_vector<std::uint64_t>(schema::kBatchRecordOffsets, H5T_NATIVE_UINT64);
+  const auto dims = f.dims(schema::kBatchRecords);
+  const std::size_t bytes = dims.empty() ? 0 : static_cast<std::size_t>(dims[0]);
+  seconds = f.read_vector<double>(schema::kBatchSeconds, H5T_NATIVE_DOUBLE);
+  check_tasks(path, tasks);
+  if (offsets.size() != tasks.size() + 1 || seconds.size() != tasks.size() || offsets.front() != 0 || offsets.back() != bytes)
+    throw StoreError(path.string() + ": record index does not match its records");
+  for (std::size_t i = 1; i < offsets.size(); ++i)
+    if (offsets[i] < offsets[i - 1]) throw StoreError(path.string() + ": record offsets decrease at row " + std::to_string(i));
+  return bytes;
+}
+
 }  // namespace
 
 BatchContents read_batch_file(const fs::path& path) {
   const H5File f = H5File::open_read(path);
   BatchContents b;
-  b.header = read_header(f);
-  b.tasks = f.read_vector<std::uint64_t>(schema::kBatchTasks, H5T_NATIVE_UINT64);
-  b.offsets = f.read_vector<std::uint64_t>(schema::kBatchRecordOffsets, H5T_NATIVE_UINT64);
-  const auto dims = f.dims(schema::kBatchRecords);
-  b.bytes.assign(dims.empty() ? 0 : static_cast<std::size_t>(dims[0]), '\0');
+  b.bytes.assign(read_index(f, b.header, b.tasks, b.offsets, b.seconds), '\0');
   f.read_array(schema::kBatchRecords, H5T_NATIVE_UINT8, b.bytes.data(), b.bytes.size(), 1);
-  b.seconds = f.read_vector<double>(schema::kBatchSeconds, H5T_NATIVE_DOUBLE);
-  check_tasks(path, b.tasks);
-  if (b.offsets.size() != b.tasks.size() + 1 || b.seconds.size() != b.tasks.size() || b.offsets.front() != 0 ||
-      b.offsets.back() != b.bytes.size())
-    throw StoreError(path.string() + ": record index does not match its records");
-  for (std::size_t i = 1; i < b.offsets.size(); ++i)
-    if (b.offsets[i] < b.offsets[i - 1])
-      throw StoreError(path.string() + ": record offsets decrease at row " + std::to_string(i));
   return b;
 }
 
@@ -91,6 +100,43 @@ std::vector<std::uint64_t> read_batch_tasks(const fs::path& path) {
   auto tasks = f.read_vector<std::uint64_t>(schema::kBatchTasks, H5T_NATIVE_UINT64);
   check_tasks(path, tasks);
   return tasks;
+}
+
+struct BatchReader::Impl {
+  H5File file;
+  detail::H5Dataset records;
+  BatchHeader header;
+  std::vector<std::uint64_t> tasks, offsets;
+  std::vector<double> seconds;
+};
+
+BatchReader::BatchReader(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+BatchReader::BatchReader(BatchReader&&) noexcept = default;
+BatchReader& BatchReader::operator=(BatchReader&&) noexcept = default;
+BatchReader::~BatchReader() = default;
+
+BatchReader BatchReader::open(const fs::path& path) {
+  H5File f = H5File::open_read(path);
+  BatchHeader header;
+  std::vector<std::uint64_t> tasks, offsets;
+  std::vector<double> seconds;
+  (void)read_index(f, header, tasks, offsets, seconds);
+  // Batches written before the records were stored contiguous are chunked and deflated: a 1 MiB
+  // chunk cache keeps one record's chunks decoded while it is read.
+  detail::H5Dataset records = f.open_dataset(schema::kBatchRecords, std::size_t{1} << 20);
+  return BatchReader(std::unique_ptr<Impl>(
+      new Impl{std::move(f), std::move(records), std::move(header), std::move(tasks), std::move(offsets), std::move(seconds)}));
+}
+
+const BatchHeader& BatchReader::header() const { return impl_->header; }
+const std::vector<std::uint64_t>& BatchReader::tasks() const { return impl_->tasks; }
+double BatchReader::seconds(std::size_t i) const { return impl_->seconds.at(i); }
+
+std::string BatchReader::record(std::size_t i) const {
+  const std::uint64_t first = impl_->offsets.at(i), end = impl_->offsets.at(i + 1);
+  std::string bytes(static_cast<std::size_t>(end - first), '\0');
+  impl_->records.read_rows(H5T_NATIVE_UINT8, bytes.data(), static_cast<std::size_t>(first), bytes.size());
+  return bytes;
 }
 
 }  // namespace topomorph::storage

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -49,5 +50,28 @@ struct BatchContents {
 
 /// The task ids of a batch file only (what a resume needs). \throw MissingInput; StoreError
 [[nodiscard]] std::vector<std::uint64_t> read_batch_tasks(const std::filesystem::path& path);
+
+/// A batch file open for reading its records one at a time (consolidation): the index (tasks,
+/// offsets, seconds; checked as read_batch_file does) is in memory, each record's bytes are read
+/// when asked for, so a reader costs 24 bytes per record plus the record being read.
+class BatchReader {
+ public:
+  /// \throw MissingInput; StoreError naming the file
+  [[nodiscard]] static BatchReader open(const std::filesystem::path& path);
+  BatchReader(BatchReader&&) noexcept;
+  BatchReader& operator=(BatchReader&&) noexcept;
+  ~BatchReader();
+  [[nodiscard]] const BatchHeader& header() const;
+  [[nodiscard]] const std::vector<std::uint64_t>& tasks() const;
+  [[nodiscard]] std::size_t size() const { return tasks().size(); }
+  [[nodiscard]] double seconds(std::size_t i) const;
+  /// The bytes of record i (i < size()). \throw StoreError when the file cannot be read
+  [[nodiscard]] std::string record(std::size_t i) const;
+
+ private:
+  struct Impl;
+  explicit BatchReader(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
 
 }  // namespace topomorph::storage

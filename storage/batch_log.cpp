@@ -16,8 +16,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-/// Canonical tasks per consolidation window: a window's records stay in memory.
-constexpr std::size_t kDefaultWindowTasks = std::size_t{1} << 20;
+/// Default number of batch files open at once while visiting records in task order.
+constexpr std::size_t kMaxOpenBatches = 64;
 
 fs::path journal_path(const fs::path& dir) { return dir / schema::kJournalFile; }
 
@@ -123,7 +123,7 @@ void BatchLog::commit(std::vector<TaskRecord> records) {
   ++next_seq_;
 }
 
-void BatchLog::for_each_in_task_order(std::size_t window_tasks,
+void BatchLog::for_each_in_task_order(std::size_t max_open,
                                       const std::function<void(std::uint64_t, std::string_view, double)>& visit) const {
   struct Ref {
     std::uint64_t task;
@@ -132,23 +132,36 @@ void BatchLog::for_each_in_task_order(std::size_t window_tasks,
   };
   std::vector<Ref> refs;
   refs.reserve(committed_count_);
+  std::vector<std::uint32_t> remaining(batches_.size(), 0);  // rows of each batch not visited yet
   for (std::size_t b = 0; b < batches_.size(); ++b) {
     const auto tasks = read_batch_tasks(batch_path(dir_, batches_[b]));
     for (std::size_t r = 0; r < tasks.size(); ++r)
       refs.push_back({tasks[r], static_cast<std::uint32_t>(b), static_cast<std::uint32_t>(r)});
+    remaining[b] = static_cast<std::uint32_t>(tasks.size());
   }
   std::sort(refs.begin(), refs.end(), [](const Ref& a, const Ref& b) { return a.task < b.task; });
-  const std::size_t window = window_tasks == 0 ? kDefaultWindowTasks : window_tasks;
-  for (std::size_t w = 0; w < refs.size(); w += window) {
-    const std::size_t end = std::min(refs.size(), w + window);
-    std::map<std::uint32_t, BatchContents> loaded;
-    for (std::size_t k = w; k < end; ++k)
-      if (!loaded.contains(refs[k].batch))
-        loaded.emplace(refs[k].batch, read_batch_file(batch_path(dir_, batches_[refs[k].batch])));
-    for (std::size_t k = w; k < end; ++k) {
-      const BatchContents& b = loaded.at(refs[k].batch);
-      visit(refs[k].task, b.record(refs[k].row), b.seconds[refs[k].row]);
+  // Each record is read once, from a batch kept open until its last record has been visited (or
+  // until `limit` batches are open: the least recently used is closed, and reopened when needed).
+  // Batches of one run cover nearby tasks, so a handful are open at a time.
+  const std::size_t limit = max_open == 0 ? kMaxOpenBatches : max_open;
+  struct Open {
+    BatchReader reader;
+    std::uint64_t used;
+  };
+  std::map<std::uint32_t, Open> open;
+  std::uint64_t clock = 0;
+  for (const Ref& ref : refs) {
+    auto it = open.find(ref.batch);
+    if (it == open.end()) {
+      if (open.size() >= limit)
+        open.erase(std::min_element(open.begin(), open.end(),
+                                    [](const auto& a, const auto& b) { return a.second.used < b.second.used; }));
+      it = open.emplace(ref.batch, Open{BatchReader::open(batch_path(dir_, batches_[ref.batch])), 0}).first;
     }
+    it->second.used = ++clock;
+    const std::string bytes = it->second.reader.record(ref.row);
+    visit(ref.task, bytes, it->second.reader.seconds(ref.row));
+    if (--remaining[ref.batch] == 0) open.erase(it);
   }
 }
 

@@ -53,12 +53,12 @@ class BatchLog {
   ///        earlier batches and the journal are untouched
   void commit(std::vector<TaskRecord> records);
 
-  /// Calls `visit` for every committed record in ascending task order. Batches are read once per
-  /// window of `window_tasks` consecutive committed tasks (0 = 2^20), so memory stays at the task
-  /// index (16 bytes per task) plus one window's records. \throw StoreError, IoError
+  /// Calls `visit` for every committed record in ascending task order. Each record is read once
+  /// from its batch file, with at most `max_open` batch files open (0 = 64), so memory stays at the
+  /// task index (16 bytes per task), the open batches' indexes and one record; what is visited
+  /// does not depend on `max_open`. \throw StoreError, IoError
   void for_each_in_task_order(
-      std::size_t window_tasks,
-      const std::function<void(std::uint64_t task, std::string_view record, double seconds)>& visit) const;
+      std::size_t max_open, const std::function<void(std::uint64_t task, std::string_view record, double seconds)>& visit) const;
 
   /// Gives the consolidated file written at `tmp` its final name `name` in the run folder and
   /// journals its size and hash (publish line), so readers can verify it before parsing it.

@@ -275,13 +275,12 @@ void BlendStore::for_each_pair(
       current.clear();
     }
   };
-  // Windows of whole pairs' worth of tasks keep memory at about one pair's records.
-  log_->for_each_in_task_order(std::max<std::size_t>(manifest_.paths, 1),
-                               [&](std::uint64_t task, std::string_view bytes, double) {
-                                 BlendRecord r = decode_checked(task, bytes, manifest_.paths);
-                                 flush_until(r.pair);
-                                 current.push_back(std::move(r));
-                               });
+  // Records arrive one at a time in task order, so memory stays at about one pair's records.
+  log_->for_each_in_task_order(0, [&](std::uint64_t task, std::string_view bytes, double) {
+    BlendRecord r = decode_checked(task, bytes, manifest_.paths);
+    flush_until(r.pair);
+    current.push_back(std::move(r));
+  });
   flush_until(static_cast<std::uint32_t>(manifest_.pairs.size()));
 }
 
@@ -306,7 +305,9 @@ void BlendStore::consolidate(const BlendSelector& select) const {
   const std::size_t pair_count = m.pairs.size();
   const std::size_t n = m.paths;
   const std::size_t tasks = pair_count * n;
-  // Path columns, one row per task (tasks not committed have status 2 and no rows).
+  // Pass 1, every record once: the path columns (one row per task; tasks not committed have status
+  // 2 and no rows), each pair's selection, and the sizes of the in-between columns. Memory: the
+  // path columns and one pair's records, never the in-betweens of the run.
   std::vector<std::uint64_t> seed(tasks, 0), ib_offsets(tasks + 1, 0), slot_offsets(tasks + 1, 0), slot_op_offsets{0};
   std::vector<std::uint8_t> status(tasks, schema::kBlendPathNotCommitted);
   std::vector<double> score(tasks, 0.0);
@@ -315,17 +316,12 @@ void BlendStore::consolidate(const BlendSelector& select) const {
   std::vector<std::string> errors(tasks, "not computed");
   std::vector<std::uint32_t> ranking;
   std::vector<std::uint64_t> ranking_offsets{0}, distinct_offsets{0}, local_t_offsets{0};
-  // In-between columns, by (pair, path, index).
-  std::vector<std::uint32_t> ib_pair, ib_path, ib_index, groups_checked, contacts_checked;
-  std::vector<double> ib_t, deviations, ib_score, local_t;
-  std::vector<std::uint8_t> flags, distinct;
-  std::string graphs;
-  std::vector<std::uint64_t> graph_offsets{0}, distinct_rows;
-  std::uint64_t committed = 0;
+  std::vector<std::vector<std::pair<std::uint32_t, std::uint32_t>>> distinct_of(pair_count);
+  std::uint64_t committed = 0, ib_rows = 0, local_t_total = 0, graph_bytes = 0;
 
   for_each_pair([&](std::uint32_t q, const std::vector<BlendRecord>& records) {
     const std::size_t nodes = m.pairs[q].nodes.size();
-    const BlendSelection selection = select(q, records);
+    BlendSelection selection = select(q, records);
     for (std::size_t r = 0; r < selection.ranking.size(); ++r) {
       TOPOMORPH_CHECK(selection.ranking[r] < n, fmt::format("pair {}: ranked path {} out of range", q, selection.ranking[r]));
       rank[q * n + selection.ranking[r]] = static_cast<std::uint32_t>(r);
@@ -354,35 +350,21 @@ void BlendStore::consolidate(const BlendSelector& select) const {
       for (const BlendInBetweenRecord& b : rec.inbetweens) {
         TOPOMORPH_CHECK(b.local_t.size() == nodes, fmt::format("pair {} path {} in-between {}: {} local times for {} nodes", q,
                                                                rec.path, b.index, b.local_t.size(), nodes));
-        const std::uint64_t row = ib_path.size();
-        ib_pair.push_back(q);
-        ib_path.push_back(rec.path);
-        ib_index.push_back(b.index);
-        ib_t.push_back(b.t);
-        deviations.insert(deviations.end(), {b.scores.global_symmetry, b.scores.group_symmetry, b.scores.contact});
-        groups_checked.push_back(b.scores.groups_checked);
-        contacts_checked.push_back(b.scores.contacts_checked);
-        flags.push_back(static_cast<std::uint8_t>((b.scores.global_checked ? 1 : 0) | (b.scores.global_rejected ? 2 : 0) |
-                                                  (b.scores.group_rejected ? 4 : 0) | (b.scores.contact_rejected ? 8 : 0)));
-        ib_score.push_back(b.scores.score());
-        local_t.insert(local_t.end(), b.local_t.begin(), b.local_t.end());
-        graphs += b.graph_json;
-        graph_offsets.push_back(graphs.size());
-        const bool is_distinct = next < selection.distinct.size() && selection.distinct[next].first == rec.path &&
-                                 selection.distinct[next].second == b.index;
-        distinct.push_back(is_distinct ? 1 : 0);
-        if (is_distinct) {
-          distinct_rows.push_back(row);
+        ++ib_rows;
+        local_t_total += b.local_t.size();
+        graph_bytes += b.graph_json.size();
+        if (next < selection.distinct.size() && selection.distinct[next].first == rec.path &&
+            selection.distinct[next].second == b.index)
           ++next;
-        }
       }
     }
     if (next != selection.distinct.size())
       throw StoreError(
           fmt::format("pair {}: distinct in-between {} of {} is not a committed in-between (or not in (path, index) order)", q,
                       next + 1, selection.distinct.size()));
-    distinct_offsets.push_back(distinct_rows.size());
-    local_t_offsets.push_back(local_t.size());
+    distinct_of[q] = std::move(selection.distinct);
+    distinct_offsets.push_back(distinct_offsets.back() + distinct_of[q].size());
+    local_t_offsets.push_back(local_t_total);
   });
   for (std::size_t t = 0; t < tasks; ++t) {
     ib_offsets[t + 1] += ib_offsets[t];
@@ -469,20 +451,67 @@ void BlendStore::consolidate(const BlendSelector& select) const {
     write_column(f, schema::kBlendSlotOpOffsets, H5T_NATIVE_UINT64, slot_op_offsets);
     write_column(f, schema::kBlendSlotOps, H5T_NATIVE_UINT32, slot_ops);
 
+    // Pass 2, every record again: the in-between columns streamed row by row, each compressed
+    // chunk written once (memory: one chunk per column and one pair's records).
     f.create_group(schema::kBlendInBetweensGroup);
-    write_column(f, schema::kBlendIbPair, H5T_NATIVE_UINT32, ib_pair);
-    write_column(f, schema::kBlendIbPath, H5T_NATIVE_UINT32, ib_path);
-    write_column(f, schema::kBlendIbIndex, H5T_NATIVE_UINT32, ib_index);
-    write_column(f, schema::kBlendIbT, H5T_NATIVE_DOUBLE, ib_t);
-    f.write_matrix(schema::kBlendIbDeviations, deviations.data(), ib_path.size(), 3);
-    write_column(f, schema::kBlendIbFlags, H5T_NATIVE_UINT8, flags);
-    write_column(f, schema::kBlendIbGroupsChecked, H5T_NATIVE_UINT32, groups_checked);
-    write_column(f, schema::kBlendIbContactsChecked, H5T_NATIVE_UINT32, contacts_checked);
-    write_column(f, schema::kBlendIbScore, H5T_NATIVE_DOUBLE, ib_score);
-    write_column(f, schema::kBlendIbDistinct, H5T_NATIVE_UINT8, distinct);
-    write_column(f, schema::kBlendIbLocalT, H5T_NATIVE_DOUBLE, local_t);
-    write_column(f, schema::kBlendIbGraphOffsets, H5T_NATIVE_UINT64, graph_offsets);
-    f.write_array(schema::kBlendIbGraphs, H5T_NATIVE_UINT8, graphs.data(), graphs.size(), 1);
+    std::vector<std::uint64_t> distinct_rows;
+    {
+      using detail::RowWriter;
+      RowWriter ib_pair(f, schema::kBlendIbPair, H5T_NATIVE_UINT32, ib_rows, 4),
+          ib_path(f, schema::kBlendIbPath, H5T_NATIVE_UINT32, ib_rows, 4),
+          ib_index(f, schema::kBlendIbIndex, H5T_NATIVE_UINT32, ib_rows, 4),
+          ib_t(f, schema::kBlendIbT, H5T_NATIVE_DOUBLE, ib_rows, 8);
+      detail::MatrixRowWriter deviations(f, schema::kBlendIbDeviations, ib_rows, 3);
+      RowWriter flags(f, schema::kBlendIbFlags, H5T_NATIVE_UINT8, ib_rows, 1),
+          groups_checked(f, schema::kBlendIbGroupsChecked, H5T_NATIVE_UINT32, ib_rows, 4),
+          contacts_checked(f, schema::kBlendIbContactsChecked, H5T_NATIVE_UINT32, ib_rows, 4),
+          ib_score(f, schema::kBlendIbScore, H5T_NATIVE_DOUBLE, ib_rows, 8),
+          distinct(f, schema::kBlendIbDistinct, H5T_NATIVE_UINT8, ib_rows, 1),
+          local_t(f, schema::kBlendIbLocalT, H5T_NATIVE_DOUBLE, local_t_total, 8),
+          graph_offsets(f, schema::kBlendIbGraphOffsets, H5T_NATIVE_UINT64, ib_rows + 1, 8),
+          graphs(f, schema::kBlendIbGraphs, H5T_NATIVE_UINT8, graph_bytes, 1);
+      std::uint64_t row = 0, graph_end = 0;
+      graph_offsets.push(&graph_end);
+      for_each_pair([&](std::uint32_t q, const std::vector<BlendRecord>& records) {
+        const auto& chosen = distinct_of[q];
+        std::size_t next = 0;
+        for (const BlendRecord& rec : records)
+          for (const BlendInBetweenRecord& b : rec.inbetweens) {
+            ib_pair.push(&q);
+            ib_path.push(&rec.path);
+            ib_index.push(&b.index);
+            ib_t.push(&b.t);
+            const double dev[3] = {b.scores.global_symmetry, b.scores.group_symmetry, b.scores.contact};
+            deviations.push(dev);
+            const auto flag = static_cast<std::uint8_t>((b.scores.global_checked ? 1 : 0) | (b.scores.global_rejected ? 2 : 0) |
+                                                        (b.scores.group_rejected ? 4 : 0) | (b.scores.contact_rejected ? 8 : 0));
+            flags.push(&flag);
+            groups_checked.push(&b.scores.groups_checked);
+            contacts_checked.push(&b.scores.contacts_checked);
+            const double s = b.scores.score();
+            ib_score.push(&s);
+            const bool is_distinct = next < chosen.size() && chosen[next].first == rec.path && chosen[next].second == b.index;
+            const std::uint8_t d = is_distinct ? 1 : 0;
+            distinct.push(&d);
+            if (is_distinct) {
+              distinct_rows.push_back(row);
+              ++next;
+            }
+            local_t.push_rows(b.local_t.data(), b.local_t.size());
+            graphs.push_rows(b.graph_json.data(), b.graph_json.size());
+            graph_end += b.graph_json.size();
+            graph_offsets.push(&graph_end);
+            ++row;
+          }
+      });
+      for (RowWriter* w : {&ib_pair, &ib_path, &ib_index, &ib_t, &flags, &groups_checked, &contacts_checked, &ib_score, &distinct,
+                           &local_t, &graph_offsets, &graphs})
+        w->finish();
+      deviations.finish();
+    }
+    if (distinct_rows.size() != distinct_offsets.back())
+      throw StoreError(fmt::format("{} distinct in-betweens on the second pass, {} on the first (batches changed?)",
+                                   distinct_rows.size(), distinct_offsets.back()));
     write_column(f, schema::kBlendDistinctRows, H5T_NATIVE_UINT64, distinct_rows);
     f.close();
   } catch (const Error& e) {

@@ -126,6 +126,17 @@ void H5File::write_array(const std::string& name, hid_t type, const void* data, 
   if (count > 0 && H5Dwrite(ds.get(), type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0) fail("cannot write dataset " + name);
 }
 
+void H5File::write_raw_array(const std::string& name, hid_t type, const void* data, std::size_t count) {
+  const hsize_t dims[1] = {count};
+  H5Id space(H5Screate_simple(1, dims, nullptr), H5Sclose);
+  H5Id dcpl = plist(H5P_DATASET_CREATE);
+  no_times(dcpl.get());
+  H5Pset_layout(dcpl.get(), H5D_CONTIGUOUS);
+  H5Id ds(H5Dcreate2(id(), name.c_str(), type, space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT), H5Dclose);
+  if (ds.get() < 0) fail("cannot create dataset " + name);
+  if (count > 0 && H5Dwrite(ds.get(), type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0) fail("cannot write dataset " + name);
+}
+
 H5Id H5File::create_array(const std::string& name, hid_t type, std::size_t count, std::size_t element_size) {
   const hsize_t dims[1] = {count};
   H5Id space(H5Screate_simple(1, dims, nullptr), H5Sclose);
@@ -161,6 +172,19 @@ void RowWriter::push(const void* row) {
   if (buffer_.size() == chunk_rows_ * element_size_) flush();
 }
 
+void RowWriter::push_rows(const void* rows, std::size_t count) {
+  const char* bytes = static_cast<const char*>(rows);
+  const std::size_t chunk_bytes = chunk_rows_ * element_size_;
+  std::size_t left = count * element_size_;
+  while (left > 0) {
+    const std::size_t take = std::min(left, chunk_bytes - buffer_.size());
+    buffer_.insert(buffer_.end(), bytes, bytes + take);
+    bytes += take;
+    left -= take;
+    if (buffer_.size() == chunk_bytes) flush();
+  }
+}
+
 void RowWriter::flush() {
   const std::size_t rows = buffer_.size() / element_size_;
   if (rows == 0) return;
@@ -190,7 +214,7 @@ void H5File::write_strings(const std::string& name, const std::vector<std::strin
   write_array(name, type.get(), buf.data(), values.size(), 1);
 }
 
-void H5File::write_matrix(const std::string& name, const double* data, std::size_t rows, std::size_t cols) {
+H5Id H5File::create_matrix(const std::string& name, std::size_t rows, std::size_t cols) {
   const hsize_t dims[2] = {rows, cols};
   H5Id space(H5Screate_simple(2, dims, nullptr), H5Sclose);
   H5Id dcpl = plist(H5P_DATASET_CREATE);
@@ -205,8 +229,49 @@ void H5File::write_matrix(const std::string& name, const double* data, std::size
   }
   H5Id ds(H5Dcreate2(id(), name.c_str(), H5T_IEEE_F64LE, space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT), H5Dclose);
   if (ds.get() < 0) fail("cannot create dataset " + name);
+  return ds;
+}
+
+void H5File::write_matrix(const std::string& name, const double* data, std::size_t rows, std::size_t cols) {
+  H5Id ds = create_matrix(name, rows, cols);
   if (rows > 0 && cols > 0 && H5Dwrite(ds.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0)
     fail("cannot write dataset " + name);
+}
+
+MatrixRowWriter::MatrixRowWriter(H5File& file, const std::string& name, std::size_t rows, std::size_t cols)
+    : file_(file),
+      name_(name),
+      dataset_(file.create_matrix(name, rows, cols)),
+      rows_(rows),
+      cols_(cols),
+      band_rows_(schema::kMatrixChunk) {
+  buffer_.reserve(band_rows_ * cols_);
+}
+
+void MatrixRowWriter::push(const double* row) {
+  buffer_.insert(buffer_.end(), row, row + cols_);
+  if (buffer_.size() == band_rows_ * cols_) flush();
+}
+
+void MatrixRowWriter::flush() {
+  const std::size_t rows = cols_ == 0 ? 0 : buffer_.size() / cols_;
+  if (rows == 0) return;
+  if (written_ + rows > rows_) file_.fail(name_ + ": more rows than planned");
+  H5Id fspace(H5Dget_space(dataset_.get()), H5Sclose);
+  const hsize_t start[2] = {written_, 0}, n[2] = {rows, cols_};
+  H5Sselect_hyperslab(fspace.get(), H5S_SELECT_SET, start, nullptr, n, nullptr);
+  H5Id mspace(H5Screate_simple(2, n, nullptr), H5Sclose);
+  if (H5Dwrite(dataset_.get(), H5T_NATIVE_DOUBLE, mspace.get(), fspace.get(), H5P_DEFAULT, buffer_.data()) < 0)
+    file_.fail("cannot write dataset " + name_);
+  written_ += rows;
+  buffer_.clear();
+}
+
+void MatrixRowWriter::finish() {
+  flush();
+  if (cols_ > 0 && written_ != rows_)
+    file_.fail(name_ + ": " + std::to_string(written_) + " rows written of " + std::to_string(rows_));
+  dataset_.reset();
 }
 
 bool H5File::exists(const std::string& name) const {

@@ -90,6 +90,10 @@ class H5File {
   void attr_f64(const std::string& object, const std::string& name, double value);
   /// 1-D dataset of `count` elements of memory/file type `type` (chunked, compressed when count > 0).
   void write_array(const std::string& name, hid_t type, const void* data, std::size_t count, std::size_t element_size);
+  /// 1-D dataset of `count` elements stored contiguous and unfiltered: for bulk bytes that are
+  /// written once and read back by row ranges soon after (a batch's records), where compression
+  /// costs more CPU than the disk it saves.
+  void write_raw_array(const std::string& name, hid_t type, const void* data, std::size_t count);
   /// Fixed-length, null-padded strings (length of the longest, at least 1).
   void write_strings(const std::string& name, const std::vector<std::string>& values);
   /// rows × cols doubles, chunked and compressed.
@@ -124,7 +128,10 @@ class H5File {
  private:
   H5File(H5Id file, std::filesystem::path path) : file_(std::move(file)), path_(std::move(path)) {}
   friend class RowWriter;
+  friend class MatrixRowWriter;
   [[noreturn]] void fail(const std::string& what) const;
+  /// Creates a rows × cols float64 dataset with write_matrix's chunking and filters.
+  H5Id create_matrix(const std::string& name, std::size_t rows, std::size_t cols);
   /// Creates a 1-D dataset of `count` elements with the store's chunking and filters.
   H5Id create_array(const std::string& name, hid_t type, std::size_t count, std::size_t element_size);
   H5Id file_;
@@ -139,6 +146,8 @@ class RowWriter {
   RowWriter(const RowWriter&) = delete;
   RowWriter& operator=(const RowWriter&) = delete;
   void push(const void* row);
+  /// Appends `count` rows stored back to back.
+  void push_rows(const void* rows, std::size_t count);
   /// Writes the last partial chunk. \throw StoreError when fewer or more rows than `total` arrived
   void finish();
 
@@ -150,6 +159,27 @@ class RowWriter {
   hid_t type_;
   std::size_t total_, element_size_, chunk_rows_, written_ = 0;
   std::vector<char> buffer_;
+};
+
+/// A rows × cols float64 dataset (write_matrix's layout) of known row count written front to back,
+/// one band of chunk rows at a time (so each compressed chunk is written once).
+class MatrixRowWriter {
+ public:
+  MatrixRowWriter(H5File& file, const std::string& name, std::size_t rows, std::size_t cols);
+  MatrixRowWriter(const MatrixRowWriter&) = delete;
+  MatrixRowWriter& operator=(const MatrixRowWriter&) = delete;
+  /// Appends one row of `cols` values.
+  void push(const double* row);
+  /// Writes the last partial band. \throw StoreError when fewer or more rows than `rows` arrived
+  void finish();
+
+ private:
+  void flush();
+  H5File& file_;
+  std::string name_;
+  H5Id dataset_;
+  std::size_t rows_, cols_, band_rows_, written_ = 0;
+  std::vector<double> buffer_;
 };
 
 /// A fixed-length, null-padded string type of `length` bytes (at least 1).

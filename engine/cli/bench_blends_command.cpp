@@ -5,10 +5,12 @@
 // `topomorph blends` process (the MPI ones under mpirun) into its own run RESULTS/blends/bench-*.
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
@@ -30,9 +32,18 @@ struct BenchBlendsOptions {
   bool skip_mpi = false;
 };
 
+/// One `blends` process. Columns (README "Blends at scale"):
+///   run s      dispatch start to the last batch durable (what paths/s divides by)
+///   commit s   wall time of rank 0's writer thread in the commit sink (overlaps compute), and its
+///   commit cpu CPU time (getrusage RUSAGE_THREAD)
+///   wait s     after the last path: waiting for the batches still being written
+///   consol s   consolidation into blends.h5 after the run (wall; consol cpu: its CPU time)
+///   process s  the whole `blends` process as the bench saw it (reading the store, preparing the
+///              pairs, the run, consolidation, exit); cpu s: CPU of it and its children (all ranks)
 struct Measure {
   std::string label;
-  double paths_per_second = 0, wall_seconds = 0, store_seconds = 0, consolidate_seconds = 0;
+  double paths_per_second = 0, wall_seconds = 0, store_seconds = 0, store_cpu_seconds = 0, store_wait_seconds = 0,
+         consolidate_seconds = 0, consolidate_cpu_seconds = 0, process_seconds = 0, cpu_seconds = 0;
   std::uint64_t paths = 0, kept = 0, bytes = 0;
   std::vector<double> peak_rss_mb;
 };
@@ -45,6 +56,14 @@ std::string self_binary() {
 
 std::string quote(const std::string& s) { return "'" + s + "'"; }
 
+/// CPU seconds (user + system) of the waited-for children so far.
+double children_cpu_seconds() {
+  rusage usage{};
+  getrusage(RUSAGE_CHILDREN, &usage);
+  return static_cast<double>(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
+         1e-6 * static_cast<double>(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
+}
+
 /// Runs `blends` (under mpirun with `ranks` > 0) into run `run` and reads its JSON summary.
 Measure measure(const BenchBlendsOptions& o, const std::string& results, const std::string& run, std::size_t threads, int ranks) {
   const fs::path dir = fs::path(results) / storage::schema::kBlendRunsDir / run;
@@ -56,6 +75,8 @@ Measure measure(const BenchBlendsOptions& o, const std::string& results, const s
       fmt::format("{} --json --log-level off blends {} --pairs {} --paths {} --inbetweens {} --threads {} --run {} 2>/dev/null",
                   quote(self_binary()), quote(results), quote(o.pairs), o.paths, o.inbetweens, threads, run);
   std::string text;
+  const double cpu0 = children_cpu_seconds();
+  const auto t0 = std::chrono::steady_clock::now();
   if (FILE* pipe = ::popen(cmd.c_str(), "r")) {
     char buf[4096];
     std::size_t n = 0;
@@ -66,9 +87,16 @@ Measure measure(const BenchBlendsOptions& o, const std::string& results, const s
   } else {
     throw Error("bench: cannot start " + cmd);
   }
+  const double process_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double cpu_seconds = children_cpu_seconds() - cpu0;
   const auto j = nlohmann::json::parse(text, nullptr, false);
   if (j.is_discarded()) throw Error("bench: the blends run printed no summary: " + text);
   Measure m;
+  m.process_seconds = process_seconds;
+  m.cpu_seconds = cpu_seconds;
+  m.store_cpu_seconds = j.at("store_cpu_seconds").get<double>();
+  m.store_wait_seconds = j.at("store_wait_seconds").get<double>();
+  m.consolidate_cpu_seconds = j.at("consolidate_cpu_seconds").get<double>();
   m.label =
       ranks > 0 ? fmt::format("{} MPI rank(s) x {} thread", ranks, threads) : fmt::format("1 process x {} thread(s)", threads);
   m.paths_per_second = j.at("paths_per_second").get<double>();
@@ -110,11 +138,15 @@ int run_bench(const BenchBlendsOptions& options, const GlobalOptions& global) {
   }
   const double thread_speedup = m[1].paths_per_second / std::max(m[0].paths_per_second, 1e-12);
   const double rank_speedup = o.skip_mpi ? 0.0 : m[3].paths_per_second / std::max(m[2].paths_per_second, 1e-12);
-  // Rank 0's main-thread time committing batches, plus the consolidation after the run, against
-  // the whole time the run took (consolidation is outside run_tasks' wall time).
+  // The store's share of the wall time: what the run waited for the store (the batches still being
+  // written after the last path, then consolidation) against the run plus consolidation. Commits
+  // during the run overlap compute on the writer thread; their CPU share is reported beside it.
   const Measure& t2 = m[1];
   const double store_share =
-      (t2.store_seconds + t2.consolidate_seconds) / std::max(t2.wall_seconds + t2.consolidate_seconds, 1e-12);
+      (t2.store_wait_seconds + t2.consolidate_seconds) / std::max(t2.wall_seconds + t2.consolidate_seconds, 1e-12);
+  const double store_cpu_share = (t2.store_cpu_seconds + t2.consolidate_cpu_seconds) / std::max(t2.cpu_seconds, 1e-12);
+  const double end_to_end_thread_speedup = (m[0].process_seconds) / std::max(m[1].process_seconds, 1e-12);
+  const double end_to_end_rank_speedup = o.skip_mpi ? 0.0 : m[2].process_seconds / std::max(m[3].process_seconds, 1e-12);
   const double bytes_per_inbetween = static_cast<double>(t2.bytes) / std::max<double>(static_cast<double>(t2.kept), 1.0);
   if (global.json) {
     nlohmann::json j{{"results", o.results},
@@ -124,6 +156,9 @@ int run_bench(const BenchBlendsOptions& options, const GlobalOptions& global) {
                      {"thread_speedup", thread_speedup},
                      {"rank_speedup", rank_speedup},
                      {"store_share_of_wall", store_share},
+                     {"store_share_of_cpu", store_cpu_share},
+                     {"process_thread_speedup", end_to_end_thread_speedup},
+                     {"process_rank_speedup", end_to_end_rank_speedup},
                      {"bytes_per_kept_inbetween", bytes_per_inbetween},
                      {"runs", nlohmann::json::array()}};
     for (const auto& r : m)
@@ -132,23 +167,37 @@ int run_bench(const BenchBlendsOptions& options, const GlobalOptions& global) {
                            {"paths_per_second", r.paths_per_second},
                            {"wall_seconds", r.wall_seconds},
                            {"store_seconds", r.store_seconds},
+                           {"store_cpu_seconds", r.store_cpu_seconds},
+                           {"store_wait_seconds", r.store_wait_seconds},
                            {"consolidate_seconds", r.consolidate_seconds},
+                           {"consolidate_cpu_seconds", r.consolidate_cpu_seconds},
+                           {"process_seconds", r.process_seconds},
+                           {"cpu_seconds", r.cpu_seconds},
                            {"inbetweens_kept", r.kept},
                            {"blends_bytes", r.bytes},
                            {"peak_rss_mb", r.peak_rss_mb}});
     std::cout << j.dump(2) << "\n";
   } else {
-    std::cout << fmt::format("{:<26} {:>6} {:>9} {:>8} {:>8} {:>8} {:>8}  {}\n", "run", "paths", "paths/s", "wall s", "store s",
-                             "consol s", "kept", "peak MiB per rank");
+    std::cout << fmt::format("{:<26} {:>6} {:>8} {:>7} {:>8} {:>10} {:>6} {:>8} {:>10} {:>9} {:>7} {:>6}  {}\n", "run", "paths",
+                             "paths/s", "run s", "commit s", "commit cpu", "wait s", "consol s", "consol cpu", "process s",
+                             "cpu s", "kept", "peak MiB per rank");
     for (const auto& r : m) {
       std::string rss;
       for (double mb : r.peak_rss_mb) rss += fmt::format("{}{:.0f}", rss.empty() ? "" : " ", mb);
-      std::cout << fmt::format("{:<26} {:>6} {:>9.2f} {:>8.2f} {:>8.3f} {:>8.3f} {:>8}  {}\n", r.label, r.paths,
-                               r.paths_per_second, r.wall_seconds, r.store_seconds, r.consolidate_seconds, r.kept, rss);
+      std::cout << fmt::format(
+          "{:<26} {:>6} {:>8.2f} {:>7.2f} {:>8.2f} {:>10.2f} {:>6.2f} {:>8.2f} {:>10.2f} {:>9.2f} {:>7.2f} {:>6}  {}\n", r.label,
+          r.paths, r.paths_per_second, r.wall_seconds, r.store_seconds, r.store_cpu_seconds, r.store_wait_seconds,
+          r.consolidate_seconds, r.consolidate_cpu_seconds, r.process_seconds, r.cpu_seconds, r.kept, rss);
     }
-    std::cout << fmt::format("speed-up 2 vs 1 threads: {:.2f}x (goal >= 1.8x)\n", thread_speedup);
-    if (!o.skip_mpi) std::cout << fmt::format("speed-up 2 vs 1 MPI ranks: {:.2f}x (goal >= 1.8x)\n", rank_speedup);
-    std::cout << fmt::format("store share of wall time (2 threads, commits + consolidation): {:.2f}%\n", 100.0 * store_share);
+    std::cout << fmt::format("speed-up 2 vs 1 threads: {:.2f}x paths/s (goal >= 1.8x), {:.2f}x process wall\n", thread_speedup,
+                             end_to_end_thread_speedup);
+    if (!o.skip_mpi)
+      std::cout << fmt::format("speed-up 2 vs 1 MPI ranks: {:.2f}x paths/s (goal >= 1.8x), {:.2f}x process wall\n", rank_speedup,
+                               end_to_end_rank_speedup);
+    std::cout << fmt::format(
+        "store share (2 threads): {:.2f}% of run + consolidation wall waited for the store (end wait + consolidation); "
+        "{:.2f}% of the process CPU (commits + consolidation)\n",
+        100.0 * store_share, 100.0 * store_cpu_share);
     std::cout << fmt::format("bytes stored per kept in-between (blends.h5): {:.0f}\n", bytes_per_inbetween);
     const double rate = std::max(m[0].paths_per_second, t2.paths_per_second);
     std::cout << fmt::format(

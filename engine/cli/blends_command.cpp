@@ -5,6 +5,7 @@
 // session, progress and crash-safe blend run store as `topomorph blend`, in RESULTS/blends/<RUN>/.
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
+#include <sys/resource.h>
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
@@ -197,7 +198,16 @@ struct BlendsPair {
   std::string error;  ///< the pair's error as the manifest records it
 };
 
+/// CPU seconds (user + system) of this process so far.
+double process_cpu_seconds() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return static_cast<double>(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
+         1e-6 * static_cast<double>(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
+}
+
 int blends_action(const BlendsOptions& o, const GlobalOptions& global) {
+  const auto process_start = std::chrono::steady_clock::now();
   const scheduler::MpiSession session;
   scheduler::install_interrupt_handlers();
   if (!session.is_master()) spdlog::set_level(spdlog::level::warn);
@@ -309,6 +319,7 @@ int blends_action(const BlendsOptions& o, const GlobalOptions& global) {
   };
   std::vector<PairFigures> figures(pairs.size());
   const auto consolidate_start = std::chrono::steady_clock::now();
+  const double consolidate_cpu_start = process_cpu_seconds();
   blend_store->consolidate([&](std::uint32_t q, const std::vector<storage::BlendRecord>& records) {
     storage::BlendSelection s = select_from_records(records, o.distinct);
     PairFigures& f = figures[q];
@@ -326,6 +337,10 @@ int blends_action(const BlendsOptions& o, const GlobalOptions& global) {
     return s;
   });
   const double consolidate_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - consolidate_start).count();
+  const double consolidate_cpu_seconds = process_cpu_seconds() - consolidate_cpu_start;
+  // Rank 0's peak now includes consolidation (run.peak_rss_mb was gathered when the paths were done).
+  std::vector<double> peak_rss = run.peak_rss_mb;
+  if (!peak_rss.empty()) peak_rss[0] = std::max(peak_rss[0], scheduler::peak_rss_mb());
   std::size_t kept = 0, sampled = 0, failed = 0;
   for (const PairFigures& f : figures) {
     kept += f.kept;
@@ -350,9 +365,14 @@ int blends_action(const BlendsOptions& o, const GlobalOptions& global) {
     j["inbetweens_kept"] = kept;
     j["wall_seconds"] = run.wall_seconds;
     j["store_seconds"] = run.store_seconds;
+    j["store_cpu_seconds"] = run.store_cpu_seconds;
+    j["store_wait_seconds"] = run.store_wait_seconds;
     j["consolidate_seconds"] = consolidate_seconds;
+    j["consolidate_cpu_seconds"] = consolidate_cpu_seconds;
+    j["process_seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - process_start).count();
+    j["process_cpu_seconds"] = process_cpu_seconds();
     j["paths_per_second"] = paths_per_second;
-    j["peak_rss_mb"] = run.peak_rss_mb;
+    j["peak_rss_mb"] = peak_rss;
     j["blends_bytes"] = ec ? 0 : file_bytes;
     j["threads_per_rank"] = run.threads_per_rank;
     j["ranks"] = run.ranks;

@@ -77,6 +77,27 @@ TEST(BatchLog, CommitsJournalsAndReadsBackInTaskOrderAtAnyWindow) {
   EXPECT_TRUE(tail.entries.empty());
 }
 
+TEST(BatchReader, ReadsEachRecordOfABatchAsWrittenAndTheWholeFileAgrees) {
+  const TempDir tmp;
+  std::vector<TaskRecord> records;
+  for (std::uint64_t t : {8u, 2u, 5u, 11u}) records.push_back(record(t));
+  records.push_back({20, std::string(100000, 'x') + "end", 1.5});  // larger than any old 4 KiB chunk
+  records.push_back({21, "", 0.0});                                // an empty record
+  const fs::path path = tmp / "batch.h5";
+  write_batch_file(path, {"test-kind", "0123456789abcdef", 3}, records);
+  const BatchReader reader = BatchReader::open(path);
+  EXPECT_EQ(reader.header().seq, 3u);
+  EXPECT_EQ(reader.tasks(), (std::vector<std::uint64_t>{2, 5, 8, 11, 20, 21}));
+  const BatchContents whole = read_batch_file(path);
+  for (std::size_t i = 0; i < reader.size(); ++i) {
+    EXPECT_EQ(reader.record(i), whole.record(i)) << i;
+    EXPECT_EQ(reader.seconds(i), whole.seconds[i]) << i;
+  }
+  EXPECT_EQ(reader.record(4).size(), 100003u);
+  EXPECT_EQ(reader.record(0), record(2).bytes);
+  EXPECT_THROW((void)reader.record(6), std::out_of_range);
+}
+
 TEST(BatchLog, ATornLastLineIsCutAndABatchOfAnotherRunCountsAsLost) {
   const TempDir tmp;
   const fs::path dir = tmp / "run";
