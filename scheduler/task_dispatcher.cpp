@@ -185,6 +185,14 @@ class MpiMaster {
     const auto wait_start = Clock::now();
     writer.drain();
     s.store_wait_seconds = since(wait_start);
+    // A signal while the last batches were being written: they are durable now, but the run stops
+    // here as interrupted (no consolidation; --resume finishes it), as it did when commits were
+    // synchronous and the signal found tasks still in flight.
+    if (interrupt_requested() && !s.interrupted) {
+      s.interrupted = true;
+      spdlog::warn("signal {}: the {} computed are committed; stopping before consolidation (rerun with --resume)",
+                   interrupt_signal(), options_.progress.unit);
+    }
     s.tasks_done = writer.committed_tasks();
     s.store_seconds = writer.sink_seconds();
     s.store_cpu_seconds = writer.sink_cpu_seconds();

@@ -286,6 +286,13 @@ void BlendStore::for_each_pair(
 
 namespace {
 
+/// Bytes per compressed chunk of the in-between graph texts (~16 KB of JSON per kept in-between,
+/// most of blends.h5). The store's 4096-row chunks are 4 KiB here: deflate then restarts every
+/// 4 KiB, costs 1.7x the CPU and keeps half the ratio of 256 KiB chunks (measured on a batch of 64
+/// paths: 0.66 s and 6.8 MB against 0.38 s and 3.4 MB for 20 MB of records); a reader of one graph
+/// inflates at most two 256 KiB chunks.
+constexpr std::size_t kGraphChunkBytes = std::size_t{256} << 10;
+
 /// uint8 texts back to back and their n+1 offsets.
 void write_texts(H5File& f, const char* offsets_name, const char* bytes_name, const std::vector<const std::string*>& texts) {
   std::string bytes;
@@ -469,7 +476,7 @@ void BlendStore::consolidate(const BlendSelector& select) const {
           distinct(f, schema::kBlendIbDistinct, H5T_NATIVE_UINT8, ib_rows, 1),
           local_t(f, schema::kBlendIbLocalT, H5T_NATIVE_DOUBLE, local_t_total, 8),
           graph_offsets(f, schema::kBlendIbGraphOffsets, H5T_NATIVE_UINT64, ib_rows + 1, 8),
-          graphs(f, schema::kBlendIbGraphs, H5T_NATIVE_UINT8, graph_bytes, 1);
+          graphs(f, schema::kBlendIbGraphs, H5T_NATIVE_UINT8, graph_bytes, 1, kGraphChunkBytes);
       std::uint64_t row = 0, graph_end = 0;
       graph_offsets.push(&graph_end);
       for_each_pair([&](std::uint32_t q, const std::vector<BlendRecord>& records) {

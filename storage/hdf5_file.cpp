@@ -137,7 +137,8 @@ void H5File::write_raw_array(const std::string& name, hid_t type, const void* da
   if (count > 0 && H5Dwrite(ds.get(), type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0) fail("cannot write dataset " + name);
 }
 
-H5Id H5File::create_array(const std::string& name, hid_t type, std::size_t count, std::size_t element_size) {
+H5Id H5File::create_array(const std::string& name, hid_t type, std::size_t count, std::size_t element_size,
+                          std::size_t chunk_rows) {
   const hsize_t dims[1] = {count};
   H5Id space(H5Screate_simple(1, dims, nullptr), H5Sclose);
   H5Id dcpl = plist(H5P_DATASET_CREATE);
@@ -145,7 +146,7 @@ H5Id H5File::create_array(const std::string& name, hid_t type, std::size_t count
   if (count > 0) {
     // Chunk rows sized so one chunk is at most ~kTableChunkRows elements; shuffle helps deflate
     // on the packed integer and double columns.
-    const hsize_t chunk[1] = {std::min<hsize_t>(count, schema::kTableChunkRows)};
+    const hsize_t chunk[1] = {std::min<hsize_t>(count, chunk_rows == 0 ? schema::kTableChunkRows : chunk_rows)};
     H5Pset_chunk(dcpl.get(), 1, chunk);
     if (element_size > 1) H5Pset_shuffle(dcpl.get());
     H5Pset_deflate(dcpl.get(), schema::kDeflateLevel);
@@ -155,14 +156,15 @@ H5Id H5File::create_array(const std::string& name, hid_t type, std::size_t count
   return ds;
 }
 
-RowWriter::RowWriter(H5File& file, const std::string& name, hid_t type, std::size_t total, std::size_t element_size)
+RowWriter::RowWriter(H5File& file, const std::string& name, hid_t type, std::size_t total, std::size_t element_size,
+                     std::size_t chunk_rows)
     : file_(file),
       name_(name),
-      dataset_(file.create_array(name, type, total, element_size)),
+      dataset_(file.create_array(name, type, total, element_size, chunk_rows)),
       type_(type),
       total_(total),
       element_size_(element_size),
-      chunk_rows_(schema::kTableChunkRows) {
+      chunk_rows_(chunk_rows == 0 ? schema::kTableChunkRows : chunk_rows) {
   buffer_.reserve(chunk_rows_ * element_size_);
 }
 

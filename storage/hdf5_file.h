@@ -133,7 +133,7 @@ class H5File {
   /// Creates a rows × cols float64 dataset with write_matrix's chunking and filters.
   H5Id create_matrix(const std::string& name, std::size_t rows, std::size_t cols);
   /// Creates a 1-D dataset of `count` elements with the store's chunking and filters.
-  H5Id create_array(const std::string& name, hid_t type, std::size_t count, std::size_t element_size);
+  H5Id create_array(const std::string& name, hid_t type, std::size_t count, std::size_t element_size, std::size_t chunk_rows = 0);
   H5Id file_;
   std::filesystem::path path_;
 };
@@ -142,7 +142,9 @@ class H5File {
 /// compressed chunk is written once and the bytes do not depend on how rows arrive).
 class RowWriter {
  public:
-  RowWriter(H5File& file, const std::string& name, hid_t type, std::size_t total, std::size_t element_size);
+  /// `chunk_rows`: rows per compressed chunk (0 = the store's kTableChunkRows).
+  RowWriter(H5File& file, const std::string& name, hid_t type, std::size_t total, std::size_t element_size,
+            std::size_t chunk_rows = 0);
   RowWriter(const RowWriter&) = delete;
   RowWriter& operator=(const RowWriter&) = delete;
   void push(const void* row);
