@@ -127,7 +127,10 @@ class BlendStore {
   /// one pair's records at a time).
   void for_each_pair(const std::function<void(std::uint32_t pair, const std::vector<BlendRecord>& records)>& visit) const;
   /// Writes blends.h5 from every committed batch under a temporary name, then publishes it with its
-  /// hash in the journal; `select` gives each pair's ranking and distinct in-betweens.
+  /// hash in the journal; `select` gives each pair's ranking and distinct in-betweens. Two passes
+  /// over the records (the first: path columns, selections and column sizes; the second: the
+  /// in-between columns streamed chunk by chunk), so memory is the path columns plus one pair's
+  /// records, never the run's in-betweens.
   /// \throw IoError, StoreError
   void consolidate(const BlendSelector& select) const;
 
