@@ -25,17 +25,25 @@ if(DEFINED ENV{CI})
   set(TOPOMORPH_STRICT ON CACHE BOOL "Treat warnings as errors" FORCE)
 endif()
 
-# AddressSanitizer + UndefinedBehaviorSanitizer over every target (deploy/test.sh builds it in its
-# own folder, build-sanitize, and runs the fast tests there). UBSan findings abort the test
+# AddressSanitizer + UndefinedBehaviorSanitizer (deploy/sanitize.sh builds it in its own folder,
+# build-sanitize, and runs the fast tests there). UBSan findings abort the test
 # (-fno-sanitize-recover), so a finding fails CI rather than scrolling past.
+# Every target is instrumented except those whose TOPOMORPH_UNINSTRUMENTED property is set: the CGAL
+# firewall object library (core/CMakeLists.txt), whose translation units are almost all CGAL/Boost
+# template code (~40 s and 1.6 GB each). They keep exactly the main build's command line, so ccache
+# serves them from the main build of the same CI run; their callers (the rest of core and every
+# test) stay instrumented, so what they return is checked where it is used. Instrumented code is
+# compiled at -O1 (after the build type's -O3, so it wins): faster to build and run, and it keeps
+# the stack traces exact.
 option(TOPOMORPH_SANITIZE "Build with ASan + UBSan (use a separate build folder)" OFF)
 if(TOPOMORPH_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  set(topomorph_instrumented "$<NOT:$<BOOL:$<TARGET_PROPERTY:TOPOMORPH_UNINSTRUMENTED>>>")
+  add_compile_options("$<${topomorph_instrumented}:-fsanitize=address,undefined;-fno-sanitize-recover=all;-fno-omit-frame-pointer;-O1>")
   add_link_options(-fsanitize=address,undefined)
   # GCC 12's -Wmaybe-uninitialized fires inside CGAL's and Boost's headers (boost::optional in
   # Labeled_mesh_domain_3) once ASan instruments them: false positives of this configuration only.
   if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-    add_compile_options(-Wno-maybe-uninitialized)
+    add_compile_options("$<${topomorph_instrumented}:-Wno-maybe-uninitialized>")
   endif()
 endif()
 

@@ -5,10 +5,20 @@
 # tests there. Any sanitizer report aborts its test (-fno-sanitize-recover, halt_on_error), so the
 # stage fails. Benchmarks are not built in this configuration.
 #
-# By default it builds the test binaries of the layers that parse untrusted bytes and own the
-# store — core, storage, workers, scheduler and the fuzz-regression replays — which keeps the
-# stage inside CI's budget on two cores (README "Sanitizers and fuzzing" gives its time);
-# TOPOMORPH_SANITIZE_ALL=1 builds and runs every fast test instead. Extra arguments go to ctest.
+# By default it builds the test binaries whose fast tests run in CI: core (geometry, graph, common),
+# blend and reconstruction (in-betweens, meshes on demand), geotopo, collection, storage, workers,
+# scheduler and the fuzz-regression replays. Test binaries that spawn the `topomorph` executable
+# (engine, evaluation, synthetic, ingest, integration, service) are left out: they would add the
+# engine's CLI translation units, the heaviest of the tree, for tests that mostly check exit codes
+# and messages. TOPOMORPH_SANITIZE_ALL=1 builds and runs every fast test instead. Extra arguments go
+# to ctest.
+#
+# Cost (README "Sanitizers and fuzzing" gives the measured time): the CGAL firewall translation
+# units (core/geometry/cgal/*.cpp, ~40 s and 1.6 GB each) are NOT instrumented here — CMake's
+# TOPOMORPH_SANITIZE leaves the topomorph_core_cgal object library with exactly the main build's
+# command line, so after deploy/build.sh ccache serves them (their compile command holds no path of
+# the build folder, so this needs no ccache base_dir). Everything that calls them is instrumented,
+# at -O1. Run after deploy/build.sh with the same ccache, the stage compiles only instrumented code.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${TOPOMORPH_SANITIZE_DIR:-$root/build-sanitize}"
@@ -22,7 +32,8 @@ fi
 if [ "${TOPOMORPH_SANITIZE_ALL:-0}" != 0 ]; then
   cmake --build "$build" --parallel "$jobs"
 else
-  targets=(topomorph_core_tests topomorph_storage_tests topomorph_workers_tests topomorph_scheduler_tests
+  targets=(topomorph_core_tests topomorph_blend_tests topomorph_reconstruction_tests topomorph_geotopo_tests
+           topomorph_collection_tests topomorph_storage_tests topomorph_workers_tests topomorph_scheduler_tests
            fuzz_replay_labels fuzz_replay_topoblender_xml fuzz_replay_native_graph fuzz_replay_correspondence_txt)
   cmake --build "$build" --parallel "$jobs" --target "${targets[@]}"
 fi
