@@ -29,6 +29,16 @@ if [ ! -f "$build/CMakeCache.txt" ]; then
   cmake -S "$root" -B "$build" "${generator[@]}" -DCMAKE_BUILD_TYPE=Release -DTOPOMORPH_STRICT=ON \
     -DTOPOMORPH_SANITIZE=ON -DTOPOMORPH_BUILD_BENCHMARKS=OFF
 fi
+# The stage's cost, for CI's log (README "Sanitizers and fuzzing"): wall seconds of each phase and
+# the CPU seconds of everything it ran (bash's `times`: children's user and system time).
+phase="build"
+started=$SECONDS
+report_cost() {
+  local cpu
+  cpu="$(times | tail -1)"
+  echo "sanitize: $phase phase: $((SECONDS - started)) s wall; CPU of the stage so far (user, system): $cpu" >&2
+}
+trap report_cost EXIT
 if [ "${TOPOMORPH_SANITIZE_ALL:-0}" != 0 ]; then
   cmake --build "$build" --parallel "$jobs"
 else
@@ -38,10 +48,13 @@ else
   cmake --build "$build" --parallel "$jobs" --target "${targets[@]}"
 fi
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
-# Leaks inside Open MPI / HDF5 / TBB's process-lifetime caches are theirs (deploy/lsan.supp).
+# Leaks inside Open MPI's and HDF5's process-lifetime caches are theirs (deploy/lsan.supp).
 export ASAN_OPTIONS="halt_on_error=1:abort_on_error=1:detect_stack_use_after_return=0:${ASAN_OPTIONS:-}"
 export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1:${UBSAN_OPTIONS:-}"
 export LSAN_OPTIONS="suppressions=$root/deploy/lsan.supp:${LSAN_OPTIONS:-}"
+report_cost
+phase="test"
+started=$SECONDS
 cd "$build"
 # Binaries not built in this configuration appear to ctest as NAME_NOT_BUILT: leave them out.
 ctest --output-on-failure --timeout 1800 -j "$jobs" -L fast -E '_NOT_BUILT$' "$@"

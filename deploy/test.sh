@@ -2,9 +2,10 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 # One command: install what is missing, build, and run the whole test suite. Non-zero on any
 # failure. Extra arguments go to ctest (e.g. `deploy/test.sh -L fast`). TOPOMORPH_SANITIZE_TESTS=1
-# then also builds the sanitizer configuration (ASan + UBSan, TOPOMORPH_SANITIZE) in its own folder
-# and runs the fast tests under it; it is off by default until its time on two cores is measured
-# within CI's budget (a second full build).
+# then also runs the sanitizer stage, deploy/sanitize.sh (ASan + UBSan build in build-sanitize and
+# its fast tests; it reuses this build's CGAL objects through ccache, so it runs after it). It stays
+# off by default while its estimated cost on two cores (README "Sanitizers and fuzzing") puts CI
+# above its budget; the stage prints its own wall and CPU seconds.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 "$root/deploy/install-deps.sh"
