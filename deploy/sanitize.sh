@@ -5,13 +5,12 @@
 # tests there. Any sanitizer report aborts its test (-fno-sanitize-recover, halt_on_error), so the
 # stage fails. Benchmarks are not built in this configuration.
 #
-# By default it builds the test binaries whose fast tests run in CI: core (geometry, graph, common),
-# blend and reconstruction (in-betweens, meshes on demand), geotopo, collection, storage, workers,
-# scheduler and the fuzz-regression replays. Test binaries that spawn the `topomorph` executable
-# (engine, evaluation, synthetic, ingest, integration, service) are left out: they would add the
-# engine's CLI translation units, the heaviest of the tree, for tests that mostly check exit codes
-# and messages. TOPOMORPH_SANITIZE_ALL=1 builds and runs every fast test instead. Extra arguments go
-# to ctest.
+# By default it builds the test binaries CI can afford (README "Sanitizers and fuzzing" gives the
+# measured cost): core (geometry, graph, common), blend (in-betweens, where a use-after-free once
+# hid), storage (the readers of untrusted bytes and the store) and the fuzz-regression replays.
+# TOPOMORPH_SANITIZE_ALL=1 builds and runs every fast test instead (geotopo, collection,
+# reconstruction, workers, scheduler and the tests that spawn the `topomorph` executable too).
+# Extra arguments go to ctest.
 #
 # Cost (README "Sanitizers and fuzzing" gives the measured time): the CGAL firewall translation
 # units (core/geometry/cgal/*.cpp, ~40 s and 1.6 GB each) are NOT instrumented here — CMake's
@@ -42,8 +41,7 @@ trap report_cost EXIT
 if [ "${TOPOMORPH_SANITIZE_ALL:-0}" != 0 ]; then
   cmake --build "$build" --parallel "$jobs"
 else
-  targets=(topomorph_core_tests topomorph_blend_tests topomorph_reconstruction_tests topomorph_geotopo_tests
-           topomorph_collection_tests topomorph_storage_tests topomorph_workers_tests topomorph_scheduler_tests
+  targets=(topomorph_core_tests topomorph_blend_tests topomorph_storage_tests
            fuzz_replay_labels fuzz_replay_topoblender_xml fuzz_replay_native_graph fuzz_replay_correspondence_txt)
   cmake --build "$build" --parallel "$jobs" --target "${targets[@]}"
 fi
