@@ -127,7 +127,7 @@ TEST(AnalysisStore, RoundTripsEverySectionAndPublishesWithItsHash) {
   EXPECT_EQ(a->clusters().count, 2u);
   EXPECT_EQ(a->k_medoids().medoids, (std::vector<std::uint32_t>{0, 1}));
   ASSERT_EQ(a->medoids().size(), 2u);
-  EXPECT_EQ(a->medoids()[1].distance_sum, 0.5);
+  EXPECT_EQ(double{a->medoids()[1].distance_sum}, 0.5);  // a copy: the row is packed (HDF5 layout)
   EXPECT_EQ(a->transitive_summary().pairs_chosen, 2u);
   const auto t = a->transitive(2, 0);  // seen from shape 2
   ASSERT_TRUE(t);
