@@ -59,6 +59,7 @@ double process_cpu_seconds(pid_t pid) {
 struct BenchServeOptions {
   std::string results;
   std::string address;  ///< empty = start `topomorph serve RESULTS` on 127.0.0.1:0
+  int server_pid = 0;   ///< with --address: the server's process id, whose CPU time is measured (0 = none)
   std::string token_file;
   std::vector<std::string> server_flags;  ///< extra flags of the started server
   std::vector<std::size_t> clients{1, 8, 32};
@@ -66,6 +67,7 @@ struct BenchServeOptions {
   std::uint32_t k = 5;
   std::uint64_t seed = 2026;
   std::size_t driver_threads = 2;
+  bool client_retries = false;  ///< gRPC's retry filter in the load generator's channels
   std::size_t live_pairs = 4;
   std::vector<std::string> rpcs{"GetDistance", "Nearest", "GetCorrespondence", "LiveInBetween"};
 };
@@ -328,6 +330,7 @@ int run_bench_serve(const BenchServeOptions& o, const GlobalOptions& global) {
   ClientOptions client;
   if (!o.token_file.empty()) client.token = read_secret_file(o.token_file, "--token-file");
   client.own_connection = true;
+  client.retries = o.client_retries;
   std::unique_ptr<ServerProcess> server;
   std::string address = o.address;
   if (address.empty()) {
@@ -358,7 +361,7 @@ int run_bench_serve(const BenchServeOptions& o, const GlobalOptions& global) {
               << std::flush;
   for (const std::string& rpc : o.rpcs)
     for (std::size_t c : o.clients) {
-      const Figures f = measure(address, client, rpc, c, w, o, server ? server->pid() : -1);
+      const Figures f = measure(address, client, rpc, c, w, o, server ? server->pid() : (o.server_pid > 0 ? o.server_pid : -1));
       rows.push_back(f);
       if (f.errors > 0) spdlog::warn("{} at {} clients: {} errors, the first: {}", f.rpc, f.clients, f.errors, f.first_error);
       if (!global.json)
@@ -400,7 +403,12 @@ void add_bench_serve_command(CLI::App& bench, const GlobalOptions& global, Comma
   auto o = std::make_shared<BenchServeOptions>();
   CLI::App* cmd = bench.add_subcommand("serve", "Latency and throughput of the gRPC query service on loopback");
   cmd->add_option("results", o->results, "Result store folder to serve")->required();
-  cmd->add_option("--address", o->address, "Measure this running server instead of starting `topomorph serve RESULTS`");
+  CLI::Option* address =
+      cmd->add_option("--address", o->address, "Measure this running server instead of starting `topomorph serve RESULTS`");
+  cmd->add_option("--server-pid", o->server_pid,
+                  "With --address: the process id of that server, so its CPU time per call is measured too")
+      ->check(CLI::PositiveNumber)
+      ->needs(address);
   cmd->add_option("--token-file", o->token_file, "The server's bearer token")->check(CLI::ExistingFile);
   cmd->add_option("--server-flag", o->server_flags,
                   "A flag for the started server (repeatable), e.g. --server-flag=--refresh-ms=500")
@@ -414,6 +422,7 @@ void add_bench_serve_command(CLI::App& bench, const GlobalOptions& global, Comma
   cmd->add_option("--driver-threads", o->driver_threads, "Load-generator threads driving the clients")
       ->check(CLI::Range(1, 64))
       ->capture_default_str();
+  cmd->add_flag("--with-retries", o->client_retries, "Keep gRPC's retry filter in the load generator's channels");
   cmd->add_option("--live-pairs", o->live_pairs, "Pairs LiveInBetween explores (prepared by the warm-up)")
       ->check(CLI::Range(1, 1000))
       ->capture_default_str();

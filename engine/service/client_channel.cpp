@@ -2,12 +2,17 @@
 // topomorph: a client's connection to `topomorph serve`.
 #include "engine/service/client_channel.h"
 
+#include "engine/service/grpc_runtime.h"
+
 namespace topomorph::engine {
 
 std::shared_ptr<grpc::Channel> connect_channel(const std::string& address, const ClientOptions& options) {
+  tune_grpc_runtime();
   grpc::ChannelArguments args;
   args.SetMaxReceiveMessageSize(options.max_message_bytes);
   if (options.own_connection) args.SetInt(GRPC_ARG_USE_LOCAL_SUBCHANNEL_POOL, 1);
+  if (!options.retries) args.SetInt(GRPC_ARG_ENABLE_RETRIES, 0);
+  args.SetInt(GRPC_ARG_ENABLE_CHANNELZ, 0);
   std::shared_ptr<grpc::ChannelCredentials> credentials;
   if (options.tls_ca_pem.empty()) {
     credentials = grpc::InsecureChannelCredentials();

@@ -21,9 +21,14 @@ struct ClientOptions {
   int max_message_bytes = 4 << 20;
   /// A connection of its own instead of one shared with other channels to the same address.
   bool own_connection = false;
+  /// gRPC's retry filter (transparent retries of calls a server refused before seeing them). Off
+  /// in the load generator: it buffers every call's messages for a possible replay, which cost
+  /// about a tenth of the client's CPU per GetDistance, and no retry policy is configured anyway.
+  bool retries = true;
 };
 
-/// A channel to `address` (host:port or unix:PATH).
+/// A channel to `address` (host:port or unix:PATH), without channelz accounting (per-call counters
+/// nothing here reads).
 [[nodiscard]] std::shared_ptr<grpc::Channel> connect_channel(const std::string& address, const ClientOptions& options);
 
 /// Sets a call's deadline and its authorization metadata.

@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "core/common/errors.h"
+#include "engine/service/grpc_runtime.h"
 #include "engine/service/query_service.h"
 #include "storage/analysis_store.h"
 #include "storage/result_schema.h"
@@ -36,6 +37,10 @@ void require_service_descriptor() {
   if (google::protobuf::DescriptorPool::generated_pool()->FindServiceByName(kServiceName) == nullptr)
     throw std::logic_error(std::string(kServiceName) + ": descriptor not linked; reflection could not describe it");
 }
+/// Server channel arguments: channelz off (its per-call counters and time stamps serve an admin
+/// service this server does not register). HTTP/2 BDP probing stays on: mesh streams to distant
+/// clients need the flow-control window it grows.
+void apply_server_tuning(grpc::ServerBuilder& builder) { builder.AddChannelArgument(GRPC_ARG_ENABLE_CHANNELZ, 0); }
 }  // namespace
 
 bool is_loopback_address(const std::string& listen) {
@@ -155,6 +160,7 @@ std::unique_ptr<QueryServer> QueryServer::start(const std::filesystem::path& res
                                           .mesh_chunk_bytes = std::min<std::size_t>(
                                               std::size_t{1} << 20, static_cast<std::size_t>(options.max_message_bytes) / 2)});
 
+  tune_grpc_runtime();
   require_service_descriptor();
   impl->load_analysis();
   grpc::EnableDefaultHealthCheckService(true);
@@ -171,6 +177,7 @@ std::unique_ptr<QueryServer> QueryServer::start(const std::filesystem::path& res
   builder.AddListeningPort(options.listen, credentials, &impl->port);
   builder.SetMaxReceiveMessageSize(options.max_message_bytes);
   builder.SetMaxSendMessageSize(options.max_message_bytes);
+  apply_server_tuning(builder);
   builder.RegisterService(impl->service.get());
   impl->server = builder.BuildAndStart();
   if (!impl->server) throw IoError("--listen " + options.listen + ": cannot bind (address in use or not local?)");
