@@ -25,6 +25,8 @@
 #include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <optional>
+#include <queue>
 #include <regex>
 #include <thread>
 
@@ -66,7 +68,8 @@ struct BenchServeOptions {
   double seconds = 2.0;
   std::uint32_t k = 5;
   std::uint64_t seed = 2026;
-  std::size_t driver_threads = 2;
+  std::size_t driver_threads = 1;
+  double rate = 0;              ///< calls/s offered by all clients together; 0 = closed loop (each client as fast as it can)
   bool client_retries = false;  ///< gRPC's retry filter in the load generator's channels
   std::size_t live_pairs = 4;
   std::vector<std::string> rpcs{"GetDistance", "Nearest", "GetCorrespondence", "LiveInBetween"};
@@ -171,15 +174,18 @@ void launch(std::unique_ptr<PendingOf<Response>> p, const Request& request, Prep
 }
 
 /// Starts one call of `rpc` for `client` on `cq`, its arguments drawn from `rng`.
+/// Its latency counts from `due` (the time the call was meant to be sent), or from now when
+/// `due` is unset (closed loop).
 void start_call(v1::QueryService::Stub& stub, const ClientOptions& options, const std::string& rpc, const Workload& w,
-                std::uint32_t k, Rng& rng, std::size_t client, grpc::CompletionQueue* cq) {
+                std::uint32_t k, Rng& rng, std::size_t client, grpc::CompletionQueue* cq,
+                std::optional<Clock::time_point> due = std::nullopt) {
   const auto a = static_cast<std::uint32_t>(rng.next() % w.n);
   auto b = static_cast<std::uint32_t>(rng.next() % (w.n - 1));
   if (b >= a) ++b;
   const auto init = [&](Pending& p) {
     p.client = client;
     prepare_call(p.context, options);
-    p.start = Clock::now();
+    p.start = due ? *due : Clock::now();
   };
   if (rpc == "GetDistance") {
     auto p = std::make_unique<PendingOf<v1::Distance>>();
@@ -227,20 +233,51 @@ Figures measure(const std::string& address, const ClientOptions& options, const 
   std::vector<std::uint64_t> errors(drivers, 0);
   std::vector<std::string> first_error(drivers);
   std::atomic<bool> measuring{false}, stop{false};
+  // Paced (--rate R): client c sends its calls at base + (j + c / clients) * clients / R, j = 0, 1, …
+  // (R in all, evenly staggered); a call whose predecessor is still in flight goes out as soon as
+  // that one completes, and its latency still counts from its due time, so a slow server cannot
+  // lower the offered rate unseen (no coordinated omission).
+  const bool paced = o.rate > 0;
+  const auto interval = std::chrono::duration_cast<Clock::duration>(
+      std::chrono::duration<double>(paced ? static_cast<double>(clients) / o.rate : 0.0));
+  const Clock::time_point base = Clock::now() + std::chrono::milliseconds(20);
   std::vector<std::thread> threads;
   for (std::size_t d = 0; d < drivers; ++d)
     threads.emplace_back([&, d] {
       grpc::CompletionQueue cq;
       std::vector<Rng> rngs;
+      std::vector<Clock::time_point> due;  // per local client: the due time of its next call
+      using Slot = std::pair<Clock::time_point, std::size_t>;
+      std::priority_queue<Slot, std::vector<Slot>, std::greater<>> idle;  // paced clients waiting for their due time
       std::size_t in_flight = 0;
       for (std::size_t c = d; c < clients; c += drivers) {
         rngs.emplace_back(task_seed(o.seed, c));
-        start_call(*stubs[c], options, rpc, w, o.k, rngs.back(), c, &cq);
-        ++in_flight;
+        if (paced) {
+          due.push_back(base + std::chrono::duration_cast<Clock::duration>(
+                                   interval * (static_cast<double>(c) / static_cast<double>(clients))));
+          idle.emplace(due.back(), c);
+        } else {
+          start_call(*stubs[c], options, rpc, w, o.k, rngs.back(), c, &cq);
+          ++in_flight;
+        }
       }
       void* tag = nullptr;
       bool ok = false;
-      while (in_flight > 0 && cq.Next(&tag, &ok)) {
+      while (true) {
+        const bool stopping = stop.load(std::memory_order_relaxed);
+        while (!stopping && !idle.empty() && idle.top().first <= Clock::now()) {
+          const auto [when, c] = idle.top();
+          idle.pop();
+          start_call(*stubs[c], options, rpc, w, o.k, rngs[c / drivers], c, &cq, when);
+          ++in_flight;
+        }
+        if (in_flight == 0 && (stopping || idle.empty())) break;
+        // Wake for the next completion, the next due call, or (at most every 10 ms) to see `stop`.
+        Clock::time_point wake = Clock::now() + std::chrono::milliseconds(10);
+        if (!stopping && !idle.empty()) wake = std::min(wake, idle.top().first);
+        const auto status = cq.AsyncNext(&tag, &ok, std::chrono::system_clock::now() + (wake - Clock::now()));
+        if (status == grpc::CompletionQueue::SHUTDOWN) break;
+        if (status == grpc::CompletionQueue::TIMEOUT) continue;
         std::unique_ptr<Pending> p(static_cast<Pending*>(tag));
         const auto t1 = Clock::now();
         --in_flight;
@@ -250,9 +287,20 @@ Figures measure(const std::string& address, const ClientOptions& options, const 
             if (errors[d]++ == 0) first_error[d] = p->status.error_message();
           }
         }
-        if (!stop.load(std::memory_order_relaxed)) {
-          start_call(*stubs[p->client], options, rpc, w, o.k, rngs[p->client / drivers], p->client, &cq);
+        if (stop.load(std::memory_order_relaxed)) continue;
+        const std::size_t c = p->client;
+        if (!paced) {
+          start_call(*stubs[c], options, rpc, w, o.k, rngs[c / drivers], c, &cq);
           ++in_flight;
+          continue;
+        }
+        Clock::time_point& next = due[c / drivers];
+        next += interval;
+        if (next <= t1) {
+          start_call(*stubs[c], options, rpc, w, o.k, rngs[c / drivers], c, &cq, next);
+          ++in_flight;
+        } else {
+          idle.emplace(next, c);
         }
       }
       cq.Shutdown();
@@ -349,6 +397,9 @@ int run_bench_serve(const BenchServeOptions& o, const GlobalOptions& global) {
     spdlog::info("bench serve: {} shapes, {} of {} pairs committed, {} cores, server {}, {:.1f} s per step", w.n,
                  status.pairs_committed(), status.pairs_total(), std::thread::hardware_concurrency(),
                  server ? "started as a separate process" : address, o.seconds);
+    spdlog::info("bench serve: {} driver thread(s); {}", o.driver_threads,
+                 o.rate > 0 ? fmt::format("paced at {:.0f} calls/s offered in all", o.rate)
+                            : std::string("closed loop (each client sends again when its call completes)"));
   }
   if (w.n < 2) throw InvalidInput(o.results + ": the store needs at least 2 shapes");
   if (std::find(o.rpcs.begin(), o.rpcs.end(), "LiveInBetween") != o.rpcs.end())
@@ -385,6 +436,8 @@ int run_bench_serve(const BenchServeOptions& o, const GlobalOptions& global) {
                      {"server_cpu_us_per_call", f.server_cpu_us < 0 ? nlohmann::json(nullptr) : nlohmann::json(f.server_cpu_us)},
                      {"client_cpu_us_per_call", f.client_cpu_us}});
     std::cout << nlohmann::json{{"shapes", w.n},
+                                {"offered_calls_per_second", o.rate > 0 ? nlohmann::json(o.rate) : nlohmann::json(nullptr)},
+                                {"driver_threads", o.driver_threads},
                                 {"cores", std::thread::hardware_concurrency()},
                                 {"server", server ? "process" : "address"},
                                 {"live_pairs", w.live_pairs.size()},
@@ -419,6 +472,10 @@ void add_bench_serve_command(CLI::App& bench, const GlobalOptions& global, Comma
       ->capture_default_str();
   cmd->add_option("-k", o->k, "Neighbours per Nearest call")->check(CLI::PositiveNumber)->capture_default_str();
   cmd->add_option("--seed", o->seed, "Seed of the pairs the clients ask for")->capture_default_str();
+  cmd->add_option("--rate", o->rate,
+                  "Offer this many calls/s in all (paced; latency counted from each call's due time) instead of "
+                  "a closed loop")
+      ->check(CLI::Range(1.0, 1e7));
   cmd->add_option("--driver-threads", o->driver_threads, "Load-generator threads driving the clients")
       ->check(CLI::Range(1, 64))
       ->capture_default_str();
