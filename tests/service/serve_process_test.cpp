@@ -64,6 +64,7 @@ class ServeProcess {
   ServeProcess& operator=(const ServeProcess&) = delete;
 
   [[nodiscard]] int port() const { return port_; }
+  [[nodiscard]] pid_t pid() const { return pid_; }
   [[nodiscard]] std::string address() const { return "127.0.0.1:" + std::to_string(port_); }
   /// SIGTERM, then the exit status (-1 when it did not exit within 20 s, then it is killed).
   int stop() {
@@ -220,6 +221,38 @@ TEST(QueryCommand, InBetweenIsBlendAtsAndMeshesArriveWhole) {
   const auto none = run_command(query + "blend-paths chair_000 chair_002");
   EXPECT_EQ(none.exit_code, 65);
   EXPECT_NE(none.err.find("NOT_FOUND"), std::string::npos) << none.err;
+}
+
+TEST(BenchServe, PacedClientsOfferNoMoreThanTheRateAndTheServerAtAnAddressIsMeasured) {
+  const TempDir tmp;
+  const fs::path store = make_store(tmp);
+  ServeProcess server(tmp, store, "");
+  ASSERT_GT(server.port(), 0);
+  const std::string bench = bin() + " --json bench serve " + q(store) + " --address " + server.address() + " --server-pid " +
+                            std::to_string(server.pid()) + " --clients 4 --seconds 0.5 --rpcs GetDistance";
+  const auto paced = run_command(bench + " --rate 200");
+  ASSERT_EQ(paced.exit_code, 0) << paced.err;
+  const auto p = nlohmann::json::parse(paced.out);
+  EXPECT_EQ(p["offered_calls_per_second"].get<double>(), 200.0);
+  ASSERT_EQ(p["rows"].size(), 1u);
+  const auto& row = p["rows"][0];
+  EXPECT_EQ(row["errors"].get<int>(), 0);
+  // At most the calls due by the window's end: 200/s over the 0.3 s warm-up (a backlog of it may be
+  // caught up late) and the window, plus one per client. A closed loop of 4 clients makes thousands.
+  const double window = row["seconds"].get<double>();
+  EXPECT_GT(row["calls"].get<double>(), 0.0);
+  EXPECT_LE(row["calls"].get<double>(), 200.0 * (0.3 + window) + 4);
+  ASSERT_TRUE(row["server_cpu_us_per_call"].is_number()) << paced.out;
+  EXPECT_GT(row["server_cpu_us_per_call"].get<double>(), 0.0);
+  // Closed loop: no rate offered; the same server measured.
+  const auto closed = run_command(bench);
+  ASSERT_EQ(closed.exit_code, 0) << closed.err;
+  const auto c = nlohmann::json::parse(closed.out);
+  EXPECT_TRUE(c["offered_calls_per_second"].is_null());
+  EXPECT_EQ(c["rows"][0]["errors"].get<int>(), 0);
+  EXPECT_TRUE(c["rows"][0]["server_cpu_us_per_call"].is_number());
+  // --server-pid names the process behind --address; alone it is a usage error.
+  EXPECT_EQ(run_command(bin() + " bench serve " + q(store) + " --server-pid 1").exit_code, 64);
 }
 
 }  // namespace
