@@ -68,7 +68,7 @@ struct BenchServeOptions {
   double seconds = 2.0;
   std::uint32_t k = 5;
   std::uint64_t seed = 2026;
-  std::size_t driver_threads = 1;
+  std::size_t driver_threads = 2;
   double rate = 0;              ///< calls/s offered by all clients together; 0 = closed loop (each client as fast as it can)
   bool client_retries = false;  ///< gRPC's retry filter in the load generator's channels
   std::size_t live_pairs = 4;
