@@ -22,7 +22,8 @@ add_library(topomorph_engine STATIC
   cli/version.cpp
   service/client_channel.cpp service/query_command.cpp service/query_server.cpp service/query_service.cpp
   service/secret_file.cpp service/serve_command.cpp service/bench_serve_command.cpp
-  service/blend_runs.cpp service/live_blends.cpp service/grpc_runtime.cpp)
+  service/blend_runs.cpp service/live_blends.cpp service/grpc_runtime.cpp
+  service/fifo_gate.cpp)
 target_compile_definitions(topomorph_engine PRIVATE TOPOMORPH_VERSION="${PROJECT_VERSION}")
 target_link_libraries(topomorph_engine
   PUBLIC topomorph::scheduler topomorph::storage topomorph::proto CLI11::CLI11 spdlog::spdlog fmt::fmt
