@@ -6,8 +6,12 @@
 // Clients are virtual: each has its own connection and exactly one call in flight, issued again
 // as soon as the last one completed; a few driver threads (--driver-threads) run them through
 // completion queues, so 32 clients do not cost 32 client threads on the server's cores.
-// Besides latency and rate, each step reports the CPU time per call of the server and of the load
-// generator (from /proc), which the machine's other load does not change.
+// Besides latency and rate, each step reports the CPU time per call of the server (the started one,
+// or the one at --address named by --server-pid) and of the load generator (from /proc), which the
+// machine's other load changes far less than it changes latency.
+// Closed loop by default (latency = clients / throughput, Little's law); --rate R paces the clients
+// to R calls/s in all and counts each call's latency from the time it was due, which is how a
+// latency goal "at R calls/s" is judged. The load generator's channels have no retry filter.
 // Pairs come from a seeded generator; LiveInBetween explores a small working set of pairs
 // (--live-pairs, prepared by the warm-up) at random t, as an interactive explorer does.
 #include <fmt/format.h>

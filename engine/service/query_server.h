@@ -2,6 +2,26 @@
 // topomorph: the gRPC server of `topomorph serve` — one QueryService over one result store, the
 // standard health service and server reflection (v1alpha in gRPC 1.51), plaintext or TLS, and a
 // refresher that takes in the batches a running writer commits.
+//
+// Threads and per-call cost (gRPC 1.51, Debian 12; measured on the 2-core host, issue 13):
+//  - The hot RPCs (callback API, query_service.h) run on gRPC's callback completion queue, which
+//    1.51 serves with max(2, cores / 2) "nexting" threads that also poll the sockets: one thread
+//    reads a request, runs the handler and writes the answer, with no hand-off to a pool. Under a
+//    GetDistance load these two threads were 98 % of the server's CPU; on 2 cores that is one
+//    thread per core, so nothing here adds threads to them (their count is gRPC's, not settable).
+//  - The synchronous RPCs run on gRPC's sync-server pool: 1 completion queue, 1-2 idle pollers,
+//    one thread per call in flight. LiveInBetween, the one that computes for milliseconds under
+//    load, lets one call per core compute at a time, oldest first (fifo_gate.h), so 32 clients do
+//    not mean 32 threads competing for 2 cores with each other and with the callback threads.
+//  - Where the CPU goes (perf, GetDistance at 32 clients): gRPC core ~50 %, kernel (loopback TCP,
+//    epoll, futex wake-ups) ~26 %, libc/gpr/absl/protobuf ~12 %; the handler itself (id checks,
+//    one read of the in-memory distance matrix under a shared lock) under 1 %. What this server
+//    turns off: Abseil's mutex deadlock detection (Debian's Abseil is a debug build; ~5 % of the
+//    samples were its lock-graph bookkeeping, grpc_runtime.h) and channelz (per-call counters for
+//    an admin service not registered here).
+//  - Kept on, on purpose: deadlines (each call with one arms a server timer), the message-size
+//    limit (so no GRPC_ARG_MINIMAL_STACK), HTTP/2 BDP probing (mesh streams to distant clients
+//    need the window it grows), health and reflection (no per-call cost to other RPCs).
 #pragma once
 
 #include <chrono>
