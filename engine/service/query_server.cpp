@@ -158,7 +158,8 @@ std::unique_ptr<QueryServer> QueryServer::start(const std::filesystem::path& res
                                           .server_version = TOPOMORPH_VERSION,
                                           .results = results,
                                           .mesh_chunk_bytes = std::min<std::size_t>(
-                                              std::size_t{1} << 20, static_cast<std::size_t>(options.max_message_bytes) / 2)});
+                                              std::size_t{1} << 20, static_cast<std::size_t>(options.max_message_bytes) / 2),
+                                          .live_slots = options.live_slots});
 
   tune_grpc_runtime();
   require_service_descriptor();

@@ -48,6 +48,8 @@ class QueryServer {
     std::chrono::milliseconds refresh_interval{100};
     /// Bytes of decoded correspondences kept in memory.
     std::size_t correspondence_cache_bytes = std::size_t{256} << 20;
+    /// LiveInBetween calls computing at once, the rest waiting oldest first; 0 = one per hardware thread.
+    std::size_t live_slots = 0;
   };
 
   /// Opens the store, binds and starts serving.

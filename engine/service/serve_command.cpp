@@ -28,6 +28,7 @@ struct ServeOptions {
   int max_message_bytes = 4 << 20;
   int refresh_ms = 100;
   double grace_seconds = 10.0;
+  std::size_t live_slots = 0;
 };
 
 int run_serve(const ServeOptions& o, const GlobalOptions& global) {
@@ -39,6 +40,7 @@ int run_serve(const ServeOptions& o, const GlobalOptions& global) {
   options.listen = o.listen;
   options.max_message_bytes = o.max_message_bytes;
   options.refresh_interval = std::chrono::milliseconds(o.refresh_ms);
+  options.live_slots = o.live_slots;
   if (!o.token_file.empty()) options.token = read_secret_file(o.token_file, "--token-file");
   if (!is_loopback_address(o.listen) && options.token.empty()) {
     spdlog::error(
@@ -104,6 +106,10 @@ void add_serve_command(CLI::App& app, const GlobalOptions& global, CommandAction
       ->capture_default_str();
   cmd->add_option("--grace-seconds", o->grace_seconds, "On SIGTERM/SIGINT, how long in-flight calls may finish")
       ->check(CLI::Range(0.0, 3600.0))
+      ->capture_default_str();
+  cmd->add_option("--live-slots", o->live_slots,
+                  "LiveInBetween calls computing at once (the rest wait, oldest first); 0 = one per core")
+      ->check(CLI::Range(0, 4096))
       ->capture_default_str();
   cmd->footer(examples({"topomorph serve chairs.results",
                         "topomorph serve chairs.results --listen 0.0.0.0:50051 --token-file token "

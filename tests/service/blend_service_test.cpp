@@ -68,9 +68,10 @@ Correspondence fixture_correspondence(std::uint32_t from, std::uint32_t to) {
 struct Served {
   std::unique_ptr<QueryServer> server;
   std::unique_ptr<Stub> stub;
-  explicit Served(const fs::path& store) {
+  explicit Served(const fs::path& store, std::size_t live_slots = 0) {
     QueryServer::Options options;
     options.listen = "127.0.0.1:0";
+    options.live_slots = live_slots;
     options.refresh_interval = std::chrono::milliseconds(20);
     server = QueryServer::start(store, options);
     stub = v1::QueryService::NewStub(engine::connect_channel("127.0.0.1:" + std::to_string(server->port()), {}));
@@ -152,17 +153,21 @@ TEST(LiveInBetween, NamesTAndTheFieldsAndPairsItCannotBlend) {
 
 TEST(LiveInBetween, ConcurrentCallersOfOnePairGetOneAnswer) {
   const TempDir tmp;
-  const Served s(make_store(tmp, 6));
+  const fs::path store = make_store(tmp, 6);
   const std::string want = expected_live(1, 2, 0.4);
-  std::vector<std::thread> clients;
-  std::atomic<int> right{0};
-  for (int c = 0; c < 16; ++c)
-    clients.emplace_back([&] {
-      v1::InBetween ib;
-      if (s.call(&Stub::LiveInBetween, live_request(1, 2, 0.4), ib).ok() && ib.graph_json() == want) ++right;
-    });
-  for (auto& c : clients) c.join();
-  EXPECT_EQ(right.load(), 16);
+  // One computing at a time (15 waiting, no deadline), two, and one per core.
+  for (const std::size_t slots : {std::size_t{1}, std::size_t{2}, std::size_t{0}}) {
+    const Served s(store, slots);
+    std::vector<std::thread> clients;
+    std::atomic<int> right{0};
+    for (int c = 0; c < 16; ++c)
+      clients.emplace_back([&] {
+        v1::InBetween ib;
+        if (s.call(&Stub::LiveInBetween, live_request(1, 2, 0.4), ib).ok() && ib.graph_json() == want) ++right;
+      });
+    for (auto& c : clients) c.join();
+    EXPECT_EQ(right.load(), 16) << slots << " slots";
+  }
 }
 
 TEST(RecordCorrespondence, KeepsCutPiecesOnTheManySideInBothDirections) {
