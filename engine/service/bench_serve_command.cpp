@@ -449,6 +449,9 @@ int run_bench_serve(const BenchServeOptions& o, const GlobalOptions& global) {
                      .dump(2)
               << "\n";
   }
+  // Close this client's connection first: a server's shutdown waits (up to its grace) for every
+  // connection to go, and nothing here would poll this idle one to see the server's GOAWAY.
+  stub.reset();
   if (server) server->stop();
   const bool any_error = std::any_of(rows.begin(), rows.end(), [](const Figures& f) { return f.errors > 0; });
   return any_error ? kExitSoftware : kExitOk;
