@@ -15,9 +15,9 @@ namespace topomorph::engine {
 /// gRPC's synchronous server runs every call on a thread of its own, so 32 concurrent
 /// LiveInBetween calls on a 2-core host were 32 threads sharing 2 cores: the scheduler let some run
 /// through and starved others (p50 13 ms, p99 107 ms at 32 clients). Admitting as many as there
-/// are cores, oldest first, gives every call about the same wait (measured at load 11: p99 and max
-/// about halved, p50 up to the mean). On a host shared with other busy processes, fewer runnable
-/// threads also means a smaller share of the cores: `serve --live-slots` raises the limit there.
+/// are cores, oldest first, is meant to give every call about the same wait; on the shared host
+/// (load 7-11) it halved p99 in one measurement and not in another, and fewer runnable threads
+/// also got a smaller share of the cores, so `serve --live-slots N` turns it on, it is not default.
 class FifoGate {
  public:
   /// \pre slots >= 1

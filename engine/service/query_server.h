@@ -10,9 +10,10 @@
 //    GetDistance load these two threads were 98 % of the server's CPU; on 2 cores that is one
 //    thread per core, so nothing here adds threads to them (their count is gRPC's, not settable).
 //  - The synchronous RPCs run on gRPC's sync-server pool: 1 completion queue, 1-2 idle pollers,
-//    one thread per call in flight. LiveInBetween, the one that computes for milliseconds under
-//    load, lets one call per core compute at a time, oldest first (fifo_gate.h), so 32 clients do
-//    not mean 32 threads competing for 2 cores with each other and with the callback threads.
+//    one thread per call in flight. LiveInBetween, the one that computes for milliseconds, can be
+//    limited to N computing at once, oldest first (`serve --live-slots N`, fifo_gate.h); off by
+//    default: on the shared 2-core host it cut the tail in one measurement (p99 122 -> 33-45 ms)
+//    and not in another (p99 ~100 ms either way, p50 15-17 -> 20-26 ms, a smaller CPU share).
 //  - Where the CPU goes (perf, GetDistance at 32 clients): gRPC core ~50 %, kernel (loopback TCP,
 //    epoll, futex wake-ups) ~26 %, libc/gpr/absl/protobuf ~12 %; the handler itself (id checks,
 //    one read of the in-memory distance matrix under a shared lock) under 1 %. What this server
@@ -48,7 +49,7 @@ class QueryServer {
     std::chrono::milliseconds refresh_interval{100};
     /// Bytes of decoded correspondences kept in memory.
     std::size_t correspondence_cache_bytes = std::size_t{256} << 20;
-    /// LiveInBetween calls computing at once, the rest waiting oldest first; 0 = one per hardware thread.
+    /// LiveInBetween calls computing at once, the rest waiting oldest first; 0 = no limit.
     std::size_t live_slots = 0;
   };
 

@@ -13,7 +13,6 @@
 #include <limits>
 #include <mutex>
 #include <optional>
-#include <thread>
 #include <unordered_map>
 #include <vector>
 
@@ -238,7 +237,8 @@ struct QueryService::Impl {
   mutable PreparedCache<MeshPair> mesh_plans;
   std::optional<StoreDistances> distances;  ///< inputs of the collection distances; empty when unreadable
   mutable RowCache rows;
-  mutable FifoGate live_gate;  ///< admits LiveInBetween computations, oldest first
+  /// Admits LiveInBetween computations, oldest first; null = no limit (a gRPC thread per call).
+  std::unique_ptr<FifoGate> live_gate;
 
   /// The analysis being served, holding `section`. \throw RpcError FAILED_PRECONDITION naming the command
   [[nodiscard]] std::shared_ptr<const storage::AnalysisReader> require_analysis(const char* section) const {
@@ -264,7 +264,7 @@ struct QueryService::Impl {
         blends(std::make_unique<BlendRuns>(results / kBlendRunsDir)),
         live_plans(options.live_plan_capacity),
         mesh_plans(options.mesh_plan_capacity),
-        live_gate(options.live_slots > 0 ? options.live_slots : std::max(1u, std::thread::hardware_concurrency())) {
+        live_gate(options.live_slots > 0 ? std::make_unique<FifoGate>(options.live_slots) : nullptr) {
     if (!options.token.empty()) bearer = "Bearer " + options.token;
     const auto& list = reader->manifest().shapes;
     shapes.reserve(list.size());
@@ -963,8 +963,9 @@ grpc::Status QueryService::LiveInBetween(grpc::ServerContext* context, const v1:
   return impl_->answer(context, "LiveInBetween", [&] {
     const auto [a, b] = impl_->blend_shapes(request->a(), request->has_a(), request->b(), request->has_b());
     const double t = live_t(request->t());
-    const FifoGate::Pass pass(impl_->live_gate, context->deadline());
-    if (!pass.admitted())
+    std::optional<FifoGate::Pass> pass;
+    if (impl_->live_gate) pass.emplace(*impl_->live_gate, context->deadline());
+    if (pass && !pass->admitted())
       fail(grpc::StatusCode::DEADLINE_EXCEEDED, "LiveInBetween: the deadline passed while waiting for a free core (server busy)");
     const auto live = impl_->live_pair(a, b);
     InBetween ib = evaluate_inbetween(*live->plan, live->order, t);

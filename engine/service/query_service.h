@@ -17,8 +17,8 @@
 //    (run, pair), opened on first use, each with its own mutex.
 //  - LiveInBetween prepares a pair once (bounded cache, engine/service/live_blends.h) and evaluates
 //    the in-between per call without a lock; GetMesh likewise caches plans with part surfaces.
-//    At most Options::live_slots LiveInBetween calls compute at once (one per core by default),
-//    admitted oldest first; a call whose deadline passes while it waits gets DEADLINE_EXCEEDED.
+//    With Options::live_slots = N, at most N LiveInBetween calls compute at once, admitted oldest
+//    first; a call whose deadline passes while it waits gets DEADLINE_EXCEEDED. Default: no limit.
 //  - Live writes: QueryServer refreshes the reader on a timer; StoreReader::refresh reads new
 //    batches without a lock and swaps them in under a short exclusive lock, so every answer
 //    reflects a whole number of committed batches.
@@ -67,7 +67,7 @@ class QueryService final : public QueryServiceBase {
     /// Bytes of mesh file per MeshChunk (kept under the message limit).
     std::size_t mesh_chunk_bytes = std::size_t{1} << 20;
     /// LiveInBetween calls computing at once (the rest wait, oldest first: engine/service/fifo_gate.h);
-    /// 0 = one per hardware thread.
+    /// 0 = no limit (gRPC's sync server runs each call on its own thread).
     std::size_t live_slots = 0;
   };
 

@@ -108,7 +108,7 @@ void add_serve_command(CLI::App& app, const GlobalOptions& global, CommandAction
       ->check(CLI::Range(0.0, 3600.0))
       ->capture_default_str();
   cmd->add_option("--live-slots", o->live_slots,
-                  "LiveInBetween calls computing at once (the rest wait, oldest first); 0 = one per core")
+                  "LiveInBetween calls computing at once (the rest wait, oldest first); 0 = no limit")
       ->check(CLI::Range(0, 4096))
       ->capture_default_str();
   cmd->footer(examples({"topomorph serve chairs.results",

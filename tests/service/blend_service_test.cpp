@@ -155,7 +155,7 @@ TEST(LiveInBetween, ConcurrentCallersOfOnePairGetOneAnswer) {
   const TempDir tmp;
   const fs::path store = make_store(tmp, 6);
   const std::string want = expected_live(1, 2, 0.4);
-  // One computing at a time (15 waiting, no deadline), two, and one per core.
+  // One computing at a time (15 waiting, no deadline), two, and no limit.
   for (const std::size_t slots : {std::size_t{1}, std::size_t{2}, std::size_t{0}}) {
     const Served s(store, slots);
     std::vector<std::thread> clients;
