@@ -290,11 +290,47 @@ std::vector<SymmetryGroup> detect_groups(const StructureGraph& graph, const IdVe
     }
   }
 
+  // The shape's mirror plane as the pairs left free by repeated structures see it: parts a rotation
+  // group explains (a bicycle's spokes, front and rear) do not vote.
+  const auto same_plane = [&](const Pair& p, const Pair& q) {
+    return std::abs(p.normal.dot(q.normal)) > std::cos(options.angle_tolerance_deg * std::numbers::pi / 180.0) &&
+           std::abs((p.point - q.point).dot(p.normal)) <= m.tolerance();
+  };
+  const Pair* mirror_plane = nullptr;
+  std::size_t mirror_support = 1;
+  for (const Pair& p : pairs) {
+    if (used[p.a.index()] || used[p.b.index()]) continue;
+    const auto support = static_cast<std::size_t>(std::count_if(
+        pairs.begin(), pairs.end(), [&](const Pair& q) { return !used[q.a.index()] && !used[q.b.index()] && same_plane(p, q); }));
+    if (support > mirror_support) {  // pairs are in preference order: the first of the most supported
+      mirror_support = support;
+      mirror_plane = &p;
+    }
+  }
+  // Two parts that each mirror onto themselves across a plane parallel to the pair's, through their
+  // own centres, and that span along its normal at least half their separation (two equal wheels
+  // one behind the other) are a translated copy as much as a mirrored one: off the shape's mirror
+  // plane they are not a symmetry of the shape. Bars and panels thin across the plane (a chair's
+  // front and back stretchers) stay pairs.
+  const auto wide_self_mirrored = [&](PartId x, const Pair& p) {
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for (const Vec3& q : m.facts(x).few) {
+      lo = std::min(lo, q.dot(p.normal));
+      hi = std::max(hi, q.dot(p.normal));
+    }
+    const double separation = (m.facts(p.a).centre - m.facts(p.b).centre).norm();
+    return hi - lo >= 0.5 * separation && m.mismatch(x, x, reflection(m.facts(x).centre, p.normal)) <= m.tolerance();
+  };
   // A mirror match no other pair shares (a stem and a seat post that happen to mirror each other)
   // is a coincidence, not a symmetry of the shape — unless no plane is shared at all.
   const std::size_t shared = pairs.empty() ? 1 : std::min<std::size_t>(2, pairs.front().support);
-  for (const Pair& p : pairs)
-    if (p.support >= shared && !used[p.a.index()] && !used[p.b.index()]) take({p.a, p.b});
+  for (const Pair& p : pairs) {
+    if (p.support < shared || used[p.a.index()] || used[p.b.index()]) continue;
+    if (options.drop_translated_pairs && mirror_plane != nullptr && !same_plane(p, *mirror_plane) && wide_self_mirrored(p.a, p) &&
+        wide_self_mirrored(p.b, p))
+      continue;
+    take({p.a, p.b});
+  }
 
   std::sort(member_sets.begin(), member_sets.end(), [](const auto& x, const auto& y) {
     return *std::min_element(x.begin(), x.end()) < *std::min_element(y.begin(), y.end());

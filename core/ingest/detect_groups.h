@@ -23,6 +23,11 @@ struct DetectGroupsOptions {
   /// Relative tolerance for equal radii (rotation) and equal steps (translation).
   double spacing_tolerance = 0.08;
   std::size_t match_samples = 64;  ///< samples per part in the matching test
+  /// Leave out a mirror pair off the shape's mirror plane (the plane most shared among the pairs
+  /// that repeated structures leave free) when each member mirrors onto itself across a parallel
+  /// plane through its centre and spans along the normal at least half the members' separation
+  /// (two equal wheels one behind the other: a translated copy as much as a mirrored one).
+  bool drop_translated_pairs = true;
 };
 
 /// Symmetry groups of a shape's parts, each with its kind and generator from detect_symmetry()
@@ -36,7 +41,10 @@ struct DetectGroupsOptions {
 /// shape's own mirror plane; on a tie, the plane across x, the left-right axis of the authors' data
 /// and of the benchmark) are taken first,
 /// then the best-matching others; a pair whose plane no other candidate shares is left out when
-/// some plane is shared (a coincidence, not a symmetry of the shape). A row counts as a translation group only when that mirror
+/// some plane is shared (a coincidence, not a symmetry of the shape). Off the shape's mirror plane, a pair of parts
+/// that each mirror onto themselves across a parallel plane and span it widely (two equal wheels one
+/// behind the other: as much a translation as a reflection) is left out
+/// (DetectGroupsOptions::drop_translated_pairs). A row counts as a translation group only when that mirror
 /// plane maps it onto itself (bars across a chair's back), so rows beside the plane pair up across it. Members are ordered by
 /// angle (rotation), along the line (translation), or by id; groups by their first member. \param graph    parts with
 /// abstractions and meshes, contacts already detected \param samples  per part, points on its surface, metres \param diagonal the

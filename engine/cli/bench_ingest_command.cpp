@@ -13,6 +13,7 @@
 #include <chrono>
 #include <filesystem>
 #include <iostream>
+#include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <numeric>
@@ -56,6 +57,10 @@ struct BenchIngestOptions {
   // Ablations of the ingestion heuristics (defaults: IngestOptions{}).
   std::string sheet_frame = "longest";
   double frame_box_slack = FitSheetOptions{}.frame_box_slack;
+  /// Diagnosis: what the ingested graphs take over from the originals (any of kinds, curves,
+  /// sheets, contacts, groups), so the loss left shows which of ingestion's decisions cost it.
+  std::vector<std::string> adopt;
+  bool no_translated_pairs = false;  ///< ablation: keep wide self-mirrored pairs off the mirror plane
 };
 
 // Part meshes of a graph, named by part id: what ingestion gets to see.
@@ -115,6 +120,49 @@ std::string differences(const StructureGraph& ours, const StructureGraph& ref, c
     if (const auto id = ours.find_part(r.name); id && ours.parts[*id].is_curve() != r.is_curve())
       out += fmt::format("  kind  {} is a {} (reference: {})\n", label[r.name], ours.parts[*id].is_curve() ? "curve" : "sheet",
                          r.is_curve() ? "curve" : "sheet");
+  // Parameterisation: a curve run the other way, a loop started elsewhere, a sheet whose (u, v)
+  // frame is one of the square's other seven symmetries of the reference's.
+  for (const Part& r : ref.parts) {
+    const auto id = ours.find_part(r.name);
+    if (!id || ours.parts[*id].is_curve() != r.is_curve()) continue;
+    const Part& q = ours.parts[*id];
+    const double size = std::max(1e-9, (r.bounding_box().max() - r.bounding_box().min()).norm());
+    if (r.is_curve()) {
+      const bool loop = (r.point(0, 0) - r.point(1, 0)).norm() < 0.05 * size;
+      if (loop) {
+        const double start = (q.point(0, 0) - r.point(0, 0)).norm() / size;
+        const double u_at = r.curve().closest_parameter(q.point(0, 0));
+        const double ahead = r.curve().closest_parameter(q.point(0.05, 0));
+        const bool reversed = std::remainder(ahead - u_at, 1.0) < 0.0;
+        if (start > 0.05 || reversed)
+          out +=
+              fmt::format("  param {} loop starts at reference u {:.2f}{}\n", label[r.name], u_at, reversed ? ", reversed" : "");
+      } else {
+        const double same = (q.point(0, 0) - r.point(0, 0)).norm() + (q.point(1, 0) - r.point(1, 0)).norm();
+        const double other = (q.point(0, 0) - r.point(1, 0)).norm() + (q.point(1, 0) - r.point(0, 0)).norm();
+        if (other < same) out += fmt::format("  param {} curve reversed\n", label[r.name]);
+      }
+    } else {
+      const std::array<Vec2, 4> corners{Vec2(0, 0), Vec2(1, 0), Vec2(0, 1), Vec2(1, 1)};
+      std::string best;
+      double best_d = std::numeric_limits<double>::infinity();
+      for (int swap = 0; swap < 2; ++swap)
+        for (int fu = 0; fu < 2; ++fu)
+          for (int fv = 0; fv < 2; ++fv) {
+            double d = 0.0;
+            for (const Vec2& c : corners) {
+              double u = fu ? 1 - c.x() : c.x(), v = fv ? 1 - c.y() : c.y();
+              if (swap) std::swap(u, v);
+              d += (q.point(c.x(), c.y()) - r.point(u, v)).norm();
+            }
+            if (d < best_d) {
+              best_d = d;
+              best = std::string(swap ? "u<->v " : "") + (fu ? "-u " : "") + (fv ? "-v " : "");
+            }
+          }
+      if (!best.empty()) out += fmt::format("  param {} sheet frame {}\n", label[r.name], best);
+    }
+  }
   const auto contacts = [&](const StructureGraph& g) {
     std::map<std::pair<std::string, std::string>, std::vector<std::string>> m;
     for (const Contact& c : g.contacts)
@@ -152,6 +200,41 @@ std::string differences(const StructureGraph& ours, const StructureGraph& ref, c
   return out;
 }
 
+// A coordinate on `to` at the point `from` has at `c`.
+PartCoord moved_coord(const Part& from, const PartCoord& c, const Part& to) {
+  const Vec3 p = from.point(c.u, c.v);
+  if (to.is_curve()) return {std::clamp(to.curve().closest_parameter(p), 0.0, 1.0), 0.0};
+  const Vec2 uv = to.sheet().closest_parameter(p);
+  return {uv.x(), uv.y()};
+}
+
+// The ingested graph with the named aspects of the original put in (parts correspond by id: the
+// ingested graph keeps the input order). Contact coordinates follow the geometry they sit on.
+void adopt_from(StructureGraph& ours, const StructureGraph& ref, const std::set<std::string>& what) {
+  const StructureGraph before = ours;
+  for (PartId p : ours.parts.ids()) {
+    const Part& r = ref.parts[p];
+    Part& o = ours.parts[p];
+    const bool kind = what.count("kinds") && o.is_curve() != r.is_curve();
+    if (kind || (what.count("curves") && r.is_curve() && o.is_curve()) ||
+        (what.count("sheets") && !r.is_curve() && !o.is_curve()))
+      o.geometry = r.geometry;
+  }
+  if (what.count("contacts")) {
+    ours.contacts = ref.contacts;
+    for (Contact& c : ours.contacts) {
+      for (PartCoord& x : c.coords_a) x = moved_coord(ref.parts[c.a], x, ours.parts[c.a]);
+      for (PartCoord& x : c.coords_b) x = moved_coord(ref.parts[c.b], x, ours.parts[c.b]);
+    }
+  } else {
+    for (Contact& c : ours.contacts) {
+      for (PartCoord& x : c.coords_a) x = moved_coord(before.parts[c.a], x, ours.parts[c.a]);
+      for (PartCoord& x : c.coords_b) x = moved_coord(before.parts[c.b], x, ours.parts[c.b]);
+    }
+  }
+  if (what.count("groups")) ours.groups = ref.groups;
+}
+
 struct ShapeRun {
   storage::LabelledShape ingested;
   IngestAgreement agreement;
@@ -163,6 +246,7 @@ struct ShapeRun {
 int run_bench_ingest(const BenchIngestOptions& o, const GlobalOptions& global) {
   IngestOptions options;
   options.use_skeleton = !o.no_skeleton;
+  options.groups.drop_translated_pairs = !o.no_translated_pairs;
   options.contacts.tolerance = o.contact_tolerance;
   options.sheet.frame = o.sheet_frame == "upright" ? FitSheetOptions::Frame::Upright : FitSheetOptions::Frame::Longest;
   options.sheet.frame_box_slack = o.frame_box_slack;
@@ -235,6 +319,7 @@ int run_bench_ingest(const BenchIngestOptions& o, const GlobalOptions& global) {
     runs[i].seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     for (const PartReport& p : r.parts) runs[i].fallbacks += p.path == PathMethod::PrincipalAxis ? 1 : 0;
     runs[i].loose = r.issues.size();
+    if (!o.adopt.empty()) adopt_from(r.graph, g, std::set<std::string>(o.adopt.begin(), o.adopt.end()));
     runs[i].agreement = compare_to_reference(r.graph, g);
     if (o.details && !global.json) {
       const std::string d = differences(r.graph, g, originals[i].labels);
@@ -404,6 +489,11 @@ void add_bench_ingest_command(CLI::App& bench, const GlobalOptions& global, Comm
                   "Ablation: smallest-box sheet frame when the principal box is this factor larger (0 = principal always)")
       ->capture_default_str()
       ->check(finite_in(0.0, 10.0));
+  cmd->add_option("--adopt", o->adopt,
+                  "Diagnosis: the ingested graphs take these from the originals (kinds, curves, sheets, contacts, groups)")
+      ->check(CLI::IsMember({"kinds", "curves", "sheets", "contacts", "groups"}));
+  cmd->add_flag("--keep-translated-pairs", o->no_translated_pairs,
+                "Ablation: keep mirror pairs off the mirror plane whose members mirror onto themselves (equal wheels in a row)");
   cmd->add_flag("--details", o->details, "Print, per shape, the kinds, contacts and groups that differ from its graph");
   cmd->add_option("--chair-pair", o->chair_pair,
                   "Also measure the authors' CB1_CB2 folder (its meshes, XML and correspondence.txt)");

@@ -1,8 +1,11 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Each per-part decision of ingestion on hand-made meshes: mesh checks, middle paths, sheet or
 // curve, curve and sheet fits, contacts, symmetry groups.
+#include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <numbers>
 
@@ -282,6 +285,41 @@ TEST(DetectGroups, MirroredButDifferentPartsStayUngrouped) {
                                               named("long", rod_mesh({0.3, 0, 0}, {0.3, 0, 0.7}, 0.02)),
                                               named("short", rod_mesh({-0.3, 0, 0.35}, {-0.3, 0, 0.7}, 0.02))});
   EXPECT_TRUE(r.graph.groups.empty());
+}
+
+TEST(DetectGroups, EqualWheelsOneBehindTheOtherAreNoMirrorPairOffTheMirrorPlane) {
+  // A cart: two equal wheels (each a rim and an inner ring) one behind the other along x, a beam
+  // along their bottoms, and three pairs of struts mirrored across y = 0, the cart's mirror plane.
+  // Across x = 0 the wheels mirror each other, but each mirrors onto itself too: a translated copy.
+  std::vector<PartMesh> cart;
+  for (const double x : {-0.5, 0.5}) {
+    const std::string side = x < 0 ? "rear" : "front";
+    cart.push_back(named(side + "_rim", ring_mesh({x, 0, 0.3}, 0.3, 0.02)));
+    cart.push_back(named(side + "_ring", ring_mesh({x, 0, 0.3}, 0.26, 0.015)));
+  }
+  cart.push_back(named("beam", rod_mesh({-0.5, 0, 0}, {0.5, 0, 0}, 0.02)));
+  const std::array<std::array<Vec3, 2>, 3> struts{{{Vec3(0, 0, 0), Vec3(0.1, 0.3, 0.2)},
+                                                   {Vec3(-0.2, 0, 0), Vec3(-0.25, 0.25, -0.1)},
+                                                   {Vec3(0.25, 0, 0), Vec3(0.3, 0.2, 0.25)}}};
+  for (std::size_t k = 0; k < struts.size(); ++k)
+    for (const double s : {1.0, -1.0})
+      cart.push_back(named("strut" + std::to_string(k) + (s > 0 ? "_left" : "_right"),
+                           rod_mesh(struts[k][0], struts[k][1].cwiseProduct(Vec3(1, s, 1)), 0.012)));
+  IngestOptions options;
+  options.allow_disconnected = true;  // the inner rings touch nothing
+  const IngestResult r = ingest_shape("cart", cart, options);
+  std::string found;
+  for (const SymmetryGroup& g : r.graph.groups)
+    found += fmt::format("{} {{{}}} ", to_string(g.kind), fmt::join(group_names(r.graph, g), ", "));
+  ASSERT_EQ(r.graph.groups.size(), 3u) << found;
+  for (const SymmetryGroup& g : r.graph.groups) {
+    EXPECT_EQ(g.kind, SymmetryKind::Reflection);
+    EXPECT_NEAR(std::abs(g.generator.normal.y()), 1.0, 1e-3);  // the struts, left ↔ right
+  }
+  // The earlier rule pairs the wheels across x = 0 as well (rims and rings, two pairs on one plane).
+  options.groups.drop_translated_pairs = false;
+  const IngestResult old = ingest_shape("cart", cart, options);
+  EXPECT_EQ(old.graph.groups.size(), 5u);
 }
 
 }  // namespace
