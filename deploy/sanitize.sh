@@ -33,8 +33,11 @@ fi
 phase="build"
 started=$SECONDS
 report_cost() {
-  local cpu
-  cpu="$(times | tail -1)"
+  local record cpu
+  record="$(mktemp)"
+  times >"$record"  # in this shell: in a pipe or $( ) the builtin would report a fresh subshell's zeros
+  cpu="$(tail -1 "$record")"
+  rm -f "$record"
   echo "sanitize: $phase phase: $((SECONDS - started)) s wall; CPU of the stage so far (user, system): $cpu" >&2
 }
 trap report_cost EXIT
