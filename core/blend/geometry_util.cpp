@@ -18,54 +18,14 @@ Vec3 point_at(const PartGeometry& g, PartCoord c) {
   return std::get<BSplineSheet>(g).point(c.u, c.v);
 }
 
-BasisWeights basis_weights(std::size_t n, double u) {
-  // clamped_basis's knot span and Cox-de Boor triangle, step for step (so the weights are the same
-  // doubles), without the derivatives.
-  BasisWeights out;
-  const int p = spline_degree(n);
-  out.count = static_cast<std::size_t>(p) + 1;
-  if (p == 0) {
-    out.weight[0] = 1.0;
-    return out;
-  }
-  if (!(u >= 0.0)) u = 0.0;
-  u = std::min(u, 1.0);
-  const auto pp = static_cast<std::size_t>(p);
-  const std::size_t interior = n - pp;
-  const std::size_t s = pp + std::min(static_cast<std::size_t>(u * static_cast<double>(interior)), interior - 1);
-  out.first = s - pp;
-  const auto knot = [&](std::size_t i) {
-    if (i <= pp) return 0.0;
-    if (i >= n) return 1.0;
-    return static_cast<double>(i - pp) / static_cast<double>(n - pp);
-  };
-  double ndu[4][4];
-  double left[4], right[4];
-  ndu[0][0] = 1.0;
-  for (int j = 1; j <= p; ++j) {
-    left[j] = u - knot(s + 1 - static_cast<std::size_t>(j));
-    right[j] = knot(s + static_cast<std::size_t>(j)) - u;
-    double saved = 0.0;
-    for (int r = 0; r < j; ++r) {
-      ndu[j][r] = right[r + 1] + left[j - r];
-      const double temp = ndu[r][j - 1] / ndu[j][r];
-      ndu[r][j] = saved + right[r + 1] * temp;
-      saved = left[j - r] * temp;
-    }
-    ndu[j][j] = saved;
-  }
-  for (int r = 0; r <= p; ++r) out.weight[static_cast<std::size_t>(r)] = ndu[r][p];
-  return out;
-}
-
 Vec3 grid_point(std::span<const Vec3> controls, std::size_t count_u, std::size_t count_v, PartCoord c) {
-  const BasisWeights bu = basis_weights(count_u, c.u);
+  const BasisValues bu = clamped_basis_values(count_u, c.u);
   if (count_v == 1) {
     Vec3 p = Vec3::Zero();
     for (std::size_t k = 0; k < bu.count; ++k) p += bu.weight[k] * controls[bu.first + k];
     return p;
   }
-  const BasisWeights bv = basis_weights(count_v, c.v);
+  const BasisValues bv = clamped_basis_values(count_v, c.v);
   Vec3 p = Vec3::Zero();
   for (std::size_t a = 0; a < bu.count; ++a) {
     Vec3 row = Vec3::Zero();

@@ -2,7 +2,6 @@
 // topomorph: small operations on part geometry (curve or sheet) shared by the blending files.
 #pragma once
 
-#include <array>
 #include <span>
 #include <utility>
 #include <vector>
@@ -16,15 +15,6 @@ namespace topomorph::detail {
 [[nodiscard]] const std::vector<Vec3>& controls_of(const PartGeometry& g);
 /// Point at a coordinate (curves read u).
 [[nodiscard]] Vec3 point_at(const PartGeometry& g, PartCoord c);
-/// The non-zero weights of clamped_basis(n, u) (the same doubles), without its derivatives: what
-/// point evaluation needs, at about half the cost.
-struct BasisWeights {
-  std::size_t first = 0;  ///< index of the first control with a non-zero weight
-  std::size_t count = 0;  ///< degree + 1
-  std::array<double, 4> weight{};
-};
-/// \pre n ≥ 1
-[[nodiscard]] BasisWeights basis_weights(std::size_t n, double u);
 /// Point of a control grid (count_v = 1 for a curve) at a coordinate, without building a spline.
 [[nodiscard]] Vec3 grid_point(std::span<const Vec3> controls, std::size_t count_u, std::size_t count_v, PartCoord c);
 /// Coordinate of the closest point to p.

@@ -222,6 +222,16 @@ TriangleMesh reconstruct_part(const PartSurfacePair& pair, const PartGeometry& i
   return mesh_implicit_surface(grid, criteria);
 }
 
+std::pair<PartGeometry, PartGeometry> deformation_skeletons(const PartGeometry& old_skeleton, const PartGeometry& new_skeleton) {
+  if (const auto* a = std::get_if<BSplineSheet>(&old_skeleton)) {
+    const auto& b = std::get<BSplineSheet>(new_skeleton);
+    int across = collapsed_direction(b);
+    if (across < 0) across = collapsed_direction(*a);
+    if (across >= 0) return {middle_row(*a, across), middle_row(b, across)};
+  }
+  return {old_skeleton, new_skeleton};
+}
+
 std::vector<Vec3> deform_points(const std::vector<Vec3>& points, const PartGeometry& old_skeleton,
                                 const PartGeometry& new_skeleton, std::string_view part_name,
                                 const SkeletonFrameOptions& frame_options) {
@@ -229,16 +239,7 @@ std::vector<Vec3> deform_points(const std::vector<Vec3>& points, const PartGeome
   for (std::size_t i = 0; i < points.size(); ++i)
     if (!points[i].allFinite())
       throw InvalidInput(quoted(part_name) + ": point " + std::to_string(i) + " to deform is not finite");
-  PartGeometry from = old_skeleton, to = new_skeleton;
-  if (const auto* a = std::get_if<BSplineSheet>(&old_skeleton)) {
-    const auto& b = std::get<BSplineSheet>(new_skeleton);
-    int across = collapsed_direction(b);
-    if (across < 0) across = collapsed_direction(*a);
-    if (across >= 0) {
-      from = middle_row(*a, across);
-      to = middle_row(b, across);
-    }
-  }
+  const auto [from, to] = deformation_skeletons(old_skeleton, new_skeleton);
   SkeletonFrames old_frames(from, frame_options), new_frames(to, frame_options);
   new_frames.align_twist({{&old_frames, 1.0}});
   std::vector<Vec3> out;

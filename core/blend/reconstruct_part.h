@@ -4,6 +4,7 @@
 #pragma once
 
 #include <string_view>
+#include <utility>
 
 #include "core/blend/part_surface.h"
 #include "core/geometry/triangle_mesh.h"
@@ -111,6 +112,13 @@ struct RebuiltPoints {
 [[nodiscard]] TriangleMesh deform_part_mesh(const TriangleMesh& mesh, const PartGeometry& old_skeleton,
                                             const PartGeometry& new_skeleton, std::string_view part_name = {},
                                             const SkeletonFrameOptions& frames = {});
+
+/// The skeletons deform_part_mesh() and deform_points() carry geometry between: old and new as
+/// given, except that when one of two sheets is collapsed onto a curve (all its rows along one
+/// direction alike, the new one tested first) both become their rows through the middle of the
+/// collapsed direction (curves). \pre old and new are the same kind with the same control grid
+[[nodiscard]] std::pair<PartGeometry, PartGeometry> deformation_skeletons(const PartGeometry& old_skeleton,
+                                                                          const PartGeometry& new_skeleton);
 
 /// The same map applied to points (N × 3, metres), e.g. a part's own control points.
 /// \throw InvalidInput naming `part_name`: as deform_part_mesh(), or a non-finite point.

@@ -7,43 +7,14 @@
 #include <limits>
 #include <map>
 #include <numbers>
+#include <tuple>
 
+#include "core/blend/reconstruct_part.h"
 #include "core/geometry/cgal/aabb_mesh.h"
 #include "core/geotopo/correspond.h"
 
 namespace topomorph::testing {
 namespace {
-
-// A sheet whose rows along one direction coincide (GeoTopo's sheet fitted to a curve): 0 when all
-// rows i are alike (a curve along v), 1 when all columns j are, -1 otherwise.
-int collapsed(const BSplineSheet& s) {
-  const double scale = std::max(s.bounding_box().diagonal().norm(), 1e-300);
-  double su = 0.0, sv = 0.0;
-  for (std::size_t i = 0; i < s.count_u(); ++i)
-    for (std::size_t j = 0; j < s.count_v(); ++j) {
-      su = std::max(su, (s.control(i, j) - s.control(0, j)).norm());
-      sv = std::max(sv, (s.control(i, j) - s.control(i, 0)).norm());
-    }
-  if (su <= 1e-9 * scale) return 0;
-  if (sv <= 1e-9 * scale) return 1;
-  return -1;
-}
-
-// The sheet's controls through the middle across direction `across`, as a curve.
-BSplineCurve middle_row(const BSplineSheet& s, int across) {
-  const std::size_t n_across = across == 0 ? s.count_u() : s.count_v();
-  const std::size_t n_along = across == 0 ? s.count_v() : s.count_u();
-  const double m = 0.5 * static_cast<double>(n_across - 1);
-  const auto lo = static_cast<std::size_t>(std::floor(m)), hi = static_cast<std::size_t>(std::ceil(m));
-  const double f = m - static_cast<double>(lo);
-  std::vector<Vec3> out(n_along);
-  for (std::size_t k = 0; k < n_along; ++k) {
-    const Vec3& a = across == 0 ? s.control(lo, k) : s.control(k, lo);
-    const Vec3& b = across == 0 ? s.control(hi, k) : s.control(k, hi);
-    out[k] = (1.0 - f) * a + f * b;
-  }
-  return BSplineCurve(std::move(out));
-}
 
 std::vector<Vec3> samples_of(const PartGeometry& g) {
   if (const auto* c = std::get_if<BSplineCurve>(&g)) return c->sample(9);
@@ -151,15 +122,7 @@ std::vector<PartPairCase> matched_part_pairs(const StructureGraph& source, const
     std::visit([&](auto& g) { g.transform(to_source); }, c.target);
     c.converted = source.parts[s].is_curve() != target.parts[t].is_curve();
     // A sheet against a collapsed sheet (fitted to a curve): both become curves.
-    if (const auto* a = std::get_if<BSplineSheet>(&c.source)) {
-      const auto& b = std::get<BSplineSheet>(c.target);
-      int across = collapsed(b);
-      if (across < 0) across = collapsed(*a);
-      if (across >= 0) {
-        c.source = middle_row(*a, across);
-        c.target = middle_row(b, across);
-      }
-    }
+    std::tie(c.source, c.target) = deformation_skeletons(c.source, c.target);
     out.push_back(std::move(c));
   }
   return out;

@@ -46,6 +46,18 @@ TEST(BSplineBasis, DerivativeMatchesFiniteDifference) {
   }
 }
 
+TEST(BSplineBasis, ValuesAloneAreTheSameDoublesAsWithDerivatives) {
+  for (std::size_t n : {1u, 2u, 3u, 4u, 5u, 9u, 37u}) {
+    for (double u : {-0.5, 0.0, 1e-9, 0.125, 0.3, 0.5, 0.77, 1.0 - 1e-12, 1.0, 2.0, std::nan("")}) {
+      const BasisAtParameter full = clamped_basis(n, u);
+      const BasisValues values = clamped_basis_values(n, u);
+      ASSERT_EQ(values.first, full.first) << "n=" << n << " u=" << u;
+      ASSERT_EQ(values.count, full.count) << "n=" << n << " u=" << u;
+      for (std::size_t i = 0; i < full.count; ++i) EXPECT_EQ(values.weight[i], full.weight[i]) << "n=" << n << " u=" << u;
+    }
+  }
+}
+
 TEST(BSplineCurve, InterpolatesEndPointsAndReproducesLines) {
   const Vec3 a{0.1, -0.2, 0.3}, b{1.1, 0.8, -0.7};
   for (std::size_t n : {2u, 3u, 4u, 10u, 36u}) {
