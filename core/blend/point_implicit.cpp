@@ -11,6 +11,21 @@
 #include "core/common/errors.h"
 
 namespace topomorph {
+namespace {
+
+// Calls visit(j) for each of node i's up to six face neighbours on an nx × ny × nz grid (x fastest).
+template <class Visit>
+void for_each_face_neighbour(std::size_t i, std::size_t nx, std::size_t ny, std::size_t nz, const Visit& visit) {
+  const std::size_t x = i % nx, y = (i / nx) % ny, z = i / (nx * ny);
+  if (x > 0) visit(i - 1);
+  if (x + 1 < nx) visit(i + 1);
+  if (y > 0) visit(i - nx);
+  if (y + 1 < ny) visit(i + nx);
+  if (z > 0) visit(i - nx * ny);
+  if (z + 1 < nz) visit(i + nx * ny);
+}
+
+}  // namespace
 
 GridImplicit point_implicit(const std::vector<Vec3>& points, const std::vector<Vec3>& normals,
                             const PointImplicitOptions& options) {
@@ -142,7 +157,6 @@ GridImplicit point_implicit(const std::vector<Vec3>& points, const std::vector<V
   }
   for (std::size_t head = 0; head < queue.size(); ++head) {
     const std::size_t i = queue[head];
-    const std::size_t x = i % nx, y = (i / nx) % ny, z = i / (nx * ny);
     const float sign = g.values[i] < 0.0f ? -1.0f : 1.0f;
     auto visit = [&](std::size_t j) {
       if (known[j]) return;
@@ -150,12 +164,7 @@ GridImplicit point_implicit(const std::vector<Vec3>& points, const std::vector<V
       g.values[j] = sign * far;
       queue.push_back(static_cast<std::uint32_t>(j));
     };
-    if (x > 0) visit(i - 1);
-    if (x + 1 < nx) visit(i + 1);
-    if (y > 0) visit(i - nx);
-    if (y + 1 < ny) visit(i + nx);
-    if (z > 0) visit(i - nx * ny);
-    if (z + 1 < nz) visit(i + nx * ny);
+    for_each_face_neighbour(i, nx, ny, nz, visit);
   }
   // Sampling noise leaves specks: small inside pockets away from the part and small outside
   // bubbles within it, each a closed surface of its own that the mesher would chase down to tiny
@@ -180,12 +189,7 @@ GridImplicit point_implicit(const std::vector<Vec3>& points, const std::vector<V
             stack.push_back(static_cast<std::uint32_t>(j));
           }
         };
-        if (x > 0) visit(i - 1);
-        if (x + 1 < nx) visit(i + 1);
-        if (y > 0) visit(i - nx);
-        if (y + 1 < ny) visit(i + nx);
-        if (z > 0) visit(i - nx * ny);
-        if (z + 1 < nz) visit(i + nx * ny);
+        for_each_face_neighbour(i, nx, ny, nz, visit);
       }
       return size;
     };

@@ -182,49 +182,65 @@ StoredInBetween stored_inbetween(const MeshOptions& o) {
   return out;
 }
 
+// The parts of an in-between meshed and merged, with how many were reconstructed.
+struct WrittenMesh {
+  TriangleMesh mesh;
+  std::size_t parts = 0;
+  std::size_t reconstructed = 0;
+};
+
+WrittenMesh mesh_of_inbetween(const BlendPlan& plan, const InBetween& ib, const MeshOptions& o) {
+  const std::vector<BlendNodeId> nodes = nodes_to_reconstruct(plan, ib);
+  const BlendSurfaces surfaces = prepare_blend_surfaces(plan, nodes);
+  InBetweenMeshOptions options;
+  options.reconstruct.method = o.method == "poisson" ? SurfaceMethod::Poisson : SurfaceMethod::ImplicitMesh;
+  options.reconstruct.depth = o.depth;
+  WrittenMesh out;
+  std::vector<TriangleMesh> meshes;
+  for (InBetweenPartResult& r : mesh_inbetween(plan, surfaces, ib, options)) {
+    out.reconstructed += r.how == InBetweenPartMesh::Reconstructed ? 1 : 0;
+    meshes.push_back(std::move(r.mesh));
+  }
+  out.parts = meshes.size();
+  out.mesh = merge_meshes(meshes);
+  return out;
+}
+
+// Writes the mesh to --out and reports it (`what` names a stored in-between, empty otherwise).
+int write_and_report(const WrittenMesh& m, const MeshOptions& o, const GlobalOptions& global, const std::string& mode,
+                     const std::string& what, std::chrono::steady_clock::time_point start) {
+  write_mesh(m.mesh, o.out);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (global.json) {
+    nlohmann::json j{{"input", o.graph},
+                     {"output", o.out},
+                     {"mode", mode},
+                     {"parts", m.parts},
+                     {"reconstructed", m.reconstructed},
+                     {"vertices", m.mesh.vertices.size()},
+                     {"faces", m.mesh.faces.size()},
+                     {"seconds", seconds}};
+    if (!what.empty()) j["inbetween"] = what;
+    std::cout << j.dump() << "\n";
+  } else {
+    const std::string parts =
+        what.empty() ? fmt::format("{} {} parts", m.parts, mode) : fmt::format("{}: {} parts", what, m.parts);
+    std::cerr << fmt::format("wrote {} ({}, {} reconstructed, {} vertices, {} faces, {:.2f} s)\n", o.out, parts, m.reconstructed,
+                             m.mesh.vertices.size(), m.mesh.faces.size(), seconds);
+  }
+  return 0;
+}
+
 int run_mesh(const MeshOptions& o, const GlobalOptions& global) {
   const auto start = std::chrono::steady_clock::now();
   if (std::filesystem::is_directory(o.graph)) {
     const StoredInBetween s = stored_inbetween(o);
-    const std::vector<BlendNodeId> nodes = nodes_to_reconstruct(*s.plan, s.inbetween);
-    const BlendSurfaces surfaces = prepare_blend_surfaces(*s.plan, nodes);
-    InBetweenMeshOptions options;
-    options.reconstruct.method = o.method == "poisson" ? SurfaceMethod::Poisson : SurfaceMethod::ImplicitMesh;
-    options.reconstruct.depth = o.depth;
-    std::vector<TriangleMesh> meshes;
-    std::size_t reconstructed = 0;
-    for (InBetweenPartResult& r : mesh_inbetween(*s.plan, surfaces, s.inbetween, options)) {
-      reconstructed += r.how == InBetweenPartMesh::Reconstructed ? 1 : 0;
-      meshes.push_back(std::move(r.mesh));
-    }
-    const TriangleMesh mesh = merge_meshes(meshes);
-    write_mesh(mesh, o.out);
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    if (global.json)
-      std::cout << nlohmann::json{{"input", o.graph},
-                                  {"inbetween", s.what},
-                                  {"output", o.out},
-                                  {"mode", "stored in-between"},
-                                  {"parts", meshes.size()},
-                                  {"reconstructed", reconstructed},
-                                  {"vertices", mesh.vertices.size()},
-                                  {"faces", mesh.faces.size()},
-                                  {"seconds", seconds}}
-                       .dump()
-                << "\n";
-    else
-      std::cerr << fmt::format("wrote {} ({}: {} parts, {} reconstructed, {} vertices, {} faces, {:.2f} s)\n", o.out, s.what,
-                               meshes.size(), reconstructed, mesh.vertices.size(), mesh.faces.size(), seconds);
-    return 0;
+    return write_and_report(mesh_of_inbetween(*s.plan, s.inbetween, o), o, global, "stored in-between", s.what, start);
   }
   if (!o.pair.empty() || o.path >= 0 || o.index >= 0)
     throw InvalidInput(o.graph + ": --pair, --path and --index select an in-between of a blend run folder, not of a graph file");
   const std::filesystem::path sidecar = storage::blend_provenance_path(o.graph);
-  TriangleMesh mesh;
-  std::size_t parts = 0, reconstructed = 0;
-  std::string mode;
   if (std::filesystem::exists(sidecar)) {
-    mode = "in-between";
     storage::BlendProvenance p = storage::read_blend_provenance(o.graph);
     // blend-at writes absolute paths; relative ones are taken relative to the sidecar's folder.
     const std::filesystem::path dir = sidecar.parent_path();
@@ -244,49 +260,21 @@ int run_mesh(const MeshOptions& o, const GlobalOptions& global) {
                                                          : load_correspondence(correspondence_file, source, target);
     const BlendPlan plan(source, target, c);
     const InBetween ib = rebuild_inbetween(plan, p, o.graph);
-    const std::vector<BlendNodeId> nodes = nodes_to_reconstruct(plan, ib);
-    const BlendSurfaces surfaces = prepare_blend_surfaces(plan, nodes);
-    InBetweenMeshOptions options;
-    options.reconstruct.method = o.method == "poisson" ? SurfaceMethod::Poisson : SurfaceMethod::ImplicitMesh;
-    options.reconstruct.depth = o.depth;
-    std::vector<TriangleMesh> meshes;
-    for (InBetweenPartResult& r : mesh_inbetween(plan, surfaces, ib, options)) {
-      reconstructed += r.how == InBetweenPartMesh::Reconstructed ? 1 : 0;
-      meshes.push_back(std::move(r.mesh));
-    }
-    parts = meshes.size();
-    mesh = merge_meshes(meshes);
-  } else {
-    mode = "graph";
-    const StructureGraph g = storage::read_shape(o.graph);
-    std::vector<TriangleMesh> meshes;
-    for (const Part& part : g.parts) {
-      if (!part.mesh)
-        throw InvalidInput(o.graph + ": part '" + part.name + "' has no mesh (and no " + sidecar.filename().string() +
-                           " beside it)");
-      check_part_mesh(*part.mesh, o.graph, part.name);
-      meshes.push_back(*part.mesh);
-    }
-    parts = meshes.size();
-    mesh = merge_meshes(meshes);
+    return write_and_report(mesh_of_inbetween(plan, ib, o), o, global, "in-between", {}, start);
   }
-  write_mesh(mesh, o.out);
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (global.json)
-    std::cout << nlohmann::json{{"input", o.graph},
-                                {"output", o.out},
-                                {"mode", mode},
-                                {"parts", parts},
-                                {"reconstructed", reconstructed},
-                                {"vertices", mesh.vertices.size()},
-                                {"faces", mesh.faces.size()},
-                                {"seconds", seconds}}
-                     .dump()
-              << "\n";
-  else
-    std::cerr << fmt::format("wrote {} ({} {} parts, {} reconstructed, {} vertices, {} faces, {:.2f} s)\n", o.out, parts, mode,
-                             reconstructed, mesh.vertices.size(), mesh.faces.size(), seconds);
-  return 0;
+  const StructureGraph g = storage::read_shape(o.graph);
+  std::vector<TriangleMesh> meshes;
+  for (const Part& part : g.parts) {
+    if (!part.mesh)
+      throw InvalidInput(o.graph + ": part '" + part.name + "' has no mesh (and no " + sidecar.filename().string() +
+                         " beside it)");
+    check_part_mesh(*part.mesh, o.graph, part.name);
+    meshes.push_back(*part.mesh);
+  }
+  WrittenMesh m;
+  m.parts = meshes.size();
+  m.mesh = merge_meshes(meshes);
+  return write_and_report(m, o, global, "graph", {}, start);
 }
 
 }  // namespace
