@@ -36,6 +36,7 @@ add_library(topomorph_storage STATIC
   allpairs_manifest.cpp
   allpairs_store.cpp
   blend_reader.cpp
+  blend_run_progress.cpp
   blend_run_check.cpp
   blend_record.cpp
   blend_store.cpp
