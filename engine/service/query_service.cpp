@@ -473,6 +473,16 @@ struct QueryService::Impl {
     });
   }
 
+  /// A blend run as ListRuns and GetStoreStatus show it.
+  static void blend_run_summary(const BlendRunSummary& b, v1::RunSummary* out) {
+    out->set_kind("blends");
+    out->set_name(b.run);
+    out->set_tasks_committed(b.paths_committed);
+    out->set_tasks_total(b.paths_total);
+    out->set_still_writing(!b.complete);
+    for (const char* rpc : {"ListBlendPaths", "GetInBetween", "GetMesh"}) out->add_served_by(rpc);
+  }
+
   /// The blend run of a → b. \throw RpcError FAILED_PRECONDITION (no runs at all) / NOT_FOUND
   [[nodiscard]] std::shared_ptr<const BlendRunPair> blend_run(std::uint32_t a, std::uint32_t b) const {
     if (!blends->any()) fail(grpc::StatusCode::FAILED_PRECONDITION, kBlendMissing);
@@ -611,6 +621,7 @@ grpc::ServerUnaryReactor* QueryService::GetStoreStatus(grpc::CallbackServerConte
     for (const std::string& line : storage::parameter_lines(m.parameters)) response->add_parameters(line);
     for (const std::string& lost : r.lost_batches())
       response->add_lost_batches(fs::path(lost.substr(0, lost.find(':'))).filename().string() + " (missing or damaged)");
+    for (const BlendRunSummary& b : impl_->blends->summaries()) impl_->blend_run_summary(b, response->add_blend_runs());
   });
 }
 
@@ -626,15 +637,7 @@ grpc::Status QueryService::ListRuns(grpc::ServerContext* context, const v1::List
     for (const char* rpc : {"GetStoreStatus", "ListShapes", "GetShape", "GetDistance", "GetDistanceRow", "Nearest",
                             "GetCorrespondence", "LiveInBetween", "GetMesh"})
       run->add_served_by(rpc);
-    for (const BlendRunSummary& b : impl_->blends->summaries()) {
-      v1::RunSummary* br = response->add_runs();
-      br->set_kind("blends");
-      br->set_name(b.run);
-      br->set_tasks_committed(b.paths_committed);
-      br->set_tasks_total(b.paths_total);
-      br->set_still_writing(!b.complete);
-      for (const char* rpc : {"ListBlendPaths", "GetInBetween", "GetMesh"}) br->add_served_by(rpc);
-    }
+    for (const BlendRunSummary& b : impl_->blends->summaries()) impl_->blend_run_summary(b, response->add_runs());
     std::shared_ptr<const storage::AnalysisReader> a;
     {
       std::lock_guard lock(impl_->analysis_mutex);
@@ -896,8 +899,7 @@ grpc::Status QueryService::ListBlendPaths(grpc::ServerContext* context, const v1
     const auto run = impl_->blend_run(a, b);
     impl_->summary(a, response->mutable_source());
     impl_->summary(b, response->mutable_target());
-    std::lock_guard lock(run->mutex);
-    const storage::BlendReader& r = run->reader;
+    const BlendRunPair& r = *run;
     for (std::uint32_t p : r.ranking()) {
       if (p >= r.paths().size()) throw StoreError(fmt::format("blend run {}: ranking names path {}", run->run, p));
       const storage::BlendPathInfo& info = r.paths()[p];
@@ -933,8 +935,7 @@ grpc::Status QueryService::GetInBetween(grpc::ServerContext* context, const v1::
     const auto run = impl_->blend_run(a, b);
     StructureGraph graph;
     {
-      std::lock_guard lock(run->mutex);
-      const storage::BlendReader& r = run->reader;
+      const BlendRunPair& r = *run;
       if (request->path() >= r.paths().size())
         fail(grpc::StatusCode::NOT_FOUND,
              fmt::format("path: no path {} (the blend run has paths 0 .. {})", request->path(), r.paths().size() - 1));
@@ -1003,8 +1004,7 @@ grpc::Status QueryService::GetMesh(grpc::ServerContext* context, const v1::GetMe
       double t = 0.0;
       std::vector<std::string> nodes;
       {
-        std::lock_guard lock(run->mutex);
-        const storage::BlendReader& r = run->reader;
+        const BlendRunPair& r = *run;
         if (stored.path() >= r.paths().size())
           fail(grpc::StatusCode::NOT_FOUND,
                fmt::format("stored.path: no path {} (the blend run has paths 0 .. {})", stored.path(), r.paths().size() - 1));

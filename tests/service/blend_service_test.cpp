@@ -328,14 +328,28 @@ TEST(BlendRuns, ARunPublishedWhileServingIsServedWithoutARestart) {
   EXPECT_EQ(before.error_code(), grpc::StatusCode::FAILED_PRECONDITION);
   EXPECT_NE(before.error_message().find("topomorph blends"), std::string::npos) << before.error_message();
   write_blend_run(store, "late");
+  // The run is served from the moment its manifest is there: no path until its one batch of 4 is
+  // committed, then all 4 (never a part of the batch), and the same once blends.h5 is published.
   grpc::Status after;
   for (int k = 0; k < 250; ++k) {
     after = s.call(&Stub::ListBlendPaths, lr, paths);
-    if (after.ok()) break;
+    if (after.ok()) {
+      EXPECT_TRUE(paths.paths_size() == 0 || paths.paths_size() == 4) << paths.paths_size();
+      v1::StoreStatus status;
+      ASSERT_TRUE(s.call(&Stub::GetStoreStatus, v1::GetStoreStatusRequest{}, status).ok());
+      if (paths.paths_size() == 4 && status.blend_runs_size() == 1 && !status.blend_runs(0).still_writing()) break;
+    }
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   ASSERT_TRUE(after.ok()) << after.error_message();
   EXPECT_EQ(paths.paths_size(), 4);
+  v1::StoreStatus status;
+  ASSERT_TRUE(s.call(&Stub::GetStoreStatus, v1::GetStoreStatusRequest{}, status).ok());
+  ASSERT_EQ(status.blend_runs_size(), 1);
+  EXPECT_EQ(status.blend_runs(0).name(), "late");
+  EXPECT_EQ(status.blend_runs(0).tasks_committed(), 4u);
+  EXPECT_EQ(status.blend_runs(0).tasks_total(), 4u);
+  EXPECT_FALSE(status.blend_runs(0).still_writing());
 }
 
 TEST(GetMesh, NamesWhatAMeshNeedsWhenTheServerLacksIt) {

@@ -3,7 +3,7 @@
 # processes, and two independent clients written against the .proto alone (Node.js, Python).
 topomorph_add_test_binary(topomorph_service_tests LABEL service
   SOURCES service/query_service_test.cpp service/serve_process_test.cpp service/blend_service_test.cpp
-    service/fifo_gate_test.cpp
+    service/fifo_gate_test.cpp service/blend_progress_test.cpp
   LIBS topomorph_engine)
 add_dependencies(topomorph_service_tests topomorph)
 
