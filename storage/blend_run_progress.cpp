@@ -4,6 +4,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <map>
 #include <system_error>
 
@@ -83,7 +84,7 @@ BlendPairProgress::BlendPairProgress(fs::path dir, std::shared_ptr<const std::ve
                                      std::string source, std::string target, std::string pair_error,
                                      std::uint32_t inbetweens_per_path, std::vector<std::string> node_names,
                                      std::vector<BlendPathInfo> paths, std::vector<std::uint32_t> ranking,
-                                     std::vector<std::optional<RecordRef>> refs)
+                                     std::vector<std::optional<RecordRef>> refs, std::vector<BlendPathKept> kept)
     : dir_(std::move(dir)),
       batches_(std::move(batches)),
       pair_(pair),
@@ -94,7 +95,15 @@ BlendPairProgress::BlendPairProgress(fs::path dir, std::shared_ptr<const std::ve
       node_names_(std::move(node_names)),
       paths_(std::move(paths)),
       ranking_(std::move(ranking)),
-      refs_(std::move(refs)) {}
+      refs_(std::move(refs)),
+      kept_(std::move(kept)) {}
+
+const BlendPathKept& BlendPairProgress::kept(std::uint32_t path) const {
+  if (path >= paths_.size())
+    throw NotFound(fmt::format("{}: pair {} -> {} has no path {} (its paths are 0 to {})", dir_.string(), source_, target_, path,
+                               paths_.size() - 1));
+  return kept_[path];
+}
 
 BlendRecord BlendPairProgress::record(std::uint32_t path) const {
   if (path >= paths_.size())
@@ -192,6 +201,7 @@ bool BlendRunProgress::refresh() {
   struct Work {
     std::vector<BlendPathInfo> paths;
     std::vector<std::optional<BlendPairProgress::RecordRef>> refs;
+    std::vector<BlendPathKept> kept;
   };
   std::map<std::uint32_t, Work> touched;
   const auto work_of = [&](std::uint32_t q) -> Work& {
@@ -201,9 +211,11 @@ bool BlendRunProgress::refresh() {
     if (!old_pairs.empty()) {
       w.paths = old_pairs[q]->paths();
       w.refs = old_pairs[q]->refs();
+      for (std::uint32_t p = 0; p < n; ++p) w.kept.push_back(old_pairs[q]->kept(p));
     } else {
       for (std::uint32_t p = 0; p < n; ++p) w.paths.push_back(not_computed(p));
       w.refs.assign(n, std::nullopt);
+      w.kept.assign(n, BlendPathKept{});
     }
     return touched.emplace(q, std::move(w)).first->second;
   };
@@ -237,6 +249,13 @@ bool BlendRunProgress::refresh() {
       if (w.refs[r.path]) throw StoreError(fmt::format("{}: pair {} path {} committed twice", path.string(), r.pair, r.path));
       w.paths[r.path] = info_of(r);
       w.refs[r.path] = BlendPairProgress::RecordRef{b, static_cast<std::uint32_t>(i)};
+      BlendPathKept& k = w.kept[r.path];
+      k.count = static_cast<std::uint32_t>(r.inbetweens.size());
+      for (const BlendInBetweenRecord& ib : r.inbetweens) {
+        k.global_symmetry = std::max(k.global_symmetry, ib.scores.global_symmetry);
+        k.group_symmetry = std::max(k.group_symmetry, ib.scores.group_symmetry);
+        k.contact = std::max(k.contact, ib.scores.contact);
+      }
       ++committed;
     }
   }
@@ -265,7 +284,7 @@ bool BlendRunProgress::refresh() {
     const BlendPairManifest& pm = manifest_.pairs[q];
     next[q] = std::make_shared<const BlendPairProgress>(dir_, names, q, manifest_.source_name(q), manifest_.target_name(q),
                                                         pm.error, manifest_.inbetweens, pm.nodes, std::move(w.paths),
-                                                        std::move(ranking), std::move(w.refs));
+                                                        std::move(ranking), std::move(w.refs), std::move(w.kept));
   }
   // Untouched pairs keep their snapshot; it names batches by index into the old list, which is a
   // prefix of the new one.

@@ -11,8 +11,9 @@
 // snapshots. A snapshot (BlendPairProgress) is immutable: an answer built from one is a state after
 // a whole number of committed batches, and never names a path that is not committed.
 //
-// Memory: per committed path its facts (BlendPathInfo, ~100 bytes plus its order) and where its
-// record is (8 bytes); kept in-betweens (facts and graphs) are read from the batch file on demand.
+// Memory: per path its facts (BlendPathInfo, ~100 bytes plus its order), where its record is and
+// its kept in-betweens summarised (40 bytes); kept in-betweens themselves (facts and graphs) are
+// read from the batch file on demand.
 #pragma once
 
 #include <cstdint>
@@ -30,6 +31,15 @@
 
 namespace topomorph::storage {
 
+/// What a path's kept in-betweens amount to (what ListBlendPaths shows), kept per committed path
+/// so a listing reads no batch file.
+struct BlendPathKept {
+  std::uint32_t count = 0;  ///< kept in-betweens stored
+  /// Largest deviation of each filter over them (units of ℓ; 0 = none or not checked).
+  double global_symmetry = 0.0, group_symmetry = 0.0, contact = 0.0;
+  bool operator==(const BlendPathKept&) const = default;
+};
+
 /// One pair of an unpublished blend run as committed at one moment. Immutable, so any number of
 /// threads may read it at once (the on-demand reads open the batch file each time).
 class BlendPairProgress {
@@ -44,7 +54,7 @@ class BlendPairProgress {
   BlendPairProgress(std::filesystem::path dir, std::shared_ptr<const std::vector<std::string>> batches, std::uint32_t pair,
                     std::string source, std::string target, std::string pair_error, std::uint32_t inbetweens_per_path,
                     std::vector<std::string> node_names, std::vector<BlendPathInfo> paths, std::vector<std::uint32_t> ranking,
-                    std::vector<std::optional<RecordRef>> refs);
+                    std::vector<std::optional<RecordRef>> refs, std::vector<BlendPathKept> kept);
 
   [[nodiscard]] std::uint32_t pair_index() const { return pair_; }
   [[nodiscard]] const std::string& source_name() const { return source_; }
@@ -64,6 +74,9 @@ class BlendPairProgress {
   /// Per path, where its record is (nullopt: not committed).
   [[nodiscard]] const std::vector<std::optional<RecordRef>>& refs() const { return refs_; }
 
+  /// The kept in-betweens of `path` summarised (zero for a path not committed).
+  /// \throw NotFound for a path out of range
+  [[nodiscard]] const BlendPathKept& kept(std::uint32_t path) const;
   /// The committed record of `path`, read from its batch file.
   /// \throw NotFound naming the path when it is out of range or not committed; StoreError when the
   ///        batch can no longer be read (set aside by a resume) or its record is not that path
@@ -88,6 +101,7 @@ class BlendPairProgress {
   std::vector<BlendPathInfo> paths_;
   std::vector<std::uint32_t> ranking_;
   std::vector<std::optional<RecordRef>> refs_;
+  std::vector<BlendPathKept> kept_;
 };
 
 /// A blend run folder read while its writer runs. Thread-safety: one thread calls refresh(); every

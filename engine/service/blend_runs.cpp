@@ -62,6 +62,20 @@ std::vector<storage::BlendInBetweenInfo> BlendRunPair::inbetweens(std::uint32_t 
   return reader_->inbetweens(path);
 }
 
+storage::BlendPathKept BlendRunPair::kept(std::uint32_t path) const {
+  if (!reader_) return progress_->kept(path);
+  storage::BlendPathKept k;
+  std::lock_guard lock(mutex_);
+  const std::vector<storage::BlendInBetweenInfo> kept = reader_->inbetweens(path);
+  k.count = static_cast<std::uint32_t>(kept.size());
+  for (const storage::BlendInBetweenInfo& ib : kept) {
+    k.global_symmetry = std::max(k.global_symmetry, ib.scores.global_symmetry);
+    k.group_symmetry = std::max(k.group_symmetry, ib.scores.group_symmetry);
+    k.contact = std::max(k.contact, ib.scores.contact);
+  }
+  return k;
+}
+
 storage::BlendInBetweenInfo BlendRunPair::inbetween_info(std::uint32_t path, std::uint32_t index) const {
   if (!reader_) return progress_->inbetween_info(path, index);
   std::lock_guard lock(mutex_);

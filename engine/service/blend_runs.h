@@ -52,6 +52,9 @@ class BlendRunPair {
   /// Committed path indices, best first.
   [[nodiscard]] const std::vector<std::uint32_t>& ranking() const;
   [[nodiscard]] const std::vector<std::string>& node_names() const;
+  /// The kept in-betweens of `path` summarised (count, largest deviation per filter): from the
+  /// snapshot while writing, from inbetweens() once published. \throw NotFound for an unknown path
+  [[nodiscard]] storage::BlendPathKept kept(std::uint32_t path) const;
   /// As storage::BlendReader (\throw NotFound for an unknown path or in-between).
   [[nodiscard]] std::vector<storage::BlendInBetweenInfo> inbetweens(std::uint32_t path) const;
   [[nodiscard]] storage::BlendInBetweenInfo inbetween_info(std::uint32_t path, std::uint32_t index) const;

@@ -906,20 +906,11 @@ grpc::Status QueryService::ListBlendPaths(grpc::ServerContext* context, const v1
       v1::BlendPath* out = response->add_paths();
       out->set_index(p);
       out->set_score(info.score);
-      double global = 0.0, group = 0.0, contact = 0.0;
-      std::size_t count = 0;
-      if (info.ok) {
-        const std::vector<storage::BlendInBetweenInfo> kept = r.inbetweens(p);
-        count = kept.size();
-        for (const storage::BlendInBetweenInfo& ib : kept) {
-          global = std::max(global, ib.scores.global_symmetry);
-          group = std::max(group, ib.scores.group_symmetry);
-          contact = std::max(contact, ib.scores.contact);
-        }
-      }
-      out->set_inbetween_count(static_cast<std::uint32_t>(count));
+      const storage::BlendPathKept kept = info.ok ? r.kept(p) : storage::BlendPathKept{};
+      out->set_inbetween_count(kept.count);
       for (const auto& [filter, deviation] :
-           {std::pair{"global_symmetry", global}, std::pair{"group_symmetry", group}, std::pair{"contact", contact}}) {
+           {std::pair{"global_symmetry", kept.global_symmetry}, std::pair{"group_symmetry", kept.group_symmetry},
+            std::pair{"contact", kept.contact}}) {
         v1::FilterDeviation* d = out->add_deviations();
         d->set_filter(filter);
         d->set_deviation(deviation);

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 
 #include "core/blend/sample_blend_paths.h"
@@ -129,6 +130,14 @@ TEST(BlendRunProgress, ServesCommittedPathsOnlyAndTakesInBatchesCommittedAfterOp
     EXPECT_EQ(before->record(p), r);
     const auto kept = before->inbetweens(p);
     ASSERT_EQ(kept.size(), r.inbetweens.size());
+    storage::BlendPathKept most;
+    most.count = static_cast<std::uint32_t>(kept.size());
+    for (const auto& ib : kept) {
+      most.global_symmetry = std::max(most.global_symmetry, ib.scores.global_symmetry);
+      most.group_symmetry = std::max(most.group_symmetry, ib.scores.group_symmetry);
+      most.contact = std::max(most.contact, ib.scores.contact);
+    }
+    EXPECT_EQ(before->kept(p), most);
     for (std::size_t k = 0; k < kept.size(); ++k) {
       EXPECT_EQ(kept[k].index, r.inbetweens[k].index);
       EXPECT_EQ(kept[k].t, r.inbetweens[k].t);
@@ -143,6 +152,7 @@ TEST(BlendRunProgress, ServesCommittedPathsOnlyAndTakesInBatchesCommittedAfterOp
   EXPECT_EQ(before->paths()[1].error, "not computed");
   EXPECT_EQ(before->paths()[1].rank, 0xffffffffu);
   EXPECT_TRUE(before->inbetweens(1).empty());
+  EXPECT_EQ(before->kept(1), storage::BlendPathKept{});
   EXPECT_THROW((void)before->inbetween_info(1, 0), NotFound);
   EXPECT_THROW((void)before->read_inbetween(1, 0), NotFound);
   EXPECT_THROW((void)before->inbetweens(5), NotFound);
@@ -181,6 +191,7 @@ TEST(BlendRunProgress, ServesCommittedPathsOnlyAndTakesInBatchesCommittedAfterOp
       expect_same_path(reader.paths()[p], pair->record(p));
       const auto kept = reader.inbetweens(p);
       ASSERT_EQ(kept.size(), pair->inbetweens(p).size());
+      EXPECT_EQ(kept.size(), pair->kept(p).count);
       for (const auto& ib : kept)
         EXPECT_EQ(storage::format_native_graph(reader.read_inbetween(p, ib.index)),
                   storage::format_native_graph(pair->read_inbetween(p, ib.index)));
