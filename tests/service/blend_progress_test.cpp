@@ -3,7 +3,9 @@
 // 13): every answer is one of some committed state (the paths it lists and the in-betweens it
 // returns are what the finished blends.h5 says for them, ranked as it ranks them), counts never go
 // down, uncommitted paths never appear, the run switches to blends.h5 once published, and the
-// writer's blends.h5 is byte for byte the one of a run nobody read, with `store check` consistent.
+// writer's blends.h5 is byte for byte the one of a run nobody read, with `store check` consistent;
+// and a writer killed mid-run leaves a run served from its batches until `--resume` publishes it,
+// with the same in-betweens and meshes.
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -14,6 +16,8 @@
 #include <array>
 #include <atomic>
 #include <chrono>
+#include <fstream>
+#include <iterator>
 #include <map>
 #include <mutex>
 #include <optional>
@@ -53,11 +57,11 @@ std::string blends_command(const fs::path& results, const std::string& run, cons
 /// A `topomorph blends` process writing RESULTS/blends/<run>; waited for by finish().
 class Writer {
  public:
-  Writer(const TempDir& tmp, const fs::path& results, const std::string& run) {
+  Writer(const TempDir& tmp, const fs::path& results, const std::string& run, int batch_paths = 2) {
     pid_ = ::fork();
     if (pid_ == 0) {
-      const std::string command = "exec " + blends_command(results, run, "--batch-paths 2") + " >" + q(tmp / "writer.out") +
-                                  " 2>" + q(tmp / "writer.err");
+      const std::string command = "exec " + blends_command(results, run, fmt::format("--batch-paths {}", batch_paths)) + " >" +
+                                  q(tmp / "writer.out") + " 2>" + q(tmp / "writer.err");
       ::execl("/bin/sh", "sh", "-c", command.c_str(), nullptr);
       ::_exit(127);
     }
@@ -78,6 +82,14 @@ class Writer {
     done_ = true;
     exit_code_ = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
     return false;
+  }
+  /// kill -9, as a crash or an out-of-memory kill would.
+  void kill() {
+    if (done_) return;
+    ::kill(pid_, SIGKILL);
+    int status = 0;
+    ::waitpid(pid_, &status, 0);
+    done_ = true;
   }
   /// Exit status (-1 when killed or not done within 120 s).
   int finish() {
@@ -109,14 +121,21 @@ struct Seen {
   std::string graph_json;
 };
 
+/// `generate` kShapes chairs and `allpairs` them into TMP/results.
+fs::path make_results(const TempDir& tmp) {
+  const fs::path col = tmp / "col", results = tmp / "results";
+  const auto gen =
+      run_command(fmt::format("{} generate --category chair --count {} --seed 2026 --out {}", bin(), kShapes, q(col)));
+  EXPECT_EQ(gen.exit_code, 0) << gen.err;
+  const auto all = run_command(bin() + " allpairs --collection " + q(col) + " --out " + q(results));
+  EXPECT_EQ(all.exit_code, 0) << all.err;
+  return results;
+}
+
 TEST(BlendRunsWhileWriting, EveryAnswerIsACommittedStateAndTheWriterIsUnaffected) {
   const TempDir tmp;
-  const fs::path col = tmp / "col", results = tmp / "results";
-  ASSERT_EQ(
-      run_command(fmt::format("{} generate --category chair --count {} --seed 2026 --out {}", bin(), kShapes, q(col))).exit_code,
-      0);
-  const auto all = run_command(bin() + " allpairs --collection " + q(col) + " --out " + q(results));
-  ASSERT_EQ(all.exit_code, 0) << all.err;
+  const fs::path results = make_results(tmp);
+  ASSERT_FALSE(::testing::Test::HasFailure());
 
   QueryServer::Options options;
   options.listen = "127.0.0.1:0";
@@ -273,6 +292,135 @@ TEST(BlendRunsWhileWriting, EveryAnswerIsACommittedStateAndTheWriterIsUnaffected
   const auto check = run_command(bin() + " store check " + q(results));
   EXPECT_EQ(check.exit_code, 0) << check.out << check.err;
   EXPECT_NE(check.out.find("blend run w: consistent"), std::string::npos) << check.out;
+}
+
+/// Whole lines of a file (0 when absent).
+std::size_t whole_lines(const fs::path& path) {
+  std::ifstream in(path);
+  return static_cast<std::size_t>(std::count(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>(), '\n'));
+}
+
+/// The stored mesh (OBJ) of in-between `index` of `path` of chair_000 -> chair_001, or the status.
+std::pair<grpc::Status, std::string> stored_mesh(Stub& stub, std::uint32_t path, std::uint32_t index) {
+  v1::GetMeshRequest request;
+  *request.mutable_stored()->mutable_a() = named(shape(0));
+  *request.mutable_stored()->mutable_b() = named(shape(1));
+  request.mutable_stored()->set_path(path);
+  request.mutable_stored()->set_index(index);
+  request.set_format(v1::MESH_FORMAT_OBJ);
+  grpc::ClientContext context;
+  context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(120));
+  auto reader = stub.GetMesh(&context, request);
+  std::string bytes;
+  v1::MeshChunk chunk;
+  while (reader->Read(&chunk)) bytes += chunk.data();
+  return {reader->Finish(), bytes};
+}
+
+TEST(BlendRunsWhileWriting, AKilledRunIsServedFromItsBatchesUntilItsResumePublishesTheSameAnswers) {
+  const TempDir tmp;
+  const fs::path results = make_results(tmp);
+  ASSERT_FALSE(::testing::Test::HasFailure());
+  const fs::path journal = results / "blends" / "k" / storage::schema::kJournalFile;
+  {
+    Writer writer(tmp, results, "k", 1);
+    // kill -9 once a few batches are journaled (at most 1 path each).
+    for (int k = 0; k < 6000 && writer.running(); ++k) {
+      if (whole_lines(journal) >= 8) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    ASSERT_TRUE(writer.running()) << "the writer finished before it could be killed";
+    writer.kill();
+  }
+  ASSERT_FALSE(fs::exists(results / "blends" / "k" / storage::schema::kBlendsFile));
+
+  QueryServer::Options options;
+  options.listen = "127.0.0.1:0";
+  options.refresh_interval = std::chrono::milliseconds(20);
+  const auto server = QueryServer::start(results, options);
+  auto stub = v1::QueryService::NewStub(engine::connect_channel("127.0.0.1:" + std::to_string(server->port()), {}));
+  v1::StoreStatus status;
+  {
+    grpc::ClientContext context;
+    ASSERT_TRUE(stub->GetStoreStatus(&context, v1::GetStoreStatusRequest{}, &status).ok());
+  }
+  ASSERT_EQ(status.blend_runs_size(), 1);
+  const std::uint64_t committed = status.blend_runs(0).tasks_committed();
+  EXPECT_GE(committed, 8u);
+  EXPECT_LT(committed, status.blend_runs(0).tasks_total());
+  EXPECT_TRUE(status.blend_runs(0).still_writing());
+
+  // The stopped run's committed paths of chair_000 -> chair_001 (the first pair: it is blended first).
+  v1::ListBlendPathsRequest lr;
+  *lr.mutable_a() = named(shape(0));
+  *lr.mutable_b() = named(shape(1));
+  v1::BlendPaths before;
+  {
+    grpc::ClientContext context;
+    ASSERT_TRUE(stub->ListBlendPaths(&context, lr, &before).ok());
+  }
+  ASSERT_GT(before.paths_size(), 0);
+  ASSERT_LT(before.paths_size(), static_cast<int>(kPaths));
+  const v1::BlendPath best = before.paths(0);
+  ASSERT_GT(best.inbetween_count(), 0u);
+  v1::GetInBetweenRequest ir;
+  *ir.mutable_a() = named(shape(0));
+  *ir.mutable_b() = named(shape(1));
+  ir.set_path(best.index());
+  ir.set_index(0);
+  v1::InBetween ib_before;
+  {
+    grpc::ClientContext context;
+    ASSERT_TRUE(stub->GetInBetween(&context, ir, &ib_before).ok());
+  }
+  const auto [mesh_status, mesh_before] = stored_mesh(*stub, best.index(), 0);
+  ASSERT_TRUE(mesh_status.ok()) << mesh_status.error_message();
+  EXPECT_NE(mesh_before.find("\nf "), std::string::npos);
+  // A path not committed is not found, as a path not computed is.
+  std::set<std::uint32_t> listed;
+  for (const v1::BlendPath& p : before.paths()) listed.insert(p.index());
+  std::uint32_t missing = 0;
+  while (listed.count(missing) != 0) ++missing;
+  ir.set_path(missing);
+  {
+    v1::InBetween none;
+    grpc::ClientContext context;
+    EXPECT_EQ(stub->GetInBetween(&context, ir, &none).error_code(), grpc::StatusCode::NOT_FOUND);
+  }
+  ir.set_path(best.index());
+
+  // Resumed to the end: served from blends.h5, with the same answers for what was committed.
+  const auto resume = run_command(blends_command(results, "k", "--resume"));
+  ASSERT_EQ(resume.exit_code, 0) << resume.err;
+  for (int k = 0; k < 500; ++k) {
+    grpc::ClientContext context;
+    ASSERT_TRUE(stub->GetStoreStatus(&context, v1::GetStoreStatusRequest{}, &status).ok());
+    if (status.blend_runs_size() == 1 && !status.blend_runs(0).still_writing()) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  ASSERT_EQ(status.blend_runs_size(), 1);
+  EXPECT_FALSE(status.blend_runs(0).still_writing());
+  v1::BlendPaths after;
+  {
+    grpc::ClientContext context;
+    ASSERT_TRUE(stub->ListBlendPaths(&context, lr, &after).ok());
+  }
+  EXPECT_EQ(after.paths_size(), static_cast<int>(kPaths));
+  for (const v1::BlendPath& p : after.paths())
+    if (p.index() == best.index()) {
+      EXPECT_EQ(p.score(), best.score());
+      EXPECT_EQ(p.inbetween_count(), best.inbetween_count());
+    }
+  v1::InBetween ib_after;
+  {
+    grpc::ClientContext context;
+    ASSERT_TRUE(stub->GetInBetween(&context, ir, &ib_after).ok());
+  }
+  EXPECT_EQ(ib_after.graph_json(), ib_before.graph_json());
+  EXPECT_EQ(ib_after.t(), ib_before.t());
+  const auto [after_status, mesh_after] = stored_mesh(*stub, best.index(), 0);
+  ASSERT_TRUE(after_status.ok()) << after_status.error_message();
+  EXPECT_EQ(mesh_after, mesh_before);
 }
 
 }  // namespace
