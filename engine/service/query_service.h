@@ -13,8 +13,10 @@
 //    of results.h5 is read under StoreReader's HDF5 serialisation (serial HDF5 is not thread-safe).
 //  - The analyses (`topomorph analyze`) are read once into memory by storage::AnalysisReader and
 //    served from it; a re-published analysis is swapped in as a whole (a pointer copy under a mutex).
-//  - Blend runs (RESULTS/blends/<RUN>/, engine/service/blend_runs.h): one storage::BlendReader per
-//    (run, pair), opened on first use, each with its own mutex.
+//  - Blend runs (RESULTS/blends/<RUN>/, engine/service/blend_runs.h): a published run through one
+//    storage::BlendReader per (run, pair), opened on first use, each with its own mutex; a run still
+//    writing (or stopped before consolidating) through storage::BlendRunProgress, whose immutable
+//    per-pair snapshots of the committed batches are swapped in on every rescan and read unlocked.
 //  - LiveInBetween prepares a pair once (bounded cache, engine/service/live_blends.h) and evaluates
 //    the in-between per call without a lock; GetMesh likewise caches plans with part surfaces.
 //    With Options::live_slots = N, at most N LiveInBetween calls compute at once, admitted oldest
@@ -82,7 +84,8 @@ class QueryService final : public QueryServiceBase {
   /// the analysis it started with.
   void set_analysis(std::shared_ptr<const storage::AnalysisReader> analysis, std::string problem);
 
-  /// Looks at RESULTS/blends/ again (runs published or republished since). Callable while serving.
+  /// Looks at RESULTS/blends/ again (runs started, committed to, published or republished since).
+  /// Callable while serving.
   void rescan_blends();
 
   grpc::ServerUnaryReactor* GetStoreStatus(grpc::CallbackServerContext* context, const v1::GetStoreStatusRequest* request,
