@@ -113,6 +113,36 @@ Correspondence build_correspondence(const ShapeSamples& searched_source, const D
   return Correspondence{raw};
 }
 
+// Removes `drop` (sorted (source, target) pairs) from the matches: a match loses a target part all
+// of whose pairs with its source parts are dropped, then a source part likewise; a match left
+// without a side goes. Cut pieces follow their target parts.
+void remove_pairs(Correspondence& c, const std::vector<std::pair<PartId, PartId>>& drop) {
+  if (drop.empty()) return;
+  const auto dropped = [&](PartId s, PartId t) { return std::binary_search(drop.begin(), drop.end(), std::pair{s, t}); };
+  std::vector<PartMatch> kept;
+  for (PartMatch& m : c.matches) {
+    PartMatch out = m;
+    out.target.clear();
+    out.pieces.clear();
+    for (std::size_t k = 0; k < m.target.size(); ++k) {
+      const PartId t = m.target[k];
+      if (std::all_of(m.source.begin(), m.source.end(), [&](PartId s) { return dropped(s, t); })) continue;
+      out.target.push_back(t);
+      if (!m.pieces.empty()) out.pieces.push_back(m.pieces[k]);
+    }
+    std::erase_if(out.source, [&](PartId s) {
+      return std::all_of(out.target.begin(), out.target.end(), [&](PartId t) { return dropped(s, t); });
+    });
+    if (out.source.empty() || out.target.empty()) continue;
+    if (out.source.size() == 1 && out.target.size() == 1) {
+      out.split = SplitForm::None;
+      out.pieces.clear();
+    }
+    kept.push_back(std::move(out));
+  }
+  c.matches = std::move(kept);
+}
+
 StructureGraph build_deformed(const ShapeSamples& source, const ShapeSamples& target, const DeformedShape& state) {
   StructureGraph g = source.graph();
   for (PartId p : g.parts.ids()) {
@@ -397,6 +427,12 @@ GeoTopoResult correspond(const PreparedShape& source, const PreparedShape& targe
       result.correspondence.matches.push_back(PartMatch{{s}, {t}, MatchOrigin::Coverage});
     }
     merge_matches(result.correspondence.matches);
+  }
+  if (options.reporting.drop_flat_pair_folds) {
+    const ShapeSamples& in_source = win.reversed ? *win.target : *win.source;
+    const ShapeSamples& in_target = win.reversed ? *win.source : *win.target;
+    const std::vector<std::pair<PartId, PartId>> pairs = result.correspondence.pairs();
+    remove_pairs(result.correspondence, flat_pair_folds(in_source, in_target, pairs));
   }
   result.unmatched_source = unmatched_source(result.correspondence, source.input());
   result.unmatched_target = unmatched_target(result.correspondence, target.input());

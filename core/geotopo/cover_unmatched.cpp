@@ -6,6 +6,9 @@
 #include <cmath>
 #include <limits>
 #include <optional>
+#include <string>
+
+#include "core/common/errors.h"
 
 namespace topomorph {
 namespace {
@@ -258,6 +261,62 @@ std::vector<std::pair<PartId, PartId>> cover_unmatched_by_reflection(const Shape
       if (best.is_valid() && covers_back(*folded_part[source.groups()[best].members[0].index()], tpart, false))
         for (const PartId m : source.groups()[best].members) out.emplace_back(m, t);
     }
+  }
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
+
+namespace {
+
+// Which parts of a shape are members of a flat left / right pair (as flat_pair_folds), and which
+// are narrow single parts on the plane, each with its reach across the plane relative to the
+// shape's extent (the pair's whole span for members).
+struct PlaneRoles {
+  std::vector<double> flat_span;    // > 0: member of a flat pair, the pair's relative span
+  std::vector<double> single_span;  // > 0: single part centred on the plane, its relative reach
+};
+
+PlaneRoles plane_roles(const ShapeSamples& s, int k) {
+  const StructureGraph& g = s.graph();
+  const Box3 box = g.bounding_box();
+  const double plane = box.center()[k], extent = std::max(box.sizes()[k], 1e-9);
+  PlaneRoles roles{std::vector<double>(g.parts.size(), 0.0), std::vector<double>(g.parts.size(), 0.0)};
+  for (const SearchGroupId id : s.groups().ids()) {
+    const SearchGroup& grp = s.groups()[id];
+    if (grp.is_single()) {
+      const Box3 b = g.parts[grp.members[0]].bounding_box();
+      if (centred_on(b, k, plane, extent)) roles.single_span[grp.members[0].index()] = std::max(b.sizes()[k], 1e-12) / extent;
+      continue;
+    }
+    if (grp.kind != SymmetryKind::Reflection || grp.members.size() != 2 || !centred_on(grp.box, k, plane, extent)) continue;
+    const bool flat = std::all_of(grp.members.begin(), grp.members.end(), [&](PartId p) {
+      const Vec3 size = g.parts[p].bounding_box().sizes();
+      return size[k] > std::max(size[(k + 1) % 3], size[(k + 2) % 3]);
+    });
+    if (flat)
+      for (const PartId p : grp.members) roles.flat_span[p.index()] = grp.box.sizes()[k] / extent;
+  }
+  return roles;
+}
+
+}  // namespace
+
+std::vector<std::pair<PartId, PartId>> flat_pair_folds(const ShapeSamples& source, const ShapeSamples& target,
+                                                       std::span<const std::pair<PartId, PartId>> pairs) {
+  std::vector<std::pair<PartId, PartId>> out;
+  const int k = source.mirror_axis();
+  if (k < 0 || k != target.mirror_axis()) return out;
+  const PlaneRoles a = plane_roles(source, k), b = plane_roles(target, k);
+  const auto folds = [](double flat_span, double single_span) {
+    return flat_span > 0.0 && single_span > 0.0 && single_span < 0.5 * flat_span;
+  };
+  for (const auto& [s, t] : pairs) {
+    TOPOMORPH_CHECK(s.index() < a.flat_span.size() && t.index() < b.flat_span.size(),
+                    "flat_pair_folds: pair (" + std::to_string(s.index()) + ", " + std::to_string(t.index()) +
+                        ") names a part outside the shapes");
+    if (folds(a.flat_span[s.index()], b.single_span[t.index()]) || folds(b.flat_span[t.index()], a.single_span[s.index()]))
+      out.emplace_back(s, t);
   }
   std::sort(out.begin(), out.end());
   out.erase(std::unique(out.begin(), out.end()), out.end());

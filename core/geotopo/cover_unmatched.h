@@ -48,4 +48,17 @@ namespace topomorph {
                                                                                    std::span<const PartId> unmatched,
                                                                                    double max_distance);
 
+/// Matches across the mirror plane that fold a flat pair (issue 15 class 4, airplanes): of `pairs`
+/// (source part, target part), those that match a member of one shape's flat left / right pair —
+/// a two-member reflection group centred on the mirror plane whose members each reach farther
+/// across the plane than along it (stabilizers, wings) — onto a single part of the other shape
+/// centred on that plane whose reach across it is under half the pair's span (each relative to its
+/// shape's extent across the plane): a tail fin, a fuselage. Such a match turns a horizontal pair
+/// into an upright part (a low tail's stabilizers onto a T-tail's fin, where the centre gate keeps
+/// them from the T-tail's stabilizers); a one-piece stabilizer or wing spanning the pair's width
+/// is not affected. Both shapes must have the same clear global mirror plane
+/// (ShapeSamples::mirror_axis), else nothing is returned. \return a sorted subset of `pairs`.
+[[nodiscard]] std::vector<std::pair<PartId, PartId>> flat_pair_folds(const ShapeSamples& source, const ShapeSamples& target,
+                                                                     std::span<const std::pair<PartId, PartId>> pairs);
+
 }  // namespace topomorph

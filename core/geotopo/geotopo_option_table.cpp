@@ -15,6 +15,7 @@ GeoTopoOptions geotopo_preset(GeoTopoPreset preset) {
     o.reporting.expand_repeated_groups = false;
     o.reporting.cover_distance = 0.0;
     o.reporting.reflection_cover_distance = 0.0;
+    o.reporting.drop_flat_pair_folds = false;
     o.splits.sheet_splits_onto_arrays_only = false;
   }
   return o;

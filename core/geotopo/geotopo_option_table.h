@@ -184,6 +184,12 @@ void visit_geotopo_fields(Visitor&& visit) {
                  0, Ours},
       [](auto& o) -> auto& { return o.reporting.reflection_cover_distance; });
   visit(
+      OptionInfo{"reporting.drop_flat_pair_folds", "--keep-flat-pair-folds",
+                 "Drop pairs that fold a flat left / right pair (stabilizers, wings) onto a narrow part on the mirror plane "
+                 "(a fin)",
+                 0, Ours},
+      [](auto& o) -> auto& { return o.reporting.drop_flat_pair_folds; });
+  visit(
       OptionInfo{"splits.sheet_splits_onto_arrays_only", "--any-sheet-split",
                  "A sheet splits onto several curves only when they are a translational array (the code: any group)", 0, Ours},
       [](auto& o) -> auto& { return o.splits.sheet_splits_onto_arrays_only; });

@@ -131,6 +131,12 @@ struct ReportingOptions {
   /// distance (the coverage test, unit-height units): the thesis' one-to-many split of one fin onto
   /// two, one rear wheel onto a tricycle's two. 0 = off.
   double reflection_cover_distance = 0.05;
+  /// Drop reported pairs that fold a flat left / right pair (stabilizers, wings) onto a narrow
+  /// single part on the mirror plane (a fin, a fuselage), either way (flat_pair_folds; issue 15
+  /// class 4). The one-to-one search must place every source group, and a pair the centre gate
+  /// keeps from its counterpart (a low tail's stabilizers against a T-tail's) lands there. Last,
+  /// after both completions. false = report them, the thesis' and the code's output.
+  bool drop_flat_pair_folds = true;
 };
 
 /// Which one-to-many assignments the search may try (thesis §3.5 "split").

@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <limits>
 #include <map>
 #include <string>
 #include <utility>
@@ -31,6 +32,7 @@ int main(int argc, char** argv) {
   bool direction_study = false;        // also score each direction alone and the better of the two
   std::size_t wrong_pair_listing = 0;  // list the most frequent wrong (source label, target label) pairs
   bool turn_study = false;             // print both turn pre-tests' distances of every pair
+  bool alignment_study = false;        // print per pair both alignments' searched keys and scores
   std::map<std::pair<std::string, std::string>, std::size_t> wrong_pairs, missed_pairs;
   CLI::App app{"GeoTopo quality and speed on the procedural benchmark (thesis Table 3.3 layout)"};
   std::size_t count = spec.count;
@@ -44,6 +46,9 @@ int main(int argc, char** argv) {
   app.add_flag("--direction-study", direction_study, "Score each direction alone and the better of the two");
   app.add_flag("--turn-study", turn_study,
                "Print per pair 'turn-study CATEGORY up down (height profile) up down (chamfer) TRUTH_TURNED'");
+  app.add_flag("--alignment-study", alignment_study,
+               "Print per pair 'alignment-study CATEGORY profile-up profile-down chamfer-up chamfer-down TRUTH_TURNED "
+               "key-up P-up R-up key-turned P-turned R-turned' (each alignment searched alone, both directions)");
   app.add_option("--wrong-pairs", wrong_pair_listing, "List the N most frequent wrong (source label, target label) pairs");
   engine::add_geotopo_flags(&app, with_sym);
   CLI11_PARSE(app, argc, argv);
@@ -53,10 +58,17 @@ int main(int argc, char** argv) {
 
   GeoTopoOptions no_sym = with_sym;
   no_sym.use_symmetry = false;
-  std::vector<PreparedShape> prepared, prepared_nosym;
+  std::vector<PreparedShape> prepared, prepared_nosym, prepared_turned;
   std::vector<BaselineShape> baseline;
   for (const CollectionShape& s : shapes) {
     prepared.emplace_back(s.shape.graph, with_sym);
+    if (alignment_study) {
+      StructureGraph turned = s.shape.graph;
+      Affine3 half = Affine3::Identity();
+      half.rotate(Eigen::AngleAxisd(3.14159265358979323846, Vec3::UnitZ()));
+      turned.transform(half);
+      prepared_turned.emplace_back(turned, with_sym);
+    }
     prepared_nosym.emplace_back(s.shape.graph, no_sym);
     baseline.push_back(prepare_baseline_shape(s.shape.graph));
   }
@@ -90,6 +102,35 @@ int main(int argc, char** argv) {
         }
         std::printf("turn-study %s %.6f %.6f %.6f %.6f %d\n", cat.c_str(), d[0], d[1], d[2], d[3],
                     shapes[i].shape.turned != shapes[j].shape.turned ? 1 : 0);
+        continue;
+      }
+      if (alignment_study) {
+        // The pre-tests' distances, then each alignment searched alone (the target turned in its input).
+        GeoTopoOptions probe = with_sym;
+        probe.search.local_width = probe.search.global_width = 1;
+        probe.coarse_part_count = 1;
+        probe.both_directions = false;
+        probe.alignment.try_turn = probe.alignment.turn_by_alignment = true;
+        double d[4];
+        for (int k = 0; k < 2; ++k) {
+          probe.alignment.turn_test = k == 0 ? TurnTest::HeightProfile : TurnTest::Chamfer;
+          const GeoTopoResult g = correspond(prepared[i], prepared[j], probe);
+          d[2 * k] = g.trace.alignment_upright;
+          d[2 * k + 1] = g.trace.alignment_turned;
+        }
+        GeoTopoOptions fixed = with_sym;
+        fixed.alignment.try_turn = false;
+        std::printf("alignment-study %s %.6f %.6f %.6f %.6f %d", cat.c_str(), d[0], d[1], d[2], d[3],
+                    shapes[i].shape.turned != shapes[j].shape.turned ? 1 : 0);
+        for (const PreparedShape* t : {&prepared[j], &prepared_turned[j]}) {
+          const GeoTopoResult g = correspond(prepared[i], *t, fixed);
+          double key = std::numeric_limits<double>::infinity();
+          for (const SearchRun& run : g.trace.runs)
+            key = std::min(key, fixed.direction_rule == DirectionRule::SummedEnergy ? run.terms.summed : run.energy);
+          const PairEvaluation e = evaluate_pair(g.correspondence.pairs(), li, lj);
+          std::printf(" %.6f %.4f %.4f", key, e.fine.precision, e.fine.recall);
+        }
+        std::printf(" %s %s\n", shapes[i].name.c_str(), shapes[j].name.c_str());
         continue;
       }
       const BaselineResult b = correspond_baseline(baseline[i], baseline[j]);

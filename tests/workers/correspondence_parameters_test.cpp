@@ -159,6 +159,7 @@ TEST(CorrespondenceParameters, EveryFieldChangesTheDescription) {
       {"geotopo.reporting.position_pairing_tolerance", [](auto& p) { p.geotopo.reporting.position_pairing_tolerance = 0.4; }},
       {"geotopo.reporting.cover_distance", [](auto& p) { p.geotopo.reporting.cover_distance = 0.02; }},
       {"geotopo.reporting.reflection_cover_distance", [](auto& p) { p.geotopo.reporting.reflection_cover_distance = 0.02; }},
+      {"geotopo.reporting.drop_flat_pair_folds", [](auto& p) { p.geotopo.reporting.drop_flat_pair_folds = false; }},
       {"geotopo.splits.sheet_splits_onto_arrays_only", [](auto& p) { p.geotopo.splits.sheet_splits_onto_arrays_only = false; }},
       {"geotopo.splits.allow_equal_length_cuts", [](auto& p) { p.geotopo.splits.allow_equal_length_cuts = false; }},
       {"geotopo.splits.max_cut_pieces", [](auto& p) { p.geotopo.splits.max_cut_pieces = 5; }},

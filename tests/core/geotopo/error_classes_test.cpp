@@ -3,10 +3,12 @@
 // the matcher got wrong before each fix, with the option that fixes it on and off.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <numbers>
 #include <set>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "core/evaluation/precision_recall.h"
 #include "core/geotopo/correspond.h"
@@ -171,6 +173,63 @@ TEST(TurnConsensus, AgreeingTestsStillTurnATurnedCopy) {
   const NamePairs p = name_pairs(r, a, b);
   for (const char* part : {"wheel.front.rim", "handlebar.bar", "seat.saddle", "wheel.rear.rim"})
     EXPECT_TRUE(has(p, part, part)) << part << ": " << listing(p);
+}
+
+// Class 4, airplanes: a flat left / right pair folded onto a narrow part on the mirror plane.
+TEST(FlatPairFolds, AStabilizerPairOntoAFinIsAFoldAndLikePartsAreNot) {
+  const StructureGraph low = constructed_airplane(AirplaneTail::FinAndStabilizers),
+                       high = constructed_airplane(AirplaneTail::TTail), vee = constructed_airplane(AirplaneTail::VTail);
+  const ShapeSamples a(low), b(high), v(vee);
+  const auto id = [](const StructureGraph& g, const char* name) { return g.part_id(name); };
+  const std::vector<std::pair<PartId, PartId>> pairs{
+      {id(low, "tail.stabilizer.left"), id(high, "tail.fin")},              // flat pair onto the fin: a fold
+      {id(low, "tail.stabilizer.right"), id(high, "fuselage")},             // onto the fuselage: a fold
+      {id(low, "tail.fin"), id(high, "tail.stabilizer.left")},              // the other way round: a fold
+      {id(low, "tail.stabilizer.left"), id(high, "tail.stabilizer.left")},  // pair onto pair
+      {id(low, "wing.main.right"), id(high, "wing.main.right")},
+      {id(low, "tail.fin"), id(high, "tail.fin")},
+      {id(low, "fuselage"), id(high, "fuselage")}};
+  std::vector<std::pair<PartId, PartId>> expected(pairs.begin(), pairs.begin() + 3);
+  std::sort(expected.begin(), expected.end());
+  EXPECT_EQ(flat_pair_folds(a, b, pairs), expected);
+  // A V-tail's fins reach along the plane as far as across it: no flat pair, no fold onto a fin.
+  const std::vector<std::pair<PartId, PartId>> fins{{id(vee, "tail.fin.left"), id(low, "tail.fin")},
+                                                    {id(vee, "tail.fin.right"), id(low, "tail.fin")}};
+  EXPECT_TRUE(flat_pair_folds(v, a, fins).empty());
+  // Velocipedes have no clear mirror plane: nothing is a fold.
+  const StructureGraph bike = constructed_velocipede(false);
+  const ShapeSamples c(bike);
+  const std::vector<std::pair<PartId, PartId>> wheels{{id(bike, "pedal.left"), id(bike, "frame.tube.seat")}};
+  EXPECT_TRUE(flat_pair_folds(c, c, wheels).empty());
+}
+
+// The tuning seed 7's airplane_001 (stabilizers on the fin's top) against airplane_007 (a low
+// tail): the centre gate keeps the backward search from pairing the two stabilizer pairs, so it
+// merges airplane_007's stabilizers onto airplane_001's fin (fine precision 0.80). Dropping the
+// fold leaves only right pairs.
+TEST(FlatPairFolds, CorrespondDropsAStabilizerPairMergedOntoAFin) {
+  const ShapeOptions shape = CollectionSpec{}.shape;
+  const GeneratedShape a = generate_shape(Category::Airplane, shape, shape_seed(7, Category::Airplane, 1));
+  const GeneratedShape b = generate_shape(Category::Airplane, shape, shape_seed(7, Category::Airplane, 7));
+  GeoTopoOptions keep;
+  keep.reporting.drop_flat_pair_folds = false;
+  // The generator's part names are opaque: read the pairs by label.
+  const auto label_pairs = [&](const GeoTopoResult& g) {
+    NamePairs out;
+    for (const auto& [x, y] : g.correspondence.pairs()) out.emplace(a.labels[x], b.labels[y]);
+    return out;
+  };
+  const GeoTopoResult before = correspond(a.graph, b.graph, keep);
+  const NamePairs p0 = label_pairs(before);
+  ASSERT_TRUE(has(p0, "tail.fin", "tail.stabilizer.left")) << "the fold is reported without the rule: " << listing(p0);
+  const GeoTopoResult r = correspond(a.graph, b.graph);
+  const NamePairs p = label_pairs(r);
+  for (const auto& [x, y] : p) EXPECT_FALSE(x == "tail.fin" && y.starts_with("tail.stabilizer")) << listing(p);
+  EXPECT_TRUE(has(p, "tail.fin", "tail.fin")) << listing(p);
+  const PairEvaluation e0 = evaluate_pair(before.correspondence.pairs(), a.labels, b.labels);
+  const PairEvaluation e = evaluate_pair(r.correspondence.pairs(), a.labels, b.labels);
+  EXPECT_GT(e.fine.precision, e0.fine.precision);
+  EXPECT_DOUBLE_EQ(e.fine.recall, e0.fine.recall);
 }
 
 }  // namespace
