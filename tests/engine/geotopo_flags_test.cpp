@@ -79,6 +79,7 @@ TEST(GeoTopoFlags, EachFlagSetsItsField) {
                                   "0.02",
                                   "--reflection-cover-distance",
                                   "0.03",
+                                  "--keep-flat-pair-folds",
                                   "--any-sheet-split",
                                   "--no-cuts",
                                   "--max-cut-pieces",
@@ -111,6 +112,7 @@ TEST(GeoTopoFlags, EachFlagSetsItsField) {
   EXPECT_EQ(o.reporting.reflection_cover_distance, 0.03);
   EXPECT_FALSE(o.reporting.expand_repeated_groups);
   EXPECT_EQ(o.reporting.position_pairing_tolerance, 0.4);
+  EXPECT_FALSE(o.reporting.drop_flat_pair_folds);
   EXPECT_FALSE(o.splits.sheet_splits_onto_arrays_only);
   EXPECT_FALSE(o.splits.allow_equal_length_cuts);
   EXPECT_EQ(o.splits.max_cut_pieces, 4u);

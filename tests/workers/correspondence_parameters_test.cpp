@@ -53,19 +53,19 @@ constexpr const char* kAddedField =
 TEST(CorrespondenceParameters, GuardsTheFieldsOfEveryOptionsStruct) {
   EXPECT_EQ(field_count<GeoTopoOptions>(), 14u) << "GeoTopoOptions: " << kAddedField;
   EXPECT_EQ(field_count<AlignmentOptions>(), 7u) << "AlignmentOptions: " << kAddedField;
-  EXPECT_EQ(field_count<ReportingOptions>(), 4u) << "ReportingOptions: " << kAddedField;
+  EXPECT_EQ(field_count<ReportingOptions>(), 5u) << "ReportingOptions: " << kAddedField;
   EXPECT_EQ(field_count<SplitOptions>(), 3u) << "SplitOptions: " << kAddedField;
-  // The option table lists every leaf once: 14 direct fields, 5 of them structs of 5 + 3 + 7 + 4 + 3.
+  // The option table lists every leaf once: 14 direct fields, 5 of them structs of 5 + 3 + 7 + 5 + 3.
   std::size_t table = 0;
   visit_geotopo_fields([&table](const OptionInfo&, auto) { ++table; });
-  EXPECT_EQ(table, 14u - 5u + 5u + 3u + 7u + 4u + 3u) << "core/geotopo/geotopo_option_table.h misses a field";
+  EXPECT_EQ(table, 14u - 5u + 5u + 3u + 7u + 5u + 3u) << "core/geotopo/geotopo_option_table.h misses a field";
   EXPECT_EQ(field_count<BeamSearchOptions>(), 5u) << "BeamSearchOptions: " << kAddedField;
   EXPECT_EQ(field_count<EnergyWeights>(), 3u) << "EnergyWeights: " << kAddedField;
   EXPECT_EQ(field_count<BaselineOptions>(), 8u) << "BaselineOptions: " << kAddedField;
   EXPECT_EQ(field_count<VerticalReflectionOptions>(), 3u) << "VerticalReflectionOptions: " << kAddedField;
   EXPECT_EQ(field_count<CorrespondenceParameters>(), 4u) << "CorrespondenceParameters: " << kAddedField;
   // Sizes too: a field whose type changed (say, to an enum with a new meaning) may need a new text.
-  EXPECT_EQ(sizeof(GeoTopoOptions), 184u) << "GeoTopoOptions: " << kAddedField << " (and its size)";
+  EXPECT_EQ(sizeof(GeoTopoOptions), 192u) << "GeoTopoOptions: " << kAddedField << " (and its size)";
   EXPECT_EQ(sizeof(BaselineOptions), 64u) << "BaselineOptions: " << kAddedField << " (and its size)";
 }
 
@@ -82,8 +82,8 @@ TEST(CorrespondenceParameters, DescriptionIsSortedKeyValueLines) {
     ASSERT_NE(eq, std::string::npos) << line;
     EXPECT_TRUE(keys.insert(line.substr(0, eq)).second) << "twice: " << line;
   }
-  // method + seed + 10 baseline leaves + 31 GeoTopo leaves.
-  EXPECT_EQ(l.size(), 43u) << text;
+  // method + seed + 10 baseline leaves + 32 GeoTopo leaves.
+  EXPECT_EQ(l.size(), 44u) << text;
   // Values follow the options' defaults (which the matcher's authors may retune), so the numbers
   // below are read from a changed copy rather than assumed.
   CorrespondenceParameters p;
