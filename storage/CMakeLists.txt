@@ -3,6 +3,7 @@
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+find_package(ZLIB REQUIRED)  # direct chunk writes deflate as HDF5's filter does (hdf5_file.cpp)
 
 add_library(topomorph_storage STATIC
   # shape and label formats
@@ -51,4 +52,4 @@ add_library(topomorph_storage STATIC
 add_library(topomorph::storage ALIAS topomorph_storage)
 target_link_libraries(topomorph_storage
   PUBLIC topomorph::core
-  PRIVATE pugixml::pugixml nlohmann_json::nlohmann_json HDF5::HDF5 fmt::fmt PkgConfig::XXHASH PkgConfig::CAIRO)
+  PRIVATE pugixml::pugixml nlohmann_json::nlohmann_json HDF5::HDF5 fmt::fmt PkgConfig::XXHASH PkgConfig::CAIRO ZLIB::ZLIB)

@@ -15,6 +15,7 @@
 #include "storage/hdf5_file.h"
 #include "storage/hdf5_library.h"
 #include "storage/json_fields.h"
+#include "storage/parallel_for.h"
 #include "storage/result_schema.h"
 #include "storage/run_parameters.h"
 
@@ -267,6 +268,10 @@ std::vector<BlendRecord> BlendStore::records() const {
 
 void BlendStore::for_each_pair(
     const std::function<void(std::uint32_t pair, const std::vector<BlendRecord>& records)>& visit) const {
+  visit_pairs([&](std::uint32_t pair, std::vector<BlendRecord>& records) { visit(pair, records); });
+}
+
+void BlendStore::visit_pairs(const std::function<void(std::uint32_t pair, std::vector<BlendRecord>& records)>& visit) const {
   std::vector<BlendRecord> current;
   std::uint32_t next = 0;  // the next pair to visit
   const auto flush_until = [&](std::uint32_t pair) {
@@ -292,6 +297,8 @@ namespace {
 /// paths: 0.66 s and 6.8 MB against 0.38 s and 3.4 MB for 20 MB of records); a reader of one graph
 /// inflates at most two 256 KiB chunks.
 constexpr std::size_t kGraphChunkBytes = std::size_t{256} << 10;
+/// Pairs whose distinct selections are computed together on the first pass.
+constexpr std::size_t kSelectWindowPairs = 8;
 
 /// uint8 texts back to back and their n+1 offsets.
 void write_texts(H5File& f, const char* offsets_name, const char* bytes_name, const std::vector<const std::string*>& texts) {
@@ -307,7 +314,7 @@ void write_texts(H5File& f, const char* offsets_name, const char* bytes_name, co
 
 }  // namespace
 
-void BlendStore::consolidate(const BlendSelector& select) const {
+void BlendStore::consolidate(const BlendSelector& select, const ParallelFor& parallel) const {
   const BlendManifest& m = manifest_;
   const std::size_t pair_count = m.pairs.size();
   const std::size_t n = m.paths;
@@ -326,9 +333,8 @@ void BlendStore::consolidate(const BlendSelector& select) const {
   std::vector<std::vector<std::pair<std::uint32_t, std::uint32_t>>> distinct_of(pair_count);
   std::uint64_t committed = 0, ib_rows = 0, local_t_total = 0, graph_bytes = 0;
 
-  for_each_pair([&](std::uint32_t q, const std::vector<BlendRecord>& records) {
+  const auto absorb = [&](std::uint32_t q, const std::vector<BlendRecord>& records, BlendSelection selection) {
     const std::size_t nodes = m.pairs[q].nodes.size();
-    BlendSelection selection = select(q, records);
     for (std::size_t r = 0; r < selection.ranking.size(); ++r) {
       TOPOMORPH_CHECK(selection.ranking[r] < n, fmt::format("pair {}: ranked path {} out of range", q, selection.ranking[r]));
       rank[q * n + selection.ranking[r]] = static_cast<std::uint32_t>(r);
@@ -359,7 +365,6 @@ void BlendStore::consolidate(const BlendSelector& select) const {
                                                                rec.path, b.index, b.local_t.size(), nodes));
         ++ib_rows;
         local_t_total += b.local_t.size();
-        graph_bytes += b.graph_json.size();
         if (next < selection.distinct.size() && selection.distinct[next].first == rec.path &&
             selection.distinct[next].second == b.index)
           ++next;
@@ -372,7 +377,33 @@ void BlendStore::consolidate(const BlendSelector& select) const {
     distinct_of[q] = std::move(selection.distinct);
     distinct_offsets.push_back(distinct_offsets.back() + distinct_of[q].size());
     local_t_offsets.push_back(local_t_total);
+  };
+  // The selections of kSelectWindowPairs pairs at a time are computed in parallel (k-medoids over
+  // each pair's descriptors), then absorbed in pair order. The window's records drop the graph
+  // texts the selection does not read (it reads a graph only for an in-between without a
+  // descriptor), so memory stays at one pair's records plus the window's descriptors.
+  struct WindowPair {
+    std::uint32_t pair = 0;
+    std::vector<BlendRecord> records;
+    BlendSelection selection;
+  };
+  std::vector<WindowPair> window;
+  const auto absorb_window = [&] {
+    run_parallel(parallel, window.size(),
+                 [&](std::size_t i) { window[i].selection = select(window[i].pair, window[i].records); });
+    for (WindowPair& w : window) absorb(w.pair, w.records, std::move(w.selection));
+    window.clear();
+  };
+  visit_pairs([&](std::uint32_t q, std::vector<BlendRecord>& records) {
+    for (BlendRecord& rec : records)
+      for (BlendInBetweenRecord& b : rec.inbetweens) {
+        graph_bytes += b.graph_json.size();
+        if (b.descriptor) std::string().swap(b.graph_json);
+      }
+    window.push_back({q, std::move(records), {}});
+    if (window.size() == kSelectWindowPairs) absorb_window();
   });
+  absorb_window();
   for (std::size_t t = 0; t < tasks; ++t) {
     ib_offsets[t + 1] += ib_offsets[t];
     slot_offsets[t + 1] += slot_offsets[t];
@@ -477,6 +508,7 @@ void BlendStore::consolidate(const BlendSelector& select) const {
           local_t(f, schema::kBlendIbLocalT, H5T_NATIVE_DOUBLE, local_t_total, 8),
           graph_offsets(f, schema::kBlendIbGraphOffsets, H5T_NATIVE_UINT64, ib_rows + 1, 8),
           graphs(f, schema::kBlendIbGraphs, H5T_NATIVE_UINT8, graph_bytes, 1, kGraphChunkBytes);
+      graphs.deflate_with(parallel);
       std::uint64_t row = 0, graph_end = 0;
       graph_offsets.push(&graph_end);
       for_each_pair([&](std::uint32_t q, const std::vector<BlendRecord>& records) {

@@ -23,6 +23,7 @@
 #include "core/graph/structure_graph.h"
 #include "storage/batch_log.h"
 #include "storage/blend_record.h"
+#include "storage/parallel_for.h"
 
 namespace topomorph::storage {
 
@@ -132,10 +133,16 @@ class BlendStore {
   /// in-between columns streamed chunk by chunk), so memory is the path columns plus one pair's
   /// records, never the run's in-betweens.
   /// \throw IoError, StoreError
-  void consolidate(const BlendSelector& select) const;
+  /// `parallel` (empty: this thread) runs the selections of a few pairs at a time (so `select`
+  /// may be called concurrently for different pairs; it is given records whose in-betweens carry
+  /// their graph text only when they have no descriptor) and deflates the in-between graph texts
+  /// a few chunks at a time; blends.h5 has the same bytes whatever `parallel` is.
+  void consolidate(const BlendSelector& select, const ParallelFor& parallel = {}) const;
 
  private:
   BlendStore() = default;
+  /// for_each_pair, handing over each pair's records (the visitor may move them away).
+  void visit_pairs(const std::function<void(std::uint32_t pair, std::vector<BlendRecord>& records)>& visit) const;
   BlendManifest manifest_;
   std::optional<BatchLog> log_;
 };

@@ -4,6 +4,7 @@
 
 #include <fcntl.h>
 #include <unistd.h>
+#include <zlib.h>
 
 #include <algorithm>
 #include <cerrno>
@@ -187,22 +188,85 @@ void RowWriter::push_rows(const void* rows, std::size_t count) {
   }
 }
 
+void H5File::write_block(hid_t dataset, const std::string& name, hid_t type, int rank, const hsize_t* start, const hsize_t* count,
+                         const void* data) {
+  H5Id fspace(H5Dget_space(dataset), H5Sclose);
+  H5Sselect_hyperslab(fspace.get(), H5S_SELECT_SET, start, nullptr, count, nullptr);
+  H5Id mspace(H5Screate_simple(rank, count, nullptr), H5Sclose);
+  if (H5Dwrite(dataset, type, mspace.get(), fspace.get(), H5P_DEFAULT, data) < 0) fail("cannot write dataset " + name);
+}
+
 void RowWriter::flush() {
   const std::size_t rows = buffer_.size() / element_size_;
   if (rows == 0) return;
   if (written_ + rows > total_) file_.fail(name_ + ": more rows than planned");
-  H5Id fspace(H5Dget_space(dataset_.get()), H5Sclose);
+  if (direct_) {
+    // HDF5 would evict the oldest cached chunk to make room for this one: write it now.
+    if (queued_.size() >= cache_chunks_) write_oldest();
+    queued_.push_back({std::move(buffer_), {}, false});
+    buffer_ = std::vector<char>();
+    buffer_.reserve(chunk_rows_ * element_size_);
+    if (cache_chunks_ == 0) write_oldest();
+    written_ += rows;
+    return;
+  }
   const hsize_t start[1] = {written_}, n[1] = {rows};
-  H5Sselect_hyperslab(fspace.get(), H5S_SELECT_SET, start, nullptr, n, nullptr);
-  H5Id mspace(H5Screate_simple(1, n, nullptr), H5Sclose);
-  if (H5Dwrite(dataset_.get(), type_, mspace.get(), fspace.get(), H5P_DEFAULT, buffer_.data()) < 0)
-    file_.fail("cannot write dataset " + name_);
+  file_.write_block(dataset_.get(), name_, type_, 1, start, n, buffer_.data());
   written_ += rows;
   buffer_.clear();
 }
 
+void RowWriter::deflate_with(ParallelFor parallel) {
+  TOPOMORPH_CHECK(element_size_ == 1, name_ + ": direct chunk writes are for byte datasets (no shuffle filter)");
+  TOPOMORPH_CHECK(written_ == 0 && buffer_.empty(), name_ + ": deflate_with after rows were pushed");
+  if (total_ == 0) return;  // no chunks (create_array stores an empty dataset unfiltered)
+  // How many chunks the dataset's chunk cache holds (HDF5's default: 1 MiB, 521 slots).
+  H5Id dapl(H5Dget_access_plist(dataset_.get()), H5Pclose);
+  std::size_t slots = 0, bytes = 0;
+  double w0 = 0;
+  if (dapl.get() < 0 || H5Pget_chunk_cache(dapl.get(), &slots, &bytes, &w0) < 0)
+    file_.fail("cannot read the chunk cache of dataset " + name_);
+  const std::size_t chunk_bytes = std::min(chunk_rows_, total_) * element_size_;
+  cache_chunks_ = chunk_bytes > bytes ? 0 : std::min(bytes / chunk_bytes, slots);
+  parallel_ = std::move(parallel);
+  direct_ = true;
+}
+
+void RowWriter::write_oldest() {
+  TOPOMORPH_CHECK(!queued_.empty(), name_ + ": no chunk to write");
+  if (!queued_.front().deflated) {
+    // Every queued chunk not deflated yet, together: they are the next ones written.
+    std::vector<QueuedChunk*> todo;
+    for (QueuedChunk& c : queued_)
+      if (!c.deflated) todo.push_back(&c);
+    const std::size_t chunk_bytes = std::min(chunk_rows_, total_) * element_size_;
+    std::vector<int> status(todo.size(), Z_OK);
+    run_parallel(parallel_, todo.size(), [&](std::size_t i) {
+      QueuedChunk& c = *todo[i];
+      c.raw.resize(chunk_bytes, '\0');  // HDF5 fills the rest of a partial chunk with the fill value, 0
+      uLongf size = compressBound(static_cast<uLong>(chunk_bytes));
+      c.deflated_bytes.resize(size);
+      status[i] = compress2(c.deflated_bytes.data(), &size, reinterpret_cast<const Bytef*>(c.raw.data()),
+                            static_cast<uLong>(chunk_bytes), static_cast<int>(schema::kDeflateLevel));
+      c.deflated_bytes.resize(size);
+      std::vector<char>().swap(c.raw);
+      c.deflated = true;
+    });
+    for (int z : status)
+      if (z != Z_OK) file_.fail(name_ + ": deflate failed (zlib status " + std::to_string(z) + ")");
+  }
+  const QueuedChunk& c = queued_.front();
+  const hsize_t offset[1] = {static_cast<hsize_t>(chunks_written_ * std::min(chunk_rows_, total_))};
+  if (H5Dwrite_chunk(dataset_.get(), H5P_DEFAULT, 0, offset, c.deflated_bytes.size(), c.deflated_bytes.data()) < 0)
+    file_.fail("cannot write a chunk of dataset " + name_);
+  ++chunks_written_;
+  queued_.pop_front();
+}
+
 void RowWriter::finish() {
   flush();
+  // Closing the dataset flushes HDF5's chunk cache oldest first.
+  while (!queued_.empty()) write_oldest();
   if (written_ != total_) file_.fail(name_ + ": " + std::to_string(written_) + " rows written of " + std::to_string(total_));
   dataset_.reset();
 }
@@ -259,12 +323,8 @@ void MatrixRowWriter::flush() {
   const std::size_t rows = cols_ == 0 ? 0 : buffer_.size() / cols_;
   if (rows == 0) return;
   if (written_ + rows > rows_) file_.fail(name_ + ": more rows than planned");
-  H5Id fspace(H5Dget_space(dataset_.get()), H5Sclose);
   const hsize_t start[2] = {written_, 0}, n[2] = {rows, cols_};
-  H5Sselect_hyperslab(fspace.get(), H5S_SELECT_SET, start, nullptr, n, nullptr);
-  H5Id mspace(H5Screate_simple(2, n, nullptr), H5Sclose);
-  if (H5Dwrite(dataset_.get(), H5T_NATIVE_DOUBLE, mspace.get(), fspace.get(), H5P_DEFAULT, buffer_.data()) < 0)
-    file_.fail("cannot write dataset " + name_);
+  file_.write_block(dataset_.get(), name_, H5T_NATIVE_DOUBLE, 2, start, n, buffer_.data());
   written_ += rows;
   buffer_.clear();
 }

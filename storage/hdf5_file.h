@@ -7,9 +7,12 @@
 #include <hdf5.h>
 
 #include <cstdint>
+#include <deque>
 #include <filesystem>
 #include <string>
 #include <vector>
+
+#include "storage/parallel_for.h"
 
 namespace topomorph::storage::detail {
 
@@ -130,6 +133,10 @@ class H5File {
   friend class RowWriter;
   friend class MatrixRowWriter;
   [[noreturn]] void fail(const std::string& what) const;
+  /// Writes the block of `rank` dimensions at `start` of size `count` of dataset `name` (open as
+  /// `dataset`) from `data` (memory type `type`, row-major): RowWriter's and MatrixRowWriter's band.
+  void write_block(hid_t dataset, const std::string& name, hid_t type, int rank, const hsize_t* start, const hsize_t* count,
+                   const void* data);
   /// Creates a rows × cols float64 dataset with write_matrix's chunking and filters.
   H5Id create_matrix(const std::string& name, std::size_t rows, std::size_t cols);
   /// Creates a 1-D dataset of `count` elements with the store's chunking and filters.
@@ -153,14 +160,35 @@ class RowWriter {
   /// Writes the last partial chunk. \throw StoreError when fewer or more rows than `total` arrived
   void finish();
 
+  /// From here on, chunks are deflated by `parallel` (a few at a time) and written to the file as
+  /// they are (H5Dwrite_chunk), each at the moment HDF5's chunk cache of the dataset would have
+  /// written it (when a new chunk needs its room, and oldest first at the end), and each as HDF5's
+  /// deflate filter would have made it (zlib compress2 at the store's level; the last chunk
+  /// zero-padded as HDF5 pads it): the file has the same bytes as with plain writes, whatever
+  /// `parallel` is. Memory: the chunks the cache holds (1 MiB by default), raw and deflated.
+  /// \pre element_size 1 (wider elements are shuffled first), nothing pushed yet
+  void deflate_with(ParallelFor parallel);
+
  private:
+  struct QueuedChunk {
+    std::vector<char> raw;
+    std::vector<unsigned char> deflated_bytes;
+    bool deflated = false;
+  };
   void flush();
+  /// Writes the oldest queued chunk, deflating it (and every queued chunk after it) first.
+  void write_oldest();
   H5File& file_;
   std::string name_;
   H5Id dataset_;
   hid_t type_;
   std::size_t total_, element_size_, chunk_rows_, written_ = 0;
   std::vector<char> buffer_;
+  bool direct_ = false;           ///< deflate_with was called
+  ParallelFor parallel_;          ///< deflate_with's
+  std::size_t cache_chunks_ = 0;  ///< chunks the dataset's chunk cache holds
+  std::size_t chunks_written_ = 0;
+  std::deque<QueuedChunk> queued_;  ///< chunks HDF5 would still hold in its cache, oldest first
 };
 
 /// A rows × cols float64 dataset (write_matrix's layout) of known row count written front to back,

@@ -28,6 +28,7 @@
 #include "engine/cli/exit_codes.h"
 #include "engine/cli/store_distances.h"
 #include "scheduler/interrupt.h"
+#include "scheduler/local_executor.h"
 #include "scheduler/mpi_session.h"
 #include "scheduler/progress.h"
 #include "scheduler/task_dispatcher.h"
@@ -320,6 +321,13 @@ int blends_action(const BlendsOptions& o, const GlobalOptions& global) {
   std::vector<PairFigures> figures(pairs.size());
   const auto consolidate_start = std::chrono::steady_clock::now();
   const double consolidate_cpu_start = process_cpu_seconds();
+  // Consolidation runs on the run's threads (the selections of a few pairs and the deflate of the
+  // graph texts in parallel); blends.h5 has the same bytes at any thread count.
+  const scheduler::LocalExecutor consolidate_executor(o.threads);
+  const storage::ParallelFor parallel = [&consolidate_executor](std::size_t count,
+                                                                const std::function<void(std::size_t)>& body) {
+    consolidate_executor.for_each_index(count, body);
+  };
   blend_store->consolidate([&](std::uint32_t q, const std::vector<storage::BlendRecord>& records) {
     storage::BlendSelection s = select_from_records(records, o.distinct);
     PairFigures& f = figures[q];
@@ -335,7 +343,7 @@ int blends_action(const BlendsOptions& o, const GlobalOptions& global) {
     }
     f.distinct = s.distinct;
     return s;
-  });
+  }, parallel);
   const double consolidate_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - consolidate_start).count();
   const double consolidate_cpu_seconds = process_cpu_seconds() - consolidate_cpu_start;
   // Rank 0's peak now includes consolidation (run.peak_rss_mb was gathered when the paths were done).
