@@ -128,6 +128,11 @@ void H5File::write_array(const std::string& name, hid_t type, const void* data, 
 }
 
 void H5File::write_raw_array(const std::string& name, hid_t type, const void* data, std::size_t count) {
+  H5Id ds = create_raw_array(name, type, count);
+  if (count > 0 && H5Dwrite(ds.get(), type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0) fail("cannot write dataset " + name);
+}
+
+H5Id H5File::create_raw_array(const std::string& name, hid_t type, std::size_t count) {
   const hsize_t dims[1] = {count};
   H5Id space(H5Screate_simple(1, dims, nullptr), H5Sclose);
   H5Id dcpl = plist(H5P_DATASET_CREATE);
@@ -135,7 +140,20 @@ void H5File::write_raw_array(const std::string& name, hid_t type, const void* da
   H5Pset_layout(dcpl.get(), H5D_CONTIGUOUS);
   H5Id ds(H5Dcreate2(id(), name.c_str(), type, space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT), H5Dclose);
   if (ds.get() < 0) fail("cannot create dataset " + name);
-  if (count > 0 && H5Dwrite(ds.get(), type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0) fail("cannot write dataset " + name);
+  return ds;
+}
+
+void H5File::write_raw_pieces(const std::string& name, const std::vector<std::string_view>& pieces) {
+  std::size_t count = 0;
+  for (std::string_view p : pieces) count += p.size();
+  H5Id ds = create_raw_array(name, H5T_NATIVE_UINT8, count);
+  std::size_t at = 0;
+  for (std::string_view p : pieces) {
+    if (p.empty()) continue;
+    const hsize_t start[1] = {at}, n[1] = {p.size()};
+    write_block(ds.get(), name, H5T_NATIVE_UINT8, 1, start, n, p.data());
+    at += p.size();
+  }
 }
 
 H5Id H5File::create_array(const std::string& name, hid_t type, std::size_t count, std::size_t element_size,
@@ -201,8 +219,15 @@ void RowWriter::flush() {
   if (rows == 0) return;
   if (written_ + rows > total_) file_.fail(name_ + ": more rows than planned");
   if (direct_) {
+    if (cache_chunks_ > 0 && written_ == 0) {
+      // The first write of a dataset creates its chunk index (H5D__alloc_storage), and where the
+      // index lies depends on when that happens, so the first chunk goes in as before: through the
+      // cache, where it stays until H5Dwrite_chunk replaces it (evicting it unwritten).
+      const hsize_t start[1] = {0}, n[1] = {rows};
+      file_.write_block(dataset_.get(), name_, type_, 1, start, n, buffer_.data());
+    }
     // HDF5 would evict the oldest cached chunk to make room for this one: write it now.
-    if (queued_.size() >= cache_chunks_) write_oldest();
+    if (cache_chunks_ > 0 && queued_.size() >= cache_chunks_) write_oldest();
     queued_.push_back({std::move(buffer_), {}, false});
     buffer_ = std::vector<char>();
     buffer_.reserve(chunk_rows_ * element_size_);

@@ -10,6 +10,7 @@
 #include <deque>
 #include <filesystem>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "storage/parallel_for.h"
@@ -97,6 +98,9 @@ class H5File {
   /// written once and read back by row ranges soon after (a batch's records), where compression
   /// costs more CPU than the disk it saves.
   void write_raw_array(const std::string& name, hid_t type, const void* data, std::size_t count);
+  /// write_raw_array of uint8 elements given as pieces stored back to back (each piece is written
+  /// where it lies, without gathering the pieces into one buffer first).
+  void write_raw_pieces(const std::string& name, const std::vector<std::string_view>& pieces);
   /// Fixed-length, null-padded strings (length of the longest, at least 1).
   void write_strings(const std::string& name, const std::vector<std::string>& values);
   /// rows × cols doubles, chunked and compressed.
@@ -137,6 +141,8 @@ class H5File {
   /// `dataset`) from `data` (memory type `type`, row-major): RowWriter's and MatrixRowWriter's band.
   void write_block(hid_t dataset, const std::string& name, hid_t type, int rank, const hsize_t* start, const hsize_t* count,
                    const void* data);
+  /// Creates a 1-D contiguous, unfiltered dataset of `count` elements (write_raw_array's layout).
+  H5Id create_raw_array(const std::string& name, hid_t type, std::size_t count);
   /// Creates a rows × cols float64 dataset with write_matrix's chunking and filters.
   H5Id create_matrix(const std::string& name, std::size_t rows, std::size_t cols);
   /// Creates a 1-D dataset of `count` elements with the store's chunking and filters.

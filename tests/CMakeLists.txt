@@ -29,7 +29,7 @@ topomorph_add_test_binary(topomorph_core_tests LABEL fast SOURCES ${core_test_so
 
 set(storage_test_sources)
 include(storage/sources.cmake)
-topomorph_add_test_binary(topomorph_storage_tests LABEL fast SOURCES ${storage_test_sources} LIBS topomorph::storage nlohmann_json::nlohmann_json)
+topomorph_add_test_binary(topomorph_storage_tests LABEL fast SOURCES ${storage_test_sources} LIBS topomorph::storage nlohmann_json::nlohmann_json HDF5::HDF5)
 
 set(workers_test_sources)
 include(workers/sources.cmake)

@@ -4,8 +4,11 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
+#include <chrono>
 #include <fstream>
 #include <sstream>
+#include <thread>
 
 #include "core/blend/sample_blend_paths.h"
 #include "core/common/errors.h"
@@ -231,6 +234,57 @@ TEST(BlendStore, AKilledRunResumesToIdenticalBytes) {
     out.put('\x5a');
   }
   EXPECT_THROW((void)storage::BlendReader::open(dir), StoreError);
+}
+
+TEST(BlendStore, ConsolidationOnThreadsWritesTheSameBytes) {
+  const Fixture f;
+  const TempDir tmp;
+  // Graph texts of ~100 KB (each in-between's text repeated), so the in-between graphs span many
+  // 256 KiB chunks and the chunk cache's evictions; two pairs, so selections run side by side.
+  std::size_t text_bytes = 0;
+  const auto big = [&f, &text_bytes](std::initializer_list<std::size_t> paths, std::uint32_t pair) {
+    std::vector<storage::TaskRecord> out;
+    for (std::size_t p : paths) {
+      storage::BlendRecord r = f.record(p);
+      r.pair = pair;
+      for (auto& b : r.inbetweens) {
+        std::string text;
+        for (std::size_t k = 0; text.size() < 100000; ++k) text += b.graph_json + std::to_string(k * p);
+        b.graph_json = text;
+        text_bytes += text.size();
+      }
+      out.push_back({pair * f.options.paths + p, storage::encode_blend_record(r), 0.0});
+    }
+    return out;
+  };
+  std::atomic<int> concurrent{0}, most{0};
+  const auto select = [&](std::uint32_t q, const std::vector<storage::BlendRecord>& records) {
+    most = std::max(most.load(), ++concurrent);
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    for (const auto& r : records)
+      for (const auto& b : r.inbetweens) EXPECT_TRUE(b.graph_json.empty() || !b.descriptor);  // texts left out
+    --concurrent;
+    return selection_of(q, records);
+  };
+  const storage::ParallelFor on_threads = [](std::size_t count, const std::function<void(std::size_t)>& body) {
+    std::vector<std::thread> threads;
+    for (std::size_t i = 0; i < count; ++i) threads.emplace_back([&body, i] { body(i); });
+    for (auto& t : threads) t.join();
+  };
+  std::vector<std::string> files;
+  for (const bool parallel : {false, true}) {
+    const fs::path dir = tmp / (parallel ? "threads" : "serial");
+    storage::BlendStore store = storage::BlendStore::open(dir, f.manifest(9, 2), false);
+    store.commit(big({3, 1, 0}, 1));
+    store.commit(big({0, 4, 2, 1, 3}, 0));
+    store.commit(big({4, 2}, 1));
+    store.consolidate(select, parallel ? on_threads : storage::ParallelFor{});
+    files.push_back(bytes_of(dir / storage::schema::kBlendsFile));
+    EXPECT_TRUE(storage::BlendReader::open(dir, "chair_b", "table_b").complete());
+  }
+  EXPECT_GT(text_bytes / 2, std::size_t{5} * (std::size_t{256} << 10));  // more chunks than the chunk cache holds
+  EXPECT_EQ(files[1], files[0]);
+  EXPECT_EQ(most.load(), 2);  // the two pairs' selections ran at the same time
 }
 
 TEST(BlendStore, HoldsManyPairsAndTheReaderIsAViewOfOne) {
