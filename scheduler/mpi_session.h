@@ -22,6 +22,9 @@ class MpiSession {
   [[nodiscard]] int rank() const { return rank_; }
   [[nodiscard]] int size() const { return size_; }
   [[nodiscard]] bool is_master() const { return rank_ == 0; }
+  /// Ranks of the job on this rank's node, this one included (MPI_COMM_TYPE_SHARED; 1 in a plain
+  /// run): what rank 0 may use for work after the others are done (consolidation).
+  [[nodiscard]] int node_size() const { return node_size_; }
 
   /// Rank 0 sends `value`, every rank returns it (collective; plain runs return it unchanged).
   [[nodiscard]] int broadcast(int value) const;
@@ -39,6 +42,7 @@ class MpiSession {
   bool active_ = false;
   int rank_ = 0;
   int size_ = 1;
+  int node_size_ = 1;
 };
 
 }  // namespace topomorph::scheduler

@@ -274,6 +274,16 @@ class MpiMaster {
   CommitWriter* writer_ = nullptr;  ///< run()'s writer thread while it runs
 };
 
+/// Sends `message` to rank 0 and waits for the send to complete by polling with short sleeps: a
+/// blocking MPI_Send of a message above the eager limit (a path's in-between graphs) spins in
+/// Open MPI's progress loop until rank 0 takes it, on the core the rank's pool computes on.
+void send_gently(const std::string& message, int tag) {
+  MPI_Request request = MPI_REQUEST_NULL;
+  MPI_Isend(message.data(), static_cast<int>(message.size()), MPI_BYTE, 0, tag, MPI_COMM_WORLD, &request);
+  for (int flag = 0; MPI_Test(&request, &flag, MPI_STATUS_IGNORE), flag == 0;)
+    std::this_thread::sleep_for(std::chrono::microseconds(100));
+}
+
 class MpiWorker {
  public:
   MpiWorker(const TaskFunction& task, const DispatchOptions& options) : task_(task), options_(options) {}
@@ -293,7 +303,7 @@ class MpiWorker {
         // Outcomes so far travel with the request for more work.
         const std::string message = header + (done.empty() ? std::string() : encode_outcomes(done));
         done.clear();
-        MPI_Send(message.data(), static_cast<int>(message.size()), MPI_BYTE, 0, kTagResults, MPI_COMM_WORLD);
+        send_gently(message, kTagResults);
         // Open MPI's blocking probe spins a core; poll gently so the pool's threads keep theirs.
         MPI_Status status;
         for (int flag = 0; MPI_Iprobe(0, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &status), flag == 0;)
@@ -311,7 +321,7 @@ class MpiWorker {
       }
       if (stopped && pool.idle()) {
         const std::string message = header + (done.empty() ? std::string() : encode_outcomes(done));
-        MPI_Send(message.data(), static_cast<int>(message.size()), MPI_BYTE, 0, kTagFinal, MPI_COMM_WORLD);
+        send_gently(message, kTagFinal);
         return;
       }
     }

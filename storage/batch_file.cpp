@@ -17,11 +17,11 @@ void write_batch_file(const fs::path& path, const BatchHeader& header, std::vect
   std::sort(records.begin(), records.end(), [](const TaskRecord& a, const TaskRecord& b) { return a.task < b.task; });
   std::vector<std::uint64_t> tasks, offsets{0};
   std::vector<double> seconds;
-  std::string bytes;
+  std::vector<std::string_view> pieces;
   for (const TaskRecord& r : records) {
     tasks.push_back(r.task);
-    bytes += r.bytes;
-    offsets.push_back(bytes.size());
+    pieces.push_back(r.bytes);
+    offsets.push_back(offsets.back() + r.bytes.size());
     seconds.push_back(r.seconds);
   }
   const fs::path tmp = temporary_path(path);
@@ -37,7 +37,8 @@ void write_batch_file(const fs::path& path, const BatchHeader& header, std::vect
     // The records are most of a batch's bytes (a blend path's in-between graphs: ~16 KB each) and
     // are read back once, by consolidation, right after: deflating them in 4 KiB chunks cost more
     // CPU than computing the paths (README "Blends at scale"), so they are stored contiguous.
-    f.write_raw_array(schema::kBatchRecords, H5T_NATIVE_UINT8, bytes.data(), bytes.size());
+    // Written record by record (no copy of the batch's bytes into one buffer first).
+    f.write_raw_pieces(schema::kBatchRecords, pieces);
     f.write_array(schema::kBatchSeconds, H5T_NATIVE_DOUBLE, seconds.data(), seconds.size(), sizeof(double));
     f.close();
   } catch (const Error& e) {

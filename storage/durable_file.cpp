@@ -4,6 +4,8 @@
 
 #include <fcntl.h>
 #include <fmt/format.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
 #include <unistd.h>
 #include <xxhash.h>
 
@@ -124,6 +126,20 @@ std::string content_hash(std::string_view bytes) { return fmt::format("{:016x}",
 std::string file_hash(const fs::path& path) {
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd < 0) throw MissingInput(path.string() + ": cannot open (" + why() + ")");
+  struct stat st {};
+  if (::fstat(fd, &st) == 0 && st.st_size > 0) {
+    // Mapped: the bytes are hashed where the page cache holds them (a batch just written is
+    // there), without copying them out first; the digest is the same as the streamed one.
+    const auto size = static_cast<std::size_t>(st.st_size);
+    void* map = ::mmap(nullptr, size, PROT_READ, MAP_PRIVATE, fd, 0);
+    if (map != MAP_FAILED) {
+      ::madvise(map, size, MADV_SEQUENTIAL);
+      const XXH64_hash_t h = XXH3_64bits(map, size);
+      ::munmap(map, size);
+      ::close(fd);
+      return fmt::format("{:016x}", h);
+    }
+  }
   const std::unique_ptr<XXH3_state_t, decltype(&XXH3_freeState)> state(XXH3_createState(), XXH3_freeState);
   XXH3_64bits_reset(state.get());
   std::vector<char> buffer(std::size_t{1} << 20);

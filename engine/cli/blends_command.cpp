@@ -322,15 +322,16 @@ int blends_action(const BlendsOptions& o, const GlobalOptions& global) {
   const auto consolidate_start = std::chrono::steady_clock::now();
   const double consolidate_cpu_start = process_cpu_seconds();
   // Consolidation runs on the run's threads (the selections of a few pairs and the deflate of the
-  // graph texts in parallel); blends.h5 has the same bytes at any thread count.
-  const scheduler::LocalExecutor consolidate_executor(o.threads);
-  const storage::ParallelFor parallel = [&consolidate_executor](std::size_t count,
-                                                                const std::function<void(std::size_t)>& body) {
+  // graph texts in parallel); blends.h5 has the same bytes at any thread count. Under mpirun the
+  // other ranks of rank 0's node are done by now, so their threads are rank 0's for it.
+  const scheduler::LocalExecutor consolidate_executor(o.threads == 0 ? 0
+                                                                     : o.threads * static_cast<std::size_t>(session.node_size()));
+  const storage::ParallelFor parallel = [&consolidate_executor](std::size_t count, const std::function<void(std::size_t)>& body) {
     consolidate_executor.for_each_index(count, body);
   };
-  blend_store->consolidate([&](std::uint32_t q, const std::vector<storage::BlendRecord>& records) {
+  const storage::BlendSelector select = [&](std::uint32_t q, const std::vector<storage::BlendRecord>& records) {
     storage::BlendSelection s = select_from_records(records, o.distinct);
-    PairFigures& f = figures[q];
+    PairFigures& f = figures[q];  // one pair per call: calls for different pairs may run at once
     for (const auto& r : records) {
       f.kept += r.kept;
       f.sampled += r.sampled;
@@ -343,7 +344,8 @@ int blends_action(const BlendsOptions& o, const GlobalOptions& global) {
     }
     f.distinct = s.distinct;
     return s;
-  }, parallel);
+  };
+  blend_store->consolidate(select, parallel);
   const double consolidate_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - consolidate_start).count();
   const double consolidate_cpu_seconds = process_cpu_seconds() - consolidate_cpu_start;
   // Rank 0's peak now includes consolidation (run.peak_rss_mb was gathered when the paths were done).
