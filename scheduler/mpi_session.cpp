@@ -4,7 +4,9 @@
 
 #include <mpi.h>
 
+#include <chrono>
 #include <cstdlib>
+#include <thread>
 
 #include "core/common/errors.h"
 
@@ -40,7 +42,15 @@ MpiSession::~MpiSession() {
   if (!active_) return;
   int finalized = 0;
   MPI_Finalized(&finalized);
-  if (finalized == 0) MPI_Finalize();
+  if (finalized != 0) return;
+  // A rank done before the others (a worker while rank 0 consolidates) waits here, polling a
+  // non-blocking barrier every millisecond: in MPI_Finalize it would keep polling the network on a
+  // core rank 0's consolidation threads use.
+  MPI_Request barrier = MPI_REQUEST_NULL;
+  if (MPI_Ibarrier(MPI_COMM_WORLD, &barrier) == MPI_SUCCESS)
+    for (int done = 0; MPI_Test(&barrier, &done, MPI_STATUS_IGNORE) == MPI_SUCCESS && done == 0;)
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  MPI_Finalize();
 }
 
 int MpiSession::broadcast(int value) const {

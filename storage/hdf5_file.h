@@ -171,7 +171,9 @@ class RowWriter {
   /// written it (when a new chunk needs its room, and oldest first at the end), and each as HDF5's
   /// deflate filter would have made it (zlib compress2 at the store's level; the last chunk
   /// zero-padded as HDF5 pads it): the file has the same bytes as with plain writes, whatever
-  /// `parallel` is. Memory: the chunks the cache holds (1 MiB by default), raw and deflated.
+  /// `parallel` is (the first chunk is also written through the cache, as before, because the
+  /// dataset's chunk index is created at its first write). Memory: the chunks the cache holds
+  /// (1 MiB by default), raw and deflated. Tested against plain writes in hdf5_row_writer_test.
   /// \pre element_size 1 (wider elements are shuffled first), nothing pushed yet
   void deflate_with(ParallelFor parallel);
 
