@@ -24,11 +24,17 @@ std::size_t effective_threads(std::size_t requested) {
 }
 }  // namespace
 
-LocalExecutor::LocalExecutor(std::size_t threads) : threads_(effective_threads(threads)) {}
+struct LocalExecutor::Arena {
+  tbb::task_arena arena;
+};
+
+LocalExecutor::LocalExecutor(std::size_t threads)
+    : threads_(effective_threads(threads)), arena_(std::make_unique<Arena>(Arena{tbb::task_arena(static_cast<int>(threads_))})) {}
+
+LocalExecutor::~LocalExecutor() = default;
 
 void LocalExecutor::for_each_index(std::size_t count, const std::function<void(std::size_t)>& body) const {
-  tbb::task_arena arena(static_cast<int>(threads_));
-  arena.execute([&] {
+  arena_->arena.execute([&] {
     // Grain 1: task costs differ by 100x, so let TBB steal single tasks.
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, count, 1), [&](const tbb::blocked_range<std::size_t>& r) {
       for (std::size_t i = r.begin(); i != r.end(); ++i) body(i);

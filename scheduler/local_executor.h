@@ -6,6 +6,7 @@
 #include <concepts>
 #include <cstddef>
 #include <functional>
+#include <memory>
 #include <vector>
 
 namespace topomorph::scheduler {
@@ -23,10 +24,15 @@ class LocalExecutor {
   /// A request beyond oneTBB's process-wide limit (tbb::global_control max_allowed_parallelism,
   /// by default those cores) is capped to it.
   explicit LocalExecutor(std::size_t threads = 0);
+  ~LocalExecutor();
+  LocalExecutor(const LocalExecutor&) = delete;
+  LocalExecutor& operator=(const LocalExecutor&) = delete;
   /// The threads actually used (after the cap), as reports must state them.
   [[nodiscard]] std::size_t threads() const { return threads_; }
 
-  /// Runs `body(i)` for i in [0, count) on the workers and waits for all of them.
+  /// Runs `body(i)` for i in [0, count) on the workers and waits for all of them. The arena is
+  /// the executor's own, made once, so many short loops (consolidation deflates a few chunks per
+  /// call) do not pay for a new arena and its workers' joining each time.
   void for_each_index(std::size_t count, const std::function<void(std::size_t)>& body) const;
 
   /// Records of every task, in task order whatever the thread count (so results are identical).
@@ -40,6 +46,8 @@ class LocalExecutor {
 
  private:
   std::size_t threads_;
+  struct Arena;  ///< the oneTBB arena (local_executor.cpp)
+  std::unique_ptr<Arena> arena_;
 };
 
 /// Cores available to this process (respects the affinity mask, e.g. mpirun binding).
