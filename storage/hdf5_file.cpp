@@ -261,13 +261,13 @@ void RowWriter::write_oldest() {
   TOPOMORPH_CHECK(!queued_.empty(), name_ + ": no chunk to write");
   if (!queued_.front().deflated) {
     // Every queued chunk not deflated yet, together: they are the next ones written.
-    std::vector<QueuedChunk*> todo;
+    std::vector<QueuedChunk*> undeflated;
     for (QueuedChunk& c : queued_)
-      if (!c.deflated) todo.push_back(&c);
+      if (!c.deflated) undeflated.push_back(&c);
     const std::size_t chunk_bytes = std::min(chunk_rows_, total_) * element_size_;
-    std::vector<int> status(todo.size(), Z_OK);
-    run_parallel(parallel_, todo.size(), [&](std::size_t i) {
-      QueuedChunk& c = *todo[i];
+    std::vector<int> status(undeflated.size(), Z_OK);
+    run_parallel(parallel_, undeflated.size(), [&](std::size_t i) {
+      QueuedChunk& c = *undeflated[i];
       c.raw.resize(chunk_bytes, '\0');  // HDF5 fills the rest of a partial chunk with the fill value, 0
       uLongf size = compressBound(static_cast<uLong>(chunk_bytes));
       c.deflated_bytes.resize(size);
