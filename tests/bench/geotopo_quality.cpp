@@ -6,6 +6,7 @@
 //        [--no-ablation] [--direction-study] [--wrong-pairs N] [every GeoTopo flag of the CLI, --preset]
 // (--help lists them; they are the CLI's own, engine/cli/geotopo_flags.h).
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -79,6 +80,23 @@ int main(int argc, char** argv) {
   double total_seconds = 0.0;
   int debug_printed = 0;
   std::map<std::string, std::pair<std::size_t, std::size_t>> turn_stats;
+  // Both pre-tests' distances (silhouette upright, turned; chamfer upright, turned). Only the
+  // pre-test matters: a one-group, one-beam, one-direction search keeps it cheap.
+  const auto pretest_distances = [&](const PreparedShape& a, const PreparedShape& b) {
+    GeoTopoOptions probe = with_sym;
+    probe.search.local_width = probe.search.global_width = 1;
+    probe.coarse_part_count = 1;
+    probe.both_directions = false;
+    probe.alignment.try_turn = probe.alignment.turn_by_alignment = true;
+    std::array<double, 4> d{};
+    for (int k = 0; k < 2; ++k) {
+      probe.alignment.turn_test = k == 0 ? TurnTest::HeightProfile : TurnTest::Chamfer;
+      const GeoTopoResult g = correspond(a, b, probe);
+      d[static_cast<std::size_t>(2 * k)] = g.trace.alignment_upright;
+      d[static_cast<std::size_t>(2 * k + 1)] = g.trace.alignment_turned;
+    }
+    return d;
+  };
   for (std::size_t i = 0; i < shapes.size(); ++i)
     for (std::size_t j = 0; j < shapes.size(); ++j) {
       if (i == j || shapes[i].category != shapes[j].category) continue;
@@ -87,37 +105,14 @@ int main(int argc, char** argv) {
       const auto& li = shapes[i].shape.labels;
       const auto& lj = shapes[j].shape.labels;
       if (turn_study) {
-        // Only the pre-test matters here: a one-group, one-beam, one-direction search keeps it cheap.
-        GeoTopoOptions probe = with_sym;
-        probe.search.local_width = probe.search.global_width = 1;
-        probe.coarse_part_count = 1;
-        probe.both_directions = false;
-        probe.alignment.try_turn = probe.alignment.turn_by_alignment = true;
-        double d[4];
-        for (int k = 0; k < 2; ++k) {
-          probe.alignment.turn_test = k == 0 ? TurnTest::HeightProfile : TurnTest::Chamfer;
-          const GeoTopoResult g = correspond(prepared[i], prepared[j], probe);
-          d[2 * k] = g.trace.alignment_upright;
-          d[2 * k + 1] = g.trace.alignment_turned;
-        }
+        const std::array<double, 4> d = pretest_distances(prepared[i], prepared[j]);
         std::printf("turn-study %s %.6f %.6f %.6f %.6f %d\n", cat.c_str(), d[0], d[1], d[2], d[3],
                     shapes[i].shape.turned != shapes[j].shape.turned ? 1 : 0);
         continue;
       }
       if (alignment_study) {
         // The pre-tests' distances, then each alignment searched alone (the target turned in its input).
-        GeoTopoOptions probe = with_sym;
-        probe.search.local_width = probe.search.global_width = 1;
-        probe.coarse_part_count = 1;
-        probe.both_directions = false;
-        probe.alignment.try_turn = probe.alignment.turn_by_alignment = true;
-        double d[4];
-        for (int k = 0; k < 2; ++k) {
-          probe.alignment.turn_test = k == 0 ? TurnTest::HeightProfile : TurnTest::Chamfer;
-          const GeoTopoResult g = correspond(prepared[i], prepared[j], probe);
-          d[2 * k] = g.trace.alignment_upright;
-          d[2 * k + 1] = g.trace.alignment_turned;
-        }
+        const std::array<double, 4> d = pretest_distances(prepared[i], prepared[j]);
         GeoTopoOptions fixed = with_sym;
         fixed.alignment.try_turn = false;
         std::printf("alignment-study %s %.6f %.6f %.6f %.6f %d", cat.c_str(), d[0], d[1], d[2], d[3],
