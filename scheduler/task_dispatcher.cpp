@@ -1,9 +1,11 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // topomorph: dynamic master/worker execution of a shard plan.
 //
-// Protocol (tags below). A worker whose queue runs low sends kTagResults — its thread count
-// (uint32), then the outcomes finished since its last message — which doubles as the request for
-// more work; rank 0 answers kTagShard (the task ids of one or more shards) or kTagStop. A stopped
+// Protocol (tags below). A worker whose queue runs low (fewer than 2 tasks per thread not started)
+// sends kTagResults — its thread count (uint32), then the outcomes finished since its last message
+// — which doubles as the request for more work; rank 0 answers kTagShard (the task ids of one or
+// more shards, dispatch_job_size tasks) or kTagStop. One request is out at a time, and the worker
+// keeps computing its queue while it waits (no rank idles for a round trip). A stopped
 // worker finishes its queue and sends kTagFinal with the last outcomes. Only the main thread of
 // each rank calls MPI (MPI_THREAD_FUNNELED); the oneTBB threads of its LocalPool compute, so rank
 // 0's main thread keeps answering workers and committing batches while its own pool computes.
@@ -14,6 +16,7 @@
 #include <spdlog/spdlog.h>
 #include <sys/resource.h>
 
+#include <algorithm>
 #include <chrono>
 #include <condition_variable>
 #include <cstring>
@@ -41,6 +44,15 @@ constexpr int kTagResults = 11;
 constexpr int kTagShard = 12;
 constexpr int kTagStop = 13;
 constexpr int kTagFinal = 14;  ///< a stopped worker's last results; it sends nothing after
+
+/// Rank 0's main loop checks for worker messages at least this often (ms) while workers run.
+constexpr int kMasterPollMs = 5;
+/// Without workers, its wait for its own pool's next result (ms; interrupts are seen as often).
+constexpr int kLocalWaitMs = 50;
+/// A worker with a request out checks for the reply this often (ms); otherwise it wakes for each
+/// finished task, or after kWorkerIdleMs.
+constexpr int kWorkerReplyPollMs = 1;
+constexpr int kWorkerIdleMs = 50;
 
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
@@ -91,6 +103,13 @@ class LocalPool {
   }
   /// True when every pushed task has come back through take().
   [[nodiscard]] bool idle() const { return outstanding_ == 0; }
+  /// Seconds the pool's threads waited for work so far (queue empty, pool open), summed over
+  /// threads: what the dispatcher failed to feed them (the start, the end, slow replies).
+  [[nodiscard]] double idle_seconds() {
+    std::lock_guard lock(mutex_);
+    // The waits that are still going count up to now.
+    return idle_seconds_ + static_cast<double>(waiting_) * since(epoch_) - waiting_since_sum_;
+  }
   /// Finished outcomes, waiting up to `wait` for the first one.
   std::vector<TaskOutcome> take(std::chrono::milliseconds wait) {
     std::unique_lock lock(mutex_);
@@ -114,7 +133,15 @@ class LocalPool {
       std::uint64_t k = 0;
       {
         std::unique_lock lock(mutex_);
-        cv_.wait(lock, [this] { return closed_ || !queue_.empty(); });
+        if (!closed_ && queue_.empty()) {
+          const double t0 = since(epoch_);
+          ++waiting_;
+          waiting_since_sum_ += t0;
+          cv_.wait(lock, [this] { return closed_ || !queue_.empty(); });
+          --waiting_;
+          waiting_since_sum_ -= t0;
+          idle_seconds_ += since(epoch_) - t0;
+        }
         if (queue_.empty()) return;  // closed
         k = queue_.front();
         queue_.pop_front();
@@ -132,6 +159,10 @@ class LocalPool {
   std::deque<std::uint64_t> queue_;
   std::vector<TaskOutcome> results_;
   std::size_t outstanding_ = 0;
+  const Clock::time_point epoch_ = Clock::now();
+  double idle_seconds_ = 0;       ///< finished waits for work
+  std::size_t waiting_ = 0;       ///< threads waiting for work now
+  double waiting_since_sum_ = 0;  ///< sum of their wait starts, seconds since epoch_
   bool closed_ = false;
   std::thread driver_;  // last: starts once the members above exist
 };
@@ -151,6 +182,7 @@ class MpiMaster {
     s.ranks = session_.size();
     const LocalExecutor executor(options_.threads);
     s.threads_per_rank = executor.threads();
+    threads_total_ = executor.threads() * static_cast<std::size_t>(std::max(session_.size(), 1));
     ProgressReporter progress(plan_.task_total, s.tasks_before, options_.progress);
     const int workers = session_.is_active() ? session_.size() - 1 : 0;
     int finished = 0;  // workers whose final results arrived
@@ -170,16 +202,24 @@ class MpiMaster {
                        interrupt_signal(), options_.progress.unit);
         }
         // Rank 0 computes too, whenever its own queue runs low.
-        while (!s.interrupted && next < plan_.shards.size() && local.backlog() < low) local.push(plan_.shards[next++].tasks);
+        while (!s.interrupted && next < plan_.shards.size() && local.backlog() < low) {
+          handed_out_ += plan_.shards[next].tasks.size();
+          local.push(plan_.shards[next++].tasks);
+        }
         bool progressed = false;
         if (workers > finished) progressed = serve_workers(next, s.interrupted, finished);
-        for (auto& r : local.take(std::chrono::milliseconds(progressed ? 0 : 2))) pending_.push_back(std::move(r));
+        // Workers ask while they still hold a few tasks (MpiWorker), so a reply a few ms late never
+        // leaves them idle; without workers only this rank's pool wakes the loop.
+        const auto wait = progressed ? std::chrono::milliseconds(0)
+                                     : std::chrono::milliseconds(workers > finished ? kMasterPollMs : kLocalWaitMs);
+        for (auto& r : local.take(wait)) pending_.push_back(std::move(r));
         writer.check();
         maybe_commit(s, false);
         progress.update(writer.committed_tasks() + writer.queued_tasks() + pending_.size());
         const bool left = !s.interrupted && next < plan_.shards.size();
         if (!left && local.idle() && finished == workers) break;
       }
+      idle_seconds_ = local.idle_seconds();
     }
     maybe_commit(s, true);
     const auto wait_start = Clock::now();
@@ -214,7 +254,8 @@ class MpiMaster {
       any = true;
       int bytes = 0;
       MPI_Get_count(&status, MPI_BYTE, &bytes);
-      std::string buffer(static_cast<std::size_t>(bytes), '\0');
+      std::string& buffer = receive_buffer_;  // kept between messages: no fresh pages per message
+      buffer.resize(static_cast<std::size_t>(bytes));
       MPI_Recv(buffer.data(), bytes, MPI_BYTE, status.MPI_SOURCE, status.MPI_TAG, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
       std::uint32_t threads = 1;  // message = worker's thread count, then its encoded results
       if (buffer.size() >= sizeof threads) std::memcpy(&threads, buffer.data(), sizeof threads);
@@ -230,14 +271,15 @@ class MpiMaster {
     }
   }
 
-  /// The next shards in plan order, at least one, until the job has 2 tasks per thread of the
-  /// asking rank (fewer round trips for ranks with many threads).
-  std::vector<std::uint64_t> take_job(std::size_t& next, std::size_t threads) const {
+  /// The next shards in plan order, at least one, until the job has job_size(...) tasks.
+  std::vector<std::uint64_t> take_job(std::size_t& next, std::size_t threads) {
+    const std::size_t want = dispatch_job_size(plan_.task_planned - handed_out_, threads, threads_total_);
     std::vector<std::uint64_t> job;
     do {
       const auto& tasks = plan_.shards[next++].tasks;
       job.insert(job.end(), tasks.begin(), tasks.end());
-    } while (next < plan_.shards.size() && job.size() < 2 * std::max<std::size_t>(threads, 1));
+    } while (next < plan_.shards.size() && job.size() < want);
+    handed_out_ += job.size();
     return job;
   }
 
@@ -272,58 +314,95 @@ class MpiMaster {
   std::vector<std::vector<TaskOutcome>> incoming_;
   Clock::time_point last_commit_;
   CommitWriter* writer_ = nullptr;  ///< run()'s writer thread while it runs
+  std::string receive_buffer_;
+  std::uint64_t handed_out_ = 0;   ///< planned tasks given to a pool (this rank's or a worker's)
+  std::size_t threads_total_ = 1;  ///< compute threads of all ranks (rank 0's threads × ranks)
+
+ public:
+  double idle_seconds_ = 0;  ///< rank 0's pool waiting for work (LocalPool::idle_seconds)
 };
 
-/// Sends `message` to rank 0 and waits for the send to complete by polling with short sleeps: a
-/// blocking MPI_Send of a message above the eager limit (a path's in-between graphs) spins in
-/// Open MPI's progress loop until rank 0 takes it, on the core the rank's pool computes on.
-void send_gently(const std::string& message, int tag) {
-  MPI_Request request = MPI_REQUEST_NULL;
-  MPI_Isend(message.data(), static_cast<int>(message.size()), MPI_BYTE, 0, tag, MPI_COMM_WORLD, &request);
-  for (int flag = 0; MPI_Test(&request, &flag, MPI_STATUS_IGNORE), flag == 0;)
-    std::this_thread::sleep_for(std::chrono::microseconds(100));
-}
+/// One message to rank 0 in flight (MPI_Isend), its bytes kept until it completes; tested without
+/// blocking (a blocking MPI_Send of a message above the eager limit, a path's in-between graphs,
+/// spins in Open MPI's progress loop until rank 0 takes it, on the core the rank's pool computes on).
+class GentleSend {
+ public:
+  GentleSend() = default;
+  GentleSend(const GentleSend&) = delete;
+  GentleSend& operator=(const GentleSend&) = delete;
+  ~GentleSend() { wait(); }
+  /// \pre done()
+  void start(std::string message, int tag) {
+    bytes_ = std::move(message);
+    MPI_Isend(bytes_.data(), static_cast<int>(bytes_.size()), MPI_BYTE, 0, tag, MPI_COMM_WORLD, &request_);
+  }
+  /// True when nothing is in flight (tests the send in flight once).
+  bool done() {
+    if (request_ == MPI_REQUEST_NULL) return true;
+    int flag = 0;
+    MPI_Test(&request_, &flag, MPI_STATUS_IGNORE);  // sets request_ to MPI_REQUEST_NULL when complete
+    return flag != 0;
+  }
+  /// Waits for the send in flight, polling with short sleeps.
+  void wait() {
+    while (!done()) std::this_thread::sleep_for(std::chrono::microseconds(200));
+  }
 
+ private:
+  std::string bytes_;
+  MPI_Request request_ = MPI_REQUEST_NULL;
+};
+
+/// A worker rank. It asks for more work (sending the outcomes finished so far) while its pool still
+/// holds 2 tasks per thread, so the reply arrives before the pool runs dry; between requests it
+/// sleeps until a task finishes. Nothing polls MPI in a tight loop.
 class MpiWorker {
  public:
   MpiWorker(const TaskFunction& task, const DispatchOptions& options) : task_(task), options_(options) {}
 
-  void run() {
+  /// Runs until rank 0 says stop and the pool is empty; returns the pool's idle seconds.
+  double run() {
     const LocalExecutor executor(options_.threads);
     const auto threads = static_cast<std::uint32_t>(executor.threads());
     const std::string header(reinterpret_cast<const char*>(&threads), sizeof threads);
-    const std::size_t low = 3 * executor.threads();
+    const std::size_t low = 2 * executor.threads();
     LocalPool pool(task_, executor);
+    GentleSend send;
     std::vector<TaskOutcome> done;
-    bool stopped = false;
+    bool stopped = false, asked = false;  // asked: a request is out and its reply has not come
     while (true) {
-      const bool hungry = !stopped && pool.backlog() < low;
-      for (auto& r : pool.take(std::chrono::milliseconds(hungry ? 0 : 5))) done.push_back(std::move(r));
-      if (hungry) {
-        // Outcomes so far travel with the request for more work.
-        const std::string message = header + (done.empty() ? std::string() : encode_outcomes(done));
-        done.clear();
-        send_gently(message, kTagResults);
-        // Open MPI's blocking probe spins a core; poll gently so the pool's threads keep theirs.
+      if (asked) {
+        int flag = 0;
         MPI_Status status;
-        for (int flag = 0; MPI_Iprobe(0, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &status), flag == 0;)
-          std::this_thread::sleep_for(std::chrono::microseconds(100));
-        if (status.MPI_TAG == kTagStop) {
-          MPI_Recv(nullptr, 0, MPI_BYTE, 0, kTagStop, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
-          stopped = true;
-        } else {
-          int count = 0;
-          MPI_Get_count(&status, MPI_UINT64_T, &count);
-          std::vector<std::uint64_t> tasks(static_cast<std::size_t>(count));
-          MPI_Recv(tasks.data(), count, MPI_UINT64_T, 0, kTagShard, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
-          pool.push(tasks);
+        MPI_Iprobe(0, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &status);
+        if (flag != 0) {
+          asked = false;
+          if (status.MPI_TAG == kTagStop) {
+            MPI_Recv(nullptr, 0, MPI_BYTE, 0, kTagStop, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+            stopped = true;
+          } else {
+            int count = 0;
+            MPI_Get_count(&status, MPI_UINT64_T, &count);
+            std::vector<std::uint64_t> tasks(static_cast<std::size_t>(count));
+            MPI_Recv(tasks.data(), count, MPI_UINT64_T, 0, kTagShard, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+            pool.push(tasks);
+          }
         }
       }
-      if (stopped && pool.idle()) {
-        const std::string message = header + (done.empty() ? std::string() : encode_outcomes(done));
-        send_gently(message, kTagFinal);
-        return;
+      if (!stopped && !asked && pool.backlog() < low && send.done()) {
+        // Outcomes so far travel with the request for more work.
+        send.start(header + (done.empty() ? std::string() : encode_outcomes(done)), kTagResults);
+        done.clear();
+        asked = true;
       }
+      if (stopped && pool.idle()) {
+        send.wait();
+        send.start(header + (done.empty() ? std::string() : encode_outcomes(done)), kTagFinal);
+        send.wait();
+        return pool.idle_seconds();
+      }
+      const int wait_ms = asked ? kWorkerReplyPollMs : kWorkerIdleMs;
+      for (auto& r : pool.take(std::chrono::milliseconds(wait_ms))) done.push_back(std::move(r));
     }
   }
 
@@ -334,15 +413,34 @@ class MpiWorker {
 
 }  // namespace
 
+std::size_t dispatch_job_size(std::uint64_t remaining, std::size_t threads, std::size_t threads_total) {
+  const std::size_t t = std::max<std::size_t>(threads, 1);
+  const std::uint64_t share = remaining / (4 * std::max(threads_total, t));
+  return static_cast<std::size_t>(std::clamp<std::uint64_t>(share, 2 * t, 8 * t));
+}
+
+double process_cpu_seconds() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return static_cast<double>(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
+         1e-6 * static_cast<double>(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
+}
+
 RunSummary run_tasks(const MpiSession& session, const ShardPlan& plan, std::uint64_t tasks_before, const TaskFunction& task,
                      const CommitSink& sink, const DispatchOptions& options, DynamicDispatch /*policy*/) {
   RunSummary summary;
+  const double cpu0 = process_cpu_seconds();
+  double idle = 0;
   if (session.is_master()) {
     TOPOMORPH_CHECK(static_cast<bool>(sink), "rank 0 needs a commit sink");
-    summary = MpiMaster(session, plan, tasks_before, task, sink, options).run();
+    MpiMaster master(session, plan, tasks_before, task, sink, options);
+    summary = master.run();
+    idle = master.idle_seconds_;
   } else {
-    MpiWorker(task, options).run();
+    idle = MpiWorker(task, options).run();
   }
+  summary.cpu_seconds = session.gather(process_cpu_seconds() - cpu0);
+  summary.idle_seconds = session.gather(idle);
   summary.peak_rss_mb = session.gather(peak_rss_mb());
   return summary;
 }

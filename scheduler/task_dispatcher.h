@@ -46,6 +46,10 @@ struct RunSummary {
   std::size_t threads_per_rank = 1;
   bool interrupted = false;
   std::vector<double> peak_rss_mb;  ///< per rank (rank 0 first)
+  /// Per rank (rank 0 first): CPU seconds of the process during the run (every thread: compute,
+  /// dispatch, MPI, rank 0's writer), and seconds its compute threads waited for work (summed
+  /// over threads: the start, slow replies, the end) — the two ways a rank falls short of its cores.
+  std::vector<double> cpu_seconds, idle_seconds;
 };
 
 /// Runs `plan` to completion (or to an interrupt: the tasks in flight are finished and committed)
@@ -59,5 +63,13 @@ struct RunSummary {
 
 /// Peak resident set of this process, MiB (getrusage).
 [[nodiscard]] double peak_rss_mb();
+/// CPU seconds (user + system, every thread) of this process so far (getrusage).
+[[nodiscard]] double process_cpu_seconds();
+
+/// Tasks rank 0 hands a rank with `threads` compute threads per request (guided self-scheduling):
+/// a quarter of the remaining tasks' share per thread of all ranks (`threads_total`), bounded to
+/// 2..8 tasks per thread of the asking rank — big jobs early (few messages), small ones at the end
+/// (a short tail). \post 2·threads ≤ result ≤ 8·threads (threads ≥ 1)
+[[nodiscard]] std::size_t dispatch_job_size(std::uint64_t remaining, std::size_t threads, std::size_t threads_total);
 
 }  // namespace topomorph::scheduler

@@ -40,12 +40,15 @@ struct BenchBlendsOptions {
 ///   consol s   consolidation into blends.h5 after the run (wall; consol cpu: its CPU time)
 ///   process s  the whole `blends` process as the bench saw it (reading the store, preparing the
 ///              pairs, the run, consolidation, exit); cpu s: CPU of it and its children (all ranks)
+///   run cpu    CPU seconds of the run phase, all ranks (compute, dispatch, MPI, commits): what a
+///              loaded machine still measures fairly
+///   idle s     per rank, seconds its compute threads waited for work during the run
 struct Measure {
   std::string label;
   double paths_per_second = 0, wall_seconds = 0, store_seconds = 0, store_cpu_seconds = 0, store_wait_seconds = 0,
          consolidate_seconds = 0, consolidate_cpu_seconds = 0, process_seconds = 0, cpu_seconds = 0;
   std::uint64_t paths = 0, kept = 0, bytes = 0;
-  std::vector<double> peak_rss_mb;
+  std::vector<double> peak_rss_mb, run_cpu_seconds, run_idle_seconds;
 };
 
 std::string self_binary() {
@@ -107,6 +110,8 @@ Measure measure(const BenchBlendsOptions& o, const std::string& results, const s
   m.kept = j.at("inbetweens_kept").get<std::uint64_t>();
   m.bytes = j.at("blends_bytes").get<std::uint64_t>();
   m.peak_rss_mb = j.at("peak_rss_mb").get<std::vector<double>>();
+  m.run_cpu_seconds = j.at("run_cpu_seconds").get<std::vector<double>>();
+  m.run_idle_seconds = j.at("run_idle_seconds").get<std::vector<double>>();
   fs::remove_all(dir);
   return m;
 }
@@ -175,19 +180,26 @@ int run_bench(const BenchBlendsOptions& options, const GlobalOptions& global) {
                            {"cpu_seconds", r.cpu_seconds},
                            {"inbetweens_kept", r.kept},
                            {"blends_bytes", r.bytes},
-                           {"peak_rss_mb", r.peak_rss_mb}});
+                           {"peak_rss_mb", r.peak_rss_mb},
+                           {"run_cpu_seconds", r.run_cpu_seconds},
+                           {"run_idle_seconds", r.run_idle_seconds}});
     std::cout << j.dump(2) << "\n";
   } else {
-    std::cout << fmt::format("{:<26} {:>6} {:>8} {:>7} {:>8} {:>10} {:>6} {:>8} {:>10} {:>9} {:>7} {:>6}  {}\n", "run", "paths",
-                             "paths/s", "run s", "commit s", "commit cpu", "wait s", "consol s", "consol cpu", "process s",
-                             "cpu s", "kept", "peak MiB per rank");
+    std::cout << fmt::format("{:<26} {:>6} {:>8} {:>7} {:>7} {:>8} {:>10} {:>6} {:>8} {:>10} {:>9} {:>7} {:>6}  {:<17}  {}\n",
+                             "run", "paths", "paths/s", "run s", "run cpu", "commit s", "commit cpu", "wait s", "consol s",
+                             "consol cpu", "process s", "cpu s", "kept", "peak MiB per rank", "idle s per rank");
     for (const auto& r : m) {
       std::string rss;
       for (double mb : r.peak_rss_mb) rss += fmt::format("{}{:.0f}", rss.empty() ? "" : " ", mb);
+      std::string idle;
+      double run_cpu = 0;
+      for (double s : r.run_idle_seconds) idle += fmt::format("{}{:.2f}", idle.empty() ? "" : " ", s);
+      for (double s : r.run_cpu_seconds) run_cpu += s;
       std::cout << fmt::format(
-          "{:<26} {:>6} {:>8.2f} {:>7.2f} {:>8.2f} {:>10.2f} {:>6.2f} {:>8.2f} {:>10.2f} {:>9.2f} {:>7.2f} {:>6}  {}\n", r.label,
-          r.paths, r.paths_per_second, r.wall_seconds, r.store_seconds, r.store_cpu_seconds, r.store_wait_seconds,
-          r.consolidate_seconds, r.consolidate_cpu_seconds, r.process_seconds, r.cpu_seconds, r.kept, rss);
+          "{:<26} {:>6} {:>8.2f} {:>7.2f} {:>7.2f} {:>8.2f} {:>10.2f} {:>6.2f} {:>8.2f} {:>10.2f} {:>9.2f} {:>7.2f} {:>6}  {:<17}  {}\n",
+          r.label, r.paths, r.paths_per_second, r.wall_seconds, run_cpu, r.store_seconds, r.store_cpu_seconds,
+          r.store_wait_seconds, r.consolidate_seconds, r.consolidate_cpu_seconds, r.process_seconds, r.cpu_seconds, r.kept, rss,
+          idle);
     }
     std::cout << fmt::format("speed-up 2 vs 1 threads: {:.2f}x paths/s (goal >= 1.8x), {:.2f}x process wall\n", thread_speedup,
                              end_to_end_thread_speedup);

@@ -5,7 +5,6 @@
 // session, progress and crash-safe blend run store as `topomorph blend`, in RESULTS/blends/<RUN>/.
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
-#include <sys/resource.h>
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
@@ -199,14 +198,6 @@ struct BlendsPair {
   std::string error;  ///< the pair's error as the manifest records it
 };
 
-/// CPU seconds (user + system) of this process so far.
-double process_cpu_seconds() {
-  rusage usage{};
-  getrusage(RUSAGE_SELF, &usage);
-  return static_cast<double>(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
-         1e-6 * static_cast<double>(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
-}
-
 int blends_action(const BlendsOptions& o, const GlobalOptions& global) {
   const auto process_start = std::chrono::steady_clock::now();
   const scheduler::MpiSession session;
@@ -320,7 +311,7 @@ int blends_action(const BlendsOptions& o, const GlobalOptions& global) {
   };
   std::vector<PairFigures> figures(pairs.size());
   const auto consolidate_start = std::chrono::steady_clock::now();
-  const double consolidate_cpu_start = process_cpu_seconds();
+  const double consolidate_cpu_start = scheduler::process_cpu_seconds();
   // Consolidation runs on the run's threads (the selections of a few pairs and the deflate of the
   // graph texts in parallel); blends.h5 has the same bytes at any thread count. Under mpirun the
   // other ranks of rank 0's node are done by now, so their threads are rank 0's for it.
@@ -347,7 +338,7 @@ int blends_action(const BlendsOptions& o, const GlobalOptions& global) {
   };
   blend_store->consolidate(select, parallel);
   const double consolidate_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - consolidate_start).count();
-  const double consolidate_cpu_seconds = process_cpu_seconds() - consolidate_cpu_start;
+  const double consolidate_cpu_seconds = scheduler::process_cpu_seconds() - consolidate_cpu_start;
   // Rank 0's peak now includes consolidation (run.peak_rss_mb was gathered when the paths were done).
   std::vector<double> peak_rss = run.peak_rss_mb;
   if (!peak_rss.empty()) peak_rss[0] = std::max(peak_rss[0], scheduler::peak_rss_mb());
@@ -380,9 +371,11 @@ int blends_action(const BlendsOptions& o, const GlobalOptions& global) {
     j["consolidate_seconds"] = consolidate_seconds;
     j["consolidate_cpu_seconds"] = consolidate_cpu_seconds;
     j["process_seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - process_start).count();
-    j["process_cpu_seconds"] = process_cpu_seconds();
+    j["process_cpu_seconds"] = scheduler::process_cpu_seconds();
     j["paths_per_second"] = paths_per_second;
     j["peak_rss_mb"] = peak_rss;
+    j["run_cpu_seconds"] = run.cpu_seconds;
+    j["run_idle_seconds"] = run.idle_seconds;
     j["blends_bytes"] = ec ? 0 : file_bytes;
     j["threads_per_rank"] = run.threads_per_rank;
     j["ranks"] = run.ranks;
