@@ -11,6 +11,17 @@
 #include "core/common/errors.h"
 
 namespace topomorph::scheduler {
+namespace {
+
+/// Waits for a non-blocking collective by testing it every millisecond: the blocking collectives
+/// of Open MPI poll without sleeping, so a rank that arrives early (a worker while rank 0 opens
+/// the store, or drains its last batches) would take a core from the ranks still working.
+void wait_gently(MPI_Request& request) {
+  for (int done = 0; MPI_Test(&request, &done, MPI_STATUS_IGNORE) == MPI_SUCCESS && done == 0;)
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+}
+
+}  // namespace
 
 bool MpiSession::launched_by_mpi() {
   for (const char* var : {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_RANK", "PMI_SIZE"})
@@ -43,33 +54,37 @@ MpiSession::~MpiSession() {
   int finalized = 0;
   MPI_Finalized(&finalized);
   if (finalized != 0) return;
-  // A rank done before the others (a worker while rank 0 consolidates) waits here, polling a
-  // non-blocking barrier every millisecond: in MPI_Finalize it would keep polling the network on a
-  // core rank 0's consolidation threads use.
+  // A rank done before the others (a worker while rank 0 consolidates) waits here on a gently
+  // tested barrier: in MPI_Finalize it would keep polling the network on a core rank 0's
+  // consolidation threads use.
   MPI_Request barrier = MPI_REQUEST_NULL;
-  if (MPI_Ibarrier(MPI_COMM_WORLD, &barrier) == MPI_SUCCESS)
-    for (int done = 0; MPI_Test(&barrier, &done, MPI_STATUS_IGNORE) == MPI_SUCCESS && done == 0;)
-      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  if (MPI_Ibarrier(MPI_COMM_WORLD, &barrier) == MPI_SUCCESS) wait_gently(barrier);
   MPI_Finalize();
 }
 
 int MpiSession::broadcast(int value) const {
   if (!active_) return value;
-  MPI_Bcast(&value, 1, MPI_INT, 0, MPI_COMM_WORLD);
+  MPI_Request request = MPI_REQUEST_NULL;
+  MPI_Ibcast(&value, 1, MPI_INT, 0, MPI_COMM_WORLD, &request);
+  wait_gently(request);
   return value;
 }
 
 bool MpiSession::all(bool ok) const {
   if (!active_) return ok;
   int mine = ok ? 1 : 0, every = 0;
-  MPI_Allreduce(&mine, &every, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
+  MPI_Request request = MPI_REQUEST_NULL;
+  MPI_Iallreduce(&mine, &every, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD, &request);
+  wait_gently(request);
   return every == 1;
 }
 
 std::vector<double> MpiSession::gather(double value) const {
   if (!active_) return {value};
   std::vector<double> all(rank_ == 0 ? static_cast<std::size_t>(size_) : 0);
-  MPI_Gather(&value, 1, MPI_DOUBLE, all.data(), 1, MPI_DOUBLE, 0, MPI_COMM_WORLD);
+  MPI_Request request = MPI_REQUEST_NULL;
+  MPI_Igather(&value, 1, MPI_DOUBLE, all.data(), 1, MPI_DOUBLE, 0, MPI_COMM_WORLD, &request);
+  wait_gently(request);
   return all;
 }
 

@@ -26,6 +26,8 @@ class MpiSession {
   /// run): what rank 0 may use for work after the others are done (consolidation).
   [[nodiscard]] int node_size() const { return node_size_; }
 
+  /// The collectives below wait by testing a non-blocking collective every millisecond (a rank
+  /// that arrives early sleeps instead of polling a core the others compute on).
   /// Rank 0 sends `value`, every rank returns it (collective; plain runs return it unchanged).
   [[nodiscard]] int broadcast(int value) const;
   /// Logical AND of every rank's `ok` (collective; plain runs return `ok`).
