@@ -6,6 +6,7 @@ add_library(topomorph_engine STATIC
   cli/store_distances.cpp
   cli/bench_blend_command.cpp cli/blend_bench.cpp cli/blend_command.cpp
   cli/blend_run.cpp cli/blends_command.cpp cli/bench_blends_command.cpp
+  cli/bench_launch.cpp
   cli/bench_correspond_command.cpp
   cli/bench_ingest_command.cpp
   cli/command.cpp

@@ -6,13 +6,13 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
-#include <cstdio>
 #include <cstdlib>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
 #include "core/common/errors.h"
 #include "engine/cli/allpairs_command.h"
+#include "engine/cli/bench_launch.h"
 #include "engine/cli/command.h"
 #include "engine/cli/geotopo_flags.h"
 #include "scheduler/mpi_session.h"
@@ -42,13 +42,7 @@ struct Measure {
   std::vector<double> peak_rss_mb;
 };
 
-std::string self_binary() {
-  std::error_code ec;
-  const fs::path p = fs::read_symlink("/proc/self/exe", ec);
-  return ec ? std::string("topomorph") : p.string();
-}
-
-std::string quote(const std::string& s) { return "'" + s + "'"; }
+const auto quote = shell_quote;
 
 Measure measure_local(const BenchOptions& o, const fs::path& out, std::size_t threads, bool reuse_prepared_shapes = true) {
   AllPairsOptions a;
@@ -73,29 +67,16 @@ Measure measure_local(const BenchOptions& o, const fs::path& out, std::size_t th
 }
 
 Measure measure_mpi(const BenchOptions& o, const fs::path& out, int ranks) {
-  // --bind-to none: default binding pins each of ≤ 2 ranks to one core (ECOSYSTEM-NOTES 5).
-  std::string cmd = fmt::format(
-      "mpirun --allow-run-as-root --oversubscribe --bind-to none -np {} {} --json --log-level off allpairs --collection {} --out "
-      "{} "
-      "--threads 1 --method {} --shard-size {} --skip-bad",
-      ranks, quote(self_binary()), quote(o.collection), quote(out.string()), o.method, o.shard_size);
+  std::string cmd =
+      mpirun_prefix(ranks) + fmt::format(
+                                 "{} --json --log-level off allpairs --collection {} --out {} --threads 1 --method {} "
+                                 "--shard-size {} --skip-bad",
+                                 quote(self_binary()), quote(o.collection), quote(out.string()), o.method, o.shard_size);
   if (o.limit_pairs > 0) cmd += fmt::format(" --limit-pairs {}", o.limit_pairs);
   if (o.allow_outside_meshes) cmd += " --allow-outside-meshes";
   for (const std::string& arg : geotopo_flag_arguments(o.geotopo)) cmd += " " + quote(arg);
   cmd += " 2>/dev/null";
-  std::string text;
-  if (FILE* pipe = ::popen(cmd.c_str(), "r")) {
-    char buf[4096];
-    std::size_t n = 0;
-    while ((n = std::fread(buf, 1, sizeof buf, pipe)) > 0) text.append(buf, n);
-    const int status = ::pclose(pipe);
-    if (status != 0 && WEXITSTATUS(status) != kExitSomePairsFailed)
-      throw Error(fmt::format("bench: `mpirun -np {}` failed (exit {}): {}", ranks, WEXITSTATUS(status), cmd));
-  } else {
-    throw Error("bench: cannot start mpirun");
-  }
-  const auto j = nlohmann::json::parse(text, nullptr, false);
-  if (j.is_discarded()) throw Error("bench: mpirun run printed no summary: " + text);
+  const nlohmann::json j = launch_json(cmd, kExitSomePairsFailed).summary;
   return {fmt::format("{} MPI rank(s) × 1 thread", ranks),
           j.at("pairs_per_second").get<double>(),
           j.at("wall_seconds").get<double>(),

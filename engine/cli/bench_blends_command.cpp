@@ -5,18 +5,15 @@
 // `topomorph blends` process (the MPI ones under mpirun) into its own run RESULTS/blends/bench-*.
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
-#include <sys/resource.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
-#include <chrono>
-#include <cstdio>
 #include <cstdlib>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
 #include "core/common/errors.h"
+#include "engine/cli/bench_launch.h"
 #include "engine/cli/command.h"
 #include "storage/result_schema.h"
 
@@ -51,52 +48,22 @@ struct Measure {
   std::vector<double> peak_rss_mb, run_cpu_seconds, run_idle_seconds;
 };
 
-std::string self_binary() {
-  std::error_code ec;
-  const fs::path p = fs::read_symlink("/proc/self/exe", ec);
-  return ec ? std::string("topomorph") : p.string();
-}
-
-std::string quote(const std::string& s) { return "'" + s + "'"; }
-
-/// CPU seconds (user + system) of the waited-for children so far.
-double children_cpu_seconds() {
-  rusage usage{};
-  getrusage(RUSAGE_CHILDREN, &usage);
-  return static_cast<double>(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
-         1e-6 * static_cast<double>(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
-}
+const auto quote = shell_quote;
 
 /// Runs `blends` (under mpirun with `ranks` > 0) into run `run` and reads its JSON summary.
 Measure measure(const BenchBlendsOptions& o, const std::string& results, const std::string& run, std::size_t threads, int ranks) {
   const fs::path dir = fs::path(results) / storage::schema::kBlendRunsDir / run;
   fs::remove_all(dir);
-  std::string cmd;
-  // --bind-to none: default binding pins each of ≤ 2 ranks to one core (ECOSYSTEM-NOTES 5).
-  if (ranks > 0) cmd = fmt::format("mpirun --allow-run-as-root --oversubscribe --bind-to none -np {} ", ranks);
-  cmd +=
-      fmt::format("{} --json --log-level off blends {} --pairs {} --paths {} --inbetweens {} --threads {} --run {} 2>/dev/null",
-                  quote(self_binary()), quote(results), quote(o.pairs), o.paths, o.inbetweens, threads, run);
-  std::string text;
-  const double cpu0 = children_cpu_seconds();
-  const auto t0 = std::chrono::steady_clock::now();
-  if (FILE* pipe = ::popen(cmd.c_str(), "r")) {
-    char buf[4096];
-    std::size_t n = 0;
-    while ((n = std::fread(buf, 1, sizeof buf, pipe)) > 0) text.append(buf, n);
-    const int status = ::pclose(pipe);
-    if (status != 0 && WEXITSTATUS(status) != 2)  // 2: some paths failed (still measured)
-      throw Error(fmt::format("bench: `{}` failed (exit {})", cmd, WEXITSTATUS(status)));
-  } else {
-    throw Error("bench: cannot start " + cmd);
-  }
-  const double process_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const double cpu_seconds = children_cpu_seconds() - cpu0;
-  const auto j = nlohmann::json::parse(text, nullptr, false);
-  if (j.is_discarded()) throw Error("bench: the blends run printed no summary: " + text);
+  const std::string cmd =
+      mpirun_prefix(ranks) + fmt::format(
+                                 "{} --json --log-level off blends {} --pairs {} --paths {} --inbetweens {} --threads {} "
+                                 "--run {} 2>/dev/null",
+                                 quote(self_binary()), quote(results), quote(o.pairs), o.paths, o.inbetweens, threads, run);
+  const LaunchResult launched = launch_json(cmd, 2);  // 2: some paths failed (still measured)
+  const nlohmann::json& j = launched.summary;
   Measure m;
-  m.process_seconds = process_seconds;
-  m.cpu_seconds = cpu_seconds;
+  m.process_seconds = launched.wall_seconds;
+  m.cpu_seconds = launched.cpu_seconds;
   m.store_cpu_seconds = j.at("store_cpu_seconds").get<double>();
   m.store_wait_seconds = j.at("store_wait_seconds").get<double>();
   m.consolidate_cpu_seconds = j.at("consolidate_cpu_seconds").get<double>();
@@ -196,7 +163,8 @@ int run_bench(const BenchBlendsOptions& options, const GlobalOptions& global) {
       for (double s : r.run_idle_seconds) idle += fmt::format("{}{:.2f}", idle.empty() ? "" : " ", s);
       for (double s : r.run_cpu_seconds) run_cpu += s;
       std::cout << fmt::format(
-          "{:<26} {:>6} {:>8.2f} {:>7.2f} {:>7.2f} {:>8.2f} {:>10.2f} {:>6.2f} {:>8.2f} {:>10.2f} {:>9.2f} {:>7.2f} {:>6}  {:<17}  {}\n",
+          "{:<26} {:>6} {:>8.2f} {:>7.2f} {:>7.2f} {:>8.2f} {:>10.2f} {:>6.2f} {:>8.2f} {:>10.2f} {:>9.2f} {:>7.2f} {:>6}  "
+          "{:<17}  {}\n",
           r.label, r.paths, r.paths_per_second, r.wall_seconds, run_cpu, r.store_seconds, r.store_cpu_seconds,
           r.store_wait_seconds, r.consolidate_seconds, r.consolidate_cpu_seconds, r.process_seconds, r.cpu_seconds, r.kept, rss,
           idle);
