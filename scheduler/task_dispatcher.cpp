@@ -187,8 +187,9 @@ class MpiMaster {
     const int workers = session_.is_active() ? session_.size() - 1 : 0;
     int finished = 0;  // workers whose final results arrived
     std::size_t next = 0;
-    // Keep a couple of tasks per thread queued so no thread waits for the main loop.
-    const std::size_t low = 2 * executor.threads();
+    // Keep a few tasks per thread queued so no thread waits for the main loop (which may be
+    // receiving a worker's results or be descheduled on a loaded node for a task's length).
+    const std::size_t low = 3 * executor.threads();
     last_commit_ = Clock::now();
     CommitWriter writer(sink_);
     writer_ = &writer;
