@@ -5,7 +5,8 @@
 // sends kTagResults — its thread count (uint32), then the outcomes finished since its last message
 // — which doubles as the request for more work; rank 0 answers kTagShard (the task ids of one or
 // more shards, dispatch_job_size tasks) or kTagStop. One request is out at a time, and the worker
-// keeps computing its queue while it waits (no rank idles for a round trip). A stopped
+// keeps computing its queue while it waits (no rank idles for a round trip); between requests it
+// sends its finished outcomes as kTagResultsOnly, which rank 0 does not answer. A stopped
 // worker finishes its queue and sends kTagFinal with the last outcomes. Only the main thread of
 // each rank calls MPI (MPI_THREAD_FUNNELED); the oneTBB threads of its LocalPool compute, so rank
 // 0's main thread keeps answering workers and committing batches while its own pool computes.
@@ -43,7 +44,8 @@ namespace {
 constexpr int kTagResults = 11;
 constexpr int kTagShard = 12;
 constexpr int kTagStop = 13;
-constexpr int kTagFinal = 14;  ///< a stopped worker's last results; it sends nothing after
+constexpr int kTagFinal = 14;        ///< a stopped worker's last results; it sends nothing after
+constexpr int kTagResultsOnly = 15;  ///< results without a request for work (rank 0 does not answer)
 
 /// Rank 0's main loop checks for worker messages at least this often (ms) while workers run.
 constexpr int kMasterPollMs = 5;
@@ -263,6 +265,8 @@ class MpiMaster {
       if (buffer.size() > sizeof threads) incoming_.push_back(decode_outcomes(std::string_view(buffer).substr(sizeof threads)));
       if (status.MPI_TAG == kTagFinal) {
         ++finished;
+      } else if (status.MPI_TAG == kTagResultsOnly) {
+        // no answer: the worker did not ask for work
       } else if (!interrupted && next < plan_.shards.size()) {
         const auto tasks = take_job(next, threads);
         MPI_Send(tasks.data(), static_cast<int>(tasks.size()), MPI_UINT64_T, status.MPI_SOURCE, kTagShard, MPI_COMM_WORLD);
@@ -342,6 +346,7 @@ class GentleSend {
     if (request_ == MPI_REQUEST_NULL) return true;
     int flag = 0;
     MPI_Test(&request_, &flag, MPI_STATUS_IGNORE);  // sets request_ to MPI_REQUEST_NULL when complete
+    if (flag != 0) std::string().swap(bytes_);      // a message may be megabytes: not kept till the next
     return flag != 0;
   }
   /// Waits for the send in flight, polling with short sleeps.
@@ -392,13 +397,18 @@ class MpiWorker {
       }
       if (!stopped && !asked && pool.backlog() < low && send.done()) {
         // Outcomes so far travel with the request for more work.
-        send.start(header + (done.empty() ? std::string() : encode_outcomes(done)), kTagResults);
+        send.start(done.empty() ? header : encode_outcomes(done, header), kTagResults);
         done.clear();
         asked = true;
+      } else if (done.size() >= low && send.done()) {
+        // Between requests (a big job), outcomes go as they finish, 2 per thread at a time: a
+        // worker holds few paths' graphs, and rank 0 commits them without waiting for the job.
+        send.start(encode_outcomes(done, header), kTagResultsOnly);
+        done.clear();
       }
       if (stopped && pool.idle()) {
         send.wait();
-        send.start(header + (done.empty() ? std::string() : encode_outcomes(done)), kTagFinal);
+        send.start(done.empty() ? header : encode_outcomes(done, header), kTagFinal);
         send.wait();
         return pool.idle_seconds();
       }

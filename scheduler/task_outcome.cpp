@@ -6,17 +6,32 @@
 
 namespace topomorph::scheduler {
 
-std::string encode_outcomes(const std::vector<TaskOutcome>& outcomes) {
-  ByteWriter w;
-  w.put<std::uint64_t>(outcomes.size());
+namespace {
+template <typename T>
+void put(std::string& out, T value) {
+  out.append(reinterpret_cast<const char*>(&value), sizeof value);  // as ByteWriter::put
+}
+void put_bytes(std::string& out, std::string_view bytes) {
+  put<std::uint64_t>(out, bytes.size());
+  out.append(bytes);
+}
+}  // namespace
+
+std::string encode_outcomes(const std::vector<TaskOutcome>& outcomes, std::string_view prefix) {
+  std::size_t size = prefix.size() + sizeof(std::uint64_t);
+  for (const TaskOutcome& o : outcomes) size += 8 + 1 + 8 + 8 + o.error.size() + 8 + o.record.size();
+  std::string out;
+  out.reserve(size);
+  out.append(prefix);
+  put<std::uint64_t>(out, outcomes.size());
   for (const TaskOutcome& o : outcomes) {
-    w.put(o.task);
-    w.put<std::uint8_t>(o.ok ? 1 : 0);
-    w.put(o.seconds);
-    w.put_bytes(o.error);
-    w.put_bytes(o.record);
+    put(out, o.task);
+    put<std::uint8_t>(out, o.ok ? 1 : 0);
+    put(out, o.seconds);
+    put_bytes(out, o.error);
+    put_bytes(out, o.record);
   }
-  return w.take();
+  return out;
 }
 
 std::vector<TaskOutcome> decode_outcomes(std::string_view bytes) {

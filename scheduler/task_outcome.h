@@ -27,8 +27,11 @@ using TaskFunction = std::function<TaskOutcome(std::uint64_t task)>;
 /// committed batches stay).
 using CommitSink = std::function<void(std::vector<TaskOutcome>&& batch)>;
 
-/// Little-endian, length-prefixed bytes of a list of outcomes (core/common/byte_codec.h).
-[[nodiscard]] std::string encode_outcomes(const std::vector<TaskOutcome>& outcomes);
+/// Little-endian, length-prefixed bytes of a list of outcomes (the layout of core/common/byte_codec.h),
+/// after `prefix` (a message header), in one allocation of the exact size: a worker's message of a
+/// few paths' in-between graphs is megabytes, and growing it (or prepending the header) would
+/// hold it twice.
+[[nodiscard]] std::string encode_outcomes(const std::vector<TaskOutcome>& outcomes, std::string_view prefix = {});
 /// Inverse of encode_outcomes. \throw FormatError when the bytes are truncated or malformed
 [[nodiscard]] std::vector<TaskOutcome> decode_outcomes(std::string_view bytes);
 

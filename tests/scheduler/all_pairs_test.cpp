@@ -133,6 +133,10 @@ TEST(TaskOutcomeCodec, RoundTripsOutcomesAndRefusesTruncatedBytes) {
   for (std::size_t cut : {std::size_t{3}, std::size_t{20}, bytes.size() - 1})
     EXPECT_THROW((void)decode_outcomes(bytes.substr(0, cut)), FormatError) << cut;
   EXPECT_THROW((void)decode_outcomes(bytes + "!"), FormatError);
+  // A message header before the outcomes: the same bytes after it.
+  const std::string header("\x02\x00\x00\x00", 4);
+  EXPECT_EQ(encode_outcomes(in, header), header + bytes);
+  EXPECT_EQ(encode_outcomes({}, header), header + encode_outcomes({}));
 }
 
 TEST(AllPairs, StoresAreByteIdenticalAtAnyThreadCountAndShardSize) {
