@@ -24,13 +24,6 @@ namespace {
 namespace fs = std::filesystem;
 using testing::TempDir;
 
-PartId part_named(const StructureGraph& g, const std::string& name) {
-  for (std::size_t i = 0; i < g.part_count(); ++i)
-    if (g.parts[PartId(i)].name == name) return PartId(i);
-  ADD_FAILURE() << "no part " << name;
-  return PartId(0);
-}
-
 /// A chair blended into a table (seat → top, legs → legs) with 5 paths of 6 in-betweens, as one
 /// pair of a run, or two pairs under other shape names.
 struct RunFixture {
@@ -42,9 +35,7 @@ struct RunFixture {
   RunFixture() {
     source.name = "chair";
     target.name = "table";
-    const std::pair<const char*, const char*> pairs[] = {
-        {"seat", "top"}, {"leg_fl", "leg_a"}, {"leg_fr", "leg_b"}, {"leg_br", "leg_c"}, {"leg_bl", "leg_d"}};
-    for (const auto& [s, t] : pairs) correspondence.matches.push_back({{part_named(source, s)}, {part_named(target, t)}});
+    correspondence = testing::chair_to_table_correspondence(source, target);
     plan = prepare_blend(source, target, correspondence);
   }
   [[nodiscard]] storage::BlendManifest manifest() const {

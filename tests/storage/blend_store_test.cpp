@@ -26,13 +26,6 @@ namespace {
 namespace fs = std::filesystem;
 using testing::TempDir;
 
-PartId part_named(const StructureGraph& g, const std::string& name) {
-  for (std::size_t i = 0; i < g.part_count(); ++i)
-    if (g.parts[PartId(i)].name == name) return PartId(i);
-  ADD_FAILURE() << "no part " << name;
-  return PartId(0);
-}
-
 /// A chair blended into a table: seat → top, legs → legs, the back and its posts shrink.
 struct Fixture {
   StructureGraph source = testing::simple_chair();
@@ -41,9 +34,7 @@ struct Fixture {
   std::shared_ptr<const BlendPlan> plan;
   BlendOptions options{.paths = 5, .inbetweens = 6, .distinct = 2};
   Fixture() {
-    const std::pair<const char*, const char*> pairs[] = {
-        {"seat", "top"}, {"leg_fl", "leg_a"}, {"leg_fr", "leg_b"}, {"leg_br", "leg_c"}, {"leg_bl", "leg_d"}};
-    for (const auto& [s, t] : pairs) correspondence.matches.push_back({{part_named(source, s)}, {part_named(target, t)}});
+    correspondence = testing::chair_to_table_correspondence(source, target);
     plan = prepare_blend(source, target, correspondence);
     options.describe = true;
   }
@@ -346,7 +337,7 @@ TEST(BlendStore, HoldsManyPairsAndTheReaderIsAViewOfOne) {
 TEST(BlendCorrespondence, RoundTripsByNamesAndNamesUnknownParts) {
   const Fixture f;
   Correspondence c = f.correspondence;
-  c.matches.push_back({{part_named(f.source, "back")}, {part_named(f.target, "leg_a"), part_named(f.target, "leg_b")}});
+  c.matches.push_back({{f.source.part_id("back")}, {f.target.part_id("leg_a"), f.target.part_id("leg_b")}});
   c.matches.back().split = SplitForm::Cut;
   c.matches.back().pieces = {1, 0};
   const std::string text = storage::format_blend_correspondence(c, f.source, f.target);

@@ -80,6 +80,14 @@ StructureGraph simple_chair() {
   return b.build();
 }
 
+Correspondence chair_to_table_correspondence(const StructureGraph& chair, const StructureGraph& table) {
+  const std::pair<const char*, const char*> pairs[] = {
+      {"seat", "top"}, {"leg_fl", "leg_a"}, {"leg_fr", "leg_b"}, {"leg_br", "leg_c"}, {"leg_bl", "leg_d"}};
+  Correspondence c;
+  for (const auto& [s, t] : pairs) c.matches.push_back({{chair.part_id(s)}, {table.part_id(t)}});
+  return c;
+}
+
 StructureGraph disconnected_graph() {
   GraphBuilder b("disconnected");
   b.add_curve("a", line_curve({0, 0, 0}, {0, 0, 1}));

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "core/graph/correspondence.h"
 #include "core/graph/structure_graph.h"
 
 namespace topomorph::testing {
@@ -34,6 +35,9 @@ class GraphBuilder {
 [[nodiscard]] StructureGraph simple_table();
 /// A chair: seat sheet, back sheet, four legs (rotation group), two back posts (reflection group).
 [[nodiscard]] StructureGraph simple_chair();
+/// simple_chair() onto simple_table(): seat → top and the four legs in order; the back and its posts
+/// stay unmatched (they shrink in a blend).
+[[nodiscard]] Correspondence chair_to_table_correspondence(const StructureGraph& chair, const StructureGraph& table);
 /// Two parts with no contact between them.
 [[nodiscard]] StructureGraph disconnected_graph();
 /// One curve and nothing else.

@@ -10,13 +10,6 @@
 namespace topomorph {
 namespace {
 
-PartId part_named(const StructureGraph& g, const std::string& name) {
-  for (std::size_t i = 0; i < g.part_count(); ++i)
-    if (g.parts[PartId(i)].name == name) return PartId(i);
-  ADD_FAILURE() << "no part " << name;
-  return PartId(0);
-}
-
 TEST(BlendTask, IdsRoundTripAndSeedsFollowTheTaskId) {
   for (std::uint64_t pair : {0ull, 7ull, 123456789ull})
     for (std::uint64_t path : {0ull, 3ull, 19ull}) {
@@ -32,7 +25,7 @@ TEST(BlendTask, IdsRoundTripAndSeedsFollowTheTaskId) {
 TEST(BlendTask, RecordsAreTheCoresPathAndFailuresCarryTheirMessage) {
   const StructureGraph chair = testing::simple_chair(), table = testing::simple_table();
   Correspondence c;
-  c.matches.push_back({{part_named(chair, "seat")}, {part_named(table, "top")}});
+  c.matches.push_back({{chair.part_id("seat")}, {table.part_id("top")}});
   workers::BlendParameters parameters{.seed = 11, .options = {.paths = 4, .inbetweens = 5, .distinct = 0}};
   const workers::PreparedBlendPair pair = workers::prepare_blend_pair(chair, table, c, parameters);
   ASSERT_TRUE(pair.plan) << pair.error;
