@@ -80,14 +80,8 @@ BlendInputs load_blend_inputs(const fs::path& source, const fs::path& target, co
 
 // ---- blend ----------------------------------------------------------------------------------------
 
-struct BlendCommandOptions {
+struct BlendCommandOptions : BlendRunOptions {
   fs::path source, target, out, correspondence;
-  std::size_t paths = 20, inbetweens = 20, distinct = 4;
-  std::uint64_t seed = kDefaultSeed;
-  std::size_t threads = 0;
-  bool resume = false;
-  std::size_t batch_paths = 64;
-  double batch_seconds = 10.0;
 };
 
 storage::BlendManifest make_manifest(const BlendCommandOptions& o, const BlendInputs& in, const BlendPlan& plan) {
@@ -104,11 +98,7 @@ int blend_action(const BlendCommandOptions& o, const GlobalOptions& global) {
   if (!session.is_master()) spdlog::set_level(spdlog::level::warn);
   // Every rank reads the pair and prepares its plan (deterministic, so all ranks agree).
   const BlendInputs in = load_blend_inputs(o.source, o.target, o.correspondence);
-  workers::BlendParameters parameters;
-  parameters.seed = o.seed;
-  parameters.options.paths = o.paths;
-  parameters.options.inbetweens = o.inbetweens;
-  parameters.options.distinct = o.distinct;
+  const workers::BlendParameters parameters = blend_parameters(o);
   const workers::PreparedBlendPair pair = workers::prepare_blend_pair(in.source, in.target, in.correspondence, parameters);
   if (!pair.plan) throw InvalidInput(pair.error);
 
@@ -136,26 +126,9 @@ int blend_action(const BlendCommandOptions& o, const GlobalOptions& global) {
                  in.source.name, in.target.name, pair.plan->graph().nodes.size(), pair.plan->ops().size(), o.paths, o.inbetweens,
                  store->committed_count(), in.origin);
 
-  const scheduler::TaskFunction task = [&](std::uint64_t k) {
-    const workers::BlendTask t = workers::blend_task_at(TaskId(k), o.paths);
-    const workers::BlendPathRecord r = workers::run_blend_task(t, pair, parameters);
-    const storage::BlendRecord record =
-        r.ok ? storage::make_blend_record(t.pair, r.path) : storage::failed_blend_record(t.pair, t.path, r.seed, r.error);
-    return scheduler::TaskOutcome{k, r.ok, r.error, storage::encode_blend_record(record), r.seconds};
-  };
-  const scheduler::CommitSink sink = [&](std::vector<scheduler::TaskOutcome>&& batch) {
-    std::vector<storage::TaskRecord> records;
-    for (auto& outcome : batch) records.push_back({outcome.task, std::move(outcome.record), outcome.seconds});
-    store->commit(std::move(records));
-  };
-  scheduler::DispatchOptions options;
-  options.threads = o.threads;
-  options.commit_tasks = o.batch_paths;
-  options.commit_seconds = o.batch_seconds;
-  options.progress = {
-      .is_tty = scheduler::ProgressReporter::stderr_is_tty(), .quiet = global.log_level == "off", .unit = "paths"};
-  const scheduler::RunSummary run = scheduler::run_tasks(session, plan, session.is_master() ? store->committed_count() : 0, task,
-                                                         session.is_master() ? sink : scheduler::CommitSink{}, options);
+  const scheduler::RunSummary run = run_blend_tasks(
+      session, plan, store ? &*store : nullptr, [&pair](std::uint64_t) -> const workers::PreparedBlendPair& { return pair; },
+      parameters, o, global);
   if (!session.is_master()) return kExitOk;
   if (run.interrupted) {
     spdlog::warn("interrupted: {} paths committed; rerun with --resume to finish", run.tasks_before + run.tasks_done);
@@ -368,18 +341,9 @@ void add_blend_commands(CLI::App& app, const GlobalOptions& global, CommandActio
   cmd->add_option("source", o->source, "Source shape (.xml or .json)")->required();
   cmd->add_option("target", o->target, "Target shape (.xml or .json)")->required();
   cmd->add_option("--out", o->out, "Blend run folder (created; blends.h5 inside, README \"Blending\")")->required();
-  cmd->add_option("--paths", o->paths, "Paths N (0 default schedule, 1 reversed, the rest seeded random orders)")
-      ->check(CLI::Range(std::size_t{1}, std::size_t{1} << 20));
-  cmd->add_option("--inbetweens", o->inbetweens, "In-betweens b* sampled per path")
-      ->check(CLI::Range(std::size_t{1}, std::size_t{1} << 16));
-  cmd->add_option("-k,--distinct", o->distinct, "Distinct in-betweens k marked (k-medoids over the kept ones)");
-  cmd->add_option("--seed", o->seed, "Run seed; path p is sampled with task_seed(seed, p)");
   cmd->add_option("--correspondence", o->correspondence,
                   "correspondence.txt (the authors') or .json (ours); default: GeoTopo's correspond()");
-  cmd->add_option("--threads", o->threads, "oneTBB threads per process (0 = every core this process may use)");
-  cmd->add_flag("--resume", o->resume, "Continue an interrupted run in the same folder (committed paths are skipped)");
-  cmd->add_option("--batch-paths", o->batch_paths, "Paths per committed batch (at most)")->check(CLI::PositiveNumber);
-  cmd->add_option("--batch-seconds", o->batch_seconds, "Commit a non-empty batch at least this often");
+  add_blend_run_options(*cmd, *o, false);
   cmd->footer(
       examples({"topomorph blend a.json b.json --paths 20 --inbetweens 20 --seed 1 --out ab.blend",
                 "topomorph blend SimpleChair1.xml shortChair01.xml --correspondence correspondence.txt --out chairs.blend",

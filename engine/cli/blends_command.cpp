@@ -45,16 +45,10 @@ namespace {
 /// Exit code of a run in which some paths failed (as `blend`).
 constexpr int kExitSomePathsFailed = 2;
 
-struct BlendsOptions {
+struct BlendsOptions : BlendRunOptions {
   fs::path results;
   std::string pairs = "nearest:1";
   std::string run = storage::schema::kDefaultBlendRun;
-  std::size_t paths = 20, inbetweens = 20, distinct = 4;
-  std::uint64_t seed = kDefaultSeed;
-  std::size_t threads = 0;
-  bool resume = false;
-  std::size_t batch_paths = 64;
-  double batch_seconds = 10.0;
 };
 
 /// A selected pair by shape ids of the store: source → target.
@@ -209,11 +203,7 @@ int blends_action(const BlendsOptions& o, const GlobalOptions& global) {
   const auto reader = storage::StoreReader::open(o.results);
   const storage::AllPairsManifest& store = reader->manifest();
   const std::vector<ShapePair> selected = select_pairs(*reader, o.pairs);
-  workers::BlendParameters parameters;
-  parameters.seed = o.seed;
-  parameters.options.paths = o.paths;
-  parameters.options.inbetweens = o.inbetweens;
-  parameters.options.distinct = o.distinct;
+  const workers::BlendParameters parameters = blend_parameters(o);
   std::vector<BlendsPair> pairs;
   pairs.reserve(selected.size());
   std::size_t unusable = 0;
@@ -277,26 +267,9 @@ int blends_action(const BlendsOptions& o, const GlobalOptions& global) {
                  o.results.string(), pairs.size(), unusable, o.paths, o.inbetweens, blend_store->task_total(),
                  blend_store->committed_count(), run_dir.string());
 
-  const scheduler::TaskFunction task = [&](std::uint64_t k) {
-    const workers::BlendTask t = workers::blend_task_at(TaskId(k), o.paths);
-    const workers::BlendPathRecord r = workers::run_blend_task(t, pairs[t.pair].prepared, parameters);
-    const storage::BlendRecord record =
-        r.ok ? storage::make_blend_record(t.pair, r.path) : storage::failed_blend_record(t.pair, t.path, r.seed, r.error);
-    return scheduler::TaskOutcome{k, r.ok, r.error, storage::encode_blend_record(record), r.seconds};
-  };
-  const scheduler::CommitSink sink = [&](std::vector<scheduler::TaskOutcome>&& batch) {
-    std::vector<storage::TaskRecord> records;
-    for (auto& outcome : batch) records.push_back({outcome.task, std::move(outcome.record), outcome.seconds});
-    blend_store->commit(std::move(records));
-  };
-  scheduler::DispatchOptions options;
-  options.threads = o.threads;
-  options.commit_tasks = o.batch_paths;
-  options.commit_seconds = o.batch_seconds;
-  options.progress = {
-      .is_tty = scheduler::ProgressReporter::stderr_is_tty(), .quiet = global.log_level == "off", .unit = "paths"};
-  const scheduler::RunSummary run = scheduler::run_tasks(session, plan, session.is_master() ? blend_store->committed_count() : 0,
-                                                         task, session.is_master() ? sink : scheduler::CommitSink{}, options);
+  const scheduler::RunSummary run = run_blend_tasks(
+      session, plan, blend_store ? &*blend_store : nullptr,
+      [&pairs](std::uint64_t q) -> const workers::PreparedBlendPair& { return pairs[q].prepared; }, parameters, o, global);
   if (!session.is_master()) return kExitOk;
   if (run.interrupted) {
     spdlog::warn("interrupted: {} paths committed; rerun with --resume to finish", run.tasks_before + run.tasks_done);
@@ -427,16 +400,7 @@ void add_blends_command(CLI::App& app, const GlobalOptions& global, CommandActio
                   "deduplicated), all, or a FILE of lines `SOURCE TARGET`")
       ->capture_default_str();
   cmd->add_option("--run", o->run, "Run name: the run folder is RESULTS/blends/NAME")->capture_default_str();
-  cmd->add_option("--paths", o->paths, "Paths N per pair (0 default schedule, 1 reversed, the rest seeded random orders)")
-      ->check(CLI::Range(std::size_t{1}, std::size_t{1} << 20));
-  cmd->add_option("--inbetweens", o->inbetweens, "In-betweens b* sampled per path")
-      ->check(CLI::Range(std::size_t{1}, std::size_t{1} << 16));
-  cmd->add_option("-k,--distinct", o->distinct, "Distinct in-betweens k marked per pair (k-medoids over its kept ones)");
-  cmd->add_option("--seed", o->seed, "Run seed; path p of pair q is sampled with task_seed(seed, q * N + p)");
-  cmd->add_option("--threads", o->threads, "oneTBB threads per process (0 = every core this process may use)");
-  cmd->add_flag("--resume", o->resume, "Continue an interrupted run (committed paths are skipped)");
-  cmd->add_option("--batch-paths", o->batch_paths, "Paths per committed batch (at most)")->check(CLI::PositiveNumber);
-  cmd->add_option("--batch-seconds", o->batch_seconds, "Commit a non-empty batch at least this often");
+  add_blend_run_options(*cmd, *o, true);
   cmd->footer(examples({"topomorph blends chairs.results --pairs nearest:2 --paths 20 --inbetweens 20",
                         "topomorph blends chairs.results --pairs pairs.txt --run picked --seed 3",
                         "mpirun -np 16 topomorph blends chairs.results --pairs all --paths 100 --threads 1",
