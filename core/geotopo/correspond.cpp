@@ -228,10 +228,44 @@ double profile_distance(const std::vector<double>& a, const std::vector<double>&
   return a.empty() ? 0.0 : sum / static_cast<double>(a.size());
 }
 
+// Group-box distance of two prepared shapes (TurnTest::GroupBoxes): every search group (a symmetry
+// group or a single part) as its box in the shape's box stretched to the unit cube, centre and
+// sizes; each group of one shape is paired with the group of the other whose box is nearest (centre
+// offset plus size difference), weighted by the size of its box, both ways. A spoked and a disc
+// wheel, a panel and a bar board are the same box, however many parts or samples they hold.
+double group_box_distance(const ShapeSamples& a, const ShapeSamples& b) {
+  struct GroupBox {
+    Vec3 centre, size;
+  };
+  auto boxes = [](const ShapeSamples& s) {
+    const Box3 box = s.graph().bounding_box();
+    Vec3 size = box.sizes();
+    for (int k = 0; k < 3; ++k) size[k] = size[k] > 1e-9 ? size[k] : 1.0;
+    std::vector<GroupBox> out;
+    for (const SearchGroup& g : s.groups())
+      out.push_back({(g.box.center() - box.min()).cwiseQuotient(size), g.box.sizes().cwiseQuotient(size)});
+    return out;
+  };
+  const std::vector<GroupBox> ga = boxes(a), gb = boxes(b);
+  auto one_way = [](const std::vector<GroupBox>& from, const std::vector<GroupBox>& to) {
+    double sum = 0.0, weight = 0.0;
+    for (const GroupBox& g : from) {
+      double best = std::numeric_limits<double>::infinity();
+      for (const GroupBox& h : to) best = std::min(best, (g.centre - h.centre).norm() + (g.size - h.size).norm());
+      const double w = g.size.norm();
+      sum += w * best;
+      weight += w;
+    }
+    return weight > 0.0 ? sum / weight : 0.0;
+  };
+  return 0.5 * (one_way(ga, gb) + one_way(gb, ga));
+}
+
 // Distances of the upright and the turned alignment under one test (not ProfileThenChamfer).
 std::pair<double, double> alignment_distances(const ShapeSamples& source, const ShapeSamples& up, const ShapeSamples& down,
                                               TurnTest test, std::size_t bins) {
   if (test == TurnTest::Chamfer) return {chamfer(source, up), chamfer(source, down)};
+  if (test == TurnTest::GroupBoxes) return {group_box_distance(source, up), group_box_distance(source, down)};
   bins = std::max<std::size_t>(bins, 1);
   const std::vector<double> s = height_profile(source, bins);
   return {profile_distance(s, height_profile(up, bins)), profile_distance(s, height_profile(down, bins))};
@@ -306,23 +340,34 @@ GeoTopoResult correspond(const PreparedShape& source, const PreparedShape& targe
   if (options.alignment.try_turn && options.alignment.turn_by_alignment) {
     const ShapeSamples& up_target = quarter ? *q_target : target.upright();
     const ShapeSamples& down_target = quarter ? *q_target_turned : target.turned();
-    const TurnTest test = options.alignment.turn_test;
-    const bool both_tests = test == TurnTest::ProfileThenChamfer || test == TurnTest::Consensus;
-    const TurnTest first = both_tests ? TurnTest::HeightProfile : test;
-    auto [up, down] = alignment_distances(source.upright(), up_target, down_target, first, options.alignment.profile_bins);
-    int verdict = clear_alignment(up, down, options.alignment.turn_ambiguity);
-    if (both_tests && (verdict == 0 || test == TurnTest::Consensus)) {
-      const auto [profile_up, profile_down] = std::pair{up, down};
+    TurnTest test = options.alignment.turn_test;
+    double up = 0.0, down = 0.0;
+    int verdict = 0;
+    if (test == TurnTest::GroupBoxesFirst) {
+      // The group boxes decide when they are clear; else the silhouette, then the sample clouds.
       std::tie(up, down) =
-          alignment_distances(source.upright(), up_target, down_target, TurnTest::Chamfer, options.alignment.profile_bins);
-      if (verdict == 0) {
-        verdict = clear_alignment(up, down, options.alignment.turn_ambiguity);
-        // Consensus: a chamfer verdict needs a profile that does not lean the other way.
-        if (test == TurnTest::Consensus && leaning(profile_up, profile_down) == -verdict) verdict = 0;
-      } else {
-        // Consensus: a profile verdict needs a chamfer that does not lean the other way.
-        if (leaning(up, down) == -verdict) verdict = 0;
-        std::tie(up, down) = std::pair{profile_up, profile_down};
+          alignment_distances(source.upright(), up_target, down_target, TurnTest::GroupBoxes, options.alignment.profile_bins);
+      verdict = clear_alignment(up, down, options.alignment.turn_ambiguity);
+      test = TurnTest::ProfileThenChamfer;
+    }
+    if (verdict == 0) {
+      const bool both_tests = test == TurnTest::ProfileThenChamfer || test == TurnTest::Consensus;
+      const TurnTest first = both_tests ? TurnTest::HeightProfile : test;
+      std::tie(up, down) = alignment_distances(source.upright(), up_target, down_target, first, options.alignment.profile_bins);
+      verdict = clear_alignment(up, down, options.alignment.turn_ambiguity);
+      if (both_tests && (verdict == 0 || test == TurnTest::Consensus)) {
+        const auto [profile_up, profile_down] = std::pair{up, down};
+        std::tie(up, down) =
+            alignment_distances(source.upright(), up_target, down_target, TurnTest::Chamfer, options.alignment.profile_bins);
+        if (verdict == 0) {
+          verdict = clear_alignment(up, down, options.alignment.turn_ambiguity);
+          // Consensus: a chamfer verdict needs a profile that does not lean the other way.
+          if (test == TurnTest::Consensus && leaning(profile_up, profile_down) == -verdict) verdict = 0;
+        } else {
+          // Consensus: a profile verdict needs a chamfer that does not lean the other way.
+          if (leaning(up, down) == -verdict) verdict = 0;
+          std::tie(up, down) = std::pair{profile_up, profile_down};
+        }
       }
     }
     result.trace.alignment_upright = up;

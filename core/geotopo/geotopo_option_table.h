@@ -48,11 +48,13 @@ struct EnumNames<DirectionRule> {
 };
 template <>
 struct EnumNames<TurnTest> {
-  static constexpr std::array<std::pair<TurnTest, std::string_view>, 4> values{
+  static constexpr std::array<std::pair<TurnTest, std::string_view>, 6> values{
       {{TurnTest::HeightProfile, "height_profile"},
        {TurnTest::ProfileThenChamfer, "profile_then_chamfer"},
        {TurnTest::Chamfer, "chamfer"},
-       {TurnTest::Consensus, "consensus"}}};
+       {TurnTest::Consensus, "consensus"},
+       {TurnTest::GroupBoxes, "group_boxes"},
+       {TurnTest::GroupBoxesFirst, "group_boxes_first"}}};
 };
 
 template <class E>
@@ -148,7 +150,8 @@ void visit_geotopo_fields(Visitor&& visit) {
       [](auto& o) -> auto& { return o.alignment.turn_by_alignment; });
   visit(
       OptionInfo{"alignment.turn_test", "--turn-test",
-                 "The turn pre-test: height_profile, profile_then_chamfer, chamfer or consensus", 0, Ours},
+                 "The turn pre-test: group_boxes_first, height_profile, profile_then_chamfer, chamfer, consensus or group_boxes",
+                 0, Ours},
       [](auto& o) -> auto& { return o.alignment.turn_test; });
   visit(
       OptionInfo{"alignment.turn_ambiguity", "--turn-ambiguity",

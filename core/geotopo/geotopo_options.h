@@ -34,7 +34,7 @@ enum class TurnTest {
   /// end (headboard, chair back, tail fin) lines up with the tall end.
   HeightProfile,
   /// HeightProfile when it tells the two alignments apart; when it does not (silhouettes the same
-  /// end to end, e.g. most tables), the Chamfer test decides. Default.
+  /// end to end, e.g. most tables), the Chamfer test decides. The default before GroupBoxesFirst.
   ProfileThenChamfer,
   /// Mean nearest-sample distance of the box-normalised sample clouds (a chamfer distance): weighs
   /// every sample, so densely sampled regions (bar boards) dominate whichever end they are at.
@@ -50,6 +50,12 @@ enum class TurnTest {
   /// but on seed 31 eight bed pairs whose silhouettes were right and chamfer leaned the other way
   /// went to the energy, which turned them wrongly (bed P / R .916 / .923 → .831 / .820).
   Consensus,
+  /// Group boxes: each search group (symmetry group or single part) of the shape stretched to the
+  /// unit cube by its own box is paired with the nearest group box of the other (centre offset plus
+  /// size difference), weighted by its size, both ways.
+  GroupBoxes,
+  /// GroupBoxes when it tells the two alignments apart, else ProfileThenChamfer. Default (ours).
+  GroupBoxesFirst,
 };
 
 /// Which directed search's correspondence is returned (thesis §3.5, "Both directions").
@@ -91,7 +97,7 @@ struct AlignmentOptions {
   /// alignment is searched (the baseline's front/back test); otherwise both are searched and the
   /// energy decides (the code's and thesis' rule, which alone is chosen with this off).
   bool turn_by_alignment = true;
-  TurnTest turn_test = TurnTest::ProfileThenChamfer;
+  TurnTest turn_test = TurnTest::GroupBoxesFirst;
   double turn_ambiguity = 0.9;
   std::size_t profile_bins = 8;  ///< bins per horizontal axis of the HeightProfile test
   /// When the pre-test left the turn ambiguous (both alignments searched), the upright answer is

@@ -34,6 +34,7 @@ int main(int argc, char** argv) {
   std::size_t wrong_pair_listing = 0;  // list the most frequent wrong (source label, target label) pairs
   bool turn_study = false;             // print both turn pre-tests' distances of every pair
   bool alignment_study = false;        // print per pair both alignments' searched keys and scores
+  bool pair_study = false;             // print per pair the answer's turn, scores and wrong label pairs
   std::map<std::pair<std::string, std::string>, std::size_t> wrong_pairs, missed_pairs;
   CLI::App app{"GeoTopo quality and speed on the procedural benchmark (thesis Table 3.3 layout)"};
   std::size_t count = spec.count;
@@ -47,9 +48,14 @@ int main(int argc, char** argv) {
   app.add_flag("--direction-study", direction_study, "Score each direction alone and the better of the two");
   app.add_flag("--turn-study", turn_study,
                "Print per pair 'turn-study CATEGORY up down (height profile) up down (chamfer) TRUTH_TURNED'");
-  app.add_flag("--alignment-study", alignment_study,
-               "Print per pair 'alignment-study CATEGORY profile-up profile-down chamfer-up chamfer-down TRUTH_TURNED "
-               "key-up P-up R-up key-turned P-turned R-turned' (each alignment searched alone, both directions)");
+  app.add_flag(
+      "--alignment-study", alignment_study,
+      "Print per pair 'alignment-study CATEGORY profile-up profile-down chamfer-up chamfer-down TRUTH_TURNED "
+      "key-up P-up R-up key-turned P-turned R-turned SOURCE TARGET group-boxes-up group-boxes-down' (each alignment searched "
+      "alone, both directions)");
+  app.add_flag("--pair-study", pair_study,
+               "Print per pair 'pair-study CATEGORY SOURCE TARGET TRUTH_TURNED TURNED P R | source-label>target-label "
+               "...' (the wrong pairs of the answer)");
   app.add_option("--wrong-pairs", wrong_pair_listing, "List the N most frequent wrong (source label, target label) pairs");
   engine::add_geotopo_flags(&app, with_sym);
   CLI11_PARSE(app, argc, argv);
@@ -88,9 +94,10 @@ int main(int argc, char** argv) {
     probe.coarse_part_count = 1;
     probe.both_directions = false;
     probe.alignment.try_turn = probe.alignment.turn_by_alignment = true;
-    std::array<double, 4> d{};
-    for (int k = 0; k < 2; ++k) {
-      probe.alignment.turn_test = k == 0 ? TurnTest::HeightProfile : TurnTest::Chamfer;
+    std::array<double, 6> d{};
+    for (int k = 0; k < 3; ++k) {
+      probe.alignment.turn_test =
+          std::array{TurnTest::HeightProfile, TurnTest::Chamfer, TurnTest::GroupBoxes}[static_cast<std::size_t>(k)];
       const GeoTopoResult g = correspond(a, b, probe);
       d[static_cast<std::size_t>(2 * k)] = g.trace.alignment_upright;
       d[static_cast<std::size_t>(2 * k + 1)] = g.trace.alignment_turned;
@@ -105,14 +112,14 @@ int main(int argc, char** argv) {
       const auto& li = shapes[i].shape.labels;
       const auto& lj = shapes[j].shape.labels;
       if (turn_study) {
-        const std::array<double, 4> d = pretest_distances(prepared[i], prepared[j]);
+        const std::array<double, 6> d = pretest_distances(prepared[i], prepared[j]);
         std::printf("turn-study %s %.6f %.6f %.6f %.6f %d\n", cat.c_str(), d[0], d[1], d[2], d[3],
                     shapes[i].shape.turned != shapes[j].shape.turned ? 1 : 0);
         continue;
       }
       if (alignment_study) {
         // The pre-tests' distances, then each alignment searched alone (the target turned in its input).
-        const std::array<double, 4> d = pretest_distances(prepared[i], prepared[j]);
+        const std::array<double, 6> d = pretest_distances(prepared[i], prepared[j]);
         GeoTopoOptions fixed = with_sym;
         fixed.alignment.try_turn = false;
         std::printf("alignment-study %s %.6f %.6f %.6f %.6f %d", cat.c_str(), d[0], d[1], d[2], d[3],
@@ -125,7 +132,7 @@ int main(int argc, char** argv) {
           const PairEvaluation e = evaluate_pair(g.correspondence.pairs(), li, lj);
           std::printf(" %.6f %.4f %.4f", key, e.fine.precision, e.fine.recall);
         }
-        std::printf(" %s %s\n", shapes[i].name.c_str(), shapes[j].name.c_str());
+        std::printf(" %s %s %.6f %.6f\n", shapes[i].name.c_str(), shapes[j].name.c_str(), d[4], d[5]);
         continue;
       }
       const BaselineResult b = correspond_baseline(baseline[i], baseline[j]);
@@ -139,6 +146,16 @@ int main(int argc, char** argv) {
       fallbacks += g.trace.fallback_levels;
       reversed += g.reversed ? 1 : 0;
       geo_scores.push_back({cat, evaluate_pair(g.correspondence.pairs(), li, lj), false});
+      if (pair_study) {
+        const std::vector<PartPair> truth = ground_truth_pairs(li, lj, LabelLevel::Fine);
+        const PairEvaluation e = geo_scores.back().evaluation;
+        std::printf("pair-study %s %s %s %d %d %.4f %.4f |", cat.c_str(), shapes[i].name.c_str(), shapes[j].name.c_str(),
+                    shapes[i].shape.turned != shapes[j].shape.turned ? 1 : 0, g.turned ? 1 : 0, e.fine.precision, e.fine.recall);
+        for (const PartPair& p : g.correspondence.pairs())
+          if (!std::binary_search(truth.begin(), truth.end(), p))
+            std::printf(" %s>%s", li[p.first].c_str(), lj[p.second].c_str());
+        std::printf("\n");
+      }
       if (wrong_pair_listing > 0) {
         const std::vector<PartPair> truth = ground_truth_pairs(li, lj, LabelLevel::Fine);
         const std::vector<PartPair> predicted = g.correspondence.pairs();

@@ -158,8 +158,12 @@ StructureGraph constructed_airplane(AirplaneTail tail, double vee_degrees) {
   return b.build();
 }
 
-StructureGraph constructed_velocipede(bool tricycle) {
-  PairBuilder b(tricycle ? "tricycle" : "bicycle");
+namespace {
+
+// constructed_velocipede with the saddle `seat_rise` above the cranks and, when stem_rise > 0, the
+// handlebar on a stem ("handlebar.stem") that rises that much above the head tube.
+StructureGraph velocipede(bool tricycle, double seat_rise, double stem_rise, const std::string& name) {
+  PairBuilder b(name);
   const double rf = tricycle ? 0.26 : 0.33, rr = tricycle ? 0.18 : 0.33;
   const double xf = tricycle ? 0.4 : 0.5, xr = tricycle ? -0.38 : -0.5;
   const Vec3 front(xf, 0, rf), rear(xr, 0, rr);
@@ -177,8 +181,15 @@ StructureGraph constructed_velocipede(bool tricycle) {
     b.touch("wheel.front.hub", f);
   }
   b.group({"fork.left", "fork.right"});
-  b.curve("handlebar.bar", topomorph::line_curve(head_top + Vec3(0.05, -0.25, 0.05), head_top + Vec3(0.05, 0.25, 0.05), 5));
-  b.touch("frame.tube.head", "handlebar.bar");
+  const Vec3 bar_centre = head_top + Vec3(0.05, 0, 0.05 + stem_rise);
+  b.curve("handlebar.bar", topomorph::line_curve(bar_centre + Vec3(0, -0.25, 0), bar_centre + Vec3(0, 0.25, 0), 5));
+  if (stem_rise > 0.0) {
+    b.curve("handlebar.stem", topomorph::line_curve(head_top, bar_centre, 4));
+    b.touch("frame.tube.head", "handlebar.stem");
+    b.touch("handlebar.stem", "handlebar.bar");
+  } else {
+    b.touch("frame.tube.head", "handlebar.bar");
+  }
   // Rear.
   const Vec3 foot(0.1 * xr, 0, tricycle ? rr + 0.1 : rr - 0.05);  // where seat tube and cranks meet
   if (!tricycle) {
@@ -214,7 +225,7 @@ StructureGraph constructed_velocipede(bool tricycle) {
     b.touch("frame.axle", "frame.tube.main");
   }
   // Seat tube and saddle; cranks and pedals at the seat tube's foot.
-  const Vec3 seat_top = foot + Vec3(-0.15, 0, tricycle ? 0.35 : 0.55);
+  const Vec3 seat_top = foot + Vec3(-0.15, 0, seat_rise);
   b.curve("frame.tube.seat", topomorph::line_curve(foot, seat_top, 4));
   b.touch("frame.tube.main", "frame.tube.seat");
   b.sheet("seat.saddle", topomorph::flat_sheet(seat_top + Vec3(-0.1, -0.07, 0), {0.26, 0, 0}, {0, 0.14, 0}, 4, 3));
@@ -229,6 +240,17 @@ StructureGraph constructed_velocipede(bool tricycle) {
     b.touch(std::string("pedal.") + side, std::string("crank.") + side);
   }
   return b.build();
+}
+
+}  // namespace
+
+StructureGraph constructed_velocipede(bool tricycle) {
+  return velocipede(tricycle, tricycle ? 0.35 : 0.55, 0.0, tricycle ? "tricycle" : "bicycle");
+}
+
+StructureGraph tall_end_bicycle(bool tall_handlebar) {
+  return tall_handlebar ? velocipede(false, 0.3, 0.5, "bicycle-tall-handlebar")
+                        : velocipede(false, 1.1, 0.0, "bicycle-tall-saddle");
 }
 
 }  // namespace topomorph::testing

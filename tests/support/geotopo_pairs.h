@@ -36,4 +36,10 @@ enum class AirplaneTail {
 /// on an axle ("frame.axle") that the main tube meets in its middle; smaller wheels.
 [[nodiscard]] StructureGraph constructed_velocipede(bool tricycle);
 
+/// A constructed_velocipede bicycle whose tall part is at one end: the saddle 1.1 m above the
+/// cranks and the handlebar on the head tube, or (tall_handlebar) the saddle 0.3 m above the
+/// cranks and the handlebar on a 0.5 m stem ("handlebar.stem"). Neither is turned (forward +x); the
+/// two have the highest point at opposite ends.
+[[nodiscard]] StructureGraph tall_end_bicycle(bool tall_handlebar);
+
 }  // namespace topomorph::testing

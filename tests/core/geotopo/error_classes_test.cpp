@@ -23,6 +23,7 @@ using testing::AirplaneTail;
 using testing::constructed_airplane;
 using testing::constructed_velocipede;
 using testing::inset_leg_table;
+using testing::tall_end_bicycle;
 
 using NamePairs = std::set<std::pair<std::string, std::string>>;
 
@@ -146,7 +147,9 @@ TEST(TurnConsensus, DisagreeingTestsLeaveTheTurnToTheEnergy) {
   const GeneratedShape a = generate_shape(Category::Velocipede, shape, shape_seed(7, Category::Velocipede, 2));
   const GeneratedShape b = generate_shape(Category::Velocipede, shape, shape_seed(7, Category::Velocipede, 0));
   ASSERT_EQ(a.turned, b.turned) << "neither or both turned: the upright alignment is the truth";
-  const GeoTopoResult before = correspond(a.graph, b.graph);  // the default: ProfileThenChamfer
+  GeoTopoOptions profile_first;
+  profile_first.alignment.turn_test = TurnTest::ProfileThenChamfer;
+  const GeoTopoResult before = correspond(a.graph, b.graph, profile_first);
   EXPECT_TRUE(before.turned) << "the silhouette verdict turns the target (else this test shows nothing)";
   EXPECT_EQ(before.trace.runs.size(), 2u) << "one alignment searched";
   GeoTopoOptions consensus;
@@ -157,6 +160,42 @@ TEST(TurnConsensus, DisagreeingTestsLeaveTheTurnToTheEnergy) {
   const PairEvaluation e = evaluate_pair(r.correspondence.pairs(), a.labels, b.labels);
   const PairEvaluation e0 = evaluate_pair(before.correspondence.pairs(), a.labels, b.labels);
   EXPECT_GT(e.fine.precision, e0.fine.precision + 0.5) << e0.fine.precision << " -> " << e.fine.precision;
+}
+
+// Velocipede turns by group boxes (issue 15, velocipede precision): two bicycles, neither turned,
+// one with a tall saddle and one with a tall handlebar. The silhouette reads the tallest end and
+// clearly prefers the turn (ProfileThenChamfer searches it alone and matches the front wheel to the
+// rear one); the boxes of the search groups (wheels, fork and chain-stay pairs, tubes) line up
+// upright, so GroupBoxesFirst, the default, searches the upright alignment alone.
+TEST(TurnGroupBoxes, TallPartsAtOppositeEndsDoNotTurnTheTarget) {
+  const StructureGraph a = tall_end_bicycle(false), b = tall_end_bicycle(true);
+  GeoTopoOptions profile_first;
+  profile_first.alignment.turn_test = TurnTest::ProfileThenChamfer;
+  const GeoTopoResult before = correspond(a, b, profile_first);
+  ASSERT_TRUE(before.turned) << "the silhouette turns the target (else this test shows nothing)";
+  const NamePairs p0 = name_pairs(before, a, b);
+  EXPECT_FALSE(has(p0, "wheel.front.rim", "wheel.front.rim")) << listing(p0);
+  const GeoTopoResult r = correspond(a, b);
+  EXPECT_FALSE(r.turned);
+  EXPECT_EQ(r.trace.runs.size(), 2u) << "a clear group-box verdict: one alignment searched";
+  const NamePairs p = name_pairs(r, a, b);
+  for (const char* part : {"wheel.front.rim", "wheel.rear.rim", "fork.left", "frame.stay.chain.left"})
+    EXPECT_TRUE(has(p, part, part)) << part << ": " << listing(p);
+}
+
+// The same pair with the tall-handlebar bicycle turned: the group boxes clearly prefer the turn.
+TEST(TurnGroupBoxes, TurnsATurnedCopy) {
+  const StructureGraph a = tall_end_bicycle(false);
+  StructureGraph b = tall_end_bicycle(true);
+  Affine3 turn = Affine3::Identity();
+  turn.rotate(Eigen::AngleAxisd(std::numbers::pi, Vec3::UnitZ()));
+  b.transform(turn);
+  const GeoTopoResult r = correspond(a, b);
+  EXPECT_TRUE(r.turned);
+  EXPECT_EQ(r.trace.runs.size(), 2u);
+  const NamePairs p = name_pairs(r, a, b);
+  for (const char* part : {"wheel.front.rim", "wheel.rear.rim", "fork.left"})
+    EXPECT_TRUE(has(p, part, part)) << part << ": " << listing(p);
 }
 
 TEST(TurnConsensus, AgreeingTestsStillTurnATurnedCopy) {
