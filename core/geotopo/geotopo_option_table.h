@@ -144,9 +144,10 @@ void visit_geotopo_fields(Visitor&& visit) {
                  "Turn the target a quarter when the global mirror planes differ (thesis §3.5)", 0, Thesis},
       [](auto& o) -> auto& { return o.alignment.align_reflection_planes; });
   visit(
-      OptionInfo{"alignment.turn_by_alignment", "--no-turn-test",
-                 "Search only the clearly better turn (silhouette / chamfer pre-test) instead of letting the energy decide", 0,
-                 Ours},
+      OptionInfo{
+          "alignment.turn_by_alignment", "--no-turn-test",
+          "Search only the clearly better turn (group-box / silhouette / chamfer pre-test) instead of letting the energy decide",
+          0, Ours},
       [](auto& o) -> auto& { return o.alignment.turn_by_alignment; });
   visit(
       OptionInfo{"alignment.turn_test", "--turn-test",

@@ -55,6 +55,13 @@ enum class TurnTest {
   /// size difference), weighted by its size, both ways.
   GroupBoxes,
   /// GroupBoxes when it tells the two alignments apart, else ProfileThenChamfer. Default (ours).
+  /// Where the silhouette reads one feature that swaps ends from design to design (a velocipede's
+  /// saddle and handlebar), the boxes of wheels, fork and stay pairs stay put. On the tuning seed 7
+  /// the group boxes were clear and right on every chair, bed, airplane and 52 of 56 velocipede
+  /// pairs (clear on 2 of 56 tables, one wrong); on held-out seeds 11, 23, 31 clear and right on
+  /// every pair of chairs, beds, airplanes and 162 of 168 velocipedes, never wrong, and clear on
+  /// only 2 tables. Held-out velocipede fine P / R .744 / .443 → .878 / .507 (every velocipede pair
+  /// takes the generator's turn), the other categories unchanged.
   GroupBoxesFirst,
 };
 

@@ -5,7 +5,7 @@
 Usage: geotopo_turn_rules.py STUDY_TUNING STUDY_HELDOUT...
 where each STUDY file is the output of
   topomorph_geotopo_quality N SEED --no-ablation --alignment-study [flags]
-(per pair: both pre-tests' distances, the generator's turn, and for the upright and the turned
+(per pair: the pre-tests' distances (silhouette, chamfer, group boxes), the generator's turn, and for the upright and the turned
 alignment, each searched alone in both directions, the direction rule's key and fine P / R). A rule
 picks one alignment per pair from these numbers; its fine P / R per category follow without
 searching again, so rules are compared exactly as correspond() would score them. Prints per rule
@@ -26,7 +26,8 @@ def load(path):
         f = line.split()
         rows.append(dict(cat=f[1], pu=float(f[2]), pd=float(f[3]), cu=float(f[4]), cd=float(f[5]), truth=int(f[6]),
                          ku=float(f[7]), Pu=float(f[8]), Ru=float(f[9]), kd=float(f[10]), Pd=float(f[11]),
-                         Rd=float(f[12]), names=f"{f[13]}>{f[14]}"))
+                         Rd=float(f[12]), names=f"{f[13]}>{f[14]}",
+                         gu=float(f[15]), gd=float(f[16])))
     return rows
 
 
@@ -53,7 +54,7 @@ def by_energy(r, prefer=1, margin=0.0):
     return 1 if r["ku"] < (1 - margin) * r["kd"] - 1e-12 else -1
 
 
-def profile_then_chamfer(r, margin=0.0):  # the default
+def profile_then_chamfer(r, margin=0.0):  # TurnTest::ProfileThenChamfer
     v = clear(r["pu"], r["pd"]) or clear(r["cu"], r["cd"])
     return v or by_energy(r, 1, margin)
 
@@ -85,7 +86,23 @@ def consensus_clear_counter(r, counter=0.9):
     return consensus(r)
 
 
-RULES = [("profile_then_chamfer", profile_then_chamfer, {}),
+def group_boxes_first(r, margin=0.0):  # TurnTest::GroupBoxesFirst, the default
+    return clear(r["gu"], r["gd"]) or profile_then_chamfer(r, margin)
+
+
+def group_boxes_then_energy(r, margin=0.0):  # TurnTest::GroupBoxes
+    return clear(r["gu"], r["gd"]) or by_energy(r, 1, margin)
+
+
+def oracle(r, margin=0.0):
+    """The generator's turn (the ceiling of any turn rule)."""
+    return -1 if r["truth"] == 1 else 1
+
+
+RULES = [("group_boxes_first", group_boxes_first, {}),
+         ("group_boxes, else energy", group_boxes_then_energy, {}),
+         ("generator's turn (oracle)", oracle, {}),
+         ("profile_then_chamfer", profile_then_chamfer, {}),
          ("+ upright margin 0.1", profile_then_chamfer, {"margin": 0.1}),
          ("consensus", consensus, {}),
          ("consensus + upright margin 0.1", consensus, {"margin": 0.1})]
