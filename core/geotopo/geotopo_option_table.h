@@ -48,11 +48,13 @@ struct EnumNames<DirectionRule> {
 };
 template <>
 struct EnumNames<TurnTest> {
-  static constexpr std::array<std::pair<TurnTest, std::string_view>, 4> values{
+  static constexpr std::array<std::pair<TurnTest, std::string_view>, 6> values{
       {{TurnTest::HeightProfile, "height_profile"},
        {TurnTest::ProfileThenChamfer, "profile_then_chamfer"},
        {TurnTest::Chamfer, "chamfer"},
-       {TurnTest::Consensus, "consensus"}}};
+       {TurnTest::Consensus, "consensus"},
+       {TurnTest::GroupBoxes, "group_boxes"},
+       {TurnTest::GroupBoxesFirst, "group_boxes_first"}}};
 };
 
 template <class E>
@@ -142,13 +144,15 @@ void visit_geotopo_fields(Visitor&& visit) {
                  "Turn the target a quarter when the global mirror planes differ (thesis §3.5)", 0, Thesis},
       [](auto& o) -> auto& { return o.alignment.align_reflection_planes; });
   visit(
-      OptionInfo{"alignment.turn_by_alignment", "--no-turn-test",
-                 "Search only the clearly better turn (silhouette / chamfer pre-test) instead of letting the energy decide", 0,
-                 Ours},
+      OptionInfo{
+          "alignment.turn_by_alignment", "--no-turn-test",
+          "Search only the clearly better turn (group-box / silhouette / chamfer pre-test) instead of letting the energy decide",
+          0, Ours},
       [](auto& o) -> auto& { return o.alignment.turn_by_alignment; });
   visit(
       OptionInfo{"alignment.turn_test", "--turn-test",
-                 "The turn pre-test: height_profile, profile_then_chamfer, chamfer or consensus", 0, Ours},
+                 "The turn pre-test: group_boxes_first, height_profile, profile_then_chamfer, chamfer, consensus or group_boxes",
+                 0, Ours},
       [](auto& o) -> auto& { return o.alignment.turn_test; });
   visit(
       OptionInfo{"alignment.turn_ambiguity", "--turn-ambiguity",

@@ -34,7 +34,7 @@ enum class TurnTest {
   /// end (headboard, chair back, tail fin) lines up with the tall end.
   HeightProfile,
   /// HeightProfile when it tells the two alignments apart; when it does not (silhouettes the same
-  /// end to end, e.g. most tables), the Chamfer test decides. Default.
+  /// end to end, e.g. most tables), the Chamfer test decides. The default before GroupBoxesFirst.
   ProfileThenChamfer,
   /// Mean nearest-sample distance of the box-normalised sample clouds (a chamfer distance): weighs
   /// every sample, so densely sampled regions (bar boards) dominate whichever end they are at.
@@ -50,6 +50,19 @@ enum class TurnTest {
   /// but on seed 31 eight bed pairs whose silhouettes were right and chamfer leaned the other way
   /// went to the energy, which turned them wrongly (bed P / R .916 / .923 → .831 / .820).
   Consensus,
+  /// Group boxes: each search group (symmetry group or single part) of the shape stretched to the
+  /// unit cube by its own box is paired with the nearest group box of the other (centre offset plus
+  /// size difference), weighted by its size, both ways.
+  GroupBoxes,
+  /// GroupBoxes when it tells the two alignments apart, else ProfileThenChamfer. Default (ours).
+  /// Where the silhouette reads one feature that swaps ends from design to design (a velocipede's
+  /// saddle and handlebar), the boxes of wheels, fork and stay pairs stay put. On the tuning seed 7
+  /// the group boxes were clear and right on every chair, bed, airplane and 52 of 56 velocipede
+  /// pairs (clear on 2 of 56 tables, one wrong); on held-out seeds 11, 23, 31 clear and right on
+  /// every pair of chairs, beds, airplanes and 162 of 168 velocipedes, never wrong, and clear on
+  /// only 2 tables. Held-out velocipede fine P / R .744 / .443 → .878 / .507 (every velocipede pair
+  /// takes the generator's turn), the other categories unchanged.
+  GroupBoxesFirst,
 };
 
 /// Which directed search's correspondence is returned (thesis §3.5, "Both directions").
@@ -91,7 +104,7 @@ struct AlignmentOptions {
   /// alignment is searched (the baseline's front/back test); otherwise both are searched and the
   /// energy decides (the code's and thesis' rule, which alone is chosen with this off).
   bool turn_by_alignment = true;
-  TurnTest turn_test = TurnTest::ProfileThenChamfer;
+  TurnTest turn_test = TurnTest::GroupBoxesFirst;
   double turn_ambiguity = 0.9;
   std::size_t profile_bins = 8;  ///< bins per horizontal axis of the HeightProfile test
   /// When the pre-test left the turn ambiguous (both alignments searched), the upright answer is
