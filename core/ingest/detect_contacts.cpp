@@ -51,7 +51,23 @@ double longest_extent(const Box3& box) { return (box.max() - box.min()).maxCoeff
 
 }  // namespace
 
-std::vector<Contact> detect_contacts(const StructureGraph& graph, const IdVector<PartId, std::vector<Vec3>>& samples,
+const char* to_string(PlaceVerdict verdict) {
+  switch (verdict) {
+    case PlaceVerdict::Contact:
+      return "contact";
+    case PlaceVerdict::Hidden:
+      return "hidden";
+    case PlaceVerdict::Implied:
+      return "implied";
+    case PlaceVerdict::Grazing:
+      return "grazing";
+    case PlaceVerdict::Excess:
+      return "excess";
+  }
+  return "?";
+}
+
+DetectContactsResult detect_contacts(const StructureGraph& graph, const IdVector<PartId, std::vector<Vec3>>& samples,
                                      double diagonal, const DetectContactsOptions& options) {
   TOPOMORPH_CHECK(samples.size() == graph.part_count(), "detect_contacts: one sample set per part is needed");
   TOPOMORPH_CHECK(diagonal > 0.0, "detect_contacts: the shape's diagonal must be positive");
@@ -67,14 +83,21 @@ std::vector<Contact> detect_contacts(const StructureGraph& graph, const IdVector
   const auto near_box = [&](const Box3& b, const Vec3& p, double margin) {
     return (p.array() >= b.min().array() - margin).all() && (p.array() <= b.max().array() + margin).all();
   };
-
-  struct Place {
-    std::size_t i = 0, j = 0;
-    std::vector<Vec3> points;
-    Vec3 centre = Vec3::Zero();
-    bool keep = true;
+  // Linked within split_distance tolerances, or three sample spacings where samples are sparser
+  // (a long seam sampled every few centimetres stays one place).
+  const auto spacing = [&](std::size_t k) {
+    return std::sqrt(graph.parts[PartId(k)].mesh->area() /
+                     static_cast<double>(std::max<std::size_t>(samples[PartId(k)].size(), 1)));
   };
-  std::vector<Place> found;
+  const auto link_of = [&](std::size_t i, std::size_t j) {
+    return std::max(options.split_distance * tol, 3.0 * std::max(spacing(i), spacing(j)));
+  };
+
+  struct Found {
+    ContactPlace evidence;
+    std::vector<Vec3> points;
+  };
+  std::vector<Found> found;
   const std::size_t n = graph.part_count();
   for (std::size_t i = 0; i < n; ++i) {
     for (std::size_t j = i + 1; j < n; ++j) {
@@ -82,106 +105,203 @@ std::vector<Contact> detect_contacts(const StructureGraph& graph, const IdVector
       if (!grown_i.intersects(box[j])) continue;
       const PartId a(i), b(j);
       // Samples of each part touching the other: within the tolerance of its surface, or inside it.
-      std::vector<Vec3> touching;
+      struct Touch {
+        Vec3 p;
+        double distance;  // to the other mesh; 0 inside it
+        double depth;     // to the other mesh when inside it, else 0
+      };
+      std::vector<Touch> touching;
       for (int side = 0; side < 2; ++side) {
         const PartId from = side == 0 ? a : b;
         const std::size_t other = side == 0 ? j : i;
         for (const Vec3& s : samples[from]) {
           if (!near_box(box[other], s, tol)) continue;
-          if (proximity[other].closest(s).distance <= tol || proximity[other].contains(s)) touching.push_back(s);
+          const double d = proximity[other].closest(s).distance;
+          const bool in = proximity[other].contains(s);
+          if (d <= tol || in) touching.push_back({s, in ? 0.0 : d, in ? d : 0.0});
         }
       }
       if (touching.empty()) continue;
-      // Linked within split_distance tolerances, or three sample spacings where samples are sparser
-      // (a long seam sampled every few centimetres stays one place).
-      const auto spacing = [&](std::size_t k) {
-        return std::sqrt(graph.parts[PartId(k)].mesh->area() /
-                         static_cast<double>(std::max<std::size_t>(samples[PartId(k)].size(), 1)));
-      };
-      const double link = std::max(options.split_distance * tol, 3.0 * std::max(spacing(i), spacing(j)));
-      std::vector<std::vector<Vec3>> places = clusters_of(touching, link);
-      if (options.drop_hidden && n > 2) {
-        std::erase_if(places, [&](const std::vector<Vec3>& place) {
-          for (std::size_t k = 0; k < n; ++k) {
-            if (k == i || k == j) continue;
-            const auto inside = std::count_if(
-                place.begin(), place.end(), [&](const Vec3& p) { return near_box(box[k], p, 0.0) && proximity[k].contains(p); });
-            if (static_cast<std::size_t>(inside) == place.size()) return true;
-          }
-          return false;
-        });
-      }
+      std::vector<Vec3> points;
+      for (const Touch& t : touching) points.push_back(t.p);
+      std::vector<std::vector<Vec3>> places = clusters_of(points, link_of(i, j));
       // The largest places win; then a stable order by each place's lowest point.
       std::stable_sort(places.begin(), places.end(), [](const auto& x, const auto& y) { return x.size() > y.size(); });
-      if (places.size() > options.max_contacts_per_pair) places.resize(options.max_contacts_per_pair);
       const auto lowest = [](const std::vector<Vec3>& place) {
         Vec3 best = place.front();
         for (const Vec3& p : place)
           if (std::tie(p.z(), p.x(), p.y()) < std::tie(best.z(), best.x(), best.y())) best = p;
         return best;
       };
-      std::sort(places.begin(), places.end(), [&](const auto& x, const auto& y) {
-        const Vec3 px = lowest(x), py = lowest(y);
+      const double smaller = std::min(longest_extent(box[i]), longest_extent(box[j]));
+      std::vector<Found> pair_places;
+      for (auto& place : places) {
+        Found f;
+        f.evidence.a = a;
+        f.evidence.b = b;
+        f.evidence.samples = place.size();
+        f.evidence.smaller = smaller;
+        f.evidence.centre = std::accumulate(place.begin(), place.end(), Vec3(Vec3::Zero())) / static_cast<double>(place.size());
+        f.evidence.gap = std::numeric_limits<double>::infinity();
+        for (const Vec3& p : place) {
+          const auto t = std::find_if(touching.begin(), touching.end(), [&](const Touch& x) { return x.p == p; });
+          f.evidence.inside += t->distance == 0.0 ? 1 : 0;
+          f.evidence.gap = std::min(f.evidence.gap, t->distance);
+          f.evidence.depth = std::max(f.evidence.depth, t->depth);
+        }
+        f.evidence.extent = 0.0;
+        if (place.size() >= 2) {
+          Mat3 cov = Mat3::Zero();
+          for (const Vec3& p : place) cov += (p - f.evidence.centre) * (p - f.evidence.centre).transpose();
+          const Eigen::SelfAdjointEigenSolver<Mat3> pca(cov);
+          const Vec3 axis = pca.eigenvectors().col(2);
+          double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+          for (const Vec3& p : place) {
+            lo = std::min(lo, (p - f.evidence.centre).dot(axis));
+            hi = std::max(hi, (p - f.evidence.centre).dot(axis));
+          }
+          f.evidence.extent = hi - lo;
+        }
+        if (options.drop_hidden && n > 2) {
+          for (std::size_t k = 0; k < n && f.evidence.verdict == PlaceVerdict::Contact; ++k) {
+            if (k == i || k == j) continue;
+            const bool all_inside = std::all_of(
+                place.begin(), place.end(), [&](const Vec3& p) { return near_box(box[k], p, 0.0) && proximity[k].contains(p); });
+            if (all_inside) f.evidence.verdict = PlaceVerdict::Hidden;
+          }
+        }
+        f.points = std::move(place);
+        pair_places.push_back(std::move(f));
+      }
+      std::size_t kept = 0;
+      for (Found& f : pair_places)
+        if (f.evidence.verdict == PlaceVerdict::Contact && ++kept > options.max_contacts_per_pair)
+          f.evidence.verdict = PlaceVerdict::Excess;
+      std::stable_sort(pair_places.begin(), pair_places.end(), [&](const Found& x, const Found& y) {
+        const Vec3 px = lowest(x.points), py = lowest(y.points);
         return std::tie(px.z(), px.x(), px.y()) < std::tie(py.z(), py.x(), py.y());
       });
-
-      for (auto& place : places) {
-        const Vec3 centre = std::accumulate(place.begin(), place.end(), Vec3(Vec3::Zero())) / static_cast<double>(place.size());
-        found.push_back({i, j, std::move(place), centre, true});
-      }
+      for (Found& f : pair_places) found.push_back(std::move(f));
     }
   }
 
-  std::vector<Contact> out;
-  for (const Place& found_place : found) {
-    if (!found_place.keep) continue;
-    {
-      const std::size_t i = found_place.i, j = found_place.j;
-      const PartId a(i), b(j);
-      const Part& pa = graph.parts[a];
-      const Part& pb = graph.parts[b];
-      {
-        const std::vector<Vec3>& place = found_place.points;
-        Contact c;
-        c.name = pa.name + " : " + pb.name;
-        c.a = a;
-        c.b = b;
-        const Vec3 centre = found_place.centre;
-        bool line = false;
-        Vec3 axis = Vec3::UnitX();
-        double lo = 0.0, hi = 0.0;
-        if (!pa.is_curve() && !pb.is_curve() && place.size() >= 3) {
-          Mat3 cov = Mat3::Zero();
-          for (const Vec3& p : place) cov += (p - centre) * (p - centre).transpose();
-          const Eigen::SelfAdjointEigenSolver<Mat3> pca(cov);
-          axis = pca.eigenvectors().col(2);
-          lo = std::numeric_limits<double>::infinity();
-          hi = -lo;
-          for (const Vec3& p : place) {
-            lo = std::min(lo, (p - centre).dot(axis));
-            hi = std::max(hi, (p - centre).dot(axis));
-          }
-          const double smaller = std::min(longest_extent(box[i]), longest_extent(box[j]));
-          line = hi - lo >= options.line_fraction * smaller && options.line_points >= 2;
-        }
-        if (line) {
-          c.kind = ContactKind::Line;
-          for (std::size_t k = 0; k < options.line_points; ++k) {
-            const double t = lo + (hi - lo) * static_cast<double>(k) / static_cast<double>(options.line_points - 1);
-            const Vec3 p = centre + t * axis;
-            c.coords_a.push_back(coord_on(pa, p));
-            c.coords_b.push_back(coord_on(pb, p));
-          }
-        } else {
-          c.kind = ContactKind::Point;
-          c.coords_a.push_back(coord_on(pa, centre));
-          c.coords_b.push_back(coord_on(pb, centre));
-        }
-        out.push_back(std::move(c));
-      }
+  // Thickness of each part: twice the median distance of its samples to its abstraction.
+  // At most 64 evenly strided samples each, and only for parts in a touching place.
+  std::vector<double> thickness(n, -1.0);
+  const auto thickness_of = [&](std::size_t k) {
+    if (thickness[k] >= 0.0) return thickness[k];
+    const Part& part = graph.parts[PartId(k)];
+    const std::vector<Vec3>& all = samples[PartId(k)];
+    std::vector<double> d;
+    const std::size_t stride = std::max<std::size_t>(1, all.size() / 64);
+    for (std::size_t s = 0; s < all.size(); s += stride) {
+      const PartCoord c = coord_on(part, all[s]);
+      d.push_back((all[s] - part.point(c.u, c.v)).norm());
     }
+    thickness[k] = 0.0;
+    if (!d.empty()) {
+      std::nth_element(d.begin(), d.begin() + static_cast<std::ptrdiff_t>(d.size() / 2), d.end());
+      thickness[k] = 2.0 * d[d.size() / 2];
+    }
+    return thickness[k];
+  };
+  // A third part touching both at this place: a kept place of each with it within the link
+  // distance of this place's centre.
+  const auto touches_near = [&](std::size_t x, std::size_t k, const Vec3& at, double link) {
+    const PartId lo(std::min(x, k)), hi(std::max(x, k));
+    for (const Found& f : found)
+      if (f.evidence.a == lo && f.evidence.b == hi && f.evidence.verdict == PlaceVerdict::Contact)
+        for (const Vec3& p : f.points)
+          if ((p - at).norm() <= link) return true;
+    return false;
+  };
+  for (Found& f : found) {
+    const std::size_t i = f.evidence.a.index(), j = f.evidence.b.index();
+    if (f.evidence.verdict != PlaceVerdict::Contact) continue;
+    f.evidence.thickness_a = thickness_of(i);
+    f.evidence.thickness_b = thickness_of(j);
+    const double link = link_of(i, j);
+    for (std::size_t k = 0; k < n; ++k)
+      if (k != i && k != j && touches_near(i, k, f.evidence.centre, link) && touches_near(j, k, f.evidence.centre, link) &&
+          (!f.evidence.via || thickness_of(k) > thickness_of(f.evidence.via->index())))
+        f.evidence.via = PartId(k);
+    if (f.evidence.via) f.evidence.thickness_via = thickness_of(f.evidence.via->index());
   }
-  return out;
+  // Whether a place is at an end of a curve: an end point within the part's thickness plus the
+  // tolerance of the place's points (a closed curve, a loop, has none).
+  const auto at_end = [&](std::size_t k, const std::vector<Vec3>& points) {
+    const Part& part = graph.parts[PartId(k)];
+    if (!part.is_curve()) return true;
+    const Vec3 e0 = part.point(0.0, 0.0), e1 = part.point(1.0, 0.0);
+    const double reach = thickness_of(k) + tol;
+    if ((e0 - e1).norm() <= reach) return false;
+    for (const Vec3& p : points)
+      if ((p - e0).norm() <= reach || (p - e1).norm() <= reach) return true;
+    return false;
+  };
+  for (Found& f : found) {
+    if (f.evidence.verdict != PlaceVerdict::Contact) continue;
+    f.evidence.end_a = at_end(f.evidence.a.index(), f.points);
+    f.evidence.end_b = at_end(f.evidence.b.index(), f.points);
+  }
+  // Decided on the places as found (not in sequence), so the order of parts does not matter.
+  for (Found& f : found) {
+    ContactPlace& e = f.evidence;
+    if (e.verdict != PlaceVerdict::Contact) continue;
+    if (options.drop_implied && e.via && graph.parts[*e.via].is_curve() &&
+        e.thickness_via >= options.host_ratio * std::max(e.thickness_a, e.thickness_b))
+      e.verdict = PlaceVerdict::Implied;
+    else if (options.drop_grazing && !e.end_a && !e.end_b &&
+             e.depth < options.grazing_depth * std::min(e.thickness_a, e.thickness_b))
+      e.verdict = PlaceVerdict::Grazing;
+  }
+
+  DetectContactsResult result;
+  for (Found& f : found) {
+    result.places.push_back(f.evidence);
+    if (f.evidence.verdict != PlaceVerdict::Contact) continue;
+    const std::size_t i = f.evidence.a.index(), j = f.evidence.b.index();
+    const PartId a(i), b(j);
+    const Part& pa = graph.parts[a];
+    const Part& pb = graph.parts[b];
+    const std::vector<Vec3>& place = f.points;
+    Contact c;
+    c.name = pa.name + " : " + pb.name;
+    c.a = a;
+    c.b = b;
+    const Vec3 centre = f.evidence.centre;
+    bool line = false;
+    Vec3 axis = Vec3::UnitX();
+    double lo = 0.0, hi = 0.0;
+    if (!pa.is_curve() && !pb.is_curve() && place.size() >= 3) {
+      Mat3 cov = Mat3::Zero();
+      for (const Vec3& p : place) cov += (p - centre) * (p - centre).transpose();
+      const Eigen::SelfAdjointEigenSolver<Mat3> pca(cov);
+      axis = pca.eigenvectors().col(2);
+      lo = std::numeric_limits<double>::infinity();
+      hi = -lo;
+      for (const Vec3& p : place) {
+        lo = std::min(lo, (p - centre).dot(axis));
+        hi = std::max(hi, (p - centre).dot(axis));
+      }
+      line = hi - lo >= options.line_fraction * f.evidence.smaller && options.line_points >= 2;
+    }
+    if (line) {
+      c.kind = ContactKind::Line;
+      for (std::size_t k = 0; k < options.line_points; ++k) {
+        const double t = lo + (hi - lo) * static_cast<double>(k) / static_cast<double>(options.line_points - 1);
+        const Vec3 p = centre + t * axis;
+        c.coords_a.push_back(coord_on(pa, p));
+        c.coords_b.push_back(coord_on(pb, p));
+      }
+    } else {
+      c.kind = ContactKind::Point;
+      c.coords_a.push_back(coord_on(pa, centre));
+      c.coords_b.push_back(coord_on(pb, centre));
+    }
+    result.contacts.push_back(std::move(c));
+  }
+  return result;
 }
 
 void drop_sibling_joints(StructureGraph& graph, double diagonal, const DetectContactsOptions& options) {

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstddef>
+#include <optional>
 #include <vector>
 
 #include "core/common/ids.h"
@@ -27,9 +28,60 @@ struct DetectContactsOptions {
   /// Drop a touching place that lies entirely inside a third part (spokes crossing inside a hub
   /// touch each other but are joined through the hub).
   bool drop_hidden = true;
+  /// Drop a touching place of parts A and B where a third part C, a curve, touches both (within the link
+  /// distance of the place's centre) and C is at least host_ratio times as thick as each of them:
+  /// the thicker tube hosts the joint, and A and B are joined through it (spokes touching the axle
+  /// inside their hub, two stays or a stay and a crank meeting at the bottom bracket, fork blades
+  /// at the head tube). Thickness: twice the median distance of a part's samples to its
+  /// abstraction (a tube's diameter, a plate's thickness). Sheets never host (legs and rails
+  /// meeting under a seat are joined to each other in the authors' chair). The host keeps its own
+  /// contacts with A and B, so the graph stays connected.
+  bool drop_implied = true;
+  double host_ratio = 1.1;
+  /// Drop a touching place of two curves that merely graze each other: away from both curves'
+  /// ends (no end point within its part's thickness plus the tolerance of the place; a loop has
+  /// no ends) and with neither mesh reaching deeper into the other than grazing_depth times the
+  /// thinner part's thickness (a fork blade passing the tyre, a stay passing the rim). Real
+  /// joints of curves are at an end of one of them (a T, a butt joint, however shallow), or cross
+  /// deeply (an X). Places with a sheet are kept.
+  bool drop_grazing = true;
+  double grazing_depth = 0.25;
   /// At a joint of three or more parts, drop the touch of two curves of one symmetry group at an
   /// end of each, where both touch a third part (drop_sibling_joints).
   bool reduce_joints = true;
+};
+
+/// What became of one touching place of two parts.
+enum class PlaceVerdict {
+  Contact,  ///< kept: a contact of the graph
+  Hidden,   ///< every touching sample lies inside a third part (drop_hidden)
+  Implied,  ///< both parts touch a thicker third part there (drop_implied)
+  Grazing,  ///< two curves pass each other, away from their ends and shallowly (drop_grazing)
+  Excess,   ///< beyond max_contacts_per_pair
+};
+[[nodiscard]] const char* to_string(PlaceVerdict verdict);
+
+/// The evidence of one touching place of parts a < b (distances in metres).
+struct ContactPlace {
+  PartId a, b;
+  std::size_t samples = 0;  ///< touching samples of both parts
+  std::size_t inside = 0;   ///< of them, inside the other part's (closed) mesh
+  double gap = 0.0;         ///< smallest distance of a touching sample to the other mesh (0: one is inside)
+  double depth = 0.0;       ///< largest distance of a touching sample inside the other mesh to its surface
+  double extent = 0.0;      ///< the place's longest extent (principal axis)
+  double smaller = 0.0;     ///< the smaller part's longest bounding-box extent
+  Vec3 centre = Vec3::Zero();
+  /// A third part that both a and b touch within the link distance of this place's centre, if
+  /// any: the thickest such part (ties: the lowest id).
+  std::optional<PartId> via;
+  double thickness_a = 0.0, thickness_b = 0.0, thickness_via = 0.0;  ///< see drop_implied
+  bool end_a = true, end_b = true;  ///< the place is at an end of a / b (see drop_grazing; sheets: true)
+  PlaceVerdict verdict = PlaceVerdict::Contact;
+};
+
+struct DetectContactsResult {
+  std::vector<Contact> contacts;     ///< the kept places, ordered as below
+  std::vector<ContactPlace> places;  ///< every touching place found, kept or not, ordered by (a, b)
 };
 
 /// Contacts between every two parts whose meshes come within the tolerance. Each touching place
@@ -43,7 +95,7 @@ struct DetectContactsOptions {
 /// \param samples  per part, points on its surface (vertices and area samples), metres
 /// \param diagonal the shape's bounding-box diagonal, metres (> 0)
 /// \throw InvalidInput when a part has no mesh or sizes disagree.
-[[nodiscard]] std::vector<Contact> detect_contacts(const StructureGraph& graph,
+[[nodiscard]] DetectContactsResult detect_contacts(const StructureGraph& graph,
                                                    const IdVector<PartId, std::vector<Vec3>>& samples, double diagonal,
                                                    const DetectContactsOptions& options = {});
 

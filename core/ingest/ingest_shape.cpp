@@ -152,8 +152,9 @@ IngestResult ingest_shape(const std::string& name, const std::vector<PartMesh>& 
     result.parts.push_back(std::move(report));
   }
 
-  for (Contact& c : detect_contacts(result.graph, samples, diagonal, options.contacts))
-    result.graph.contacts.push_back(std::move(c));
+  DetectContactsResult contacts = detect_contacts(result.graph, samples, diagonal, options.contacts);
+  for (Contact& c : contacts.contacts) result.graph.contacts.push_back(std::move(c));
+  result.contact_places = std::move(contacts.places);
   for (SymmetryGroup& g : detect_groups(result.graph, samples, diagonal, options.groups))
     result.graph.groups.push_back(std::move(g));
   if (options.contacts.reduce_joints) drop_sibling_joints(result.graph, diagonal, options.contacts);

@@ -64,6 +64,9 @@ struct IngestResult {
   StructureGraph graph;                 ///< parts in input order, with meshes (mesh_path left empty)
   std::vector<PartReport> parts;        ///< one per part, same order
   std::vector<ValidationIssue> issues;  ///< loose parts (only with allow_disconnected)
+  /// Every touching place detect_contacts found, with its evidence and verdict (before
+  /// drop_sibling_joints).
+  std::vector<ContactPlace> contact_places;
 };
 
 /// Abstracts a segmented shape. Per part (meshes already in topomorph's frame):

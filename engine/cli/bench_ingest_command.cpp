@@ -61,6 +61,8 @@ struct BenchIngestOptions {
   /// sheets, contacts, groups), so the loss left shows which of ingestion's decisions cost it.
   std::vector<std::string> adopt;
   bool no_translated_pairs = false;  ///< ablation: keep wide self-mirrored pairs off the mirror plane
+  bool keep_implied = false;         ///< ablation: keep contacts joined through a thicker third part
+  bool keep_grazing = false;         ///< ablation: keep two curves grazing each other away from their ends
 };
 
 // Part meshes of a graph, named by part id: what ingestion gets to see.
@@ -200,6 +202,28 @@ std::string differences(const StructureGraph& ours, const StructureGraph& ref, c
   return out;
 }
 
+// Every touching place ingestion found, with its evidence: whether the reference lists the pair
+// ("true") or not ("extra"), the verdict, the closest gap in tolerances, the samples inside the
+// other mesh, the place's extent over the smaller part's, and the third part both touch there.
+std::string place_evidence(const StructureGraph& ours, const StructureGraph& ref, const std::vector<ContactPlace>& places,
+                           double tolerance) {
+  std::set<std::pair<std::string, std::string>> truth;
+  for (const Contact& c : ref.contacts) truth.insert(std::minmax(ref.parts[c.a].name, ref.parts[c.b].name));
+  Box3 box;
+  for (const Part& p : ours.parts) box.extend(p.mesh->bounding_box());
+  const double tol = tolerance * (box.max() - box.min()).norm();
+  std::string out;
+  for (const ContactPlace& pl : places) {
+    const std::string &a = ours.parts[pl.a].name, &b = ours.parts[pl.b].name;
+    out += fmt::format("  place {} : {} {} {} gap {:.2f} depth {:.2f} tol inside {}/{} extent {:.3f} via {} thick {:.4f} {:.4f} {:.4f} rel {:.3f} ends {:d}{:d}\n",
+                       a, b, truth.count(std::minmax(a, b)) ? "true " : "extra", to_string(pl.verdict), pl.gap / tol, pl.depth / tol,
+                       pl.inside, pl.samples, pl.extent / std::max(pl.smaller, 1e-12), pl.via ? ours.parts[*pl.via].name : "-",
+                       pl.thickness_a, pl.thickness_b, pl.thickness_via,
+                       pl.depth / std::max(1e-12, std::min(pl.thickness_a, pl.thickness_b)), pl.end_a, pl.end_b);
+  }
+  return out;
+}
+
 // A coordinate on `to` at the point `from` has at `c`.
 PartCoord moved_coord(const Part& from, const PartCoord& c, const Part& to) {
   const Vec3 p = from.point(c.u, c.v);
@@ -248,6 +272,8 @@ int run_bench_ingest(const BenchIngestOptions& o, const GlobalOptions& global) {
   options.use_skeleton = !o.no_skeleton;
   options.groups.drop_translated_pairs = !o.no_translated_pairs;
   options.contacts.tolerance = o.contact_tolerance;
+  options.contacts.drop_implied = !o.keep_implied;
+  options.contacts.drop_grazing = !o.keep_grazing;
   options.sheet.frame = o.sheet_frame == "upright" ? FitSheetOptions::Frame::Upright : FitSheetOptions::Frame::Longest;
   options.sheet.frame_box_slack = o.frame_box_slack;
   options.allow_disconnected = true;  // a loose part is counted (issues), not fatal to the run
@@ -284,6 +310,14 @@ int run_bench_ingest(const BenchIngestOptions& o, const GlobalOptions& global) {
                             score.precision, score.recall, score.correct, score.truth, score.predicted);
       }
     }
+    if (o.details && !global.json)
+      for (const auto& [ours, ref, places] : {std::tuple{&s.graph, &source, &s.contact_places},
+                                              std::tuple{&t.graph, &target, &t.contact_places}}) {
+        PartLabels names;
+        for (const Part& p : ref->parts) names.push_back(p.name);
+        text += ref->name + "\n" + differences(*ours, *ref, names) +
+                place_evidence(*ours, *ref, *places, options.contacts.tolerance);
+      }
     report["chair_pair"] = pair;
     if (!global.json) std::cout << text << "\n";
   }
@@ -324,6 +358,7 @@ int run_bench_ingest(const BenchIngestOptions& o, const GlobalOptions& global) {
     if (o.details && !global.json) {
       const std::string d = differences(r.graph, g, originals[i].labels);
       if (!d.empty()) std::cout << g.name << " (" << originals[i].category << ")\n" << d;
+      std::cout << place_evidence(r.graph, g, r.contact_places, options.contacts.tolerance);
     }
     runs[i].ingested = {originals[i].category, originals[i].file, std::move(r.graph), {}};
     runs[i].ingested.labels = labels_by_name(runs[i].ingested.graph, g, originals[i].labels);
@@ -494,6 +529,10 @@ void add_bench_ingest_command(CLI::App& bench, const GlobalOptions& global, Comm
       ->check(CLI::IsMember({"kinds", "curves", "sheets", "contacts", "groups"}));
   cmd->add_flag("--keep-translated-pairs", o->no_translated_pairs,
                 "Ablation: keep mirror pairs off the mirror plane whose members mirror onto themselves (equal wheels in a row)");
+  cmd->add_flag("--keep-implied-contacts", o->keep_implied,
+                "Ablation: keep contacts of two parts that both touch a thicker third part at that place");
+  cmd->add_flag("--keep-grazing-contacts", o->keep_grazing,
+                "Ablation: keep places where two curves pass each other shallowly, away from their ends");
   cmd->add_flag("--details", o->details, "Print, per shape, the kinds, contacts and groups that differ from its graph");
   cmd->add_option("--chair-pair", o->chair_pair,
                   "Also measure the authors' CB1_CB2 folder (its meshes, XML and correspondence.txt)");
