@@ -5,6 +5,7 @@
 #include <fmt/ranges.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <numbers>
@@ -222,6 +223,69 @@ TEST(DetectContacts, ToleranceIsRelativeToTheShapeSize) {
   EXPECT_TRUE(apart.graph.contacts.empty());
   ASSERT_EQ(apart.issues.size(), 1u);  // the second piece is named
   EXPECT_NE(apart.issues[0].text().find("'b'"), std::string::npos);
+}
+
+std::vector<std::string> contact_names(const StructureGraph& g) {
+  std::vector<std::string> out;
+  for (const Contact& c : g.contacts) out.push_back(g.parts[c.a].name + ":" + g.parts[c.b].name);
+  return out;
+}
+
+TEST(DetectContacts, ThinTubesMeetingOnAThickerTubeAreJoinedThroughIt) {
+  // Two thin stays leave the top end of a thick post at one spot and brush each other there.
+  const std::vector<PartMesh> stays = {named("post", rod_mesh({0, 0, 0}, {0, 0, 0.8}, 0.04)),
+                                       named("stay_l", rod_mesh({0, 0, 0.8}, {0.5, 0, 1.1}, 0.012)),
+                                       named("stay_r", rod_mesh({0, 0, 0.8}, {-0.5, 0, 1.1}, 0.012))};
+  const IngestResult joined = ingest_shape("stays", stays);
+  EXPECT_EQ(contact_names(joined.graph), (std::vector<std::string>{"post:stay_l", "post:stay_r"}));
+  const auto implied = std::find_if(joined.contact_places.begin(), joined.contact_places.end(),
+                                    [](const ContactPlace& p) { return p.verdict == PlaceVerdict::Implied; });
+  ASSERT_NE(implied, joined.contact_places.end());
+  EXPECT_EQ(joined.graph.parts[implied->a].name, "stay_l");
+  ASSERT_TRUE(implied->via.has_value());
+  EXPECT_EQ(joined.graph.parts[*implied->via].name, "post");
+  EXPECT_GT(implied->thickness_via, 2.5 * implied->thickness_a);  // diameters 0.08 vs 0.024
+  IngestOptions keep;
+  keep.contacts.drop_implied = false;
+  keep.contacts.reduce_joints = false;  // the stays mirror each other: drop_sibling_joints would drop it too
+  EXPECT_EQ(ingest_shape("stays", stays, keep).graph.contacts.size(), 3u);
+
+  // Three tubes as thick as each other meeting at one corner (of different lengths, so no
+  // symmetry group): none hosts the others, every touch is a contact.
+  const std::vector<PartMesh> corner = {named("x", rod_mesh({0, 0, 0.5}, {0.6, 0, 0.5}, 0.02)),
+                                        named("y", rod_mesh({0, 0, 0.5}, {0, 0.45, 0.5}, 0.02)),
+                                        named("z", rod_mesh({0, 0, 0.5}, {0, 0, 1.25}, 0.02))};
+  EXPECT_EQ(contact_names(ingest_shape("corner", corner).graph), (std::vector<std::string>{"x:y", "x:z", "y:z"}));
+}
+
+TEST(DetectContacts, CurvesGrazingMidwayAreNoContactButEndsAndDeepCrossingsAre) {
+  IngestOptions o;
+  o.allow_disconnected = true;
+  const auto crossing = [&](double dz, double to_y) {
+    return ingest_shape("cross",
+                        {named("a", rod_mesh({-0.5, 0, 0.5}, {0.5, 0, 0.5}, 0.02)),
+                         named("b", rod_mesh({0, -0.5, 0.5 + dz}, {0, to_y, 0.5 + dz}, 0.02))},
+                        o);
+  };
+  // Tolerance ≈ 0.005 × 1.42 m = 7 mm. Passing 2 mm apart, or overlapping by 5 mm (an eighth of
+  // the 4 cm tubes), midway along both: a near miss.
+  for (const double dz : {0.042, 0.035}) {
+    const IngestResult near = crossing(dz, 0.5);
+    EXPECT_TRUE(near.graph.contacts.empty()) << dz;
+    ASSERT_EQ(near.contact_places.size(), 1u) << dz;
+    EXPECT_EQ(near.contact_places[0].verdict, PlaceVerdict::Grazing) << dz;
+    EXPECT_FALSE(near.contact_places[0].end_a);
+    o.contacts.drop_grazing = false;
+    EXPECT_EQ(crossing(dz, 0.5).graph.contacts.size(), 1u) << dz;
+    o.contacts.drop_grazing = true;
+  }
+  // The same rods crossing through each other (an X): a joint.
+  EXPECT_EQ(crossing(0.0, 0.5).graph.contacts.size(), 1u);
+  // b ending 2 mm above a's middle (a T with a gap): a joint, however shallow.
+  const IngestResult tee = ingest_shape(
+      "tee", {named("a", rod_mesh({-0.5, 0, 0.5}, {0.5, 0, 0.5}, 0.02)), named("b", rod_mesh({0, 0, 0.522}, {0, 0, 1.2}, 0.02))});
+  ASSERT_EQ(tee.graph.contacts.size(), 1u);
+  EXPECT_TRUE(tee.contact_places[0].end_b);
 }
 
 std::vector<std::string> group_names(const StructureGraph& g, const SymmetryGroup& grp) {
