@@ -248,7 +248,8 @@ DetectContactsResult detect_contacts(const StructureGraph& graph, const IdVector
   for (Found& f : found) {
     ContactPlace& e = f.evidence;
     if (e.verdict != PlaceVerdict::Contact) continue;
-    if (options.drop_implied && e.via && graph.parts[*e.via].is_curve() &&
+    const bool curves = graph.parts[e.a].is_curve() && graph.parts[e.b].is_curve();
+    if (options.drop_implied && curves && e.via && graph.parts[*e.via].is_curve() &&
         e.thickness_via >= options.host_ratio * std::max(e.thickness_a, e.thickness_b))
       e.verdict = PlaceVerdict::Implied;
     else if (options.drop_grazing && !e.end_a && !e.end_b &&

@@ -28,13 +28,14 @@ struct DetectContactsOptions {
   /// Drop a touching place that lies entirely inside a third part (spokes crossing inside a hub
   /// touch each other but are joined through the hub).
   bool drop_hidden = true;
-  /// Drop a touching place of parts A and B where a third part C, a curve, touches both (within the link
+  /// Drop a touching place of curves A and B where a third curve C touches both (within the link
   /// distance of the place's centre) and C is at least host_ratio times as thick as each of them:
   /// the thicker tube hosts the joint, and A and B are joined through it (spokes touching the axle
   /// inside their hub, two stays or a stay and a crank meeting at the bottom bracket, fork blades
   /// at the head tube). Thickness: twice the median distance of a part's samples to its
-  /// abstraction (a tube's diameter, a plate's thickness). Sheets never host (legs and rails
-  /// meeting under a seat are joined to each other in the authors' chair). The host keeps its own
+  /// abstraction (a tube's diameter). Sheets neither host (legs and rails meeting under a seat are
+  /// joined to each other in the authors' chair) nor are dropped (a tail fin and stabiliser
+  /// meeting on the fuselage are joined to each other in the generated airplanes). The host keeps its own
   /// contacts with A and B, so the graph stays connected.
   bool drop_implied = true;
   double host_ratio = 1.1;
