@@ -215,11 +215,13 @@ std::string place_evidence(const StructureGraph& ours, const StructureGraph& ref
   std::string out;
   for (const ContactPlace& pl : places) {
     const std::string &a = ours.parts[pl.a].name, &b = ours.parts[pl.b].name;
-    out += fmt::format("  place {} : {} {} {} gap {:.2f} depth {:.2f} tol inside {}/{} extent {:.3f} via {} thick {:.4f} {:.4f} {:.4f} rel {:.3f} ends {:d}{:d}\n",
-                       a, b, truth.count(std::minmax(a, b)) ? "true " : "extra", to_string(pl.verdict), pl.gap / tol, pl.depth / tol,
-                       pl.inside, pl.samples, pl.extent / std::max(pl.smaller, 1e-12), pl.via ? ours.parts[*pl.via].name : "-",
-                       pl.thickness_a, pl.thickness_b, pl.thickness_via,
-                       pl.depth / std::max(1e-12, std::min(pl.thickness_a, pl.thickness_b)), pl.end_a, pl.end_b);
+    out += fmt::format(
+        "  place {} : {} {} {} gap {:.2f} depth {:.2f} tol inside {}/{} extent {:.3f} via {} thick {:.4f} {:.4f} {:.4f} rel "
+        "{:.3f} ends {:d}{:d}\n",
+        a, b, truth.count(std::minmax(a, b)) ? "true " : "extra", to_string(pl.verdict), pl.gap / tol, pl.depth / tol, pl.inside,
+        pl.samples, pl.extent / std::max(pl.smaller, 1e-12), pl.via ? ours.parts[*pl.via].name : "-", pl.thickness_a,
+        pl.thickness_b, pl.thickness_via, pl.depth / std::max(1e-12, std::min(pl.thickness_a, pl.thickness_b)), pl.end_a,
+        pl.end_b);
   }
   return out;
 }
@@ -311,12 +313,12 @@ int run_bench_ingest(const BenchIngestOptions& o, const GlobalOptions& global) {
       }
     }
     if (o.details && !global.json)
-      for (const auto& [ours, ref, places] : {std::tuple{&s.graph, &source, &s.contact_places},
-                                              std::tuple{&t.graph, &target, &t.contact_places}}) {
+      for (const auto& [ours, ref, places] :
+           {std::tuple{&s.graph, &source, &s.contact_places}, std::tuple{&t.graph, &target, &t.contact_places}}) {
         PartLabels names;
         for (const Part& p : ref->parts) names.push_back(p.name);
-        text += ref->name + "\n" + differences(*ours, *ref, names) +
-                place_evidence(*ours, *ref, *places, options.contacts.tolerance);
+        text +=
+            ref->name + "\n" + differences(*ours, *ref, names) + place_evidence(*ours, *ref, *places, options.contacts.tolerance);
       }
     report["chair_pair"] = pair;
     if (!global.json) std::cout << text << "\n";
