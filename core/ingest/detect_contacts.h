@@ -37,7 +37,9 @@ struct DetectContactsOptions {
   /// joined to each other in the authors' chair) nor are dropped (a tail fin and stabiliser
   /// meeting on the fuselage are joined to each other in the generated airplanes). The host keeps its own
   /// contacts with A and B, so the graph stays connected.
-  bool drop_implied = true;
+  /// Off by default: on generated velocipedes it raised contact precision (seed 2026: 0.777 →
+  /// 0.954) but raised the GeoTopo loss on the held-out seeds 7, 11, 13 (see README).
+  bool drop_implied = false;
   double host_ratio = 1.1;
   /// Drop a touching place of two curves that merely graze each other: away from both curves'
   /// ends (no end point within its part's thickness plus the tolerance of the place; a loop has
@@ -45,7 +47,7 @@ struct DetectContactsOptions {
   /// thinner part's thickness (a fork blade passing the tyre, a stay passing the rim). Real
   /// joints of curves are at an end of one of them (a T, a butt joint, however shallow), or cross
   /// deeply (an X). Places with a sheet are kept.
-  bool drop_grazing = true;
+  bool drop_grazing = false;  ///< off by default, as drop_implied
   double grazing_depth = 0.25;
   /// At a joint of three or more parts, drop the touch of two curves of one symmetry group at an
   /// end of each, where both touch a third part (drop_sibling_joints).

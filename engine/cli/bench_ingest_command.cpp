@@ -61,8 +61,8 @@ struct BenchIngestOptions {
   /// sheets, contacts, groups), so the loss left shows which of ingestion's decisions cost it.
   std::vector<std::string> adopt;
   bool no_translated_pairs = false;  ///< ablation: keep wide self-mirrored pairs off the mirror plane
-  bool keep_implied = false;         ///< ablation: keep contacts joined through a thicker third part
-  bool keep_grazing = false;         ///< ablation: keep two curves grazing each other away from their ends
+  bool keep_implied = false;         ///< ablation: drop contacts joined through a thicker third part
+  bool keep_grazing = false;         ///< ablation: drop two curves grazing each other away from their ends
 };
 
 // Part meshes of a graph, named by part id: what ingestion gets to see.
@@ -274,8 +274,8 @@ int run_bench_ingest(const BenchIngestOptions& o, const GlobalOptions& global) {
   options.use_skeleton = !o.no_skeleton;
   options.groups.drop_translated_pairs = !o.no_translated_pairs;
   options.contacts.tolerance = o.contact_tolerance;
-  options.contacts.drop_implied = !o.keep_implied;
-  options.contacts.drop_grazing = !o.keep_grazing;
+  options.contacts.drop_implied = o.keep_implied;
+  options.contacts.drop_grazing = o.keep_grazing;
   options.sheet.frame = o.sheet_frame == "upright" ? FitSheetOptions::Frame::Upright : FitSheetOptions::Frame::Longest;
   options.sheet.frame_box_slack = o.frame_box_slack;
   options.allow_disconnected = true;  // a loose part is counted (issues), not fatal to the run
@@ -531,10 +531,10 @@ void add_bench_ingest_command(CLI::App& bench, const GlobalOptions& global, Comm
       ->check(CLI::IsMember({"kinds", "curves", "sheets", "contacts", "groups"}));
   cmd->add_flag("--keep-translated-pairs", o->no_translated_pairs,
                 "Ablation: keep mirror pairs off the mirror plane whose members mirror onto themselves (equal wheels in a row)");
-  cmd->add_flag("--keep-implied-contacts", o->keep_implied,
-                "Ablation: keep contacts of two parts that both touch a thicker third part at that place");
-  cmd->add_flag("--keep-grazing-contacts", o->keep_grazing,
-                "Ablation: keep places where two curves pass each other shallowly, away from their ends");
+  cmd->add_flag("--drop-implied-contacts", o->keep_implied,
+                "Ablation: drop contacts of two parts that both touch a thicker third part at that place");
+  cmd->add_flag("--drop-grazing-contacts", o->keep_grazing,
+                "Ablation: drop places where two curves pass each other shallowly, away from their ends");
   cmd->add_flag("--details", o->details, "Print, per shape, the kinds, contacts and groups that differ from its graph");
   cmd->add_option("--chair-pair", o->chair_pair,
                   "Also measure the authors' CB1_CB2 folder (its meshes, XML and correspondence.txt)");

@@ -236,7 +236,9 @@ TEST(DetectContacts, ThinTubesMeetingOnAThickerTubeAreJoinedThroughIt) {
   const std::vector<PartMesh> stays = {named("post", rod_mesh({0, 0, 0}, {0, 0, 0.8}, 0.04)),
                                        named("stay_l", rod_mesh({0, 0, 0.8}, {0.5, 0, 1.1}, 0.012)),
                                        named("stay_r", rod_mesh({0, 0, 0.8}, {-0.5, 0, 1.1}, 0.012))};
-  const IngestResult joined = ingest_shape("stays", stays);
+  IngestOptions drop;
+  drop.contacts.drop_implied = true;
+  const IngestResult joined = ingest_shape("stays", stays, drop);
   EXPECT_EQ(contact_names(joined.graph), (std::vector<std::string>{"post:stay_l", "post:stay_r"}));
   const auto implied = std::find_if(joined.contact_places.begin(), joined.contact_places.end(),
                                     [](const ContactPlace& p) { return p.verdict == PlaceVerdict::Implied; });
@@ -255,12 +257,13 @@ TEST(DetectContacts, ThinTubesMeetingOnAThickerTubeAreJoinedThroughIt) {
   const std::vector<PartMesh> corner = {named("x", rod_mesh({0, 0, 0.5}, {0.6, 0, 0.5}, 0.02)),
                                         named("y", rod_mesh({0, 0, 0.5}, {0, 0.45, 0.5}, 0.02)),
                                         named("z", rod_mesh({0, 0, 0.5}, {0, 0, 1.25}, 0.02))};
-  EXPECT_EQ(contact_names(ingest_shape("corner", corner).graph), (std::vector<std::string>{"x:y", "x:z", "y:z"}));
+  EXPECT_EQ(contact_names(ingest_shape("corner", corner, drop).graph), (std::vector<std::string>{"x:y", "x:z", "y:z"}));
 }
 
 TEST(DetectContacts, CurvesGrazingMidwayAreNoContactButEndsAndDeepCrossingsAre) {
   IngestOptions o;
   o.allow_disconnected = true;
+  o.contacts.drop_grazing = true;
   const auto crossing = [&](double dz, double to_y) {
     return ingest_shape("cross",
                         {named("a", rod_mesh({-0.5, 0, 0.5}, {0.5, 0, 0.5}, 0.02)),
