@@ -215,16 +215,31 @@ DetectContactsResult detect_contacts(const StructureGraph& graph, const IdVector
           if ((p - at).norm() <= link) return true;
     return false;
   };
+  // How deep a point lies in a part: its distance to the part's abstraction over half the part's
+  // thickness (≤ 1: within the tube or plate around the axis or mid-surface).
+  const auto reach_of = [&](std::size_t k, const Vec3& p) {
+    const Part& part = graph.parts[PartId(k)];
+    const PartCoord c = coord_on(part, p);
+    const double half = 0.5 * thickness_of(k);
+    return half > 0.0 ? (p - part.point(c.u, c.v)).norm() / half : std::numeric_limits<double>::infinity();
+  };
   for (Found& f : found) {
     const std::size_t i = f.evidence.a.index(), j = f.evidence.b.index();
     if (f.evidence.verdict != PlaceVerdict::Contact) continue;
     f.evidence.thickness_a = thickness_of(i);
     f.evidence.thickness_b = thickness_of(j);
+    f.evidence.reach_a = reach_of(i, f.evidence.centre);
+    f.evidence.reach_b = reach_of(j, f.evidence.centre);
     const double link = link_of(i, j);
-    for (std::size_t k = 0; k < n; ++k)
-      if (k != i && k != j && touches_near(i, k, f.evidence.centre, link) && touches_near(j, k, f.evidence.centre, link) &&
-          (!f.evidence.via || thickness_of(k) > thickness_of(f.evidence.via->index())))
+    for (std::size_t k = 0; k < n; ++k) {
+      if (k == i || k == j || !touches_near(i, k, f.evidence.centre, link) || !touches_near(j, k, f.evidence.centre, link))
+        continue;
+      const double r = reach_of(k, f.evidence.centre);
+      if (!f.evidence.via || r < f.evidence.reach_via) {
         f.evidence.via = PartId(k);
+        f.evidence.reach_via = r;
+      }
+    }
     if (f.evidence.via) f.evidence.thickness_via = thickness_of(f.evidence.via->index());
   }
   // Whether a place is at an end of a curve: an end point within the part's thickness plus the
@@ -249,8 +264,7 @@ DetectContactsResult detect_contacts(const StructureGraph& graph, const IdVector
     ContactPlace& e = f.evidence;
     if (e.verdict != PlaceVerdict::Contact) continue;
     const bool curves = graph.parts[e.a].is_curve() && graph.parts[e.b].is_curve();
-    if (options.drop_implied && curves && e.via && graph.parts[*e.via].is_curve() &&
-        e.thickness_via >= options.host_ratio * std::max(e.thickness_a, e.thickness_b))
+    if (options.drop_implied && curves && e.via && e.reach_via <= 1.0 && e.depth <= options.near_miss_depth * tol)
       e.verdict = PlaceVerdict::Implied;
     else if (options.drop_grazing && !e.end_a && !e.end_b &&
              e.depth < options.grazing_depth * std::min(e.thickness_a, e.thickness_b))
@@ -324,8 +338,11 @@ void drop_sibling_joints(StructureGraph& graph, double diagonal, const DetectCon
         if (o.touches(x) && o.other(x) == k && (where(o) - joint).norm() <= near) return true;
       return false;
     };
+    // The common support is a part outside the group: three members meeting only each other at
+    // one point (a tripod's legs at its apex) are joined to each other, not through a sibling.
     for (const PartId k : graph.parts.ids())
-      if (k != c.a && k != c.b && touches_near(c.a, k) && touches_near(c.b, k)) drop[id.index()] = true;
+      if (k != c.a && k != c.b && graph.group_of(k) != ga && touches_near(c.a, k) && touches_near(c.b, k))
+        drop[id.index()] = true;
   }
   IdVector<ContactId, Contact> kept;
   for (const ContactId id : graph.contacts.ids())

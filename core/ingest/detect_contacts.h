@@ -28,19 +28,19 @@ struct DetectContactsOptions {
   /// Drop a touching place that lies entirely inside a third part (spokes crossing inside a hub
   /// touch each other but are joined through the hub).
   bool drop_hidden = true;
-  /// Drop a touching place of curves A and B where a third curve C touches both (within the link
-  /// distance of the place's centre) and C is at least host_ratio times as thick as each of them:
-  /// the thicker tube hosts the joint, and A and B are joined through it (spokes touching the axle
-  /// inside their hub, two stays or a stay and a crank meeting at the bottom bracket, fork blades
-  /// at the head tube). Thickness: twice the median distance of a part's samples to its
-  /// abstraction (a tube's diameter). Sheets neither host (legs and rails meeting under a seat are
-  /// joined to each other in the authors' chair) nor are dropped (a tail fin and stabiliser
-  /// meeting on the fuselage are joined to each other in the generated airplanes). The host keeps its own
-  /// contacts with A and B, so the graph stays connected.
-  /// Off by default: on generated velocipedes it raised contact precision (seed 2026: 0.777 →
-  /// 0.954) but raised the GeoTopo loss on the held-out seeds 7, 11, 13 (see README).
-  bool drop_implied = false;
-  double host_ratio = 1.1;
+  /// Drop a touching place of curves A and B that is a near miss at a joint hosted by a third
+  /// part C: both A and B touch C within the link distance of the place's centre, the centre lies
+  /// inside C's tube or plate (its distance to C's abstraction is at most half C's thickness) and
+  /// deeper in C than in A or B (relative to each one's half thickness), and neither A nor B
+  /// reaches into the other deeper than near_miss_depth tolerances. A and B are then joined
+  /// through C (spokes brushing the axle inside their hub, a stay and a crank meeting at the
+  /// bottom bracket, two stays at a dropout); a crank passing through the seat tube at the bottom
+  /// bracket interpenetrates it and stays a contact. Thickness: twice the median distance of a
+  /// part's samples to its abstraction (a tube's diameter). Only places of two curves are
+  /// dropped (a tail fin and stabiliser meeting on the fuselage are joined to each other in the
+  /// generated airplanes). C keeps its own contacts with A and B, so the graph stays connected.
+  bool drop_implied = true;
+  double near_miss_depth = 0.5;
   /// Drop a touching place of two curves that merely graze each other: away from both curves'
   /// ends (no end point within its part's thickness plus the tolerance of the place; a loop has
   /// no ends) and with neither mesh reaching deeper into the other than grazing_depth times the
@@ -58,7 +58,7 @@ struct DetectContactsOptions {
 enum class PlaceVerdict {
   Contact,  ///< kept: a contact of the graph
   Hidden,   ///< every touching sample lies inside a third part (drop_hidden)
-  Implied,  ///< both parts touch a thicker third part there (drop_implied)
+  Implied,  ///< a near miss of two curves at a joint inside a third part (drop_implied)
   Grazing,  ///< two curves pass each other, away from their ends and shallowly (drop_grazing)
   Excess,   ///< beyond max_contacts_per_pair
 };
@@ -75,9 +75,11 @@ struct ContactPlace {
   double smaller = 0.0;     ///< the smaller part's longest bounding-box extent
   Vec3 centre = Vec3::Zero();
   /// A third part that both a and b touch within the link distance of this place's centre, if
-  /// any: the thickest such part (ties: the lowest id).
+  /// any: the one the centre lies deepest in (smallest reach; ties: the lowest id).
   std::optional<PartId> via;
   double thickness_a = 0.0, thickness_b = 0.0, thickness_via = 0.0;  ///< see drop_implied
+  /// The centre's distance to each part's abstraction over half its thickness (≤ 1: inside its tube).
+  double reach_a = 0.0, reach_b = 0.0, reach_via = 0.0;
   bool end_a = true, end_b = true;  ///< the place is at an end of a / b (see drop_grazing; sheets: true)
   PlaceVerdict verdict = PlaceVerdict::Contact;
 };
@@ -105,7 +107,9 @@ struct DetectContactsResult {
 /// Removes the contacts between two curves of one symmetry group that meet at an end of each (the
 /// outer 15% of their parameter ranges), where both also touch a third part within split_distance
 /// tolerances of that joint: two members brushing each other at their common support (star feet at
-/// their post, spokes at their hub) are joined through it. Needs graph.groups; contact order kept.
+/// their post, spokes at their hub) are joined through it. The support is a part outside their
+/// group: members meeting only each other (three equal legs at a tripod's apex) keep their
+/// contacts, so the graph stays connected. Needs graph.groups; contact order kept.
 void drop_sibling_joints(StructureGraph& graph, double diagonal, const DetectContactsOptions& options = {});
 
 }  // namespace topomorph

@@ -231,33 +231,76 @@ std::vector<std::string> contact_names(const StructureGraph& g) {
   return out;
 }
 
-TEST(DetectContacts, ThinTubesMeetingOnAThickerTubeAreJoinedThroughIt) {
-  // Two thin stays leave the top end of a thick post at one spot and brush each other there.
-  const std::vector<PartMesh> stays = {named("post", rod_mesh({0, 0, 0}, {0, 0, 0.8}, 0.04)),
-                                       named("stay_l", rod_mesh({0, 0, 0.8}, {0.5, 0, 1.1}, 0.012)),
-                                       named("stay_r", rod_mesh({0, 0, 0.8}, {-0.5, 0, 1.1}, 0.012))};
-  IngestOptions drop;
-  drop.contacts.drop_implied = true;
-  const IngestResult joined = ingest_shape("stays", stays, drop);
-  EXPECT_EQ(contact_names(joined.graph), (std::vector<std::string>{"post:stay_l", "post:stay_r"}));
-  const auto implied = std::find_if(joined.contact_places.begin(), joined.contact_places.end(),
-                                    [](const ContactPlace& p) { return p.verdict == PlaceVerdict::Implied; });
-  ASSERT_NE(implied, joined.contact_places.end());
-  EXPECT_EQ(joined.graph.parts[implied->a].name, "stay_l");
+const ContactPlace* place_of(const IngestResult& r, const std::string& a, const std::string& b) {
+  for (const ContactPlace& p : r.contact_places)
+    if (std::minmax(r.graph.parts[p.a].name, r.graph.parts[p.b].name) == std::minmax(a, b)) return &p;
+  return nullptr;
+}
+
+TEST(DetectContacts, ThinTubesBrushingInsideAThickerTubeAreJoinedThroughItButCrossingOnesTouch) {
+  // Two thin rods (1 cm radius, of different lengths: no symmetry group) run into a 5 cm post
+  // from one side, converging, and end at its axis 2.1 cm above one another: there they pass 1 mm
+  // apart, and they come within the tolerance (≈ 0.005 × 0.98 m = 4.9 mm) up to 7 cm from the
+  // axis, so the touching place straddles the post's surface with its centre inside the post.
+  const auto joint = [](double upper_z, bool with_post) {
+    std::vector<PartMesh> parts = {named("left", rod_mesh({0.5, 0, 0.4}, {0, 0, 0.4}, 0.01)),
+                                   named("right", rod_mesh({0.35, 0, upper_z + 0.35 * 0.056}, {0, 0, upper_z}, 0.01))};
+    if (with_post) parts.push_back(named("post", rod_mesh({0, 0, 0}, {0, 0, 0.8}, 0.05)));
+    IngestOptions o;
+    o.allow_disconnected = true;
+    o.contacts.drop_implied = true;
+    return ingest_shape("joint", parts, o);
+  };
+  const IngestResult brushing = joint(0.421, true);
+  EXPECT_EQ(contact_names(brushing.graph), (std::vector<std::string>{"left:post", "right:post"}));
+  const ContactPlace* implied = place_of(brushing, "left", "right");
+  ASSERT_NE(implied, nullptr);
+  EXPECT_EQ(implied->verdict, PlaceVerdict::Implied);
   ASSERT_TRUE(implied->via.has_value());
-  EXPECT_EQ(joined.graph.parts[*implied->via].name, "post");
-  EXPECT_GT(implied->thickness_via, 2.5 * implied->thickness_a);  // diameters 0.08 vs 0.024
+  EXPECT_EQ(brushing.graph.parts[*implied->via].name, "post");
+  EXPECT_LE(implied->reach_via, 1.0);  // the joint lies inside the post's tube
   IngestOptions keep;
   keep.contacts.drop_implied = false;
-  keep.contacts.reduce_joints = false;  // the stays mirror each other: drop_sibling_joints would drop it too
-  EXPECT_EQ(ingest_shape("stays", stays, keep).graph.contacts.size(), 3u);
+  EXPECT_EQ(ingest_shape("joint",
+                         {named("left", rod_mesh({0.5, 0, 0.4}, {0, 0, 0.4}, 0.01)),
+                          named("right", rod_mesh({0.35, 0, 0.421 + 0.35 * 0.056}, {0, 0, 0.421}, 0.01)),
+                          named("post", rod_mesh({0, 0, 0}, {0, 0, 0.8}, 0.05))},
+                         keep)
+                .graph.contacts.size(),
+            3u);
+  // The right rod 1 cm above the left one: they overlap by a centimetre (a crank through the
+  // seat tube at the bottom bracket), a joint of their own.
+  const IngestResult crossing = joint(0.41, true);
+  EXPECT_EQ(contact_names(crossing.graph), (std::vector<std::string>{"left:right", "left:post", "right:post"}));
+  EXPECT_EQ(place_of(crossing, "left", "right")->verdict, PlaceVerdict::Contact);
+  // Without the post the near miss is the rods' only joint, and kept.
+  const IngestResult alone = joint(0.421, false);
+  EXPECT_EQ(contact_names(alone.graph), (std::vector<std::string>{"left:right"}));
 
   // Three tubes as thick as each other meeting at one corner (of different lengths, so no
-  // symmetry group): none hosts the others, every touch is a contact.
+  // symmetry group): every touch is a contact.
   const std::vector<PartMesh> corner = {named("x", rod_mesh({0, 0, 0.5}, {0.6, 0, 0.5}, 0.02)),
                                         named("y", rod_mesh({0, 0, 0.5}, {0, 0.45, 0.5}, 0.02)),
                                         named("z", rod_mesh({0, 0, 0.5}, {0, 0, 1.25}, 0.02))};
-  EXPECT_EQ(contact_names(ingest_shape("corner", corner, drop).graph), (std::vector<std::string>{"x:y", "x:z", "y:z"}));
+  EXPECT_EQ(contact_names(ingest_shape("corner", corner).graph), (std::vector<std::string>{"x:y", "x:z", "y:z"}));
+}
+
+TEST(DetectContacts, ThreeEqualTubesMeetingOnlyEachOtherStayConnected) {
+  // A tripod: three equal legs from one apex, 120° apart (a rotation group), touching nothing else.
+  std::vector<PartMesh> tripod;
+  for (int k = 0; k < 3; ++k) {
+    const double a = 0.2 + 2 * std::numbers::pi * k / 3;
+    tripod.push_back(named("leg" + std::to_string(k), rod_mesh({0, 0, 1.0}, {0.4 * std::cos(a), 0.4 * std::sin(a), 0}, 0.02)));
+  }
+  const IngestResult r = ingest_shape("tripod", tripod);  // throws when not connected
+  ASSERT_EQ(r.graph.groups.size(), 1u);
+  EXPECT_EQ(r.graph.groups[GroupId(0)].members.size(), 3u);
+  EXPECT_EQ(contact_names(r.graph), (std::vector<std::string>{"leg0:leg1", "leg0:leg2", "leg1:leg2"}));
+  EXPECT_EQ(r.graph.connected_components().size(), 1u);
+  // On a post, the same legs are joined through it (drop_sibling_joints).
+  tripod.push_back(named("post", rod_mesh({0, 0, 1.0}, {0, 0, 1.4}, 0.03)));
+  EXPECT_EQ(contact_names(ingest_shape("stand", tripod).graph),
+            (std::vector<std::string>{"leg0:post", "leg1:post", "leg2:post"}));
 }
 
 TEST(DetectContacts, CurvesGrazingMidwayAreNoContactButEndsAndDeepCrossingsAre) {
