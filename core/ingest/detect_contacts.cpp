@@ -59,8 +59,6 @@ const char* to_string(PlaceVerdict verdict) {
       return "hidden";
     case PlaceVerdict::Implied:
       return "implied";
-    case PlaceVerdict::Grazing:
-      return "grazing";
     case PlaceVerdict::Excess:
       return "excess";
   }
@@ -242,23 +240,6 @@ DetectContactsResult detect_contacts(const StructureGraph& graph, const IdVector
     }
     if (f.evidence.via) f.evidence.thickness_via = thickness_of(f.evidence.via->index());
   }
-  // Whether a place is at an end of a curve: an end point within the part's thickness plus the
-  // tolerance of the place's points (a closed curve, a loop, has none).
-  const auto at_end = [&](std::size_t k, const std::vector<Vec3>& points) {
-    const Part& part = graph.parts[PartId(k)];
-    if (!part.is_curve()) return true;
-    const Vec3 e0 = part.point(0.0, 0.0), e1 = part.point(1.0, 0.0);
-    const double reach = thickness_of(k) + tol;
-    if ((e0 - e1).norm() <= reach) return false;
-    for (const Vec3& p : points)
-      if ((p - e0).norm() <= reach || (p - e1).norm() <= reach) return true;
-    return false;
-  };
-  for (Found& f : found) {
-    if (f.evidence.verdict != PlaceVerdict::Contact) continue;
-    f.evidence.end_a = at_end(f.evidence.a.index(), f.points);
-    f.evidence.end_b = at_end(f.evidence.b.index(), f.points);
-  }
   // Decided on the places as found (not in sequence), so the order of parts does not matter.
   for (Found& f : found) {
     ContactPlace& e = f.evidence;
@@ -266,9 +247,6 @@ DetectContactsResult detect_contacts(const StructureGraph& graph, const IdVector
     const bool curves = graph.parts[e.a].is_curve() && graph.parts[e.b].is_curve();
     if (options.drop_implied && curves && e.via && e.reach_via <= 1.0 && e.depth <= options.near_miss_depth * tol)
       e.verdict = PlaceVerdict::Implied;
-    else if (options.drop_grazing && !e.end_a && !e.end_b &&
-             e.depth < options.grazing_depth * std::min(e.thickness_a, e.thickness_b))
-      e.verdict = PlaceVerdict::Grazing;
   }
 
   DetectContactsResult result;

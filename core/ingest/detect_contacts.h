@@ -41,14 +41,6 @@ struct DetectContactsOptions {
   /// generated airplanes). C keeps its own contacts with A and B, so the graph stays connected.
   bool drop_implied = true;
   double near_miss_depth = 0.5;
-  /// Drop a touching place of two curves that merely graze each other: away from both curves'
-  /// ends (no end point within its part's thickness plus the tolerance of the place; a loop has
-  /// no ends) and with neither mesh reaching deeper into the other than grazing_depth times the
-  /// thinner part's thickness (a fork blade passing the tyre, a stay passing the rim). Real
-  /// joints of curves are at an end of one of them (a T, a butt joint, however shallow), or cross
-  /// deeply (an X). Places with a sheet are kept.
-  bool drop_grazing = false;  ///< off by default, as drop_implied
-  double grazing_depth = 0.25;
   /// At a joint of three or more parts, drop the touch of two curves of one symmetry group at an
   /// end of each, where both touch a third part (drop_sibling_joints).
   bool reduce_joints = true;
@@ -59,7 +51,6 @@ enum class PlaceVerdict {
   Contact,  ///< kept: a contact of the graph
   Hidden,   ///< every touching sample lies inside a third part (drop_hidden)
   Implied,  ///< a near miss of two curves at a joint inside a third part (drop_implied)
-  Grazing,  ///< two curves pass each other, away from their ends and shallowly (drop_grazing)
   Excess,   ///< beyond max_contacts_per_pair
 };
 [[nodiscard]] const char* to_string(PlaceVerdict verdict);
@@ -80,7 +71,6 @@ struct ContactPlace {
   double thickness_a = 0.0, thickness_b = 0.0, thickness_via = 0.0;  ///< see drop_implied
   /// The centre's distance to each part's abstraction over half its thickness (≤ 1: inside its tube).
   double reach_a = 0.0, reach_b = 0.0, reach_via = 0.0;
-  bool end_a = true, end_b = true;  ///< the place is at an end of a / b (see drop_grazing; sheets: true)
   PlaceVerdict verdict = PlaceVerdict::Contact;
 };
 
@@ -92,7 +82,8 @@ struct DetectContactsResult {
 /// Contacts between every two parts whose meshes come within the tolerance. Each touching place
 /// (samples of either part within the tolerance of, or inside, the other's mesh, split into places
 /// by single linkage at split_distance tolerances) becomes one contact named "A : B" (a = the lower
-/// part id) — except places entirely inside a third part (drop_hidden). Its coordinates are the
+/// part id) — except places entirely inside a third part (drop_hidden) and near misses of two
+/// curves at a joint inside a third part (drop_implied). Its coordinates are the
 /// closest points of each part's abstraction to the place's centre; LINE contacts (sheet–sheet
 /// seams) carry line_points coordinates per side along the seam.
 /// Contacts are ordered by (a, b), then by the place's lowest sample.

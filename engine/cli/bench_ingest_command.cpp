@@ -62,7 +62,6 @@ struct BenchIngestOptions {
   std::vector<std::string> adopt;
   bool no_translated_pairs = false;  ///< ablation: keep wide self-mirrored pairs off the mirror plane
   bool keep_implied = false;         ///< ablation: keep near misses of two curves at a joint inside a third part
-  bool keep_grazing = false;         ///< ablation: drop two curves grazing each other away from their ends
 };
 
 // Part meshes of a graph, named by part id: what ingestion gets to see.
@@ -217,11 +216,11 @@ std::string place_evidence(const StructureGraph& ours, const StructureGraph& ref
     const std::string &a = ours.parts[pl.a].name, &b = ours.parts[pl.b].name;
     out += fmt::format(
         "  place {} : {} {} {} gap {:.2f} depth {:.2f} tol inside {}/{} extent {:.3f} via {} thick {:.4f} {:.4f} {:.4f} rel "
-        "{:.3f} ends {:d}{:d} reach {:.2f} {:.2f} {:.2f}\n",
+        "{:.3f} reach {:.2f} {:.2f} {:.2f}\n",
         a, b, truth.count(std::minmax(a, b)) ? "true " : "extra", to_string(pl.verdict), pl.gap / tol, pl.depth / tol, pl.inside,
         pl.samples, pl.extent / std::max(pl.smaller, 1e-12), pl.via ? ours.parts[*pl.via].name : "-", pl.thickness_a,
-        pl.thickness_b, pl.thickness_via, pl.depth / std::max(1e-12, std::min(pl.thickness_a, pl.thickness_b)), pl.end_a,
-        pl.end_b, pl.reach_a, pl.reach_b, pl.reach_via);
+        pl.thickness_b, pl.thickness_via, pl.depth / std::max(1e-12, std::min(pl.thickness_a, pl.thickness_b)), pl.reach_a,
+        pl.reach_b, pl.reach_via);
   }
   return out;
 }
@@ -275,7 +274,6 @@ int run_bench_ingest(const BenchIngestOptions& o, const GlobalOptions& global) {
   options.groups.drop_translated_pairs = !o.no_translated_pairs;
   options.contacts.tolerance = o.contact_tolerance;
   options.contacts.drop_implied = !o.keep_implied;
-  options.contacts.drop_grazing = o.keep_grazing;
   options.sheet.frame = o.sheet_frame == "upright" ? FitSheetOptions::Frame::Upright : FitSheetOptions::Frame::Longest;
   options.sheet.frame_box_slack = o.frame_box_slack;
   options.allow_disconnected = true;  // a loose part is counted (issues), not fatal to the run
@@ -533,8 +531,6 @@ void add_bench_ingest_command(CLI::App& bench, const GlobalOptions& global, Comm
                 "Ablation: keep mirror pairs off the mirror plane whose members mirror onto themselves (equal wheels in a row)");
   cmd->add_flag("--keep-implied-contacts", o->keep_implied,
                 "Ablation: keep near misses of two curves at a joint lying inside a third part they both touch");
-  cmd->add_flag("--drop-grazing-contacts", o->keep_grazing,
-                "Ablation: drop places where two curves pass each other shallowly, away from their ends");
   cmd->add_flag("--details", o->details, "Print, per shape, the kinds, contacts and groups that differ from its graph");
   cmd->add_option("--chair-pair", o->chair_pair,
                   "Also measure the authors' CB1_CB2 folder (its meshes, XML and correspondence.txt)");

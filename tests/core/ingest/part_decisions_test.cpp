@@ -303,37 +303,6 @@ TEST(DetectContacts, ThreeEqualTubesMeetingOnlyEachOtherStayConnected) {
             (std::vector<std::string>{"leg0:post", "leg1:post", "leg2:post"}));
 }
 
-TEST(DetectContacts, CurvesGrazingMidwayAreNoContactButEndsAndDeepCrossingsAre) {
-  IngestOptions o;
-  o.allow_disconnected = true;
-  o.contacts.drop_grazing = true;
-  const auto crossing = [&](double dz, double to_y) {
-    return ingest_shape("cross",
-                        {named("a", rod_mesh({-0.5, 0, 0.5}, {0.5, 0, 0.5}, 0.02)),
-                         named("b", rod_mesh({0, -0.5, 0.5 + dz}, {0, to_y, 0.5 + dz}, 0.02))},
-                        o);
-  };
-  // Tolerance ≈ 0.005 × 1.42 m = 7 mm. Passing 2 mm apart, or overlapping by 5 mm (an eighth of
-  // the 4 cm tubes), midway along both: a near miss.
-  for (const double dz : {0.042, 0.035}) {
-    const IngestResult near = crossing(dz, 0.5);
-    EXPECT_TRUE(near.graph.contacts.empty()) << dz;
-    ASSERT_EQ(near.contact_places.size(), 1u) << dz;
-    EXPECT_EQ(near.contact_places[0].verdict, PlaceVerdict::Grazing) << dz;
-    EXPECT_FALSE(near.contact_places[0].end_a);
-    o.contacts.drop_grazing = false;
-    EXPECT_EQ(crossing(dz, 0.5).graph.contacts.size(), 1u) << dz;
-    o.contacts.drop_grazing = true;
-  }
-  // The same rods crossing through each other (an X): a joint.
-  EXPECT_EQ(crossing(0.0, 0.5).graph.contacts.size(), 1u);
-  // b ending 2 mm above a's middle (a T with a gap): a joint, however shallow.
-  const IngestResult tee = ingest_shape(
-      "tee", {named("a", rod_mesh({-0.5, 0, 0.5}, {0.5, 0, 0.5}, 0.02)), named("b", rod_mesh({0, 0, 0.522}, {0, 0, 1.2}, 0.02))});
-  ASSERT_EQ(tee.graph.contacts.size(), 1u);
-  EXPECT_TRUE(tee.contact_places[0].end_b);
-}
-
 std::vector<std::string> group_names(const StructureGraph& g, const SymmetryGroup& grp) {
   std::vector<std::string> out;
   for (PartId p : grp.members) out.push_back(g.parts[p].name);
