@@ -20,7 +20,9 @@
 #include "core/baseline/correspond_baseline.h"
 #include "core/evaluation/evaluation_table.h"
 #include "core/evaluation/precision_recall.h"
+#include "core/geotopo/beam_search.h"
 #include "core/geotopo/correspond.h"
+#include "core/geotopo/energy.h"
 #include "core/synthetic/collection.h"
 #include "engine/cli/geotopo_flags.h"
 
@@ -35,6 +37,7 @@ int main(int argc, char** argv) {
   bool turn_study = false;             // print both turn pre-tests' distances of every pair
   bool alignment_study = false;        // print per pair both alignments' searched keys and scores
   bool pair_study = false;             // print per pair the answer's turn, scores and wrong label pairs
+  bool swap_study = false;             // replay each wrong search pair's group onto its same-label counterpart
   std::map<std::pair<std::string, std::string>, std::size_t> wrong_pairs, missed_pairs;
   CLI::App app{"GeoTopo quality and speed on the procedural benchmark (thesis Table 3.3 layout)"};
   std::size_t count = spec.count;
@@ -55,7 +58,12 @@ int main(int argc, char** argv) {
       "alone, both directions)");
   app.add_flag("--pair-study", pair_study,
                "Print per pair 'pair-study CATEGORY SOURCE TARGET TRUTH_TURNED TURNED P R | source-label>target-label "
-               "...' (the wrong pairs of the answer)");
+               "...:STEP' (the wrong pairs of the answer, each with the step that added it: S search, E expansion, C "
+               "coverage, R reflection completion)");
+  app.add_flag("--swap-study", swap_study,
+               "Print per wrong search pair whose searched target has a part of the source part's label 'swap-study "
+               "CATEGORY SOURCE TARGET SRC-LABEL>WRONG-LABEL E-winner E-replayed E-swapped (Ed Ec Es of both)': the "
+               "winning assignment replayed, and replayed with that source group moved to the counterpart's group");
   app.add_option("--wrong-pairs", wrong_pair_listing, "List the N most frequent wrong (source label, target label) pairs");
   engine::add_geotopo_flags(&app, with_sym);
   CLI11_PARSE(app, argc, argv);
@@ -151,10 +159,79 @@ int main(int argc, char** argv) {
         const PairEvaluation e = geo_scores.back().evaluation;
         std::printf("pair-study %s %s %s %d %d %.4f %.4f |", cat.c_str(), shapes[i].name.c_str(), shapes[j].name.c_str(),
                     shapes[i].shape.turned != shapes[j].shape.turned ? 1 : 0, g.turned ? 1 : 0, e.fine.precision, e.fine.recall);
+        // Each wrong pair tagged with the step that added it: S search, E expansion, C coverage,
+        // R reflection completion (a Coverage pair absent when reflection completion is off).
+        GeoTopoOptions no_reflection = with_sym;
+        no_reflection.reporting.reflection_cover_distance = 0.0;
+        const std::vector<PartPair> without_reflection =
+            correspond(prepared[i], prepared[j], no_reflection).correspondence.pairs();
         for (const PartPair& p : g.correspondence.pairs())
-          if (!std::binary_search(truth.begin(), truth.end(), p))
-            std::printf(" %s>%s", li[p.first].c_str(), lj[p.second].c_str());
+          if (!std::binary_search(truth.begin(), truth.end(), p)) {
+            char step = '?';
+            for (const PartMatch& m : g.correspondence.matches)
+              if (std::find(m.source.begin(), m.source.end(), p.first) != m.source.end() &&
+                  std::find(m.target.begin(), m.target.end(), p.second) != m.target.end())
+                step = m.origin == MatchOrigin::Search                                               ? 'S'
+                       : m.origin == MatchOrigin::Expansion                                          ? 'E'
+                       : std::binary_search(without_reflection.begin(), without_reflection.end(), p) ? 'C'
+                                                                                                     : 'R';
+            std::printf(" %s>%s:%c", li[p.first].c_str(), lj[p.second].c_str(), step);
+          }
         std::printf("\n");
+      }
+      if (swap_study && !g.trace.runs[g.trace.winner].quarter_turn) {
+        // The winner's searched shapes; the search is deterministic, so running it again gives its state.
+        const SearchRun& won = g.trace.runs[g.trace.winner];
+        const PreparedShape& ps = won.reversed ? prepared[j] : prepared[i];
+        const PreparedShape& pt = won.reversed ? prepared[i] : prepared[j];
+        const ShapeSamples& ss = ps.upright();
+        const ShapeSamples& st = won.turned ? pt.turned() : pt.upright();
+        const auto& ls = won.reversed ? lj : li;
+        const auto& lt = won.reversed ? li : lj;
+        const DirectedSearchResult best = search_beam(ss, st, with_sym);
+        const EnergyContext context{&ss, &st, with_sym.weights, with_sym.energy_form};
+        // Replays the winner's group assignments in search order, `moved` sent to `onto` instead.
+        const auto replay = [&](SearchGroupId moved, SearchGroupId onto) {
+          DeformedShape state(ss);
+          for (const SearchGroupId sg : ss.search_order()) {
+            const SearchGroupId tg = sg == moved ? onto : best.state.group_target(sg);
+            if (!tg.is_valid()) continue;
+            bool cut = false;
+            for (const PartId m : ss.groups()[sg].members)
+              cut = cut || best.state.instance(static_cast<std::uint32_t>(m.index())).piece_count > 1;
+            apply_assignment(ss, st, {sg, tg, cut && sg != moved ? SplitMode::EqualLengthCut : SplitMode::Clone}, state,
+                             with_sym.use_symmetry);
+          }
+          return evaluate_energy_full(context, state);
+        };
+        const std::vector<PartPair> truth = ground_truth_pairs(li, lj, LabelLevel::Fine);
+        const CorrespondenceEnergy as_won = replay(SearchGroupId{}, SearchGroupId{});
+        std::vector<std::pair<SearchGroupId, SearchGroupId>> done;
+        for (const PartMatch& m : g.correspondence.matches) {
+          if (m.origin != MatchOrigin::Search) continue;
+          for (const PartId a : m.source)
+            for (const PartId b : m.target) {
+              if (std::binary_search(truth.begin(), truth.end(), PartPair{a, b})) continue;
+              const PartId sp = won.reversed ? b : a, tp = won.reversed ? a : b;
+              const SearchGroupId sg = ss.group_of(sp);
+              SearchGroupId counterpart;
+              for (const PartId q : st.graph().parts.ids())
+                if (lt[q] == ls[sp]) {
+                  counterpart = st.group_of(q);
+                  break;
+                }
+              if (!counterpart.is_valid() || counterpart == best.state.group_target(sg)) continue;
+              if (std::find(done.begin(), done.end(), std::pair{sg, counterpart}) != done.end()) continue;
+              done.emplace_back(sg, counterpart);
+              const CorrespondenceEnergy swapped = replay(sg, counterpart);
+              std::printf(
+                  "swap-study %s %s %s %s%s>%s E %.4f replayed %.4f (Ed %.4f Ec %.4f Es %.4f) swapped %.4f (Ed %.4f Ec "
+                  "%.4f Es %.4f)\n",
+                  cat.c_str(), shapes[i].name.c_str(), shapes[j].name.c_str(), won.reversed ? "[reversed] " : "", ls[sp].c_str(),
+                  lt[tp].c_str(), won.energy, as_won.total, as_won.deformation, as_won.connectivity, as_won.split, swapped.total,
+                  swapped.deformation, swapped.connectivity, swapped.split);
+            }
+        }
       }
       if (wrong_pair_listing > 0) {
         const std::vector<PartPair> truth = ground_truth_pairs(li, lj, LabelLevel::Fine);
