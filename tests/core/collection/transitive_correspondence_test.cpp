@@ -126,29 +126,31 @@ TEST(TransitiveCorrespondence, AMissingDirectPairTakesTheBridge) {
   EXPECT_EQ(c.store.lookups, 2u);
 }
 
-TEST(TransitiveCorrespondence, GeoTopoPairRepairedThroughABridgeChair) {
-  // Three chairs of the default benchmark (seed 2026): GeoTopo's direct correspondence of chair_008
-  // (11 parts) and chair_014 (8 parts) is poor (fine precision 0.42), while both correspond well
-  // with chair_011 (12 parts), and the path through it has the lower summed covered distance.
+TEST(TransitiveCorrespondence, GeoTopoPairRepairedThroughABridgeShape) {
+  // Three airplanes of the default benchmark (seed 2026): GeoTopo's direct correspondence of
+  // airplane_000 and airplane_006 is poor (fine precision 0.25), while both correspond well with
+  // airplane_001, and the path through it has the lower summed covered distance. (The chairs this
+  // test used before, 008 → 011 → 014, no longer need the bridge: the group-box turn pre-test gets
+  // their direct pair right.)
   const ShapeOptions o;
-  std::vector<GeneratedShape> chairs;
-  for (std::size_t index : {8, 11, 14})
-    chairs.push_back(generate_shape(Category::Chair, o, shape_seed(2026, Category::Chair, index)));
+  std::vector<GeneratedShape> shapes;
+  for (std::size_t index : {0, 1, 6})
+    shapes.push_back(generate_shape(Category::Airplane, o, shape_seed(2026, Category::Airplane, index)));
   DistanceMatrix d(3);
   PairStore store;
   for (std::size_t i = 0; i < 3; ++i)
     for (std::size_t j = i + 1; j < 3; ++j) {
-      const GeoTopoResult r = correspond(chairs[i].graph, chairs[j].graph, {.keep_deformed = false});
+      const GeoTopoResult r = correspond(shapes[i].graph, shapes[j].graph, {.keep_deformed = false});
       store.stored[{i, j}] = r.correspondence.pairs();
       const UncoveredShares u =
-          uncovered_shares(structure_samples(chairs[i].graph), structure_samples(chairs[j].graph), r.correspondence.pairs());
+          uncovered_shares(structure_samples(shapes[i].graph), structure_samples(shapes[j].graph), r.correspondence.pairs());
       d.set_symmetric(i, j, collection_distance({r.energy, r.energy_forward, r.energy_backward, u.source, u.target}));
     }
   const TransitiveCorrespondence t = transitive_correspondence(d, BridgeGraph(d), 0, 2, std::ref(store));
   EXPECT_EQ(t.bridge.shapes, (std::vector<std::size_t>{0, 1, 2}));
   EXPECT_TRUE(t.is_transitive);
-  const PairEvaluation direct = evaluate_pair(t.direct, chairs[0].labels, chairs[2].labels);
-  const PairEvaluation composed = evaluate_pair(t.composed, chairs[0].labels, chairs[2].labels);
+  const PairEvaluation direct = evaluate_pair(t.direct, shapes[0].labels, shapes[2].labels);
+  const PairEvaluation composed = evaluate_pair(t.composed, shapes[0].labels, shapes[2].labels);
   EXPECT_LT(direct.fine.precision, 0.5);
   EXPECT_GT(composed.fine.precision, 0.9);
   EXPECT_GT(composed.fine.recall, direct.fine.recall);
