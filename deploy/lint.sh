@@ -3,10 +3,12 @@
 # The static checks CI runs (ctest label `lint`, so deploy/test.sh runs them):
 #   deploy/lint.sh format   [BUILD]   every source formatted by .clang-format (clang-format 14)
 #   deploy/lint.sh layering [BUILD]   includes point one way (deploy/check_layering.py)
-#   deploy/lint.sh tidy     [BUILD]   the .clang-tidy profile over the storage, workers, scheduler
+#   deploy/lint.sh tidy     [BUILD [DIR...]]
+#                                     the .clang-tidy profile over the storage, workers, scheduler
 #                                     and engine translation units (they include every core header;
 #                                     core's own .cpp files, Eigen- and CGAL-heavy, take too long
-#                                     for CI: `deploy/lint.sh tidy-all` checks them too)
+#                                     for CI: `deploy/lint.sh tidy-all` checks them too); DIR...
+#                                     limits it to those folders (ctest runs one test per share)
 #   deploy/lint.sh all      [BUILD]
 # BUILD (default build/) must hold compile_commands.json for tidy. Non-zero on any finding.
 set -euo pipefail
@@ -28,29 +30,33 @@ run_format() {
   echo "lint format: every source formatted"
 }
 
+# run_tidy DIR...: the profile over every .cpp below those folders; the log is named after them so
+# that ctest's shares can run side by side.
 run_tidy() {
-  local files
-  if [ "$1" = all ]; then
-    files=$(find core storage workers scheduler engine -name '*.cpp' | sort)
-  else
-    files=$(find storage workers scheduler engine -name '*.cpp' | sort)
-  fi
+  local files log
+  files=$(find "$@" -name '*.cpp' | sort)
+  [ -n "$files" ] || { echo "lint tidy: no translation units under $*"; return 1; }
+  log="$build/clang-tidy$(printf -- '-%s' "$@").log"
   [ -f "$build/compile_commands.json" ] || { echo "lint tidy: $build/compile_commands.json missing (configure first)"; return 1; }
   # -Wno-unknown-warning-option: the build's GCC-only warning flags mean nothing to clang.
   if ! echo "$files" | xargs -P "$(nproc)" -n 4 clang-tidy-14 -p "$build" --quiet --extra-arg=-Wno-unknown-warning-option \
-      >"$build/clang-tidy.log" 2>&1; then
-    grep -E '^/.*(warning|error):' "$build/clang-tidy.log" | sort -u
-    echo "lint tidy: findings above (full log: $build/clang-tidy.log)"
+      >"$log" 2>&1; then
+    grep -E '^/.*(warning|error):' "$log" | sort -u
+    echo "lint tidy: findings above (full log: $log)"
     return 1
   fi
-  echo "lint tidy: $(echo "$files" | wc -l) translation units clean"
+  echo "lint tidy: $(echo "$files" | wc -l) translation units under $* clean"
 }
+
+tidy_dirs=(storage workers scheduler engine)
 
 case "$what" in
   format) run_format ;;
   layering) python3 deploy/check_layering.py ;;
-  tidy) run_tidy subset ;;
-  tidy-all) run_tidy all ;;
-  all) run_format && python3 deploy/check_layering.py && run_tidy subset ;;
-  *) echo "usage: deploy/lint.sh format|layering|tidy|tidy-all|all [BUILD]" >&2; exit 64 ;;
+  tidy)
+    shift $(($# < 2 ? $# : 2))
+    if [ $# -gt 0 ]; then run_tidy "$@"; else run_tidy "${tidy_dirs[@]}"; fi ;;
+  tidy-all) run_tidy core "${tidy_dirs[@]}" ;;
+  all) run_format && python3 deploy/check_layering.py && run_tidy "${tidy_dirs[@]}" ;;
+  *) echo "usage: deploy/lint.sh format|layering|tidy|tidy-all|all [BUILD] (tidy: [BUILD [DIR...]])" >&2; exit 64 ;;
 esac

@@ -76,10 +76,18 @@ foreach(entry IN LISTS topomorph_fuzz_replays)
   set_tests_properties(fuzz.replay.${target} PROPERTIES LABELS fast)
 endforeach()
 
-# Static checks (deploy/lint.sh): formatting, include direction, the clang-tidy profile.
-foreach(check format layering tidy)
+# Static checks (deploy/lint.sh): formatting, include direction, the clang-tidy profile. The profile
+# runs in three shares of ≈ 300-500 CPU s each, so that no single test nears its timeout on a loaded
+# machine; their COST makes ctest start them first, so they do not trail the suite.
+foreach(check format layering)
   add_test(NAME lint.${check} COMMAND bash ${PROJECT_SOURCE_DIR}/deploy/lint.sh ${check} ${CMAKE_BINARY_DIR})
   set_tests_properties(lint.${check} PROPERTIES LABELS lint TIMEOUT 1200)
+endforeach()
+foreach(share storage engine workers:scheduler)
+  string(REPLACE ":" ";" dirs "${share}")
+  string(REPLACE ":" "_" name "${share}")
+  add_test(NAME lint.tidy.${name} COMMAND bash ${PROJECT_SOURCE_DIR}/deploy/lint.sh tidy ${CMAKE_BINARY_DIR} ${dirs})
+  set_tests_properties(lint.tidy.${name} PROPERTIES LABELS lint TIMEOUT 1200 COST 1000)
 endforeach()
 
 if(TOPOMORPH_BUILD_BENCHMARKS)
