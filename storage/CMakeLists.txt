@@ -39,6 +39,7 @@ add_library(topomorph_storage STATIC
   blend_reader.cpp
   blend_run_progress.cpp
   blend_run_check.cpp
+  blend_graph_codec.cpp
   blend_record.cpp
   blend_store.cpp
   pair_record.cpp

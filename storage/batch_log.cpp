@@ -160,7 +160,11 @@ void BatchLog::for_each_in_task_order(std::size_t max_open,
     }
     it->second.used = ++clock;
     const std::string bytes = it->second.reader.record(ref.row);
-    visit(ref.task, bytes, it->second.reader.seconds(ref.row));
+    try {
+      visit(ref.task, bytes, it->second.reader.seconds(ref.row));
+    } catch (const FormatError& e) {  // a record the run kind cannot decode: name where it is
+      throw FormatError(fmt::format("{} (task {}): {}", batch_path(dir_, batches_[ref.batch]).string(), ref.task, e.what()));
+    }
     if (--remaining[ref.batch] == 0) open.erase(it);
   }
 }

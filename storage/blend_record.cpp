@@ -4,12 +4,11 @@
 
 #include "core/common/byte_codec.h"
 #include "core/common/errors.h"
-#include "storage/native_graph.h"
+#include "storage/blend_graph_codec.h"
 
 namespace topomorph::storage {
 namespace {
 
-constexpr std::uint8_t kBlendRecordFormat = 1;
 constexpr std::size_t kSlotBytes = 8;  // an op count
 constexpr std::size_t kInBetweenBytes = 4 + 8 + 8 + 8;
 enum ScoreFlags : std::uint8_t { GlobalCheckedBit = 1, GlobalRejectedBit = 2, GroupRejectedBit = 4, ContactRejectedBit = 8 };
@@ -33,7 +32,7 @@ BlendRecord make_blend_record(std::uint32_t pair, const BlendPath& path) {
     BlendInBetweenRecord b;
     b.index = static_cast<std::uint32_t>(ib.index);
     b.t = ib.t;
-    b.graph_json = format_native_graph(ib.graph);
+    b.graph = encode_blend_graph(ib.graph);
     b.local_t.assign(ib.local_t.begin(), ib.local_t.end());
     b.scores = ib.scores;
     b.descriptor = ib.descriptor;
@@ -78,7 +77,7 @@ std::string encode_blend_record(const BlendRecord& r) {
     w.put(s.contacts_checked);
     w.put<std::uint8_t>((s.global_checked ? GlobalCheckedBit : 0) | (s.global_rejected ? GlobalRejectedBit : 0) |
                         (s.group_rejected ? GroupRejectedBit : 0) | (s.contact_rejected ? ContactRejectedBit : 0));
-    w.put_bytes(b.graph_json);
+    w.put_bytes(b.graph);
     w.put<std::uint64_t>(b.local_t.size());
     for (double x : b.local_t) w.put(x);
     w.put<std::uint8_t>(b.descriptor ? 1 : 0);
@@ -95,7 +94,10 @@ BlendRecord decode_blend_record(std::string_view bytes) {
   const auto format = rd.get<std::uint8_t>();
   if (format != kBlendRecordFormat)
     throw FormatError("blend record: format " + std::to_string(format) + ", this topomorph reads " +
-                      std::to_string(kBlendRecordFormat));
+                      std::to_string(kBlendRecordFormat) +
+                      (format == 1 ? " (format 1 kept in-between graphs as JSON text: the batch was written by an older "
+                                     "topomorph; recompute the run in a new folder)"
+                                   : ""));
   BlendRecord r;
   r.pair = rd.get<std::uint32_t>();
   r.path = rd.get<std::uint32_t>();
@@ -125,7 +127,9 @@ BlendRecord decode_blend_record(std::string_view bytes) {
     s.global_rejected = (flags & GlobalRejectedBit) != 0;
     s.group_rejected = (flags & GroupRejectedBit) != 0;
     s.contact_rejected = (flags & ContactRejectedBit) != 0;
-    b.graph_json = rd.get_bytes();
+    b.graph = rd.get_bytes();
+    // Checked here, so a damaged graph is reported where its record is read (the batch file).
+    (void)decode_blend_graph(b.graph, "blend record: in-between " + std::to_string(b.index) + " graph");
     b.local_t.resize(rd.get_count(8));
     for (double& x : b.local_t) x = rd.get<double>();
     if (rd.get<std::uint8_t>() != 0) {
@@ -137,6 +141,14 @@ BlendRecord decode_blend_record(std::string_view bytes) {
   }
   rd.expect_done();
   return r;
+}
+
+BlendRecord decode_blend_record(std::string_view bytes, std::string_view source) {
+  try {
+    return decode_blend_record(bytes);
+  } catch (const FormatError& e) {
+    throw FormatError(std::string(source) + ": " + e.what());
+  }
 }
 
 }  // namespace topomorph::storage

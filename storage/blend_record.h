@@ -20,7 +20,9 @@ namespace topomorph::storage {
 struct BlendInBetweenRecord {
   std::uint32_t index = 0;  ///< sample index along the path (t = (index + 1) / (b* + 1))
   double t = 0.0;
-  std::string graph_json;       ///< native graph text (format_native_graph); parts named as their nodes
+  /// The graph, encode_blend_graph bytes (blend_graph_codec.h; parts named as their nodes):
+  /// blend_graph_json(graph) is the native text blends.h5 stores for it.
+  std::string graph;
   std::vector<double> local_t;  ///< per augmented node of the pair's plan, its op's local time
   PlausibilityScores scores;    ///< per-filter deviations (units of ℓ) and verdicts
   std::optional<InBetweenDescriptor> descriptor;
@@ -42,14 +44,21 @@ struct BlendRecord {
   bool operator==(const BlendRecord&) const = default;
 };
 
-/// The record of a computed path (graphs written as native JSON).
+/// The record of a computed path (graphs encoded with encode_blend_graph).
 [[nodiscard]] BlendRecord make_blend_record(std::uint32_t pair, const BlendPath& path);
 /// The record of a failed path with its message.
 [[nodiscard]] BlendRecord failed_blend_record(std::uint32_t pair, std::uint32_t path, std::uint64_t seed, std::string error);
 
-/// Little-endian bytes of a record (core/common/byte_codec.h), led by a format byte.
+/// Format byte leading every encoded record. 2: in-between graphs as encode_blend_graph bytes
+/// (format 1, the native JSON text, is refused: its batches come from an older topomorph).
+inline constexpr std::uint8_t kBlendRecordFormat = 2;
+
+/// Little-endian bytes of a record (core/common/byte_codec.h), led by kBlendRecordFormat.
 [[nodiscard]] std::string encode_blend_record(const BlendRecord& record);
-/// Inverse of encode_blend_record. \throw FormatError naming the problem (truncated, unknown format)
+/// Inverse of encode_blend_record; the graphs stay encoded (decode_blend_graph / blend_graph_json
+/// read them). \throw FormatError naming the problem (truncated, unknown or older format)
 [[nodiscard]] BlendRecord decode_blend_record(std::string_view bytes);
+/// decode_blend_record, its FormatError led by `source` (e.g. "RUN/batches/batch-00000003.h5 record 5").
+[[nodiscard]] BlendRecord decode_blend_record(std::string_view bytes, std::string_view source);
 
 }  // namespace topomorph::storage

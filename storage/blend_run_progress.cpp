@@ -12,7 +12,7 @@
 #include "storage/batch_file.h"
 #include "storage/batch_log.h"
 #include "storage/durable_file.h"
-#include "storage/native_graph.h"
+#include "storage/blend_graph_codec.h"
 #include "storage/result_schema.h"
 #include "storage/run_journal.h"
 
@@ -118,7 +118,7 @@ BlendRecord BlendPairProgress::record(std::uint32_t path) const {
   if (ref.record >= batch.size())
     throw StoreError(
         fmt::format("{}: holds {} records, the journal's index names record {}", file.string(), batch.size(), ref.record));
-  BlendRecord r = decode_blend_record(batch.record(ref.record));
+  BlendRecord r = decode_blend_record(batch.record(ref.record), fmt::format("{} record {}", file.string(), ref.record));
   if (r.pair != pair_ || r.path != path)
     throw StoreError(fmt::format("{}: record {} is pair {} path {}, not pair {} path {}", file.string(), ref.record, r.pair,
                                  r.path, pair_, path));
@@ -152,7 +152,7 @@ BlendInBetweenInfo BlendPairProgress::inbetween_info(std::uint32_t path, std::ui
 
 StructureGraph BlendPairProgress::read_inbetween(std::uint32_t path, std::uint32_t index) const {
   const BlendRecord r = record(path);
-  return parse_native_graph(find_kept(r, index).graph_json, fmt::format("{} path {} in-between {}", dir_.string(), path, index));
+  return decode_blend_graph(find_kept(r, index).graph, fmt::format("{} path {} in-between {}", dir_.string(), path, index));
 }
 
 std::unique_ptr<BlendRunProgress> BlendRunProgress::open(const fs::path& dir, BlendSelector select) {
@@ -242,7 +242,7 @@ bool BlendRunProgress::refresh() {
       const std::uint64_t task = batch.tasks[i];
       if (task >= manifest_.task_total())
         throw StoreError(fmt::format("{}: task {} outside the run's {} tasks", path.string(), task, manifest_.task_total()));
-      const BlendRecord r = decode_blend_record(batch.record(i));
+      const BlendRecord r = decode_blend_record(batch.record(i), fmt::format("{} record {}", path.string(), i));
       if (static_cast<std::uint64_t>(r.pair) * n + r.path != task || r.path >= n)
         throw StoreError(fmt::format("{}: record of task {} is pair {} path {}", path.string(), task, r.pair, r.path));
       Work& w = work_of(r.pair);

@@ -10,6 +10,7 @@
 
 #include "core/common/errors.h"
 #include "core/graph/structure_graph.h"
+#include "storage/blend_graph_codec.h"
 #include "storage/durable_file.h"
 #include "storage/file_util.h"
 #include "storage/hdf5_file.h"
@@ -300,6 +301,11 @@ constexpr std::size_t kGraphChunkBytes = std::size_t{256} << 10;
 /// Pairs whose distinct selections are computed together on the first pass.
 constexpr std::size_t kSelectWindowPairs = 8;
 
+/// How consolidation names an in-between graph in its errors.
+std::string graph_name(std::uint32_t pair, const BlendRecord& rec, const BlendInBetweenRecord& b) {
+  return fmt::format("pair {} path {} in-between {} graph", pair, rec.path, b.index);
+}
+
 /// uint8 texts back to back and their n+1 offsets.
 void write_texts(H5File& f, const char* offsets_name, const char* bytes_name, const std::vector<const std::string*>& texts) {
   std::string bytes;
@@ -382,25 +388,33 @@ void BlendStore::consolidate(const BlendSelector& select, const ParallelFor& par
   // each pair's descriptors), then absorbed in pair order. The window's records drop the graph
   // texts the selection does not read (it reads a graph only for an in-between without a
   // descriptor), so memory stays at one pair's records plus the window's descriptors.
+  // The same window also writes each in-between's native text once, to size the graph column
+  // (the texts are written again on the second pass: holding them would cost the run's size).
   struct WindowPair {
     std::uint32_t pair = 0;
     std::vector<BlendRecord> records;
     BlendSelection selection;
+    std::uint64_t graph_bytes = 0;
   };
   std::vector<WindowPair> window;
   const auto absorb_window = [&] {
-    run_parallel(parallel, window.size(),
-                 [&](std::size_t i) { window[i].selection = select(window[i].pair, window[i].records); });
-    for (WindowPair& w : window) absorb(w.pair, w.records, std::move(w.selection));
+    run_parallel(parallel, window.size(), [&](std::size_t i) {
+      WindowPair& w = window[i];
+      for (BlendRecord& rec : w.records)
+        for (BlendInBetweenRecord& b : rec.inbetweens) {
+          w.graph_bytes += blend_graph_json(b.graph, graph_name(w.pair, rec, b)).size();
+          if (b.descriptor) std::string().swap(b.graph);
+        }
+      w.selection = select(w.pair, w.records);
+    });
+    for (WindowPair& w : window) {
+      graph_bytes += w.graph_bytes;
+      absorb(w.pair, w.records, std::move(w.selection));
+    }
     window.clear();
   };
   visit_pairs([&](std::uint32_t q, std::vector<BlendRecord>& records) {
-    for (BlendRecord& rec : records)
-      for (BlendInBetweenRecord& b : rec.inbetweens) {
-        graph_bytes += b.graph_json.size();
-        if (b.descriptor) std::string().swap(b.graph_json);
-      }
-    window.push_back({q, std::move(records), {}});
+    window.push_back({q, std::move(records), {}, 0});
     if (window.size() == kSelectWindowPairs) absorb_window();
   });
   absorb_window();
@@ -511,11 +525,23 @@ void BlendStore::consolidate(const BlendSelector& select, const ParallelFor& par
       graphs.deflate_with(parallel);
       std::uint64_t row = 0, graph_end = 0;
       graph_offsets.push(&graph_end);
+      std::vector<std::pair<const BlendRecord*, const BlendInBetweenRecord*>> pair_rows;
+      std::vector<std::string> texts;
       for_each_pair([&](std::uint32_t q, const std::vector<BlendRecord>& records) {
         const auto& chosen = distinct_of[q];
         std::size_t next = 0;
+        // The pair's native texts, a few in-betweens at a time in parallel (memory: one pair's).
+        pair_rows.clear();
+        for (const BlendRecord& rec : records)
+          for (const BlendInBetweenRecord& b : rec.inbetweens) pair_rows.emplace_back(&rec, &b);
+        texts.assign(pair_rows.size(), std::string());
+        run_parallel(parallel, pair_rows.size(), [&](std::size_t i) {
+          texts[i] = blend_graph_json(pair_rows[i].second->graph, graph_name(q, *pair_rows[i].first, *pair_rows[i].second));
+        });
+        std::size_t text = 0;
         for (const BlendRecord& rec : records)
           for (const BlendInBetweenRecord& b : rec.inbetweens) {
+            const std::string& graph_text = texts[text++];
             ib_pair.push(&q);
             ib_path.push(&rec.path);
             ib_index.push(&b.index);
@@ -537,8 +563,8 @@ void BlendStore::consolidate(const BlendSelector& select, const ParallelFor& par
               ++next;
             }
             local_t.push_rows(b.local_t.data(), b.local_t.size());
-            graphs.push_rows(b.graph_json.data(), b.graph_json.size());
-            graph_end += b.graph_json.size();
+            graphs.push_rows(graph_text.data(), graph_text.size());
+            graph_end += graph_text.size();
             graph_offsets.push(&graph_end);
             ++row;
           }

@@ -135,7 +135,7 @@ class BlendStore {
   /// \throw IoError, StoreError
   /// `parallel` (empty: this thread) runs the selections of a few pairs at a time (so `select`
   /// may be called concurrently for different pairs; it is given records whose in-betweens carry
-  /// their graph text only when they have no descriptor) and deflates the in-between graph texts
+  /// their graph bytes only when they have no descriptor) and writes and deflates the in-between graph texts
   /// a few chunks at a time; blends.h5 has the same bytes whatever `parallel` is.
   void consolidate(const BlendSelector& select, const ParallelFor& parallel = {}) const;
 

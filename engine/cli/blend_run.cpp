@@ -8,6 +8,7 @@
 
 #include "core/blend/select_distinct.h"
 #include "scheduler/progress.h"
+#include "storage/blend_graph_codec.h"
 #include "storage/native_graph.h"
 
 namespace topomorph::engine {
@@ -118,7 +119,7 @@ storage::BlendSelection select_from_records(const std::vector<storage::BlendReco
       ib.t = b.t;
       ib.scores = b.scores;
       ib.descriptor = b.descriptor;
-      if (!ib.descriptor) ib.graph = storage::parse_native_graph(b.graph_json, "in-between");
+      if (!ib.descriptor) ib.graph = storage::decode_blend_graph(b.graph, "in-between");
       p.inbetweens.push_back(std::move(ib));
     }
     paths.push_back(std::move(p));
