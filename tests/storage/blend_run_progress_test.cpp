@@ -11,6 +11,7 @@
 
 #include "core/blend/sample_blend_paths.h"
 #include "core/common/errors.h"
+#include "storage/blend_graph_codec.h"
 #include "storage/blend_reader.h"
 #include "storage/blend_store.h"
 #include "storage/native_graph.h"
@@ -134,7 +135,7 @@ TEST(BlendRunProgress, ServesCommittedPathsOnlyAndTakesInBatchesCommittedAfterOp
       EXPECT_EQ(kept[k].t, r.inbetweens[k].t);
       EXPECT_EQ(kept[k].local_t, r.inbetweens[k].local_t);
       EXPECT_FALSE(kept[k].distinct);
-      EXPECT_EQ(storage::format_native_graph(before->read_inbetween(p, kept[k].index)), r.inbetweens[k].graph_json);
+      EXPECT_EQ(storage::format_native_graph(before->read_inbetween(p, kept[k].index)), storage::blend_graph_json(r.inbetweens[k].graph, "in-between"));
     }
   }
   EXPECT_EQ(before->ranking(), rank_only(0, std::vector<storage::BlendRecord>{run.record(0, 0), run.record(0, 2)}).ranking);

@@ -12,6 +12,7 @@
 
 #include "core/blend/sample_blend_paths.h"
 #include "core/common/errors.h"
+#include "storage/blend_graph_codec.h"
 #include "storage/blend_provenance.h"
 #include "storage/blend_reader.h"
 #include "storage/durable_file.h"
@@ -167,7 +168,7 @@ TEST(BlendStore, ConsolidatesAndTheReaderListsPathsAndInBetweens) {
       EXPECT_EQ(ibs[i].scores.contact, r.inbetweens[i].scores.contact);
       EXPECT_EQ(ibs[i].scores.is_plausible(), r.inbetweens[i].scores.is_plausible());
       const StructureGraph g = reader.read_inbetween(static_cast<std::uint32_t>(p), ibs[i].index);
-      EXPECT_EQ(storage::format_native_graph(g), r.inbetweens[i].graph_json);
+      EXPECT_EQ(storage::format_native_graph(g), storage::blend_graph_json(r.inbetweens[i].graph, "in-between"));
     }
   }
   EXPECT_EQ(reader.distinct().size(), 2u);
@@ -230,8 +231,9 @@ TEST(BlendStore, AKilledRunResumesToIdenticalBytes) {
 TEST(BlendStore, ConsolidationOnThreadsWritesTheSameBytes) {
   const Fixture f;
   const TempDir tmp;
-  // Graph texts of ~100 KB (each in-between's text repeated), so the in-between graphs span many
-  // 256 KiB chunks and the chunk cache's evictions; two pairs, so selections run side by side.
+  // Graph texts of ~100 KB (each in-between's parts repeated under new names), so the in-between
+  // graphs span many 256 KiB chunks and the chunk cache's evictions; two pairs, so selections run
+  // side by side.
   std::size_t text_bytes = 0;
   const auto big = [&f, &text_bytes](std::initializer_list<std::size_t> paths, std::uint32_t pair) {
     std::vector<storage::TaskRecord> out;
@@ -239,10 +241,15 @@ TEST(BlendStore, ConsolidationOnThreadsWritesTheSameBytes) {
       storage::BlendRecord r = f.record(p);
       r.pair = pair;
       for (auto& b : r.inbetweens) {
-        std::string text;
-        for (std::size_t k = 0; text.size() < 100000; ++k) text += b.graph_json + std::to_string(k * p);
-        b.graph_json = text;
-        text_bytes += text.size();
+        StructureGraph g = storage::decode_blend_graph(b.graph, "in-between");
+        const std::size_t parts = g.parts.size();
+        for (std::size_t k = 0; storage::format_native_graph(g).size() < 100000; ++k) {
+          Part copy = g.parts.raw()[k % parts];
+          copy.name += "_" + std::to_string(k * p);
+          g.parts.push_back(std::move(copy));
+        }
+        b.graph = storage::encode_blend_graph(g);
+        text_bytes += storage::format_native_graph(g).size();
       }
       out.push_back({pair * f.options.paths + p, storage::encode_blend_record(r), 0.0});
     }
@@ -253,7 +260,7 @@ TEST(BlendStore, ConsolidationOnThreadsWritesTheSameBytes) {
     most = std::max(most.load(), ++concurrent);
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
     for (const auto& r : records)
-      for (const auto& b : r.inbetweens) EXPECT_TRUE(b.graph_json.empty() || !b.descriptor);  // texts left out
+      for (const auto& b : r.inbetweens) EXPECT_TRUE(b.graph.empty() || !b.descriptor);  // graphs left out
     --concurrent;
     return selection_of(q, records);
   };
@@ -325,7 +332,7 @@ TEST(BlendStore, HoldsManyPairsAndTheReaderIsAViewOfOne) {
   ASSERT_EQ(ibs.size(), r3.inbetweens.size());
   ASSERT_FALSE(ibs.empty());
   EXPECT_EQ(ibs.back().local_t, r3.inbetweens.back().local_t);
-  EXPECT_EQ(storage::format_native_graph(second.read_inbetween(3, ibs.back().index)), r3.inbetweens.back().graph_json);
+  EXPECT_EQ(storage::format_native_graph(second.read_inbetween(3, ibs.back().index)), storage::blend_graph_json(r3.inbetweens.back().graph, "in-between"));
   EXPECT_EQ(second.read_source().name, "chair_b");
   EXPECT_THROW((void)second.inbetweens(0).at(0), std::out_of_range);  // not committed: no rows
   const storage::BlendReader first = storage::BlendReader::open(dir, "simple_chair", "simple_table");

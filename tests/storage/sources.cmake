@@ -7,4 +7,5 @@ list(APPEND storage_test_sources
   storage/store_reader_test.cpp
   storage/topoblender_xml_test.cpp
   storage/blend_run_progress_test.cpp
-  storage/hdf5_row_writer_test.cpp)
+  storage/hdf5_row_writer_test.cpp
+  storage/blend_graph_codec_test.cpp)
