@@ -203,8 +203,20 @@ class Pretty {
     const auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, x);
     out_.append(buffer, static_cast<std::size_t>(end - buffer));
   }
-  /// A string as the document escapes it (strict UTF-8, like format_native_graph).
-  void string(const std::string& s) { out_ += nlohmann::json(s).dump(); }
+  /// A string as the document escapes it (strict UTF-8, like format_native_graph): printable
+  /// ASCII without quotes or backslashes as it is, anything else through nlohmann's escaping.
+  void string(const std::string& s) {
+    for (const char ch : s) {
+      const auto c = static_cast<unsigned char>(ch);
+      if (c < 0x20 || c >= 0x7f || c == '"' || c == '\\') {
+        out_ += nlohmann::json(s).dump();
+        return;
+      }
+    }
+    out_ += '"';
+    out_ += s;
+    out_ += '"';
+  }
   /// A constant known to need no escaping.
   void plain(const char* s) {
     out_ += '"';
@@ -266,6 +278,9 @@ StructureGraph decode_blend_graph(std::string_view bytes, std::string_view name)
 
 std::string native_graph_json(const StructureGraph& g) {
   std::string out;
+  std::size_t numbers = 0;
+  for (const Part& p : g.parts) numbers += 3 * p.control_count();
+  out.reserve(28 * numbers + 4096);  // ~28 bytes per control coordinate (indent, digits, comma)
   Pretty j(out);
   j.open_object();
   j.key(0, "contacts", true);

@@ -11,8 +11,8 @@
 #include "core/common/errors.h"
 #include "storage/batch_file.h"
 #include "storage/batch_log.h"
-#include "storage/durable_file.h"
 #include "storage/blend_graph_codec.h"
+#include "storage/durable_file.h"
 #include "storage/result_schema.h"
 #include "storage/run_journal.h"
 

@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <nlohmann/json.hpp>
 #include <tuple>
 
@@ -306,6 +307,49 @@ std::string graph_name(std::uint32_t pair, const BlendRecord& rec, const BlendIn
   return fmt::format("pair {} path {} in-between {} graph", pair, rec.path, b.index);
 }
 
+/// The native texts of a run's in-between graphs between consolidation's two passes: a scratch
+/// file written front to back on the first pass and read back in the same order on the second,
+/// removed when done (memory: one text; disk: the texts, ~3x the batches' graph bytes).
+class GraphSpool {
+ public:
+  explicit GraphSpool(fs::path path) : path_(std::move(path)) {
+    file_ = std::fopen(path_.c_str(), "w+b");
+    if (file_ == nullptr) throw CannotCreate(path_.string() + ": cannot create the consolidation scratch file");
+  }
+  GraphSpool(const GraphSpool&) = delete;
+  GraphSpool& operator=(const GraphSpool&) = delete;
+  ~GraphSpool() {
+    std::fclose(file_);
+    std::error_code ec;
+    fs::remove(path_, ec);
+  }
+  void append(const std::string& text) {
+    if (std::fwrite(text.data(), 1, text.size(), file_) != text.size()) fail("write");
+    sizes_.push_back(text.size());
+  }
+  /// Back to the first text, for next().
+  void rewind() {
+    if (std::fflush(file_) != 0 || std::fseek(file_, 0, SEEK_SET) != 0) fail("rewind");
+    read_ = 0;
+  }
+  /// The next text into `text`. \throw StoreError when the second pass has more rows than the first
+  void next(std::string& text) {
+    if (read_ == sizes_.size())
+      throw StoreError(fmt::format("{} in-betweens on the first pass, more on the second (batches changed?)", sizes_.size()));
+    text.resize(sizes_[read_++]);
+    if (std::fread(text.data(), 1, text.size(), file_) != text.size()) fail("read");
+  }
+
+ private:
+  [[noreturn]] void fail(const char* what) const {
+    throw IoError(fmt::format("{}: cannot {} the consolidation scratch file", path_.string(), what));
+  }
+  fs::path path_;
+  std::FILE* file_ = nullptr;
+  std::vector<std::uint64_t> sizes_;
+  std::size_t read_ = 0;
+};
+
 /// uint8 texts back to back and their n+1 offsets.
 void write_texts(H5File& f, const char* offsets_name, const char* bytes_name, const std::vector<const std::string*>& texts) {
   std::string bytes;
@@ -386,38 +430,48 @@ void BlendStore::consolidate(const BlendSelector& select, const ParallelFor& par
   };
   // The selections of kSelectWindowPairs pairs at a time are computed in parallel (k-medoids over
   // each pair's descriptors), then absorbed in pair order. The window's records drop the graph
-  // texts the selection does not read (it reads a graph only for an in-between without a
-  // descriptor), so memory stays at one pair's records plus the window's descriptors.
-  // The same window also writes each in-between's native text once, to size the graph column
-  // (the texts are written again on the second pass: holding them would cost the run's size).
+  // bytes the selection does not read (it reads a graph only for an in-between without a
+  // descriptor), so memory stays at one pair's records and texts plus the window's descriptors.
+  // Each pair's in-between graphs are written as native text once, here, a few at a time in
+  // parallel, and spooled in row order to a scratch file beside blends.h5 (the graph column's size
+  // must be known before it is created; the second pass copies the texts from the spool).
   struct WindowPair {
     std::uint32_t pair = 0;
     std::vector<BlendRecord> records;
     BlendSelection selection;
-    std::uint64_t graph_bytes = 0;
   };
   std::vector<WindowPair> window;
   const auto absorb_window = [&] {
-    run_parallel(parallel, window.size(), [&](std::size_t i) {
-      WindowPair& w = window[i];
-      for (BlendRecord& rec : w.records)
-        for (BlendInBetweenRecord& b : rec.inbetweens) {
-          w.graph_bytes += blend_graph_json(b.graph, graph_name(w.pair, rec, b)).size();
-          if (b.descriptor) std::string().swap(b.graph);
-        }
-      w.selection = select(w.pair, w.records);
-    });
-    for (WindowPair& w : window) {
-      graph_bytes += w.graph_bytes;
-      absorb(w.pair, w.records, std::move(w.selection));
-    }
+    run_parallel(parallel, window.size(),
+                 [&](std::size_t i) { window[i].selection = select(window[i].pair, window[i].records); });
+    for (WindowPair& w : window) absorb(w.pair, w.records, std::move(w.selection));
     window.clear();
   };
+  GraphSpool spool(temporary_path(dir() / "blends-graphs.spool"));
+  std::vector<BlendInBetweenRecord*> pair_rows;
+  std::vector<std::string> texts;
   visit_pairs([&](std::uint32_t q, std::vector<BlendRecord>& records) {
-    window.push_back({q, std::move(records), {}, 0});
+    pair_rows.clear();
+    std::vector<const BlendRecord*> owners;
+    for (BlendRecord& rec : records)
+      for (BlendInBetweenRecord& b : rec.inbetweens) {
+        pair_rows.push_back(&b);
+        owners.push_back(&rec);
+      }
+    texts.assign(pair_rows.size(), std::string());
+    run_parallel(parallel, pair_rows.size(), [&](std::size_t i) {
+      texts[i] = blend_graph_json(pair_rows[i]->graph, graph_name(q, *owners[i], *pair_rows[i]));
+    });
+    for (std::size_t i = 0; i < texts.size(); ++i) {
+      spool.append(texts[i]);
+      graph_bytes += texts[i].size();
+      if (pair_rows[i]->descriptor) std::string().swap(pair_rows[i]->graph);
+    }
+    window.push_back({q, std::move(records), {}});
     if (window.size() == kSelectWindowPairs) absorb_window();
   });
   absorb_window();
+  spool.rewind();
   for (std::size_t t = 0; t < tasks; ++t) {
     ib_offsets[t + 1] += ib_offsets[t];
     slot_offsets[t + 1] += slot_offsets[t];
@@ -525,23 +579,13 @@ void BlendStore::consolidate(const BlendSelector& select, const ParallelFor& par
       graphs.deflate_with(parallel);
       std::uint64_t row = 0, graph_end = 0;
       graph_offsets.push(&graph_end);
-      std::vector<std::pair<const BlendRecord*, const BlendInBetweenRecord*>> pair_rows;
-      std::vector<std::string> texts;
+      std::string graph_text;
       for_each_pair([&](std::uint32_t q, const std::vector<BlendRecord>& records) {
         const auto& chosen = distinct_of[q];
         std::size_t next = 0;
-        // The pair's native texts, a few in-betweens at a time in parallel (memory: one pair's).
-        pair_rows.clear();
-        for (const BlendRecord& rec : records)
-          for (const BlendInBetweenRecord& b : rec.inbetweens) pair_rows.emplace_back(&rec, &b);
-        texts.assign(pair_rows.size(), std::string());
-        run_parallel(parallel, pair_rows.size(), [&](std::size_t i) {
-          texts[i] = blend_graph_json(pair_rows[i].second->graph, graph_name(q, *pair_rows[i].first, *pair_rows[i].second));
-        });
-        std::size_t text = 0;
         for (const BlendRecord& rec : records)
           for (const BlendInBetweenRecord& b : rec.inbetweens) {
-            const std::string& graph_text = texts[text++];
+            spool.next(graph_text);
             ib_pair.push(&q);
             ib_path.push(&rec.path);
             ib_index.push(&b.index);
