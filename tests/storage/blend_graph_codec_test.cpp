@@ -270,6 +270,16 @@ TEST(BlendRecordFormat, RoundTripsWithItsGraphsAndRefusesOlderOrDamagedRecordsNa
   EXPECT_NE(e.find((tmp / "old" / "batches").string()), std::string::npos) << e;
   EXPECT_NE(e.find("format 1"), std::string::npos) << e;
   EXPECT_NE(e.find("older topomorph"), std::string::npos) << e;
+  // ... and a resume of that run refuses it at once, naming the batch, before computing anything.
+  try {
+    (void)storage::BlendStore::open(tmp / "old", chair_table_manifest(2), true);
+    ADD_FAILURE() << "no error";
+  } catch (const StoreError& ex) {
+    const std::string m = ex.what();
+    EXPECT_NE(m.find((tmp / "old" / "batches").string()), std::string::npos) << m;
+    EXPECT_NE(m.find("format 1"), std::string::npos) << m;
+  }
+  EXPECT_NO_THROW((void)storage::BlendStore::open(tmp / "intact", chair_table_manifest(2), true));
   // A truncated record, and one whose in-between graph bytes are damaged (the part count of its
   // first graph, which follows the graph's name): typed errors naming the batch file and task.
   e = run_with("truncated", bytes.substr(0, bytes.size() - 9));
