@@ -50,9 +50,7 @@ class GraphReader {
   [[nodiscard]] FormatError error(const std::string& what) const { return FormatError(name_ + ": " + what); }
 
   StructureGraph read() {
-    const auto codec = rd_.get<std::uint8_t>();
-    if (codec != kBlendGraphCodec)
-      throw error("graph codec " + std::to_string(codec) + ", this topomorph reads " + std::to_string(kBlendGraphCodec));
+    codec();
     StructureGraph g;
     g.name = rd_.get_bytes();
     const std::uint64_t parts = rd_.get_count(kPartBytes);
@@ -65,7 +63,63 @@ class GraphReader {
     return g;
   }
 
+  /// read()'s checks without building the graph (no allocation beyond names).
+  void check() {
+    codec();
+    (void)rd_.get_bytes();
+    const std::uint64_t parts = rd_.get_count(kPartBytes);
+    for (std::uint64_t i = 0; i < parts; ++i) {
+      (void)rd_.get_bytes();
+      const auto kind = rd_.get<std::uint8_t>();
+      if (kind > 1) throw error("parts[" + std::to_string(i) + "]: unknown part kind " + std::to_string(kind));
+      std::uint64_t n = control_count(i, kind == 0 ? "control" : "u control");
+      if (kind == 1) {
+        const std::uint64_t nv = control_count(i, "v control");
+        if (nv > std::numeric_limits<std::uint64_t>::max() / n)
+          throw error("parts[" + std::to_string(i) + "]: control grid overflows");
+        n *= nv;
+      }
+      skip_doubles(n, 3);
+      (void)rd_.get_bytes();
+    }
+    const std::uint64_t contacts = rd_.get_count(kContactBytes);
+    for (std::uint64_t i = 0; i < contacts; ++i) {
+      const std::string where = "contacts[" + std::to_string(i) + "]";
+      (void)rd_.get_bytes();
+      if (const auto kind = rd_.get<std::uint8_t>(); kind > 1)
+        throw error(where + ": unknown contact kind " + std::to_string(kind));
+      (void)part_id(parts, where + ".parts[0]");
+      (void)part_id(parts, where + ".parts[1]");
+      for (const char* side : {".coords[0]", ".coords[1]"}) {
+        const std::uint64_t n = rd_.get_count(kCoordBytes);
+        if (n == 0) throw error(where + side + ": no coordinates");
+        skip_doubles(n, 2);
+      }
+    }
+    const std::uint64_t groups = rd_.get_count(kGroupBytes);
+    for (std::uint64_t i = 0; i < groups; ++i) {
+      const std::string where = "groups[" + std::to_string(i) + "]";
+      const std::uint64_t members = rd_.get_count(4);
+      for (std::uint64_t k = 0; k < members; ++k) (void)part_id(parts, where + ".members[" + std::to_string(k) + "]");
+      if (const auto kind = rd_.get<std::uint8_t>(); kind >= std::size(kSymmetryKinds))
+        throw error(where + ": unknown symmetry kind " + std::to_string(kind));
+      skip_doubles(3, 3);
+      (void)rd_.get<std::int32_t>();
+      skip_doubles(1, 3);
+    }
+    rd_.expect_done();
+  }
+
  private:
+  void codec() {
+    const auto codec = rd_.get<std::uint8_t>();
+    if (codec != kBlendGraphCodec)
+      throw error("graph codec " + std::to_string(codec) + ", this topomorph reads " + std::to_string(kBlendGraphCodec));
+  }
+  /// Skips `n` items of `width` doubles.
+  void skip_doubles(std::uint64_t n, std::uint64_t width) {
+    for (std::uint64_t k = 0; k < n * width; ++k) (void)rd_.get<double>();
+  }
   Vec3 vec3() {
     const double x = rd_.get<double>(), y = rd_.get<double>(), z = rd_.get<double>();
     return {x, y, z};
@@ -100,10 +154,10 @@ class GraphReader {
     p.mesh_path = rd_.get_bytes();
     return p;
   }
-  PartId part_id(const StructureGraph& g, const std::string& where) {
+  PartId part_id(std::size_t parts, const std::string& where) {
     const auto id = rd_.get<std::uint32_t>();
-    if (id >= g.parts.size())
-      throw error(where + ": part id " + std::to_string(id) + " out of range (" + std::to_string(g.parts.size()) + " parts)");
+    if (id >= parts)
+      throw error(where + ": part id " + std::to_string(id) + " out of range (" + std::to_string(parts) + " parts)");
     return PartId(id);
   }
   std::vector<PartCoord> coords(const std::string& where) {
@@ -122,8 +176,8 @@ class GraphReader {
     const auto kind = rd_.get<std::uint8_t>();
     if (kind > 1) throw error(where + ": unknown contact kind " + std::to_string(kind));
     c.kind = kind == 0 ? ContactKind::Point : ContactKind::Line;
-    c.a = part_id(g, where + ".parts[0]");
-    c.b = part_id(g, where + ".parts[1]");
+    c.a = part_id(g.parts.size(), where + ".parts[0]");
+    c.b = part_id(g.parts.size(), where + ".parts[1]");
     c.coords_a = coords(where + ".coords[0]");
     c.coords_b = coords(where + ".coords[1]");
     return c;
@@ -132,7 +186,8 @@ class GraphReader {
     const std::string where = "groups[" + std::to_string(i) + "]";
     SymmetryGroup s;
     s.members.resize(rd_.get_count(4));
-    for (std::size_t k = 0; k < s.members.size(); ++k) s.members[k] = part_id(g, where + ".members[" + std::to_string(k) + "]");
+    for (std::size_t k = 0; k < s.members.size(); ++k)
+      s.members[k] = part_id(g.parts.size(), where + ".members[" + std::to_string(k) + "]");
     const auto kind = rd_.get<std::uint8_t>();
     if (kind >= std::size(kSymmetryKinds)) throw error(where + ": unknown symmetry kind " + std::to_string(kind));
     s.kind = kSymmetryKinds[kind];
@@ -275,6 +330,8 @@ std::string encode_blend_graph(const StructureGraph& g) {
 }
 
 StructureGraph decode_blend_graph(std::string_view bytes, std::string_view name) { return GraphReader(bytes, name).read(); }
+
+void check_blend_graph(std::string_view bytes, std::string_view name) { GraphReader(bytes, name).check(); }
 
 std::string native_graph_json(const StructureGraph& g) {
   std::string out;

@@ -26,6 +26,10 @@ inline constexpr std::uint8_t kBlendGraphCodec = 1;
 ///        part id out of range, a control grid that does not match its points)
 [[nodiscard]] StructureGraph decode_blend_graph(std::string_view bytes, std::string_view name);
 
+/// decode_blend_graph's checks without building the graph (what reading a record costs).
+/// \throw FormatError as decode_blend_graph
+void check_blend_graph(std::string_view bytes, std::string_view name);
+
 /// The native graph text of encoded bytes, byte for byte format_native_graph(decode_blend_graph(...)),
 /// written without building a JSON document. \throw FormatError as decode_blend_graph
 [[nodiscard]] std::string blend_graph_json(std::string_view bytes, std::string_view name);

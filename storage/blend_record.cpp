@@ -129,7 +129,7 @@ BlendRecord decode_blend_record(std::string_view bytes) {
     s.contact_rejected = (flags & ContactRejectedBit) != 0;
     b.graph = rd.get_bytes();
     // Checked here, so a damaged graph is reported where its record is read (the batch file).
-    (void)decode_blend_graph(b.graph, "blend record: in-between " + std::to_string(b.index) + " graph");
+    check_blend_graph(b.graph, "blend record: in-between " + std::to_string(b.index) + " graph");
     b.local_t.resize(rd.get_count(8));
     for (double& x : b.local_t) x = rd.get<double>();
     if (rd.get<std::uint8_t>() != 0) {

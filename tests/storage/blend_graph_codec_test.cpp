@@ -175,21 +175,31 @@ TEST(BlendGraphCodec, TruncatedOrDamagedBytesAreFormatErrorsNamingTheGraph) {
     } catch (const FormatError& e) {
       EXPECT_NE(std::string(e.what()).find("RUN/batch-7 graph"), std::string::npos) << e.what();
     }
+    EXPECT_THROW(storage::check_blend_graph(b, "RUN/batch-7 graph"), FormatError) << what;
   };
   for (std::size_t n = 0; n < bytes.size(); ++n) expect_error(bytes.substr(0, n), "truncated at " + std::to_string(n));
   expect_error(bytes + '\0', "a trailing byte");
   std::string b = bytes;
   b[0] = 9;  // codec version
   expect_error(b, "codec 9");
-  // Every byte flipped in turn: an error of its type, or (a number's byte) a graph that differs.
+  // Every byte flipped in turn: an error of its type, or (a number's byte) a graph that differs;
+  // the check without building agrees with the decoder on every one.
   std::size_t errors = 0;
   for (std::size_t i = 0; i < bytes.size(); ++i) {
     b = bytes;
     b[i] = static_cast<char>(~b[i]);
+    bool checked = true;
+    try {
+      storage::check_blend_graph(b, "flipped");
+    } catch (const FormatError&) {
+      checked = false;
+    }
     try {
       const StructureGraph d = storage::decode_blend_graph(b, "flipped");
       EXPECT_NE(storage::encode_blend_graph(d), bytes);
+      EXPECT_TRUE(checked) << "byte " << i;
     } catch (const FormatError&) {
+      EXPECT_FALSE(checked) << "byte " << i;
       ++errors;
     }
   }
