@@ -45,8 +45,6 @@ class BatchLog {
   [[nodiscard]] bool is_committed(std::uint64_t task) const { return committed_[task]; }
   [[nodiscard]] std::uint64_t committed_count() const { return committed_count_; }
   [[nodiscard]] std::size_t batch_count() const { return batches_.size(); }
-  /// The journaled batch file names, in commit order (batch_path gives their paths).
-  [[nodiscard]] const std::vector<std::string>& batches() const { return batches_; }
   [[nodiscard]] const std::vector<LostBatch>& lost() const { return lost_; }
 
   /// Writes `records` as one batch file and journals it; on return it survives kill -9.

@@ -5,6 +5,7 @@
 #include "core/common/byte_codec.h"
 #include "core/common/errors.h"
 #include "storage/blend_graph_codec.h"
+#include "storage/native_graph.h"
 
 namespace topomorph::storage {
 namespace {
@@ -92,12 +93,12 @@ std::string encode_blend_record(const BlendRecord& r) {
 BlendRecord decode_blend_record(std::string_view bytes) {
   ByteReader rd(bytes, "blend record");
   const auto format = rd.get<std::uint8_t>();
-  if (format != kBlendRecordFormat)
+  // Format 1 (topomorph before the graph codec) holds each graph as native JSON text: read by the
+  // old path, the text parsed and encoded, so a run begun by an older topomorph resumes and
+  // consolidates to the same bytes.
+  if (format != kBlendRecordFormat && format != kBlendRecordFormatText)
     throw FormatError("blend record: format " + std::to_string(format) + ", this topomorph reads " +
-                      std::to_string(kBlendRecordFormat) +
-                      (format == 1 ? " (format 1 kept in-between graphs as JSON text: the batch was written by an older "
-                                     "topomorph; recompute the run in a new folder)"
-                                   : ""));
+                      std::to_string(kBlendRecordFormatText) + " and " + std::to_string(kBlendRecordFormat));
   BlendRecord r;
   r.pair = rd.get<std::uint32_t>();
   r.path = rd.get<std::uint32_t>();
@@ -128,8 +129,11 @@ BlendRecord decode_blend_record(std::string_view bytes) {
     s.group_rejected = (flags & GroupRejectedBit) != 0;
     s.contact_rejected = (flags & ContactRejectedBit) != 0;
     b.graph = rd.get_bytes();
-    // Checked here, so a damaged graph is reported where its record is read (the batch file).
-    check_blend_graph(b.graph, "blend record: in-between " + std::to_string(b.index) + " graph");
+    const std::string graph_name = "blend record: in-between " + std::to_string(b.index) + " graph";
+    if (format == kBlendRecordFormatText)
+      b.graph = encode_blend_graph(parse_native_graph(b.graph, graph_name));
+    else  // checked here, so a damaged graph is reported where its record is read (the batch file)
+      check_blend_graph(b.graph, graph_name);
     b.local_t.resize(rd.get_count(8));
     for (double& x : b.local_t) x = rd.get<double>();
     if (rd.get<std::uint8_t>() != 0) {

@@ -49,14 +49,16 @@ struct BlendRecord {
 /// The record of a failed path with its message.
 [[nodiscard]] BlendRecord failed_blend_record(std::uint32_t pair, std::uint32_t path, std::uint64_t seed, std::string error);
 
-/// Format byte leading every encoded record. 2: in-between graphs as encode_blend_graph bytes
-/// (format 1, the native JSON text, is refused: its batches come from an older topomorph).
+/// Format byte leading every encoded record: 2, in-between graphs as encode_blend_graph bytes.
 inline constexpr std::uint8_t kBlendRecordFormat = 2;
+/// The format older topomorphs wrote (graphs as native JSON text): still read, never written.
+inline constexpr std::uint8_t kBlendRecordFormatText = 1;
 
 /// Little-endian bytes of a record (core/common/byte_codec.h), led by kBlendRecordFormat.
 [[nodiscard]] std::string encode_blend_record(const BlendRecord& record);
-/// Inverse of encode_blend_record; the graphs stay encoded (decode_blend_graph / blend_graph_json
-/// read them). \throw FormatError naming the problem (truncated, unknown or older format)
+/// Inverse of encode_blend_record (and reader of format 1, its graph texts parsed and encoded); the
+/// graphs stay encoded (decode_blend_graph / blend_graph_json read them).
+/// \throw FormatError naming the problem (truncated, unknown format, a damaged graph)
 [[nodiscard]] BlendRecord decode_blend_record(std::string_view bytes);
 /// decode_blend_record, its FormatError led by `source` (e.g. "RUN/batches/batch-00000003.h5 record 5").
 [[nodiscard]] BlendRecord decode_blend_record(std::string_view bytes, std::string_view source);

@@ -11,7 +11,6 @@
 
 #include "core/common/errors.h"
 #include "core/graph/structure_graph.h"
-#include "storage/batch_file.h"
 #include "storage/blend_graph_codec.h"
 #include "storage/durable_file.h"
 #include "storage/file_util.h"
@@ -245,19 +244,6 @@ BlendStore BlendStore::open(const fs::path& dir, BlendManifest manifest, bool re
   }
   store.manifest_ = std::move(manifest);
   store.log_.emplace(BatchLog::open(dir, {schema::kRunBlend, store.manifest_.fingerprint(), 0}, store.manifest_.task_total()));
-  // Batches of an older record format (graphs as JSON text) are refused now rather than at
-  // consolidation, after the rest of the run was computed: the first record of each says its format.
-  for (const std::string& name : store.log_->batches()) {
-    const fs::path file = batch_path(dir, name);
-    const BatchReader batch = BatchReader::open(file);
-    if (batch.size() == 0) continue;
-    const std::string first = batch.record(0);
-    if (!first.empty() && static_cast<std::uint8_t>(first[0]) != kBlendRecordFormat)
-      throw StoreError(
-          fmt::format("{}: blend records of format {}, this topomorph reads format {} (in-between graphs as "
-                      "bytes); the batch was written by an older topomorph: recompute the run in a new folder",
-                      file.string(), static_cast<int>(static_cast<std::uint8_t>(first[0])), kBlendRecordFormat));
-  }
   return store;
 }
 

@@ -8,6 +8,8 @@
 
 #include <cmath>
 #include <cstring>
+#include <fstream>
+#include <iterator>
 #include <limits>
 
 #include "core/blend/sample_blend_paths.h"
@@ -241,6 +243,51 @@ storage::BlendRecord chair_table_record(std::uint32_t path) {
   return storage::make_blend_record(0, blend_path(*plan, path, path_seed(3, path), options));
 }
 
+/// The record in format 1, as topomorph wrote it before the graph codec (graphs as native text).
+std::string encode_format1(const storage::BlendRecord& r) {
+  ByteWriter w;
+  w.put(storage::kBlendRecordFormatText);
+  w.put(r.pair);
+  w.put(r.path);
+  w.put(r.seed);
+  w.put<std::uint8_t>(r.ok ? 1 : 0);
+  w.put_bytes(r.error);
+  for (std::uint32_t v : {r.sampled, r.kept, r.rejected_global, r.rejected_group, r.rejected_contact}) w.put(v);
+  w.put(r.score);
+  w.put<std::uint64_t>(r.order.slots.size());
+  for (const auto& slot : r.order.slots) {
+    w.put<std::uint64_t>(slot.size());
+    for (BlendOpId op : slot) w.put(op.value);
+  }
+  w.put<std::uint64_t>(r.inbetweens.size());
+  for (const storage::BlendInBetweenRecord& b : r.inbetweens) {
+    w.put(b.index);
+    w.put(b.t);
+    const PlausibilityScores& s = b.scores;
+    w.put(s.global_symmetry);
+    w.put(s.group_symmetry);
+    w.put(s.contact);
+    w.put(s.groups_checked);
+    w.put(s.contacts_checked);
+    w.put<std::uint8_t>((s.global_checked ? 1 : 0) | (s.global_rejected ? 2 : 0) | (s.group_rejected ? 4 : 0) |
+                        (s.contact_rejected ? 8 : 0));
+    w.put_bytes(storage::blend_graph_json(b.graph, "graph"));
+    w.put<std::uint64_t>(b.local_t.size());
+    for (double x : b.local_t) w.put(x);
+    w.put<std::uint8_t>(b.descriptor ? 1 : 0);
+    if (b.descriptor) {
+      for (float x : b.descriptor->d2) w.put(x);
+      for (float x : b.descriptor->spectrum) w.put(x);
+    }
+  }
+  return w.take();
+}
+
+std::string file_bytes(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
 /// The message of the error consolidating the run in `dir` throws (empty: none).
 std::string consolidation_error(const storage::BlendStore& store) {
   try {
@@ -255,7 +302,7 @@ std::string consolidation_error(const storage::BlendStore& store) {
   return {};
 }
 
-TEST(BlendRecordFormat, RoundTripsWithItsGraphsAndRefusesOlderOrDamagedRecordsNamingTheBatch) {
+TEST(BlendRecordFormat, RoundTripsReadsFormatOneAndRefusesUnknownOrDamagedRecordsNamingTheBatch) {
   const storage::BlendRecord r = chair_table_record(1);
   ASSERT_FALSE(r.inbetweens.empty());
   const std::string bytes = storage::encode_blend_record(r);
@@ -273,23 +320,19 @@ TEST(BlendRecordFormat, RoundTripsWithItsGraphsAndRefusesOlderOrDamagedRecordsNa
   };
   // An intact run consolidates.
   EXPECT_EQ(run_with("intact", bytes), "");
-  // A record of format 1 (graphs as JSON text, an older topomorph): refused, naming the batch file.
-  std::string old = bytes;
-  old[0] = 1;
-  std::string e = run_with("old", old);
-  EXPECT_NE(e.find((tmp / "old" / "batches").string()), std::string::npos) << e;
-  EXPECT_NE(e.find("format 1"), std::string::npos) << e;
-  EXPECT_NE(e.find("older topomorph"), std::string::npos) << e;
-  // ... and a resume of that run refuses it at once, naming the batch, before computing anything.
-  try {
-    (void)storage::BlendStore::open(tmp / "old", chair_table_manifest(2), true);
-    ADD_FAILURE() << "no error";
-  } catch (const StoreError& ex) {
-    const std::string m = ex.what();
-    EXPECT_NE(m.find((tmp / "old" / "batches").string()), std::string::npos) << m;
-    EXPECT_NE(m.find("format 1"), std::string::npos) << m;
-  }
-  EXPECT_NO_THROW((void)storage::BlendStore::open(tmp / "intact", chair_table_manifest(2), true));
+  // A record of format 1 (graphs as JSON text, as an older topomorph wrote it) is read by the old
+  // path: the same record, and the run consolidates to the same bytes.
+  const std::string old = encode_format1(r);
+  EXPECT_EQ(static_cast<std::uint8_t>(old[0]), storage::kBlendRecordFormatText);
+  EXPECT_EQ(storage::decode_blend_record(old), r);
+  EXPECT_EQ(run_with("old", old), "");
+  EXPECT_EQ(file_bytes(tmp / "old" / "blends.h5"), file_bytes(tmp / "intact" / "blends.h5"));
+  // A format this topomorph does not know: refused, naming the batch file.
+  std::string unknown = bytes;
+  unknown[0] = 7;
+  std::string e = run_with("unknown", unknown);
+  EXPECT_NE(e.find((tmp / "unknown" / "batches").string()), std::string::npos) << e;
+  EXPECT_NE(e.find("format 7"), std::string::npos) << e;
   // A truncated record, and one whose in-between graph bytes are damaged (the part count of its
   // first graph, which follows the graph's name): typed errors naming the batch file and task.
   e = run_with("truncated", bytes.substr(0, bytes.size() - 9));
