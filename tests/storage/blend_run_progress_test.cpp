@@ -135,7 +135,8 @@ TEST(BlendRunProgress, ServesCommittedPathsOnlyAndTakesInBatchesCommittedAfterOp
       EXPECT_EQ(kept[k].t, r.inbetweens[k].t);
       EXPECT_EQ(kept[k].local_t, r.inbetweens[k].local_t);
       EXPECT_FALSE(kept[k].distinct);
-      EXPECT_EQ(storage::format_native_graph(before->read_inbetween(p, kept[k].index)), storage::blend_graph_json(r.inbetweens[k].graph, "in-between"));
+      EXPECT_EQ(storage::format_native_graph(before->read_inbetween(p, kept[k].index)),
+                storage::blend_graph_json(r.inbetweens[k].graph, "in-between"));
     }
   }
   EXPECT_EQ(before->ranking(), rank_only(0, std::vector<storage::BlendRecord>{run.record(0, 0), run.record(0, 2)}).ranking);

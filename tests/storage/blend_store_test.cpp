@@ -332,7 +332,8 @@ TEST(BlendStore, HoldsManyPairsAndTheReaderIsAViewOfOne) {
   ASSERT_EQ(ibs.size(), r3.inbetweens.size());
   ASSERT_FALSE(ibs.empty());
   EXPECT_EQ(ibs.back().local_t, r3.inbetweens.back().local_t);
-  EXPECT_EQ(storage::format_native_graph(second.read_inbetween(3, ibs.back().index)), storage::blend_graph_json(r3.inbetweens.back().graph, "in-between"));
+  EXPECT_EQ(storage::format_native_graph(second.read_inbetween(3, ibs.back().index)),
+            storage::blend_graph_json(r3.inbetweens.back().graph, "in-between"));
   EXPECT_EQ(second.read_source().name, "chair_b");
   EXPECT_THROW((void)second.inbetweens(0).at(0), std::out_of_range);  // not committed: no rows
   const storage::BlendReader first = storage::BlendReader::open(dir, "simple_chair", "simple_table");
