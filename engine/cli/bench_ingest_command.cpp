@@ -62,6 +62,7 @@ struct BenchIngestOptions {
   std::vector<std::string> adopt;
   bool no_translated_pairs = false;  ///< ablation: keep wide self-mirrored pairs off the mirror plane
   bool keep_implied = false;         ///< ablation: keep near misses of two curves at a joint inside a third part
+  bool reframe_originals = false;    ///< diagnosis: the originals' sheets in the ingested sheets' (u, v) frames
 };
 
 // Part meshes of a graph, named by part id: what ingestion gets to see.
@@ -225,6 +226,49 @@ std::string place_evidence(const StructureGraph& ours, const StructureGraph& ref
   return out;
 }
 
+// Which of the parameter square's eight symmetries maps sheet `q`'s frame closest onto `r`'s (by
+// the distance of the four corners): q(u, v) ≈ r(u', v') with u' = fu ? 1 − u : u (then swapped).
+struct SheetSymmetry {
+  bool swap = false, flip_u = false, flip_v = false;
+};
+SheetSymmetry closest_symmetry(const Part& q, const Part& r) {
+  const std::array<Vec2, 4> corners{Vec2(0, 0), Vec2(1, 0), Vec2(0, 1), Vec2(1, 1)};
+  SheetSymmetry best;
+  double best_d = std::numeric_limits<double>::infinity();
+  for (int swap = 0; swap < 2; ++swap)
+    for (int fu = 0; fu < 2; ++fu)
+      for (int fv = 0; fv < 2; ++fv) {
+        double d = 0.0;
+        for (const Vec2& c : corners) {
+          double u = fu ? 1 - c.x() : c.x(), v = fv ? 1 - c.y() : c.y();
+          if (swap) std::swap(u, v);
+          d += (q.point(c.x(), c.y()) - r.point(u, v)).norm();
+        }
+        if (d < best_d) {
+          best_d = d;
+          best = {swap != 0, fu != 0, fv != 0};
+        }
+      }
+  return best;
+}
+
+// Sheet `s` re-parameterised so that its new (u, v) is the old frame's image under `m`'s inverse:
+// the same surface, its controls reordered (a swap exchanges the grid sizes).
+BSplineSheet reoriented(const BSplineSheet& s, const SheetSymmetry& m) {
+  const std::size_t nu = s.count_u(), nv = s.count_v();
+  const std::size_t mu = m.swap ? nv : nu, mv = m.swap ? nu : nv;
+  std::vector<Vec3> controls(nu * nv);
+  for (std::size_t i = 0; i < mu; ++i)
+    for (std::size_t j = 0; j < mv; ++j) {
+      // New (i, j) is at reference-like (u', v'); old indices from the inverse of the symmetry.
+      std::size_t a = m.swap ? j : i, b = m.swap ? i : j;
+      if (m.flip_u) a = nu - 1 - a;
+      if (m.flip_v) b = nv - 1 - b;
+      controls[i * mv + j] = s.control(a, b);
+    }
+  return BSplineSheet(mu, mv, std::move(controls));
+}
+
 // A coordinate on `to` at the point `from` has at `c`.
 PartCoord moved_coord(const Part& from, const PartCoord& c, const Part& to) {
   const Vec3 p = from.point(c.u, c.v);
@@ -244,6 +288,11 @@ void adopt_from(StructureGraph& ours, const StructureGraph& ref, const std::set<
     if (kind || (what.count("curves") && r.is_curve() && o.is_curve()) ||
         (what.count("sheets") && !r.is_curve() && !o.is_curve()))
       o.geometry = r.geometry;
+    else if (!r.is_curve() && !o.is_curve() && (what.count("sheet-frames") || what.count("sheet-order"))) {
+      SheetSymmetry m = closest_symmetry(o, r);
+      if (!what.count("sheet-frames")) m.flip_u = m.flip_v = false;
+      o.geometry = reoriented(o.sheet(), m);
+    }
   }
   if (what.count("contacts")) {
     ours.contacts = ref.contacts;
@@ -258,6 +307,22 @@ void adopt_from(StructureGraph& ours, const StructureGraph& ref, const std::set<
     }
   }
   if (what.count("groups")) ours.groups = ref.groups;
+}
+
+// Diagnosis (--reframe-originals): the reference graph's sheets re-parameterised onto the frames of
+// the ingested graph's sheets (same surfaces, controls reordered; parts correspond by id), contact
+// coordinates following; shows what the originals' (u, v) directions alone are worth to GeoTopo.
+void reframe_like(StructureGraph& ref, const StructureGraph& ours) {
+  const StructureGraph before = ref;
+  for (PartId p : ref.parts.ids()) {
+    Part& r = ref.parts[p];
+    const Part& o = ours.parts[p];
+    if (!r.is_curve() && !o.is_curve()) r.geometry = reoriented(r.sheet(), closest_symmetry(r, o));
+  }
+  for (Contact& c : ref.contacts) {
+    for (PartCoord& x : c.coords_a) x = moved_coord(before.parts[c.a], x, ref.parts[c.a]);
+    for (PartCoord& x : c.coords_b) x = moved_coord(before.parts[c.b], x, ref.parts[c.b]);
+  }
 }
 
 struct ShapeRun {
@@ -362,6 +427,7 @@ int run_bench_ingest(const BenchIngestOptions& o, const GlobalOptions& global) {
     }
     runs[i].ingested = {originals[i].category, originals[i].file, std::move(r.graph), {}};
     runs[i].ingested.labels = labels_by_name(runs[i].ingested.graph, g, originals[i].labels);
+    if (o.reframe_originals) reframe_like(originals[i].graph, runs[i].ingested.graph);
     progress.update(i + 1);
   }
   progress.finish();
@@ -525,12 +591,15 @@ void add_bench_ingest_command(CLI::App& bench, const GlobalOptions& global, Comm
       ->capture_default_str()
       ->check(finite_in(0.0, 10.0));
   cmd->add_option("--adopt", o->adopt,
-                  "Diagnosis: the ingested graphs take these from the originals (kinds, curves, sheets, contacts, groups)")
-      ->check(CLI::IsMember({"kinds", "curves", "sheets", "contacts", "groups"}));
+                  "Diagnosis: the ingested graphs take these from the originals (kinds, curves, sheets, contacts, groups; "
+                  "sheet-frames: our sheets' geometry in the originals' (u, v) frames; sheet-order: only their u/v order)")
+      ->check(CLI::IsMember({"kinds", "curves", "sheets", "contacts", "groups", "sheet-frames", "sheet-order"}));
   cmd->add_flag("--keep-translated-pairs", o->no_translated_pairs,
                 "Ablation: keep mirror pairs off the mirror plane whose members mirror onto themselves (equal wheels in a row)");
   cmd->add_flag("--keep-implied-contacts", o->keep_implied,
                 "Ablation: keep near misses of two curves at a joint lying inside a third part they both touch");
+  cmd->add_flag("--reframe-originals", o->reframe_originals,
+                "Diagnosis: re-parameterise the original graphs' sheets onto the ingested sheets' (u, v) frames");
   cmd->add_flag("--details", o->details, "Print, per shape, the kinds, contacts and groups that differ from its graph");
   cmd->add_option("--chair-pair", o->chair_pair,
                   "Also measure the authors' CB1_CB2 folder (its meshes, XML and correspondence.txt)");
