@@ -37,7 +37,11 @@ struct FitSheetOptions {
 /// alike, e.g. vertices plus area-proportional samples). The principal plane of the samples is the
 /// parameter plane, its axes the principal ones (or the sides of the outline's smallest box, see
 /// frame_box_slack), u and v assigned by `frame`, each pointing along its largest world component's
-/// positive direction. A quadrilateral is
+/// positive direction. These directions are fixed in the world, not in the shape: a plate symmetric
+/// under a half turn about z (a table top, a trestle panel) is the same surface turned, so its fit is
+/// the same, whereas a modeller's sheet (the authors' XML, the generator's) keeps its own u and v
+/// through the turn — no geometry-only rule can follow that on a shape that looks the same turned.
+/// A quadrilateral is
 /// fitted to the outline (the samples extreme along the four diagonals of the outline's box), each
 /// sample gets (u, v) by inverting the quad's bilinear map (samples up to 0.3 outside are clamped
 /// onto its border, so rounded outlines bulge the border; farther ones are dropped), and the controls

@@ -174,6 +174,38 @@ TEST(FitSheet, ASquarePlateGetsItsSidesAsAxesNotArbitraryPrincipalOnes) {
     for (const double v : {0.0, 1.0}) EXPECT_NEAR((s.point(u, v) - Vec3(0, 0, 0.7)).head<2>().norm(), 0.5 / std::sqrt(2.0), 0.02);
 }
 
+TEST(FitSheet, AHalfTurnedPlateGetsTheSameWorldDirectionsAsItsUnturnedSelf) {
+  // A 180° turn about z of a plate symmetric under it (a table top, a trestle's panel) leaves its
+  // mesh the same surface, so the fit cannot see the turn: the turned plate, modelled with its own
+  // u and v pointing along −x / −y as the generator's turned shapes are, gets the sheet of the
+  // unturned one, u and v each along the positive side of their largest world component.
+  struct Plate {
+    Vec3 origin, du, dv;
+  };
+  const Plate plates[2] = {{{-0.4, -0.25, 0.74}, {0.8, 0, 0}, {0, 0.5, 0}},  // a horizontal top
+                           {{0.6, -0.3, 0.04}, {0, 0.6, 0}, {0, 0, 0.5}}};   // an upright panel, u across
+  for (const Plate& p : plates) {
+    const Vec3 centre = p.origin + 0.5 * (p.du + p.dv);
+    const Vec3 turned_centre(-centre.x(), -centre.y(), centre.z());
+    const Vec3 tdu(-p.du.x(), -p.du.y(), p.du.z()), tdv(-p.dv.x(), -p.dv.y(), p.dv.z());
+    const BSplineSheet s = fit_sheet(sample_surface(slab_mesh(p.origin, p.du, p.dv, 0.03), 1000), {.control_spacing = 0.12});
+    const BSplineSheet t =
+        fit_sheet(sample_surface(slab_mesh(turned_centre - 0.5 * (tdu + tdv), tdu, tdv, 0.03), 1000), {.control_spacing = 0.12});
+    ASSERT_EQ(s.count_u(), t.count_u());
+    ASSERT_EQ(s.count_v(), t.count_v());
+    for (const BSplineSheet* f : {&s, &t}) {
+      const Vec3 du = f->point(1, 0.5) - f->point(0, 0.5), dv = f->point(0.5, 1) - f->point(0.5, 0);
+      EXPECT_NEAR(du.norm(), p.du.norm(), 0.05);  // u along the longer side
+      EXPECT_GT(du.normalized().dot(p.du.normalized()), 0.99);
+      EXPECT_GT(dv.normalized().dot(p.dv.normalized()), 0.99);
+    }
+    // The same corners up to the turn of the plate's position: the turn is a translation here.
+    for (const double u : {0.0, 1.0})
+      for (const double v : {0.0, 1.0})
+        EXPECT_NEAR(((s.point(u, v) - centre) - (t.point(u, v) - turned_centre)).norm(), 0.0, 0.02) << u << " " << v;
+  }
+}
+
 TEST(MeshProximity, ClosestPointsAndInsideTests) {
   const MeshProximity box(box_mesh({0, 0, 0}, {1, 1, 1}));
   const ClosestPoint c = box.closest({0.5, 0.5, 1.5});
