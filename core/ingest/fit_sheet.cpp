@@ -98,6 +98,15 @@ BSplineSheet fit_sheet(const std::vector<Vec3>& samples, const FitSheetOptions& 
     if (swap) std::swap(e1, e2);
   }
 
+  if (options.outward_from) {
+    const Vec3 offset = c - *options.outward_from;
+    const Vec3 horizontal(offset.x(), offset.y(), 0.0);
+    constexpr double kSteepest = 0.7071067811865476;  // |z| of an axis 45° from horizontal
+    for (Vec3* e : {&e1, &e2})
+      if (std::abs(e->z()) < kSteepest && std::abs(horizontal.dot(*e)) > options.outward_min && horizontal.dot(*e) < 0.0)
+        *e = -*e;
+  }
+
   std::vector<Vec2> flat(samples.size());
   Vec2 lo = Vec2::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
   for (std::size_t k = 0; k < samples.size(); ++k) {

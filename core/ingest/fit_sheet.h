@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstddef>
+#include <optional>
 #include <vector>
 
 #include "core/geometry/bspline_sheet.h"
@@ -31,17 +32,25 @@ struct FitSheetOptions {
   /// (seeds 2026, 7, 11), so the default stays Longest.
   enum class Frame { Longest, Upright } frame = Frame::Longest;
   double upright_normal_z = 0.9;
+  /// Signs relative to the shape (inputs z up): when set, an in-plane axis within 45° of horizontal
+  /// points away from this point (the shape's box centre, metres) where the samples' centroid lies
+  /// more than `outward_min` (metres) from it along the axis' horizontal part; nearer, or a steeper
+  /// axis, keeps the world sign. The shape's half turn about z then turns these axes with it (a
+  /// wing's span runs root to tip on both sides, a seat's depth points to the front whichever way
+  /// the chair faces), while a part centred on the shape (a table top) keeps the world sign, since
+  /// its turn cannot be seen. Unset: world signs only.
+  std::optional<Vec3> outward_from = std::nullopt;
+  double outward_min = 0.0;
 };
 
 /// Fits a sheet to the surface samples of a plate-like part (N × 3, metres; both faces sampled
 /// alike, e.g. vertices plus area-proportional samples). The principal plane of the samples is the
 /// parameter plane, its axes the principal ones (or the sides of the outline's smallest box, see
 /// frame_box_slack), u and v assigned by `frame`, each pointing along its largest world component's
-/// positive direction. These directions are fixed in the world, not in the shape: a plate symmetric
-/// under a half turn about z (a table top, a trestle panel) is the same surface turned, so its fit is
-/// the same, whereas a modeller's sheet (the authors' XML, the generator's) keeps its own u and v
-/// through the turn — no geometry-only rule can follow that on a shape that looks the same turned.
-/// A quadrilateral is
+/// positive direction, or away from the shape (`outward_from`). A modeller's sheet (the authors'
+/// XML, the generator's) keeps its own u and v through a half turn of the shape; a plate symmetric
+/// under that turn and centred on the shape (a table top) is the same surface turned, so no
+/// geometry-only rule can follow it there, and its directions stay world-fixed. A quadrilateral is
 /// fitted to the outline (the samples extreme along the four diagonals of the outline's box), each
 /// sample gets (u, v) by inverting the quad's bilinear map (samples up to 0.3 outside are clamped
 /// onto its border, so rounded outlines bulge the border; farther ones are dropped), and the controls

@@ -95,6 +95,10 @@ IngestResult ingest_shape(const std::string& name, const std::vector<PartMesh>& 
   IdVector<PartId, std::vector<Vec3>> samples;
   FitSheetOptions sheet_options = options.sheet;
   sheet_options.control_spacing = options.sheet_spacing * diagonal;
+  if (options.sheet_outward > 0.0) {
+    sheet_options.outward_from = shape_box.center();
+    sheet_options.outward_min = options.sheet_outward * diagonal;
+  }
   for (const PartMesh& input : parts) {
     const std::vector<Vec3> s = decision_samples(input.mesh, options.samples);
     PartReport report;

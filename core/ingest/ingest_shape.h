@@ -31,6 +31,9 @@ struct IngestOptions {
   FitCurveOptions curve;
   FitSheetOptions sheet;       ///< control_spacing is set per shape from sheet_spacing
   double sheet_spacing = 0.1;  ///< sheet control spacing as a fraction of the shape's diagonal
+  /// Sheet signs away from the shape's box centre (FitSheetOptions::outward_from) where a sheet's
+  /// centre lies more than this fraction of the diagonal from it; ≤ 0: world signs only.
+  double sheet_outward = 0.02;
   DetectContactsOptions contacts;
   DetectGroupsOptions groups;
   SkeletonizeOptions skeleton;

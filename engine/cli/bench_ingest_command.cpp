@@ -57,6 +57,7 @@ struct BenchIngestOptions {
   // Ablations of the ingestion heuristics (defaults: IngestOptions{}).
   std::string sheet_frame = "longest";
   double frame_box_slack = FitSheetOptions{}.frame_box_slack;
+  double sheet_outward = IngestOptions{}.sheet_outward;
   /// Diagnosis: what the ingested graphs take over from the originals (any of kinds, curves,
   /// sheets, contacts, groups), so the loss left shows which of ingestion's decisions cost it.
   std::vector<std::string> adopt;
@@ -341,6 +342,7 @@ int run_bench_ingest(const BenchIngestOptions& o, const GlobalOptions& global) {
   options.contacts.drop_implied = !o.keep_implied;
   options.sheet.frame = o.sheet_frame == "upright" ? FitSheetOptions::Frame::Upright : FitSheetOptions::Frame::Longest;
   options.sheet.frame_box_slack = o.frame_box_slack;
+  options.sheet_outward = o.sheet_outward;
   options.allow_disconnected = true;  // a loose part is counted (issues), not fatal to the run
   ordered_json report;
 
@@ -590,6 +592,11 @@ void add_bench_ingest_command(CLI::App& bench, const GlobalOptions& global, Comm
                   "Ablation: smallest-box sheet frame when the principal box is this factor larger (0 = principal always)")
       ->capture_default_str()
       ->check(finite_in(0.0, 10.0));
+  cmd->add_option(
+         "--sheet-outward", o->sheet_outward,
+         "Ablation: sheet axes point away from the shape's centre beyond this fraction of the diagonal (0 = world signs)")
+      ->capture_default_str()
+      ->check(finite_in(0.0, 1.0));
   cmd->add_option("--adopt", o->adopt,
                   "Diagnosis: the ingested graphs take these from the originals (kinds, curves, sheets, contacts, groups; "
                   "sheet-frames: our sheets' geometry in the originals' (u, v) frames; sheet-order: only their u/v order)")

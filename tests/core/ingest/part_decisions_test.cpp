@@ -206,6 +206,36 @@ TEST(FitSheet, AHalfTurnedPlateGetsTheSameWorldDirectionsAsItsUnturnedSelf) {
   }
 }
 
+TEST(FitSheet, OffCentreSheetsPointAwayFromTheShapeSoTheirFramesTurnWithIt) {
+  // Two wings either side of a body at the origin, and their shape turned 180° about z: with
+  // outward_from the shape's centre, each wing's span axis points from root to tip (away from the
+  // centre), on both sides and in both turns; the chord axis (the wings' centres are 4 cm ahead of
+  // the centre, above the 2 cm threshold) points forward, and turns with the shape. A top centred
+  // on the shape keeps its world signs (+x, +y) whichever way the shape faces.
+  FitSheetOptions options{.control_spacing = 0.12};
+  options.outward_from = Vec3(0, 0, 0.5);
+  options.outward_min = 0.02;
+  for (const double turn : {1.0, -1.0}) {
+    for (const double side : {1.0, -1.0}) {
+      // Span 0.9 m along ±y from y = ±0.1, chord 0.4 m along x around x = 0.04, 3 cm thick.
+      const Vec3 root(turn * (0.04 - 0.2), turn * side * 0.1, 0.5);
+      const TriangleMesh wing = slab_mesh(root, Vec3(0, turn * side * 0.9, 0), Vec3(turn * 0.4, 0, 0), 0.03);
+      const BSplineSheet s = fit_sheet(sample_surface(wing, 1000), options);
+      const Vec3 du = s.point(1, 0.5) - s.point(0, 0.5), dv = s.point(0.5, 1) - s.point(0.5, 0);
+      EXPECT_GT(du.y() * turn * side, 0.8) << "turn " << turn << " side " << side;  // root to tip
+      EXPECT_GT(dv.x() * turn, 0.35) << "turn " << turn << " side " << side;        // forward, turning with the shape
+      const BSplineSheet w = fit_sheet(sample_surface(wing, 1000), {.control_spacing = 0.12});
+      const Vec3 wu = w.point(1, 0.5) - w.point(0, 0.5);
+      EXPECT_GT(wu.y(), 0.8) << "world signs: +y whatever the side";
+    }
+    const TriangleMesh top =
+        slab_mesh(Vec3(-turn * 0.4, -turn * 0.25, 0.5), Vec3(turn * 0.8, 0, 0), Vec3(0, turn * 0.5, 0), 0.03);
+    const BSplineSheet t = fit_sheet(sample_surface(top, 1000), options);
+    EXPECT_GT((t.point(1, 0.5) - t.point(0, 0.5)).x(), 0.75) << "turn " << turn;
+    EXPECT_GT((t.point(0.5, 1) - t.point(0.5, 0)).y(), 0.45) << "turn " << turn;
+  }
+}
+
 TEST(MeshProximity, ClosestPointsAndInsideTests) {
   const MeshProximity box(box_mesh({0, 0, 0}, {1, 1, 1}));
   const ClosestPoint c = box.closest({0.5, 0.5, 1.5});
