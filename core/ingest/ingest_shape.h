@@ -32,11 +32,10 @@ struct IngestOptions {
   FitSheetOptions sheet;       ///< control_spacing is set per shape from sheet_spacing
   double sheet_spacing = 0.1;  ///< sheet control spacing as a fraction of the shape's diagonal
   /// Sheet signs away from the shape's box centre (FitSheetOptions::outward_from) where a sheet's
-  /// centre lies more than this fraction of the diagonal from it; ≤ 0 (the default): world signs
-  /// only. 0.02 lowers the held-out airplane GeoTopo loss (seeds 7, 13) and leaves chair, table and
-  /// bed unchanged; its effect on velocipedes (whose discs, saddles and pedals it re-signs) is not
-  /// yet measured, so it is off (`bench ingest --sheet-outward 0.02`).
-  double sheet_outward = 0.0;
+  /// centre lies more than this fraction of the diagonal from it; ≤ 0: world signs only (ablation
+  /// `bench ingest --sheet-outward 0`). 0.02 lowers the held-out airplane GeoTopo loss (seeds 7,
+  /// 13) and leaves chair, table, bed and velocipede unchanged on seeds 2026, 7, 11 and 13.
+  double sheet_outward = 0.02;
   DetectContactsOptions contacts;
   DetectGroupsOptions groups;
   SkeletonizeOptions skeleton;
