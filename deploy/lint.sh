@@ -8,7 +8,7 @@
 #                                     and engine translation units (they include every core header;
 #                                     core's own .cpp files, Eigen- and CGAL-heavy, take too long
 #                                     for CI: `deploy/lint.sh tidy-all` checks them too); DIR...
-#                                     limits it to those folders (ctest runs one test per share)
+#                                     (folders or files) limits it to those (ctest runs one test per share)
 #   deploy/lint.sh all      [BUILD]
 # BUILD (default build/) must hold compile_commands.json for tidy. Non-zero on any finding.
 set -euo pipefail
@@ -36,7 +36,7 @@ run_tidy() {
   local files log
   files=$(find "$@" -name '*.cpp' | sort)
   [ -n "$files" ] || { echo "lint tidy: no translation units under $*"; return 1; }
-  log="$build/clang-tidy$(printf -- '-%s' "$@").log"
+  log="$build/clang-tidy$(printf -- '-%s' "$@" | tr '/.' '__').log"
   [ -f "$build/compile_commands.json" ] || { echo "lint tidy: $build/compile_commands.json missing (configure first)"; return 1; }
   # -Wno-unknown-warning-option: the build's GCC-only warning flags mean nothing to clang.
   if ! echo "$files" | xargs -P "$(nproc)" -n 4 clang-tidy-14 -p "$build" --quiet --extra-arg=-Wno-unknown-warning-option \

@@ -77,17 +77,19 @@ foreach(entry IN LISTS topomorph_fuzz_replays)
 endforeach()
 
 # Static checks (deploy/lint.sh): formatting, include direction, the clang-tidy profile. The profile
-# runs in three shares of ≈ 300-500 CPU s each, so that no single test nears its timeout on a loaded
-# machine; their COST makes ctest start them first, so they do not trail the suite.
+# runs in four shares of ≈ 150-450 CPU s each (NAME=DIR:DIR...), so that no single test nears its
+# timeout on a loaded machine (one engine share took 1,172 s of wall beside the suite); their COST
+# makes ctest start them first, so they do not trail the suite.
 foreach(check format layering)
   add_test(NAME lint.${check} COMMAND bash ${PROJECT_SOURCE_DIR}/deploy/lint.sh ${check} ${CMAKE_BINARY_DIR})
   set_tests_properties(lint.${check} PROPERTIES LABELS lint TIMEOUT 1200)
 endforeach()
-foreach(share storage engine workers:scheduler)
-  string(REPLACE ":" ";" dirs "${share}")
-  string(REPLACE ":" "_" name "${share}")
+foreach(share storage=storage engine_cli=engine/cli engine_service=engine/service:engine/main.cpp workers_scheduler=workers:scheduler)
+  string(REGEX REPLACE "=.*" "" name "${share}")
+  string(REGEX REPLACE "^[^=]*=" "" dirs "${share}")
+  string(REPLACE ":" ";" dirs "${dirs}")
   add_test(NAME lint.tidy.${name} COMMAND bash ${PROJECT_SOURCE_DIR}/deploy/lint.sh tidy ${CMAKE_BINARY_DIR} ${dirs})
-  set_tests_properties(lint.tidy.${name} PROPERTIES LABELS lint TIMEOUT 1200 COST 1000)
+  set_tests_properties(lint.tidy.${name} PROPERTIES LABELS lint TIMEOUT 1800 COST 1000)
 endforeach()
 
 if(TOPOMORPH_BUILD_BENCHMARKS)
