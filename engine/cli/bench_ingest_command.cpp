@@ -115,6 +115,32 @@ constexpr const char* kAgreementHead =
 
 // What an ingested graph does differently from its reference, one line per difference: part kinds,
 // contacts (extra "+", missing "-"), groups (by member names, with kinds).
+// Which of the parameter square's eight symmetries maps sheet `q`'s frame closest onto `r`'s (by
+// the distance of the four corners): q(u, v) ≈ r(u', v') with u' = fu ? 1 − u : u (then swapped).
+struct SheetSymmetry {
+  bool swap = false, flip_u = false, flip_v = false;
+};
+SheetSymmetry closest_symmetry(const Part& q, const Part& r) {
+  const std::array<Vec2, 4> corners{Vec2(0, 0), Vec2(1, 0), Vec2(0, 1), Vec2(1, 1)};
+  SheetSymmetry best;
+  double best_d = std::numeric_limits<double>::infinity();
+  for (int swap = 0; swap < 2; ++swap)
+    for (int fu = 0; fu < 2; ++fu)
+      for (int fv = 0; fv < 2; ++fv) {
+        double d = 0.0;
+        for (const Vec2& c : corners) {
+          double u = fu ? 1 - c.x() : c.x(), v = fv ? 1 - c.y() : c.y();
+          if (swap) std::swap(u, v);
+          d += (q.point(c.x(), c.y()) - r.point(u, v)).norm();
+        }
+        if (d < best_d) {
+          best_d = d;
+          best = {swap != 0, fu != 0, fv != 0};
+        }
+      }
+  return best;
+}
+
 std::string differences(const StructureGraph& ours, const StructureGraph& ref, const PartLabels& labels) {
   std::string out;
   std::map<std::string, std::string> label;
@@ -146,23 +172,8 @@ std::string differences(const StructureGraph& ours, const StructureGraph& ref, c
         if (other < same) out += fmt::format("  param {} curve reversed\n", label[r.name]);
       }
     } else {
-      const std::array<Vec2, 4> corners{Vec2(0, 0), Vec2(1, 0), Vec2(0, 1), Vec2(1, 1)};
-      std::string best;
-      double best_d = std::numeric_limits<double>::infinity();
-      for (int swap = 0; swap < 2; ++swap)
-        for (int fu = 0; fu < 2; ++fu)
-          for (int fv = 0; fv < 2; ++fv) {
-            double d = 0.0;
-            for (const Vec2& c : corners) {
-              double u = fu ? 1 - c.x() : c.x(), v = fv ? 1 - c.y() : c.y();
-              if (swap) std::swap(u, v);
-              d += (q.point(c.x(), c.y()) - r.point(u, v)).norm();
-            }
-            if (d < best_d) {
-              best_d = d;
-              best = std::string(swap ? "u<->v " : "") + (fu ? "-u " : "") + (fv ? "-v " : "");
-            }
-          }
+      const SheetSymmetry m = closest_symmetry(q, r);
+      const std::string best = std::string(m.swap ? "u<->v " : "") + (m.flip_u ? "-u " : "") + (m.flip_v ? "-v " : "");
       if (!best.empty()) out += fmt::format("  param {} sheet frame {}\n", label[r.name], best);
     }
   }
@@ -225,32 +236,6 @@ std::string place_evidence(const StructureGraph& ours, const StructureGraph& ref
         pl.reach_b, pl.reach_via);
   }
   return out;
-}
-
-// Which of the parameter square's eight symmetries maps sheet `q`'s frame closest onto `r`'s (by
-// the distance of the four corners): q(u, v) ≈ r(u', v') with u' = fu ? 1 − u : u (then swapped).
-struct SheetSymmetry {
-  bool swap = false, flip_u = false, flip_v = false;
-};
-SheetSymmetry closest_symmetry(const Part& q, const Part& r) {
-  const std::array<Vec2, 4> corners{Vec2(0, 0), Vec2(1, 0), Vec2(0, 1), Vec2(1, 1)};
-  SheetSymmetry best;
-  double best_d = std::numeric_limits<double>::infinity();
-  for (int swap = 0; swap < 2; ++swap)
-    for (int fu = 0; fu < 2; ++fu)
-      for (int fv = 0; fv < 2; ++fv) {
-        double d = 0.0;
-        for (const Vec2& c : corners) {
-          double u = fu ? 1 - c.x() : c.x(), v = fv ? 1 - c.y() : c.y();
-          if (swap) std::swap(u, v);
-          d += (q.point(c.x(), c.y()) - r.point(u, v)).norm();
-        }
-        if (d < best_d) {
-          best_d = d;
-          best = {swap != 0, fu != 0, fv != 0};
-        }
-      }
-  return best;
 }
 
 // Sheet `s` re-parameterised so that its new (u, v) is the old frame's image under `m`'s inverse:
