@@ -4,6 +4,7 @@
 
 #include <mpi.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <thread>
@@ -13,12 +14,16 @@
 namespace topomorph::scheduler {
 namespace {
 
-/// Waits for a non-blocking collective by testing it every millisecond: the blocking collectives
-/// of Open MPI poll without sleeping, so a rank that arrives early (a worker while rank 0 opens
-/// the store, or drains its last batches) would take a core from the ranks still working.
-void wait_gently(MPI_Request& request) {
-  for (int done = 0; MPI_Test(&request, &done, MPI_STATUS_IGNORE) == MPI_SUCCESS && done == 0;)
-    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+/// Waits for a non-blocking collective by testing it every millisecond, or with sleeps growing to
+/// `max_sleep` when the caller does not need a prompt return: the blocking collectives of Open MPI
+/// poll without sleeping, so a rank that arrives early (a worker while rank 0 opens the store, or
+/// drains its last batches, or consolidates) would take a core from the ranks still working.
+void wait_gently(MPI_Request& request, std::chrono::milliseconds max_sleep = std::chrono::milliseconds(1)) {
+  auto sleep = std::chrono::milliseconds(1);
+  for (int done = 0; MPI_Test(&request, &done, MPI_STATUS_IGNORE) == MPI_SUCCESS && done == 0;) {
+    std::this_thread::sleep_for(sleep);
+    sleep = std::min(2 * sleep, max_sleep);
+  }
 }
 
 }  // namespace
@@ -56,9 +61,10 @@ MpiSession::~MpiSession() {
   if (finalized != 0) return;
   // A rank done before the others (a worker while rank 0 consolidates) waits here on a gently
   // tested barrier: in MPI_Finalize it would keep polling the network on a core rank 0's
-  // consolidation threads use.
+  // consolidation threads use. Its sleeps grow to 20 ms (a consolidation takes seconds; 1 ms
+  // sleeps woke the worker 1,000 times a second): its exit may come up to 20 ms late.
   MPI_Request barrier = MPI_REQUEST_NULL;
-  if (MPI_Ibarrier(MPI_COMM_WORLD, &barrier) == MPI_SUCCESS) wait_gently(barrier);
+  if (MPI_Ibarrier(MPI_COMM_WORLD, &barrier) == MPI_SUCCESS) wait_gently(barrier, std::chrono::milliseconds(20));
   MPI_Finalize();
 }
 

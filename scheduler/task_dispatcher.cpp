@@ -1,10 +1,12 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // topomorph: dynamic master/worker execution of a shard plan.
 //
-// Protocol (tags below). A worker whose queue runs low (fewer than 2 tasks per thread not started)
-// sends kTagResults — its thread count (uint32), then the outcomes finished since its last message
-// — which doubles as the request for more work; rank 0 answers kTagShard (the task ids of one or
-// more shards, dispatch_job_size tasks) or kTagStop. One request is out at a time, and the worker
+// Protocol (tags below). A worker whose queue runs low (queue_low_water: fewer than 2 tasks and
+// 10 ms of work per thread not started) sends kTagResults — its thread count (uint32), then the
+// outcomes finished since its last message — which doubles as the request for more work; rank 0
+// answers kTagShard (the task ids of one or more shards, dispatch_job_size tasks; once every shard
+// is out, the worker's share of rank 0's own queue, backlog_share, so the ranks finish together)
+// or kTagStop. One request is out at a time, and the worker
 // keeps computing its queue while it waits (no rank idles for a round trip); between requests it
 // sends its finished outcomes as kTagResultsOnly, which rank 0 does not answer. A stopped
 // worker finishes its queue and sends kTagFinal with the last outcomes. Only the main thread of
@@ -19,6 +21,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <condition_variable>
 #include <cstring>
 #include <deque>
@@ -103,6 +106,16 @@ class LocalPool {
     outstanding_ -= queue_.size();
     queue_.clear();
   }
+  /// Removes up to `n` tasks not started yet from the back of the queue (another rank computes
+  /// them) and returns them in plan order.
+  std::vector<std::uint64_t> take_back(std::size_t n) {
+    std::lock_guard lock(mutex_);
+    n = std::min(n, queue_.size());
+    std::vector<std::uint64_t> tasks(queue_.end() - static_cast<std::ptrdiff_t>(n), queue_.end());
+    queue_.erase(queue_.end() - static_cast<std::ptrdiff_t>(n), queue_.end());
+    outstanding_ -= n;
+    return tasks;
+  }
   /// True when every pushed task has come back through take().
   [[nodiscard]] bool idle() const { return outstanding_ == 0; }
   /// Seconds the pool's threads waited for work so far (queue empty, pool open), summed over
@@ -184,6 +197,7 @@ class MpiMaster {
     s.ranks = session_.size();
     const LocalExecutor executor(options_.threads);
     s.threads_per_rank = executor.threads();
+    local_threads_ = executor.threads();
     threads_total_ = executor.threads() * static_cast<std::size_t>(std::max(session_.size(), 1));
     ProgressReporter progress(plan_.task_total, s.tasks_before, options_.progress);
     const int workers = session_.is_active() ? session_.size() - 1 : 0;
@@ -210,12 +224,15 @@ class MpiMaster {
           local.push(plan_.shards[next++].tasks);
         }
         bool progressed = false;
-        if (workers > finished) progressed = serve_workers(next, s.interrupted, finished);
+        if (workers > finished) progressed = serve_workers(local, next, s.interrupted, finished);
         // Workers ask while they still hold a few tasks (MpiWorker), so a reply a few ms late never
         // leaves them idle; without workers only this rank's pool wakes the loop.
         const auto wait = progressed ? std::chrono::milliseconds(0)
                                      : std::chrono::milliseconds(workers > finished ? kMasterPollMs : kLocalWaitMs);
-        for (auto& r : local.take(wait)) pending_.push_back(std::move(r));
+        for (auto& r : local.take(wait)) {
+          task_seconds_ = update_task_seconds(task_seconds_, r.seconds);
+          pending_.push_back(std::move(r));
+        }
         writer.check();
         maybe_commit(s, false);
         progress.update(writer.committed_tasks() + writer.queued_tasks() + pending_.size());
@@ -246,8 +263,9 @@ class MpiMaster {
   }
 
  private:
-  /// Answers every waiting worker; true when any message was handled.
-  bool serve_workers(std::size_t& next, bool interrupted, int& finished) {
+  /// Answers every waiting worker; true when any message was handled. Once the plan is handed out,
+  /// a worker that asks gets its share of `local`'s queue (backlog_share) before it is stopped.
+  bool serve_workers(LocalPool& local, std::size_t& next, bool interrupted, int& finished) {
     bool any = false;
     while (true) {
       int flag = 0;
@@ -262,23 +280,33 @@ class MpiMaster {
       MPI_Recv(buffer.data(), bytes, MPI_BYTE, status.MPI_SOURCE, status.MPI_TAG, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
       std::uint32_t threads = 1;  // message = worker's thread count, then its encoded results
       if (buffer.size() >= sizeof threads) std::memcpy(&threads, buffer.data(), sizeof threads);
-      if (buffer.size() > sizeof threads) incoming_.push_back(decode_outcomes(std::string_view(buffer).substr(sizeof threads)));
+      if (buffer.size() > sizeof threads) {
+        incoming_.push_back(decode_outcomes(std::string_view(buffer).substr(sizeof threads)));
+        for (const TaskOutcome& r : incoming_.back()) task_seconds_ = update_task_seconds(task_seconds_, r.seconds);
+      }
       if (status.MPI_TAG == kTagFinal) {
         ++finished;
       } else if (status.MPI_TAG == kTagResultsOnly) {
         // no answer: the worker did not ask for work
-      } else if (!interrupted && next < plan_.shards.size()) {
-        const auto tasks = take_job(next, threads);
-        MPI_Send(tasks.data(), static_cast<int>(tasks.size()), MPI_UINT64_T, status.MPI_SOURCE, kTagShard, MPI_COMM_WORLD);
       } else {
-        MPI_Send(nullptr, 0, MPI_BYTE, status.MPI_SOURCE, kTagStop, MPI_COMM_WORLD);
+        std::vector<std::uint64_t> tasks;
+        if (!interrupted && next < plan_.shards.size()) {
+          tasks = take_job(next, threads);
+        } else if (!interrupted) {
+          tasks = local.take_back(backlog_share(local.backlog(), threads, local_threads_));
+        }
+        if (tasks.empty()) {
+          MPI_Send(nullptr, 0, MPI_BYTE, status.MPI_SOURCE, kTagStop, MPI_COMM_WORLD);
+        } else {
+          MPI_Send(tasks.data(), static_cast<int>(tasks.size()), MPI_UINT64_T, status.MPI_SOURCE, kTagShard, MPI_COMM_WORLD);
+        }
       }
     }
   }
 
   /// The next shards in plan order, at least one, until the job has job_size(...) tasks.
   std::vector<std::uint64_t> take_job(std::size_t& next, std::size_t threads) {
-    const std::size_t want = dispatch_job_size(plan_.task_planned - handed_out_, threads, threads_total_);
+    const std::size_t want = dispatch_job_size(plan_.task_planned - handed_out_, threads, threads_total_, task_seconds_);
     std::vector<std::uint64_t> job;
     do {
       const auto& tasks = plan_.shards[next++].tasks;
@@ -322,6 +350,8 @@ class MpiMaster {
   std::string receive_buffer_;
   std::uint64_t handed_out_ = 0;   ///< planned tasks given to a pool (this rank's or a worker's)
   std::size_t threads_total_ = 1;  ///< compute threads of all ranks (rank 0's threads × ranks)
+  std::size_t local_threads_ = 1;  ///< rank 0's compute threads
+  double task_seconds_ = 0;        ///< running mean seconds per task (update_task_seconds)
 
  public:
   double idle_seconds_ = 0;  ///< rank 0's pool waiting for work (LocalPool::idle_seconds)
@@ -360,7 +390,8 @@ class GentleSend {
 };
 
 /// A worker rank. It asks for more work (sending the outcomes finished so far) while its pool still
-/// holds 2 tasks per thread, so the reply arrives before the pool runs dry; between requests it
+/// holds queue_low_water tasks (2 per thread, more when tasks are cheap), so the reply arrives
+/// before the pool runs dry; between requests it
 /// sleeps until a task finishes. Nothing polls MPI in a tight loop.
 class MpiWorker {
  public:
@@ -371,8 +402,8 @@ class MpiWorker {
     const LocalExecutor executor(options_.threads);
     const auto threads = static_cast<std::uint32_t>(executor.threads());
     const std::string header(reinterpret_cast<const char*>(&threads), sizeof threads);
-    const std::size_t low = 2 * executor.threads();
     LocalPool pool(task_, executor);
+    double task_seconds = 0;  // running mean of this rank's tasks: sets how much it keeps queued
     GentleSend send;
     std::vector<TaskOutcome> done;
     bool stopped = false, asked = false;  // asked: a request is out and its reply has not come
@@ -395,12 +426,13 @@ class MpiWorker {
           }
         }
       }
+      const std::size_t low = queue_low_water(executor.threads(), task_seconds);
       if (!stopped && !asked && pool.backlog() < low && send.done()) {
         // Outcomes so far travel with the request for more work.
         send.start(done.empty() ? header : encode_outcomes(done, header), kTagResults);
         done.clear();
         asked = true;
-      } else if (done.size() >= low && send.done()) {
+      } else if (done.size() >= 2 * executor.threads() && send.done()) {
         // Between requests (a big job), outcomes go as they finish, 2 per thread at a time: a
         // worker holds few paths' graphs, and rank 0 commits them without waiting for the job.
         send.start(encode_outcomes(done, header), kTagResultsOnly);
@@ -413,7 +445,10 @@ class MpiWorker {
         return pool.idle_seconds();
       }
       const int wait_ms = asked ? kWorkerReplyPollMs : kWorkerIdleMs;
-      for (auto& r : pool.take(std::chrono::milliseconds(wait_ms))) done.push_back(std::move(r));
+      for (auto& r : pool.take(std::chrono::milliseconds(wait_ms))) {
+        task_seconds = update_task_seconds(task_seconds, r.seconds);
+        done.push_back(std::move(r));
+      }
     }
   }
 
@@ -424,10 +459,38 @@ class MpiWorker {
 
 }  // namespace
 
-std::size_t dispatch_job_size(std::uint64_t remaining, std::size_t threads, std::size_t threads_total) {
+namespace {
+/// Work a job gives each thread at least, and a worker keeps queued per thread when it asks (s):
+/// rank 0 answers within kMasterPollMs, so this covers a reply with room to spare.
+constexpr double kMinWorkSeconds = 0.010;
+/// Tasks per thread that hold kMinWorkSeconds of work at `task_seconds` (at least 2; capped so
+/// a run of near-free tasks, e.g. failed ones, does not hand out a whole pair at once).
+std::size_t tasks_for_min_work(double task_seconds) {
+  if (!(task_seconds > 0)) return 2;
+  const double tasks = std::ceil(kMinWorkSeconds / task_seconds);
+  return static_cast<std::size_t>(std::clamp(tasks, 2.0, 64.0));
+}
+}  // namespace
+
+std::size_t dispatch_job_size(std::uint64_t remaining, std::size_t threads, std::size_t threads_total, double task_seconds) {
   const std::size_t t = std::max<std::size_t>(threads, 1);
+  const std::size_t lo = tasks_for_min_work(task_seconds);
   const std::uint64_t share = remaining / (4 * std::max(threads_total, t));
-  return static_cast<std::size_t>(std::clamp<std::uint64_t>(share, 2 * t, 8 * t));
+  return static_cast<std::size_t>(std::clamp<std::uint64_t>(share, lo * t, 4 * lo * t));
+}
+
+std::size_t queue_low_water(std::size_t threads, double task_seconds) {
+  return std::max<std::size_t>(threads, 1) * tasks_for_min_work(task_seconds);
+}
+
+std::size_t backlog_share(std::size_t backlog, std::size_t worker_threads, std::size_t local_threads) {
+  const std::size_t w = std::max<std::size_t>(worker_threads, 1);
+  return backlog * w / (w + std::max<std::size_t>(local_threads, 1));
+}
+
+double update_task_seconds(double mean, double seconds) {
+  if (!(mean > 0)) return seconds;
+  return mean + (seconds - mean) / 8.0;
 }
 
 double process_cpu_seconds() {

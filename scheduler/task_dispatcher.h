@@ -68,8 +68,28 @@ struct RunSummary {
 
 /// Tasks rank 0 hands a rank with `threads` compute threads per request (guided self-scheduling):
 /// a quarter of the remaining tasks' share per thread of all ranks (`threads_total`), bounded to
-/// 2..8 tasks per thread of the asking rank — big jobs early (few messages), small ones at the end
-/// (a short tail). \post 2·threads ≤ result ≤ 8·threads (threads ≥ 1)
-[[nodiscard]] std::size_t dispatch_job_size(std::uint64_t remaining, std::size_t threads, std::size_t threads_total);
+/// lo..4·lo tasks per thread of the asking rank, lo = max(2, ⌈10 ms / task_seconds⌉) — big jobs
+/// early (few messages), small ones at the end (a short tail), and never less than 10 ms of work
+/// per thread, so a rank does not ask every millisecond through a run of cheap tasks.
+/// `task_seconds`: the recent mean seconds per task (0 = not known yet: lo = 2).
+/// \post 2·threads ≤ result ≤ 8·threads when task_seconds is 0 or ≥ 5 ms (threads ≥ 1)
+[[nodiscard]] std::size_t dispatch_job_size(std::uint64_t remaining, std::size_t threads, std::size_t threads_total,
+                                            double task_seconds = 0.0);
+
+/// Tasks a worker rank keeps queued per request: it asks for more work when fewer than this are
+/// queued and not started, so the reply (rank 0 answers within a few ms) arrives before its pool
+/// runs dry — at least 2 per thread and at least 10 ms of work per thread at `task_seconds` (the
+/// recent mean seconds per task; 0 = not known yet).
+[[nodiscard]] std::size_t queue_low_water(std::size_t threads, double task_seconds);
+
+/// At the end of a run (no shard left to hand out), the tasks rank 0 gives an asking worker from
+/// its own pool's queue (`backlog` tasks queued, not started, on `local_threads` threads): the
+/// worker's share by threads, rounded down, so both finish at about the same time instead of the
+/// worker stopping while rank 0 still holds several tasks. 0 = the worker is told to stop.
+[[nodiscard]] std::size_t backlog_share(std::size_t backlog, std::size_t worker_threads, std::size_t local_threads);
+
+/// Running mean of the seconds per task that job sizes and low-water marks follow (exponential,
+/// weight 1/8 per task): task costs change from one pair to the next.
+[[nodiscard]] double update_task_seconds(double mean, double seconds);
 
 }  // namespace topomorph::scheduler

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Tests of scheduler/task_dispatcher.h beyond the stores it fills (all_pairs_test.cpp): the guided
-// job size rank 0 hands a worker, and the CPU and idle seconds a run reports per rank.
+// job size rank 0 hands a worker, how much a worker keeps queued, the share of rank 0's queue a
+// worker gets at the end, and the CPU and idle seconds a run reports per rank.
 #include "scheduler/task_dispatcher.h"
 
 #include <gtest/gtest.h>
@@ -50,6 +51,50 @@ TEST(DispatchJobSize, IsAShareOfTheRemainingTasksBetweenTwoAndEightPerThread) {
     last = size;
   }
   EXPECT_EQ(dispatch_job_size(1000, 0, 0), 8u);  // 0 threads count as 1
+}
+
+TEST(DispatchJobSize, GivesEachThreadAtLeastTenMillisecondsOfWorkWhenTasksAreCheap) {
+  // 1 ms tasks: at least 10 per thread, at most 40 per thread.
+  EXPECT_EQ(dispatch_job_size(100000, 1, 2, 0.001), 40u);
+  EXPECT_EQ(dispatch_job_size(100000, 2, 4, 0.001), 80u);
+  EXPECT_EQ(dispatch_job_size(3, 1, 2, 0.001), 10u);
+  EXPECT_EQ(dispatch_job_size(400, 1, 4, 0.001), 25u);  // the guided share: 400 / (4 · 4)
+  // Tasks of 5 ms and more: the bounds of an unknown cost, 2..8 per thread.
+  for (double seconds : {0.005, 0.03, 2.0}) {
+    EXPECT_EQ(dispatch_job_size(100000, 1, 2, seconds), dispatch_job_size(100000, 1, 2)) << seconds;
+    EXPECT_EQ(dispatch_job_size(3, 2, 4, seconds), dispatch_job_size(3, 2, 4)) << seconds;
+  }
+  // Near-free tasks (failed ones) are capped at 64 tasks per thread for the floor.
+  EXPECT_EQ(dispatch_job_size(0, 1, 2, 1e-7), 64u);
+  EXPECT_EQ(dispatch_job_size(100000, 1, 2, 1e-7), 256u);
+}
+
+TEST(QueueLowWater, KeepsTwoTasksAndTenMillisecondsOfWorkPerThreadQueued) {
+  EXPECT_EQ(queue_low_water(1, 0.0), 2u);  // cost not known yet
+  EXPECT_EQ(queue_low_water(3, 0.0), 6u);
+  EXPECT_EQ(queue_low_water(1, 0.05), 2u);
+  EXPECT_EQ(queue_low_water(1, 0.004), 3u);  // ⌈10 / 4⌉
+  EXPECT_EQ(queue_low_water(2, 0.0006), 34u);
+  EXPECT_EQ(queue_low_water(0, 0.0), 2u);  // 0 threads count as 1
+}
+
+TEST(BacklogShare, GivesTheAskingWorkerItsShareByThreadsRoundedDown) {
+  EXPECT_EQ(backlog_share(3, 1, 1), 1u);
+  EXPECT_EQ(backlog_share(4, 1, 1), 2u);
+  EXPECT_EQ(backlog_share(1, 1, 1), 0u);  // the last queued task stays: the worker is stopped
+  EXPECT_EQ(backlog_share(0, 4, 1), 0u);
+  EXPECT_EQ(backlog_share(9, 1, 2), 3u);
+  EXPECT_EQ(backlog_share(10, 4, 1), 8u);
+  EXPECT_EQ(backlog_share(5, 0, 0), 2u);  // 0 threads count as 1
+  for (std::size_t b = 0; b < 50; ++b) EXPECT_LE(backlog_share(b, 3, 2), b);
+}
+
+TEST(UpdateTaskSeconds, StartsAtTheFirstTaskAndFollowsAChangeOfCost) {
+  EXPECT_DOUBLE_EQ(update_task_seconds(0.0, 0.004), 0.004);
+  EXPECT_DOUBLE_EQ(update_task_seconds(0.004, 0.012), 0.005);  // 1/8 of the way
+  double mean = 0.004;
+  for (int i = 0; i < 60; ++i) mean = update_task_seconds(mean, 0.0005);
+  EXPECT_NEAR(mean, 0.0005, 1e-5);  // 60 tasks of a cheaper pair: the mean is theirs
 }
 
 TEST(RunTasks, ReportsTheRunsCpuAndTheIdleSecondsOfItsThreadsPerRank) {
