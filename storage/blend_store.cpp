@@ -307,47 +307,98 @@ std::string graph_name(std::uint32_t pair, const BlendRecord& rec, const BlendIn
   return fmt::format("pair {} path {} in-between {} graph", pair, rec.path, b.index);
 }
 
-/// The native texts of a run's in-between graphs between consolidation's two passes: a scratch
-/// file written front to back on the first pass and read back in the same order on the second,
-/// removed when done (memory: one text; disk: the texts, ~3x the batches' graph bytes).
-class GraphSpool {
+/// The native texts of a run's in-between graphs between consolidation's two passes, as the
+/// deflated chunks of blends.h5's graph column: the first pass appends the texts in row order and
+/// deflates the chunks as they fill (deflate_chunk_like_hdf5, a pair's chunks in parallel) into a
+/// scratch file beside blends.h5; the second pass hands them to the column's RowWriter in order
+/// (RowWriter::deflated_from), which writes them at the moments it would have deflated and written
+/// them, so blends.h5 keeps its bytes while the texts are neither spooled raw nor read back.
+/// Disk: the deflated chunks (about a fifth of the texts); memory: one pair's chunks while they
+/// are deflated, the raw first chunk (it is written through HDF5's cache) and one size per text.
+class GraphChunkSpool {
  public:
-  explicit GraphSpool(fs::path path) : path_(std::move(path)) {
+  explicit GraphChunkSpool(fs::path path) : path_(std::move(path)) {
     file_ = std::fopen(path_.c_str(), "w+b");
     if (file_ == nullptr) throw CannotCreate(path_.string() + ": cannot create the consolidation scratch file");
   }
-  GraphSpool(const GraphSpool&) = delete;
-  GraphSpool& operator=(const GraphSpool&) = delete;
-  ~GraphSpool() {
+  GraphChunkSpool(const GraphChunkSpool&) = delete;
+  GraphChunkSpool& operator=(const GraphChunkSpool&) = delete;
+  ~GraphChunkSpool() {
     std::fclose(file_);
     std::error_code ec;
     fs::remove(path_, ec);
   }
+  /// The next text in row order (first pass).
   void append(const std::string& text) {
-    if (std::fwrite(text.data(), 1, text.size(), file_) != text.size()) fail("write");
     sizes_.push_back(text.size());
+    total_ += text.size();
+    for (std::size_t at = 0; at < text.size();) {
+      const std::size_t take = std::min(text.size() - at, kGraphChunkBytes - filling_.size());
+      filling_.insert(filling_.end(), text.data() + at, text.data() + at + take);
+      at += take;
+      if (filling_.size() == kGraphChunkBytes) {
+        full_.push_back(std::move(filling_));
+        filling_ = std::vector<char>();
+        filling_.reserve(kGraphChunkBytes);
+      }
+    }
   }
-  /// Back to the first text, for next().
-  void rewind() {
+  /// Deflates the chunks filled so far, in parallel, and spools them in order.
+  void deflate_full(const ParallelFor& parallel) { deflate(parallel, kGraphChunkBytes); }
+  /// After the last text: the last chunk too (partial: zero-padded as HDF5 pads it), then back to
+  /// the first chunk for chunk().
+  void finish(const ParallelFor& parallel) {
+    if (!filling_.empty()) full_.push_back(std::move(filling_));
+    filling_ = std::vector<char>();
+    deflate(parallel, static_cast<std::size_t>(std::min<std::uint64_t>(kGraphChunkBytes, total_)));
     if (std::fflush(file_) != 0 || std::fseek(file_, 0, SEEK_SET) != 0) fail("rewind");
-    read_ = 0;
   }
-  /// The next text into `text`. \throw StoreError when the second pass has more rows than the first
-  void next(std::string& text) {
-    if (read_ == sizes_.size())
+  /// Bytes of every text.
+  [[nodiscard]] std::uint64_t total() const { return total_; }
+  /// The next text's size (second pass). \throw StoreError when it has more rows than the first
+  std::uint64_t next_size() {
+    if (sizes_read_ == sizes_.size())
       throw StoreError(fmt::format("{} in-betweens on the first pass, more on the second (batches changed?)", sizes_.size()));
-    text.resize(sizes_[read_++]);
-    if (std::fread(text.data(), 1, text.size(), file_) != text.size()) fail("read");
+    return sizes_[sizes_read_++];
+  }
+  /// Deflated chunk `k` (second pass, in order), and for k = 0 its raw bytes in `*raw`.
+  std::vector<unsigned char> chunk(std::size_t k, std::vector<char>* raw) {
+    if (k != chunks_read_ || k >= deflated_sizes_.size())
+      throw StoreError(fmt::format("graph chunk {} asked for, {} spooled and {} read (batches changed?)", k,
+                                   deflated_sizes_.size(), chunks_read_));
+    std::vector<unsigned char> bytes(deflated_sizes_[chunks_read_++]);
+    if (std::fread(bytes.data(), 1, bytes.size(), file_) != bytes.size()) fail("read");
+    if (raw != nullptr) *raw = first_raw_;
+    return bytes;
   }
 
  private:
+  void deflate(const ParallelFor& parallel, std::size_t chunk_bytes) {
+    if (full_.empty()) return;
+    if (deflated_sizes_.empty()) first_raw_ = full_.front();
+    std::vector<std::vector<unsigned char>> deflated(full_.size());
+    std::vector<char> ok(full_.size(), 1);
+    run_parallel(parallel, full_.size(),
+                 [&](std::size_t i) { ok[i] = detail::deflate_chunk_like_hdf5(full_[i], chunk_bytes, deflated[i]) ? 1 : 0; });
+    for (std::size_t i = 0; i < deflated.size(); ++i) {
+      if (ok[i] == 0) throw IoError(fmt::format("{}: deflate failed (zlib) for graph chunk {}", path_.string(), i));
+      if (std::fwrite(deflated[i].data(), 1, deflated[i].size(), file_) != deflated[i].size()) fail("write");
+      deflated_sizes_.push_back(deflated[i].size());
+    }
+    full_.clear();
+  }
   [[noreturn]] void fail(const char* what) const {
     throw IoError(fmt::format("{}: cannot {} the consolidation scratch file", path_.string(), what));
   }
   fs::path path_;
   std::FILE* file_ = nullptr;
-  std::vector<std::uint64_t> sizes_;
-  std::size_t read_ = 0;
+  std::vector<char> filling_;                  ///< the chunk being filled
+  std::vector<std::vector<char>> full_;        ///< filled chunks not deflated yet
+  std::vector<char> first_raw_;                ///< chunk 0 as it was filled
+  std::vector<std::uint64_t> sizes_;           ///< per text
+  std::vector<std::uint64_t> deflated_sizes_;  ///< per spooled chunk
+  std::uint64_t total_ = 0;
+  std::size_t sizes_read_ = 0, chunks_read_ = 0;
 };
 
 /// uint8 texts back to back and their n+1 offsets.
@@ -433,8 +484,9 @@ void BlendStore::consolidate(const BlendSelector& select, const ParallelFor& par
   // bytes the selection does not read (it reads a graph only for an in-between without a
   // descriptor), so memory stays at one pair's records and texts plus the window's descriptors.
   // Each pair's in-between graphs are written as native text once, here, a few at a time in
-  // parallel, and spooled in row order to a scratch file beside blends.h5 (the graph column's size
-  // must be known before it is created; the second pass copies the texts from the spool).
+  // parallel, and appended in row order to the spool, which deflates the graph column's chunks as
+  // they fill (the column's size must be known before it is created; the second pass writes the
+  // spooled chunks).
   struct WindowPair {
     std::uint32_t pair = 0;
     std::vector<BlendRecord> records;
@@ -447,7 +499,7 @@ void BlendStore::consolidate(const BlendSelector& select, const ParallelFor& par
     for (WindowPair& w : window) absorb(w.pair, w.records, std::move(w.selection));
     window.clear();
   };
-  GraphSpool spool(temporary_path(dir() / "blends-graphs.spool"));
+  GraphChunkSpool spool(temporary_path(dir() / "blends-graphs.spool"));
   std::vector<BlendInBetweenRecord*> pair_rows;
   std::vector<std::string> texts;
   visit_pairs([&](std::uint32_t q, std::vector<BlendRecord>& records) {
@@ -467,11 +519,12 @@ void BlendStore::consolidate(const BlendSelector& select, const ParallelFor& par
       graph_bytes += texts[i].size();
       if (pair_rows[i]->descriptor) std::string().swap(pair_rows[i]->graph);
     }
+    spool.deflate_full(parallel);
     window.push_back({q, std::move(records), {}});
     if (window.size() == kSelectWindowPairs) absorb_window();
   });
   absorb_window();
-  spool.rewind();
+  spool.finish(parallel);
   for (std::size_t t = 0; t < tasks; ++t) {
     ib_offsets[t + 1] += ib_offsets[t];
     slot_offsets[t + 1] += slot_offsets[t];
@@ -577,15 +630,15 @@ void BlendStore::consolidate(const BlendSelector& select, const ParallelFor& par
           graph_offsets(f, schema::kBlendIbGraphOffsets, H5T_NATIVE_UINT64, ib_rows + 1, 8),
           graphs(f, schema::kBlendIbGraphs, H5T_NATIVE_UINT8, graph_bytes, 1, kGraphChunkBytes);
       graphs.deflate_with(parallel);
+      graphs.deflated_from([&spool](std::size_t k, std::vector<char>* raw) { return spool.chunk(k, raw); });
       std::uint64_t row = 0, graph_end = 0;
       graph_offsets.push(&graph_end);
-      std::string graph_text;
       for_each_pair([&](std::uint32_t q, const std::vector<BlendRecord>& records) {
         const auto& chosen = distinct_of[q];
         std::size_t next = 0;
         for (const BlendRecord& rec : records)
           for (const BlendInBetweenRecord& b : rec.inbetweens) {
-            spool.next(graph_text);
+            const std::uint64_t graph_size = spool.next_size();
             ib_pair.push(&q);
             ib_path.push(&rec.path);
             ib_index.push(&b.index);
@@ -607,8 +660,8 @@ void BlendStore::consolidate(const BlendSelector& select, const ParallelFor& par
               ++next;
             }
             local_t.push_rows(b.local_t.data(), b.local_t.size());
-            graphs.push_rows(graph_text.data(), graph_text.size());
-            graph_end += graph_text.size();
+            graphs.push_counted(graph_size);
+            graph_end += graph_size;
             graph_offsets.push(&graph_end);
             ++row;
           }

@@ -215,10 +215,18 @@ void H5File::write_block(hid_t dataset, const std::string& name, hid_t type, int
 }
 
 void RowWriter::flush() {
-  const std::size_t rows = buffer_.size() / element_size_;
+  const std::size_t rows = chunks_ ? counted_ : buffer_.size() / element_size_;
   if (rows == 0) return;
   if (written_ + rows > total_) file_.fail(name_ + ": more rows than planned");
   if (direct_) {
+    QueuedChunk chunk;
+    if (chunks_) {
+      const std::size_t k = chunks_written_ + queued_.size();
+      chunk.deflated_bytes = chunks_(k, k == 0 ? &buffer_ : nullptr);
+      chunk.deflated = true;
+      if (k == 0 && buffer_.size() < rows) file_.fail(name_ + ": the first deflated chunk came without its raw rows");
+      counted_ = 0;
+    }
     if (cache_chunks_ > 0 && written_ == 0) {
       // The first write of a dataset creates its chunk index (H5D__alloc_storage), and where the
       // index lies depends on when that happens, so the first chunk goes in as before: through the
@@ -228,9 +236,10 @@ void RowWriter::flush() {
     }
     // HDF5 would evict the oldest cached chunk to make room for this one: write it now.
     if (cache_chunks_ > 0 && queued_.size() >= cache_chunks_) write_oldest();
-    queued_.push_back({std::move(buffer_), {}, false});
+    if (!chunks_) chunk.raw = std::move(buffer_);
+    queued_.push_back(std::move(chunk));
     buffer_ = std::vector<char>();
-    buffer_.reserve(chunk_rows_ * element_size_);
+    if (!chunks_) buffer_.reserve(chunk_rows_ * element_size_);
     if (cache_chunks_ == 0) write_oldest();
     written_ += rows;
     return;
@@ -257,6 +266,32 @@ void RowWriter::deflate_with(ParallelFor parallel) {
   direct_ = true;
 }
 
+bool deflate_chunk_like_hdf5(std::vector<char>& raw, std::size_t chunk_bytes, std::vector<unsigned char>& deflated) {
+  raw.resize(chunk_bytes, '\0');  // HDF5 fills the rest of a partial chunk with the fill value, 0
+  uLongf size = compressBound(static_cast<uLong>(chunk_bytes));
+  deflated.resize(size);
+  const int z = compress2(deflated.data(), &size, reinterpret_cast<const Bytef*>(raw.data()), static_cast<uLong>(chunk_bytes),
+                          static_cast<int>(schema::kDeflateLevel));
+  deflated.resize(size);
+  return z == Z_OK;
+}
+
+void RowWriter::deflated_from(DeflatedChunks chunks) {
+  TOPOMORPH_CHECK(direct_ || total_ == 0, name_ + ": deflated_from needs deflate_with first");
+  TOPOMORPH_CHECK(written_ == 0 && buffer_.empty() && counted_ == 0, name_ + ": deflated_from after rows were pushed");
+  chunks_ = std::move(chunks);
+}
+
+void RowWriter::push_counted(std::size_t count) {
+  TOPOMORPH_CHECK(static_cast<bool>(chunks_), name_ + ": push_counted needs deflated_from first");
+  while (count > 0) {
+    const std::size_t take = std::min(count, chunk_rows_ - counted_);
+    counted_ += take;
+    count -= take;
+    if (counted_ == chunk_rows_) flush();
+  }
+}
+
 void RowWriter::write_oldest() {
   TOPOMORPH_CHECK(!queued_.empty(), name_ + ": no chunk to write");
   if (!queued_.front().deflated) {
@@ -265,20 +300,15 @@ void RowWriter::write_oldest() {
     for (QueuedChunk& c : queued_)
       if (!c.deflated) undeflated.push_back(&c);
     const std::size_t chunk_bytes = std::min(chunk_rows_, total_) * element_size_;
-    std::vector<int> status(undeflated.size(), Z_OK);
+    std::vector<char> ok(undeflated.size(), 1);
     run_parallel(parallel_, undeflated.size(), [&](std::size_t i) {
       QueuedChunk& c = *undeflated[i];
-      c.raw.resize(chunk_bytes, '\0');  // HDF5 fills the rest of a partial chunk with the fill value, 0
-      uLongf size = compressBound(static_cast<uLong>(chunk_bytes));
-      c.deflated_bytes.resize(size);
-      status[i] = compress2(c.deflated_bytes.data(), &size, reinterpret_cast<const Bytef*>(c.raw.data()),
-                            static_cast<uLong>(chunk_bytes), static_cast<int>(schema::kDeflateLevel));
-      c.deflated_bytes.resize(size);
+      ok[i] = deflate_chunk_like_hdf5(c.raw, chunk_bytes, c.deflated_bytes) ? 1 : 0;
       std::vector<char>().swap(c.raw);
       c.deflated = true;
     });
-    for (int z : status)
-      if (z != Z_OK) file_.fail(name_ + ": deflate failed (zlib status " + std::to_string(z) + ")");
+    for (char z : ok)
+      if (z == 0) file_.fail(name_ + ": deflate failed (zlib)");
   }
   const QueuedChunk& c = queued_.front();
   const hsize_t offset[1] = {static_cast<hsize_t>(chunks_written_ * std::min(chunk_rows_, total_))};

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <deque>
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -151,6 +152,11 @@ class H5File {
   std::filesystem::path path_;
 };
 
+/// One chunk of a byte dataset as HDF5's deflate filter makes it: `raw` zero-padded to
+/// `chunk_bytes` (HDF5 fills the rest of a partial chunk with the fill value, 0), then zlib
+/// compress2 at the store's level. \return false when zlib fails (`deflated` is then unspecified)
+[[nodiscard]] bool deflate_chunk_like_hdf5(std::vector<char>& raw, std::size_t chunk_bytes, std::vector<unsigned char>& deflated);
+
 /// A 1-D dataset of known final length written front to back, one whole chunk at a time (so each
 /// compressed chunk is written once and the bytes do not depend on how rows arrive).
 class RowWriter {
@@ -177,6 +183,18 @@ class RowWriter {
   /// \pre element_size 1 (wider elements are shuffled first), nothing pushed yet
   void deflate_with(ParallelFor parallel);
 
+  /// Chunk `k` of the dataset, deflated as deflate_with deflates it (deflate_chunk_like_hdf5), and
+  /// for k = 0 also its raw bytes in `*raw` (the first chunk goes through the cache); asked once
+  /// per chunk, in order.
+  using DeflatedChunks = std::function<std::vector<unsigned char>(std::size_t k, std::vector<char>* raw)>;
+  /// From here on, the rows' bytes are not pushed: push_counted(n) counts n rows, and each chunk's
+  /// bytes come from `chunks` (deflated earlier, e.g. on a pass before the dataset exists), written
+  /// at the moments deflate_with writes them — the file gets the same bytes as from push_rows.
+  /// \pre deflate_with was called (or the dataset is empty), nothing pushed yet
+  void deflated_from(DeflatedChunks chunks);
+  /// Counts `count` rows whose bytes deflated_from's chunks hold.
+  void push_counted(std::size_t count);
+
  private:
   struct QueuedChunk {
     std::vector<char> raw;
@@ -197,6 +215,8 @@ class RowWriter {
   std::size_t cache_chunks_ = 0;  ///< chunks the dataset's chunk cache holds
   std::size_t chunks_written_ = 0;
   std::deque<QueuedChunk> queued_;  ///< chunks HDF5 would still hold in its cache, oldest first
+  DeflatedChunks chunks_;           ///< deflated_from's
+  std::size_t counted_ = 0;         ///< rows counted by push_counted in the chunk being filled
 };
 
 /// A rows × cols float64 dataset (write_matrix's layout) of known row count written front to back,

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// RowWriter's direct chunk writes (deflate_with): the same file bytes as HDF5's own filter path,
-// whatever runs the deflate, for datasets of many chunks, of one short chunk and of chunks too big
-// for the chunk cache.
+// RowWriter's direct chunk writes (deflate_with, and deflated_from for chunks deflated beforehand):
+// the same file bytes as HDF5's own filter path, whatever runs the deflate, for datasets of many
+// chunks, of one short chunk and of chunks too big for the chunk cache.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -100,6 +100,64 @@ TEST(RowWriter, DirectDeflatedChunksGiveTheBytesOfHdf5sOwnFilter) {
   }
 }
 
+/// write_file's file with the bytes' chunks deflated before the dataset exists
+/// (deflate_chunk_like_hdf5, as blends.h5's first pass does) and counted in (deflated_from).
+void write_file_predeflated(const fs::path& path, const std::string& text, std::size_t chunk, std::size_t piece) {
+  const std::size_t chunk_bytes = std::min(chunk, text.size());
+  std::vector<std::vector<unsigned char>> deflated;
+  std::vector<char> first;
+  for (std::size_t at = 0; at < text.size(); at += chunk_bytes) {
+    std::vector<char> raw(text.begin() + static_cast<std::ptrdiff_t>(at),
+                          text.begin() + static_cast<std::ptrdiff_t>(std::min(at + chunk_bytes, text.size())));
+    if (at == 0) first = raw;
+    deflated.emplace_back();
+    ASSERT_TRUE(storage::detail::deflate_chunk_like_hdf5(raw, chunk_bytes, deflated.back()));
+  }
+  H5File f = H5File::create(path);
+  const std::size_t pieces = (text.size() + piece - 1) / piece;
+  RowWriter counter(f, "/counter", H5T_NATIVE_UINT32, pieces, 4, 64);
+  RowWriter bytes(f, "/bytes", H5T_NATIVE_UINT8, text.size(), 1, chunk);
+  bytes.deflate_with({});
+  std::size_t asked = 0;
+  bytes.deflated_from([&](std::size_t k, std::vector<char>* raw) {
+    EXPECT_EQ(k, asked++);  // once per chunk, in order
+    EXPECT_EQ(raw != nullptr, k == 0);
+    if (raw != nullptr) *raw = first;
+    return deflated.at(k);
+  });
+  for (std::size_t i = 0; i < pieces; ++i) {
+    const auto n = static_cast<std::uint32_t>(i);
+    counter.push(&n);
+    bytes.push_counted(std::min(piece, text.size() - i * piece));
+  }
+  counter.finish();
+  bytes.finish();
+  f.close();
+  EXPECT_EQ(asked, deflated.size());
+}
+
+TEST(RowWriter, ChunksDeflatedBeforehandGiveTheBytesOfHdf5sOwnFilter) {
+  const testing::TempDir tmp;
+  struct Case {
+    std::size_t total, chunk, piece;
+  };
+  // As above: evictions and a partial last chunk, one short chunk, chunks larger than the cache,
+  // blends.h5's 256 KiB graph chunks, and pieces larger than a chunk.
+  for (const Case c : {Case{21 * 65536 + 977, 65536, 5000}, Case{3000, 65536, 700},
+                       Case{5 * (std::size_t{2} << 20) + 1, std::size_t{2} << 20, 300000}, Case{9 * 262144 + 5, 262144, 17000},
+                       Case{6 * 65536, 65536, 200000}}) {
+    const std::string text = text_of(c.total, c.total + 1);
+    const fs::path plain = tmp / "plain.h5", counted = tmp / "counted.h5";
+    write_file(plain, text, c.chunk, c.piece, false, {});
+    write_file_predeflated(counted, text, c.chunk, c.piece);
+    EXPECT_EQ(bytes_of(counted), bytes_of(plain)) << c.total << " bytes in chunks of " << c.chunk;
+    const H5File f = H5File::open_read(counted);
+    std::string back(c.total, '\0');
+    f.read_array("/bytes", H5T_NATIVE_UINT8, back.data(), back.size(), 1);
+    EXPECT_EQ(back, text);
+  }
+}
+
 TEST(RowWriter, DirectChunkWritesRefuseWideElementsAndLateCalls) {
   const testing::TempDir tmp;
   H5File f = H5File::create(tmp / "x.h5");
@@ -109,6 +167,9 @@ TEST(RowWriter, DirectChunkWritesRefuseWideElementsAndLateCalls) {
   const char c = 'a';
   late.push(&c);
   EXPECT_THROW(late.deflate_with({}), InvalidInput);
+  EXPECT_THROW(late.deflated_from({}), InvalidInput);  // before deflate_with
+  RowWriter uncounted(f, "/uncounted", H5T_NATIVE_UINT8, 10, 1);
+  EXPECT_THROW(uncounted.push_counted(3), InvalidInput);  // before deflated_from
 }
 
 }  // namespace
