@@ -4,9 +4,9 @@
 // Protocol (tags below). A worker whose queue runs low (queue_low_water: fewer than 2 tasks and
 // 10 ms of work per thread not started) sends kTagResults — its thread count (uint32), then the
 // outcomes finished since its last message — which doubles as the request for more work; rank 0
-// answers kTagShard (the task ids of one or more shards, dispatch_job_size tasks; once every shard
-// is out, the worker's share of rank 0's own queue, backlog_share, so the ranks finish together)
-// or kTagStop. One request is out at a time, and the worker
+// answers kTagShard (the task ids of one or more shards, dispatch_job_size tasks) or, once every
+// shard is out, kTagLastShard (the worker's share of rank 0's own queue, backlog_share, so the
+// ranks finish together; the worker stops after them, asking no more) or kTagStop. One request is out at a time, and the worker
 // keeps computing its queue while it waits (no rank idles for a round trip); between requests it
 // sends its finished outcomes as kTagResultsOnly, which rank 0 does not answer. A stopped
 // worker finishes its queue and sends kTagFinal with the last outcomes. Only the main thread of
@@ -49,6 +49,7 @@ constexpr int kTagShard = 12;
 constexpr int kTagStop = 13;
 constexpr int kTagFinal = 14;        ///< a stopped worker's last results; it sends nothing after
 constexpr int kTagResultsOnly = 15;  ///< results without a request for work (rank 0 does not answer)
+constexpr int kTagLastShard = 16;    ///< the worker's last tasks (its share of rank 0's queue), then stop
 
 /// Rank 0's main loop checks for worker messages at least this often (ms) while workers run.
 constexpr int kMasterPollMs = 5;
@@ -264,7 +265,7 @@ class MpiMaster {
 
  private:
   /// Answers every waiting worker; true when any message was handled. Once the plan is handed out,
-  /// a worker that asks gets its share of `local`'s queue (backlog_share) before it is stopped.
+  /// a worker that asks gets its share of `local`'s queue (backlog_share) as its last tasks.
   bool serve_workers(LocalPool& local, std::size_t& next, bool interrupted, int& finished) {
     bool any = false;
     while (true) {
@@ -290,15 +291,17 @@ class MpiMaster {
         // no answer: the worker did not ask for work
       } else {
         std::vector<std::uint64_t> tasks;
+        int tag = kTagShard;
         if (!interrupted && next < plan_.shards.size()) {
           tasks = take_job(next, threads);
         } else if (!interrupted) {
           tasks = local.take_back(backlog_share(local.backlog(), threads, local_threads_));
+          tag = kTagLastShard;
         }
         if (tasks.empty()) {
           MPI_Send(nullptr, 0, MPI_BYTE, status.MPI_SOURCE, kTagStop, MPI_COMM_WORLD);
         } else {
-          MPI_Send(tasks.data(), static_cast<int>(tasks.size()), MPI_UINT64_T, status.MPI_SOURCE, kTagShard, MPI_COMM_WORLD);
+          MPI_Send(tasks.data(), static_cast<int>(tasks.size()), MPI_UINT64_T, status.MPI_SOURCE, tag, MPI_COMM_WORLD);
         }
       }
     }
@@ -421,8 +424,9 @@ class MpiWorker {
             int count = 0;
             MPI_Get_count(&status, MPI_UINT64_T, &count);
             std::vector<std::uint64_t> tasks(static_cast<std::size_t>(count));
-            MPI_Recv(tasks.data(), count, MPI_UINT64_T, 0, kTagShard, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+            MPI_Recv(tasks.data(), count, MPI_UINT64_T, 0, status.MPI_TAG, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
             pool.push(tasks);
+            stopped = status.MPI_TAG == kTagLastShard;
           }
         }
       }

@@ -84,8 +84,9 @@ struct RunSummary {
 
 /// At the end of a run (no shard left to hand out), the tasks rank 0 gives an asking worker from
 /// its own pool's queue (`backlog` tasks queued, not started, on `local_threads` threads): the
-/// worker's share by threads, rounded down, so both finish at about the same time instead of the
-/// worker stopping while rank 0 still holds several tasks. 0 = the worker is told to stop.
+/// worker's share by threads, rounded down, as its last tasks (it stops after them: one reply, no
+/// further round trips), so both finish at about the same time instead of the worker stopping while
+/// rank 0 still holds several tasks. 0 = the worker is told to stop.
 [[nodiscard]] std::size_t backlog_share(std::size_t backlog, std::size_t worker_threads, std::size_t local_threads);
 
 /// Running mean of the seconds per task that job sizes and low-water marks follow (exponential,
