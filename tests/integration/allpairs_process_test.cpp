@@ -247,14 +247,20 @@ std::vector<pid_t> rank_pids(pid_t launcher, int rank) {
 }
 
 TEST(AllPairsMpi, KillNineOfOneWorkerRankThenResumeMatches) {
-  // A larger collection than the suite's, so the job is still running when a rank is killed.
+  // A larger collection than the suite's, matched by GeoTopo (≈ 10 ms a pair, not the baseline's
+  // sub-millisecond): the job is still computing when a rank is killed. With baseline pairs the
+  // ranks could finish every pair while rank 0's writer, slowed by a loaded machine, still lagged
+  // behind the journal lines this test waits for.
   const TempDir tmp("topomorph-rank-kill");
   write_collection(tmp / "c", 18);
   const int pairs = 18 * 17 / 2;
-  ASSERT_EQ(allpairs(tmp / "c", tmp / "reference", "--threads 2").exit_code, 0);
+  const auto geotopo_allpairs = [&](const std::string& prefix, const std::string& global, const fs::path& out,
+                                    const std::string& extra) {
+    return prefix + bin() + global + " allpairs --collection " + q(tmp / "c") + " --out " + q(out) + " --method geotopo" + extra;
+  };
+  ASSERT_EQ(run_command(geotopo_allpairs("", "", tmp / "reference", " --threads 2")).exit_code, 0);
   const fs::path out = tmp / "worker-killed";
-  const pid_t pid = spawn(mpirun(3) + bin() + " allpairs --collection " + q(tmp / "c") + " --out " + q(out) +
-                          " --method baseline --threads 1 --shard-size 1 --batch-pairs 2");
+  const pid_t pid = spawn(geotopo_allpairs(mpirun(3), "", out, " --threads 1 --shard-size 1 --batch-pairs 2"));
   const bool mid = wait_for_commits(out, 2, pid);
   std::vector<pid_t> workers;
   for (int k = 0; k < 200 && workers.empty() && mid; ++k) {
@@ -270,7 +276,7 @@ TEST(AllPairsMpi, KillNineOfOneWorkerRankThenResumeMatches) {
   ASSERT_EQ(info.exit_code, 0) << info.err;
   const int before = nlohmann::json::parse(info.out)["pairs_committed"].get<int>();
   EXPECT_LT(before, pairs);
-  const auto resumed = allpairs(tmp / "c", out, "--resume --json", mpirun(2));
+  const auto resumed = run_command(geotopo_allpairs(mpirun(2), " --json", out, " --resume"));
   ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
   const auto s = nlohmann::json::parse(resumed.out);
   EXPECT_EQ(s["pairs_before"].get<int>(), before);
