@@ -11,5 +11,6 @@ topomorph_add_test_binary(topomorph_geotopo_tests LABEL fast
     core/geotopo/self_correspondence_test.cpp
     core/geotopo/expand_groups_test.cpp
     core/geotopo/error_classes_test.cpp
+    core/geotopo/fit_geometry_test.cpp
     support/geotopo_pairs.cpp
   LIBS topomorph::core topomorph::storage topomorph::workers)
