@@ -97,8 +97,13 @@ void iso_line(const Part& sheet_part, double across, std::size_t count, std::vec
 }
 
 // Sheet → sheet (the code's sheet registration): normals aligned, the best of the 8 symmetries of
-// the parameter square by corner distance, then bilinear resampling of the target grid.
+// the parameter square by corner distance, then bilinear resampling of the target grid. Candidates
+// whose corner distance ties the best (within kTieTolerance of it) are told apart by how far the
+// whole grid moves (ours): the code took the first in its enumeration, and that order follows the
+// two sheets' (u, v) frames, so a plate symmetric under a parameter symmetry was deformed one way
+// or the other by how it happened to be parameterised.
 void fit_sheet(std::span<Vec3> out, std::size_t nu, std::size_t nv, std::span<const Vec3> tg, std::size_t mu, std::size_t mv) {
+  constexpr double kTieTolerance = 1e-9;  // relative to the best corner distance
   auto corner = [](std::span<const Vec3> g, std::size_t su, std::size_t sv, int cu, int cv) {
     return g[(cu ? su - 1 : 0) * sv + (cv ? sv - 1 : 0)];
   };
@@ -112,34 +117,52 @@ void fit_sheet(std::span<Vec3> out, std::size_t nu, std::size_t nv, std::span<co
     rot = Eigen::Quaterniond::FromTwoVectors(nt, ns).toRotationMatrix();
     if (!rot.allFinite()) rot = Mat3::Identity();
   }
-  int best = 0;
+  double cost[8];
   double best_cost = std::numeric_limits<double>::infinity();
   for (int sym = 0; sym < 8; ++sym) {
     const bool transpose = (sym & 4) != 0, fu = (sym & 1) != 0, fv = (sym & 2) != 0;
-    double cost = 0.0;
+    cost[sym] = 0.0;
     for (int cu = 0; cu < 2; ++cu)
       for (int cv = 0; cv < 2; ++cv) {
         int tu = transpose ? cv : cu, tv = transpose ? cu : cv;
         if (fu) tu = 1 - tu;
         if (fv) tv = 1 - tv;
         const Vec3 t = rot * (corner(tg, mu, mv, tu, tv) - tc) + sc;
-        cost += (corner(src, nu, nv, cu, cv) - t).squaredNorm();
+        cost[sym] += (corner(src, nu, nv, cu, cv) - t).squaredNorm();
       }
-    if (cost < best_cost - 1e-15) {
-      best_cost = cost;
+    best_cost = std::min(best_cost, cost[sym]);
+  }
+  // The target resampled onto the source's nu × nv grid under one symmetry.
+  auto resampled = [&](int sym, std::vector<Vec3>& result) {
+    const bool transpose = (sym & 4) != 0, fu = (sym & 1) != 0, fv = (sym & 2) != 0;
+    result.resize(nu * nv);
+    for (std::size_t i = 0; i < nu; ++i)
+      for (std::size_t j = 0; j < nv; ++j) {
+        double u = param(i, nu), v = param(j, nv);
+        if (transpose) std::swap(u, v);
+        if (fu) u = 1 - u;
+        if (fv) v = 1 - v;
+        result[i * nv + j] = grid_at(tg, mu, mv, u * static_cast<double>(mu - 1), v * static_cast<double>(mv - 1));
+      }
+  };
+  const double tie = best_cost + kTieTolerance * best_cost + 1e-300;
+  int best = -1;
+  double best_move = std::numeric_limits<double>::infinity();
+  std::vector<Vec3> result, candidate;
+  for (int sym = 0; sym < 8; ++sym) {
+    if (!(cost[sym] <= tie)) continue;
+    resampled(sym, candidate);
+    double move = 0.0;
+    for (std::size_t k = 0; k < candidate.size(); ++k) move += (candidate[k] - src[k]).squaredNorm();
+    // Exact ties of the whole grid too (a square plate onto a square plate turned 45°) keep the
+    // first in the enumeration: the two fits are then the same surface up to the tie.
+    if (best < 0 || move < best_move) {
       best = sym;
+      best_move = move;
+      std::swap(result, candidate);
     }
   }
-  const bool transpose = (best & 4) != 0, fu = (best & 1) != 0, fv = (best & 2) != 0;
-  std::vector<Vec3> result(nu * nv);
-  for (std::size_t i = 0; i < nu; ++i)
-    for (std::size_t j = 0; j < nv; ++j) {
-      double u = param(i, nu), v = param(j, nv);
-      if (transpose) std::swap(u, v);
-      if (fu) u = 1 - u;
-      if (fv) v = 1 - v;
-      result[i * nv + j] = grid_at(tg, mu, mv, u * static_cast<double>(mu - 1), v * static_cast<double>(mv - 1));
-    }
+  if (best < 0) resampled(0, result);  // non-finite corner distances: the identity pairing
   std::copy(result.begin(), result.end(), out.begin());
 }
 

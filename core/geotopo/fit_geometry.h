@@ -31,7 +31,9 @@ void fit_sheet_to_curve(std::span<Vec3> out, std::size_t nu, std::size_t nv, std
 void iso_line(const Part& sheet_part, double across, std::size_t count, std::vector<Vec3>& out, bool force_direction,
               bool along_u_forced);
 /// Sheet (nu × nv in `out`) → target grid (mu × mv): normals aligned, best of 8 corner pairings,
-/// bilinear resampling.
+/// bilinear resampling. Pairings whose corner distance ties the best (relative 1e-9) are decided by
+/// the whole grid's squared displacement, so the fit does not depend on the order of the sheets'
+/// (u, v) frames; only exact ties of both keep the first of the enumeration (u flip, v flip, swap).
 void fit_sheet(std::span<Vec3> out, std::size_t nu, std::size_t nv, std::span<const Vec3> target, std::size_t mu, std::size_t mv);
 /// One instance (current geometry in `controls`) fitted to one target part by kind pair.
 void fit_instance(const Part& source_part, std::span<Vec3> controls, const Part& target_part, std::vector<Vec3>& poly);

@@ -109,6 +109,22 @@ TEST(FitSheetFrame, SourceInAnotherFrameGetsTheSameSurfaceReindexed) {
   }
 }
 
+TEST(FitSheetFrame, CornerTieIsDecidedByTheWholeGridInEveryFrame) {
+  // A square plate with a dent near its (0, 0) corner, and the same plate turned 45° about z: the
+  // source's corners lie halfway between the target's, so turning by +45° or by −45° pairs them
+  // equally well. Only the grid tells the two apart: one brings the dents together.
+  std::vector<Vec3> source = plate({0, 0, 0}, {1, 0, 0}, {0, 1, 0}, 1.0, 1.0, 5, 5, 0.0);
+  source[1 * 5 + 1].z() -= 0.1;
+  std::vector<Vec3> target;
+  for (const Vec3& p : source) target.push_back(turned(45, p));
+  for (int sym = 0; sym < 8; ++sym) {
+    const Frame f = frame_of(sym);
+    const std::vector<Vec3> out = fitted(source, 5, 5, reframed(target, 5, 5, f), 5, 5);
+    EXPECT_NEAR((out[1 * 5 + 1] - target[1 * 5 + 1]).norm(), 0.0, 1e-12) << "target frame " << sym;
+    for (std::size_t k = 0; k < out.size(); ++k) EXPECT_NEAR((out[k] - target[k]).norm(), 0.0, 1e-12) << "target frame " << sym;
+  }
+}
+
 // A plate on four legs; the plate's (u, v) frame and the contacts' coordinates on it follow `f`.
 StructureGraph table_of(const std::vector<Vec3>& top, std::size_t nu, std::size_t nv, double half_u, double half_v, double height,
                         Frame f) {
