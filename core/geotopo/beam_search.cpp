@@ -36,6 +36,29 @@ bool is_plausible_split(const ShapeSamples& source, const ShapeSamples& target, 
   return !std::all_of(tg.members.begin(), tg.members.end(), [&](PartId q) { return target.graph().parts[q].is_curve(); });
 }
 
+// Mean member size of each group (control-box diagonal over the shape's box diagonal) when every
+// member is a curve, else −1 (SearchGroup::box spans the whole group, not one member). Relative to
+// the whole box, not the unit height: a bed with a tall headboard has short rails at unit height.
+std::vector<double> curve_member_sizes(const ShapeSamples& shape) {
+  std::vector<double> out;
+  out.reserve(shape.groups().size());
+  Box3 whole;
+  for (const Part& part : shape.graph().parts)
+    for (const Vec3& c : part.controls()) whole.extend(c);
+  const double scale = std::max(whole.diagonal().norm(), 1e-9);
+  for (SearchGroupId g : shape.groups().ids()) {
+    double sum = 0.0;
+    bool curves = true;
+    for (PartId p : shape.groups()[g].members) {
+      const Part& part = shape.graph().parts[p];
+      curves = curves && part.is_curve();
+      sum += bounding_box(part.controls()).diagonal().norm();
+    }
+    out.push_back(curves ? sum / (scale * static_cast<double>(shape.groups()[g].members.size())) : -1.0);
+  }
+  return out;
+}
+
 // The driver of one directed search; all buffers live here and are reused level after level.
 class BeamSearch {
  public:
@@ -44,7 +67,9 @@ class BeamSearch {
         target_(target),
         options_(options),
         resolved_(source.groups().size() * target.groups().size()),
-        has_resolved_(resolved_.size(), 0) {
+        has_resolved_(resolved_.size(), 0),
+        source_sizes_(curve_member_sizes(source)),
+        target_sizes_(curve_member_sizes(target)) {
     context_.source = &source;
     context_.target = &target;
     context_.weights = options.weights;
@@ -82,14 +107,17 @@ class BeamSearch {
           const bool centre_ok = !options_.search.use_gates ||
                                  (source_.groups()[g].normalized_centre - target_.groups()[t].normalized_centre).norm() <
                                      options_.search.centre_gate;
+          const bool size_ok = !options_.search.use_gates || size_passes(g, t);
           for (int variant = 0; variant < 2; ++variant) {
             const SplitMode split = variant == 0 ? SplitMode::Clone : SplitMode::EqualLengthCut;
             if (split == SplitMode::EqualLengthCut &&
                 (!options_.splits.allow_equal_length_cuts || !can_cut(source_, target_, g, t, options_.splits.max_cut_pieces)))
               continue;
-            Child c{0.0, b, t, split, centre_ok, false};
+            Child c{0.0, b, t, split, centre_ok && size_ok, false};
             if (!centre_ok) {
               ++out.run.gated_centre;
+            } else if (!size_ok) {
+              ++out.run.gated_size;
             } else {
               c.energy = expand(beams[b], {g, t, split}, trial, out.run);
               c.evaluated = true;
@@ -149,6 +177,14 @@ class BeamSearch {
   }
 
  private:
+  // BeamSearchOptions::size_gate: curves onto curves of a similar size only.
+  bool size_passes(SearchGroupId g, SearchGroupId t) const {
+    const double gate = options_.search.size_gate;
+    const double a = source_sizes_[g.index()], b = target_sizes_[t.index()];
+    if (gate <= 0.0 || a < 0.0 || b < 0.0) return true;
+    return std::min(a, b) >= gate * std::max(a, b);
+  }
+
   const std::vector<std::vector<PartId>>& resolved(SearchGroupId s, SearchGroupId t) {
     const std::size_t k = s.index() * target_.groups().size() + t.index();
     if (!has_resolved_[k]) {
@@ -180,6 +216,7 @@ class BeamSearch {
   PropagationScratch propagation_;
   std::vector<std::vector<std::vector<PartId>>> resolved_;
   std::vector<std::uint8_t> has_resolved_;
+  std::vector<double> source_sizes_, target_sizes_;
 };
 
 }  // namespace

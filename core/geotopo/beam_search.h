@@ -23,6 +23,7 @@ struct SearchRun {
   std::size_t energy_evaluations = 0;
   std::size_t gated_centre = 0;     ///< candidates dropped by the centre-distance gate
   std::size_t gated_increment = 0;  ///< candidates dropped by the energy-increment gate
+  std::size_t gated_size = 0;       ///< candidates dropped by the curve size-ratio gate
   /// Levels where every candidate failed a gate and the best ungated candidates were kept instead
   /// (the original returned a stale partial answer there).
   std::size_t fallback_levels = 0;
@@ -38,13 +39,12 @@ struct DirectedSearchResult {
 /// Beam search from `source` onto `target`: source groups in the fixed order of
 /// ShapeSamples::search_order(), each assigned to one target group (every variant: clone split and,
 /// for one curve → several curves, equal-length cuts); per expanded node the k best children by
-/// absolute energy among those passing the gates (centre distance < centre_gate, increment <
-/// increment_gate), then the best K = max(global_width, target groups) per level. When no child of a
-/// level passes the gates, the level falls back to the best ungated candidates (recorded in
-/// fallback_levels). Ties break by parent, target group and variant order, so results are
-/// deterministic. Work ≤ levels × K × (target groups × 2) evaluations.
-/// `only_groups`, when non-empty, restricts the search to those source groups (coarse mode).
-/// Thread-safe on shared shapes: all state is local.
+/// absolute energy among those passing the gates (centre distance < centre_gate, curve member sizes
+/// within size_gate of each other, increment < increment_gate), then the best K = max(global_width, target groups) per level.
+/// When no child of a level passes the gates, the level falls back to the best ungated candidates (recorded in fallback_levels).
+/// Ties break by parent, target group and variant order, so results are deterministic. Work ≤ levels × K × (target groups × 2)
+/// evaluations. `only_groups`, when non-empty, restricts the search to those source groups (coarse mode). Thread-safe on shared
+/// shapes: all state is local.
 [[nodiscard]] DirectedSearchResult search_beam(const ShapeSamples& source, const ShapeSamples& target,
                                                const GeoTopoOptions& options, const std::vector<SearchGroupId>& only_groups = {});
 

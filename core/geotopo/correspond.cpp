@@ -121,18 +121,24 @@ void remove_pairs(Correspondence& c, const std::vector<std::pair<PartId, PartId>
   const auto dropped = [&](PartId s, PartId t) { return std::binary_search(drop.begin(), drop.end(), std::pair{s, t}); };
   std::vector<PartMatch> kept;
   for (PartMatch& m : c.matches) {
+    // A cut's pieces belong to its many side: the targets, or the sources of a reversed cut (a merge).
+    const bool pieces_follow_source = !m.pieces.empty() && m.target.size() == 1 && m.source.size() > 1;
     PartMatch out = m;
     out.target.clear();
+    out.source.clear();
     out.pieces.clear();
     for (std::size_t k = 0; k < m.target.size(); ++k) {
       const PartId t = m.target[k];
       if (std::all_of(m.source.begin(), m.source.end(), [&](PartId s) { return dropped(s, t); })) continue;
       out.target.push_back(t);
-      if (!m.pieces.empty()) out.pieces.push_back(m.pieces[k]);
+      if (!m.pieces.empty() && !pieces_follow_source) out.pieces.push_back(m.pieces[k]);
     }
-    std::erase_if(out.source, [&](PartId s) {
-      return std::all_of(out.target.begin(), out.target.end(), [&](PartId t) { return dropped(s, t); });
-    });
+    for (std::size_t k = 0; k < m.source.size(); ++k) {
+      const PartId s = m.source[k];
+      if (std::all_of(out.target.begin(), out.target.end(), [&](PartId t) { return dropped(s, t); })) continue;
+      out.source.push_back(s);
+      if (pieces_follow_source) out.pieces.push_back(m.pieces[k]);
+    }
     if (out.source.empty() || out.target.empty()) continue;
     if (out.source.size() == 1 && out.target.size() == 1) {
       out.split = SplitForm::None;
@@ -447,6 +453,15 @@ GeoTopoResult correspond(const PreparedShape& source, const PreparedShape& targe
   }
   result.terms = best->run.terms;
   result.correspondence = build_correspondence(*win.source, best->state, win.reversed);
+  if (options.reporting.lone_part_array_reach > 0.0) {
+    std::vector<std::pair<PartId, PartId>> drop =
+        lone_part_array_pairs(*win.source, *win.target, best->state, options.reporting.lone_part_array_reach);
+    if (win.reversed) {
+      for (auto& [s, t] : drop) std::swap(s, t);
+      std::sort(drop.begin(), drop.end());
+    }
+    remove_pairs(result.correspondence, drop);
+  }
   if (options.reporting.expand_repeated_groups) {
     for (PartMatch& m : expansion_matches(*win.source, *win.target, best->state, result.correspondence, win.reversed,
                                           options.reporting.position_pairing_tolerance))

@@ -102,4 +102,52 @@ std::vector<PartMatch> expansion_matches(const ShapeSamples& source, const Shape
   return out;
 }
 
+std::vector<std::pair<PartId, PartId>> lone_part_array_pairs(const ShapeSamples& source, const ShapeSamples& target,
+                                                             const DeformedShape& state, double reach) {
+  std::vector<std::pair<PartId, PartId>> out;
+  if (!(reach > 0.0)) return out;
+  std::vector<std::pair<PartId, PartId>> fitted;  // (source part, target part) of one group pair
+  std::vector<PartId> partners;
+  for (SearchGroupId g : source.groups().ids()) {
+    const SearchGroupId t = state.group_target(g);
+    if (!t.is_valid()) continue;
+    const SearchGroup& sg = source.groups()[g];
+    const SearchGroup& tg = target.groups()[t];
+    // One side a single part, the other a repeated array.
+    const bool target_array = sg.is_single() && !tg.is_single() && is_repeated_group(tg, target);
+    const bool source_array = tg.is_single() && !sg.is_single() && is_repeated_group(sg, source);
+    if (!target_array && !source_array) continue;
+    fitted.clear();
+    for (PartId p : sg.members)
+      for (std::uint32_t i = static_cast<std::uint32_t>(p.index()); i != PartInstance::kNone; i = state.instance(i).next)
+        if (const PartId q = state.instance(i).target;
+            q.is_valid() && std::find(tg.members.begin(), tg.members.end(), q) != tg.members.end())
+          fitted.emplace_back(p, q);
+    std::sort(fitted.begin(), fitted.end());
+    fitted.erase(std::unique(fitted.begin(), fitted.end()), fitted.end());
+    // The single part against the array members it was paired with.
+    for (PartId lone : target_array ? sg.members : tg.members) {
+      partners.clear();
+      for (const auto& [p, q] : fitted)
+        if ((target_array ? p : q) == lone) partners.push_back(target_array ? q : p);
+      if (partners.size() < 2) continue;
+      const Part& part = (target_array ? source : target).graph().parts[lone];
+      const StructureGraph& array_graph = (target_array ? target : source).graph();
+      PartId nearest = partners.front();
+      double best_d = std::numeric_limits<double>::infinity();
+      for (PartId m : partners)
+        if (const double d = (array_graph.parts[m].centre() - part.centre()).norm(); d < best_d) {
+          best_d = d;
+          nearest = m;
+        }
+      const double size =
+          std::max(part.bounding_box().diagonal().norm(), array_graph.parts[nearest].bounding_box().diagonal().norm());
+      if (best_d <= reach * size) continue;
+      for (PartId m : partners) out.push_back(target_array ? std::pair{lone, m} : std::pair{m, lone});
+    }
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
 }  // namespace topomorph

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include "core/geotopo/deformed_shape.h"
@@ -43,5 +44,19 @@ namespace topomorph {
 [[nodiscard]] std::vector<PartMatch> expansion_matches(const ShapeSamples& source, const ShapeSamples& target,
                                                        const DeformedShape& state, const Correspondence& c, bool reversed,
                                                        double position_tolerance);
+
+/// The array guard (ReportingOptions::lone_part_array_reach): the (searched source part, searched
+/// target part) pairs to leave out of the report where a single part (a group of one) and a
+/// repeated array (is_repeated_group) were matched, the part paired with several members (a lone
+/// stretcher cloned onto a swivel base's feet, or the feet merged onto it), although it lies far
+/// from every one of them: the centre of the member nearest it (centres in the searched frames, as
+/// pair_members_by_position) is farther than `reach` × the larger control-box diagonal of the two.
+/// Such a part has no counterpart in the array; reported, it reads as one wrong pair per member. A
+/// single part lying on the array (one slat against three) keeps all its pairs: array members are
+/// interchangeable. Groups of two or more against an array are left alone (two trestle feet over a
+/// star of four lie as far from the star's feet as the stretcher does, yet are feet), and arrays
+/// matched onto arrays are expansion_matches' concern. `reach` ≤ 0: nothing. Sorted.
+[[nodiscard]] std::vector<std::pair<PartId, PartId>> lone_part_array_pairs(const ShapeSamples& source, const ShapeSamples& target,
+                                                                           const DeformedShape& state, double reach);
 
 }  // namespace topomorph

@@ -8,11 +8,13 @@ GeoTopoOptions geotopo_preset(GeoTopoPreset preset) {
   GeoTopoOptions o;
   if (preset == GeoTopoPreset::Thesis) {
     o.search.use_gates = false;
+    o.search.size_gate = 0.0;
     o.energy_form = EnergyForm::Thesis;
     o.solidity = SolidityForm::ConvexHull;
     o.direction_rule = DirectionRule::SummedEnergy;
     o.alignment.turn_by_alignment = false;
     o.reporting.expand_repeated_groups = false;
+    o.reporting.lone_part_array_reach = 0.0;
     o.reporting.cover_distance = 0.0;
     o.reporting.reflection_cover_distance = 0.0;
     o.reporting.drop_flat_pair_folds = false;

@@ -104,6 +104,11 @@ void visit_geotopo_fields(Visitor&& visit) {
       OptionInfo{"search.increment_gate", "--increment-gate", "Largest energy increment of a kept candidate", 0, Code},
       [](auto& o) -> auto& { return o.search.increment_gate; });
   visit(
+      OptionInfo{"search.size_gate", "--size-gate",
+                 "Curves may not take curves whose mean member size differs by more than this ratio (smaller / larger); 0 = off",
+                 0, Ours},
+      [](auto& o) -> auto& { return o.search.size_gate; });
+  visit(
       OptionInfo{"weights.deformation", "--weight-deformation", "Weight of Ed in the code's energy form", 0, Code},
       [](auto& o) -> auto& { return o.weights.deformation; });
   visit(
@@ -176,6 +181,12 @@ void visit_geotopo_fields(Visitor&& visit) {
                  "(< 0.5); 0 = always all × all",
                  0, Ours},
       [](auto& o) -> auto& { return o.reporting.position_pairing_tolerance; });
+  visit(
+      OptionInfo{"reporting.lone_part_array_reach", "--lone-part-array-reach",
+                 "Do not report a single part paired with several members of an array when the nearest lies farther than X "
+                 "times the parts' size; 0 = off",
+                 0, Ours},
+      [](auto& o) -> auto& { return o.reporting.lone_part_array_reach; });
   visit(
       OptionInfo{"reporting.cover_distance", "--cover-distance",
                  "Also match a target part left unmatched to the source part it lies on within X (unit height); 0 = off", 0,

@@ -271,5 +271,70 @@ TEST(FlatPairFolds, CorrespondDropsAStabilizerPairMergedOntoAFin) {
   EXPECT_DOUBLE_EQ(e.fine.recall, e0.fine.recall);
 }
 
+// Velocipede precision, the size gate (issue 15): the tuning seed 7's velocipede_001 against
+// velocipede_006. Ed reads rod directions only, so bending velocipede_001's short left crank onto
+// velocipede_006's long seat tube costs less than crank ↔ crank; the size gate keeps curves off
+// curves of less than 0.4 (or more than 2.5) times their size relative to the shape. Off by
+// default: on held-out seeds it also moves a table stretcher with no counterpart from a pedestal
+// onto an array of feet.
+TEST(SizeGate, ACrankIsNotBentOntoTheSeatTube) {
+  const ShapeOptions shape = CollectionSpec{}.shape;
+  const GeneratedShape a = generate_shape(Category::Velocipede, shape, shape_seed(7, Category::Velocipede, 1));
+  const GeneratedShape b = generate_shape(Category::Velocipede, shape, shape_seed(7, Category::Velocipede, 6));
+  const auto label_pairs = [&](const GeoTopoResult& g) {
+    NamePairs out;
+    for (const auto& [x, y] : g.correspondence.pairs()) out.emplace(a.labels[x], b.labels[y]);
+    return out;
+  };
+  const auto onto_seat_tube = [](const NamePairs& p) {
+    return std::any_of(p.begin(), p.end(),
+                       [](const auto& xy) { return xy.first.starts_with("crank.") && xy.second == "frame.tube.seat"; });
+  };
+  GeoTopoOptions off;
+  off.search.size_gate = 0.0;
+  const GeoTopoResult before = correspond(a.graph, b.graph, off);
+  const NamePairs p0 = label_pairs(before);
+  ASSERT_TRUE(onto_seat_tube(p0)) << "without the gate a crank takes the seat tube: " << listing(p0);
+  GeoTopoOptions gated;
+  gated.search.size_gate = 0.4;
+  const GeoTopoResult r = correspond(a.graph, b.graph, gated);
+  const NamePairs p = label_pairs(r);
+  EXPECT_FALSE(onto_seat_tube(p)) << listing(p);
+  EXPECT_TRUE(has(p, "frame.tube.seat", "frame.tube.seat")) << listing(p);
+  const PairEvaluation e0 = evaluate_pair(before.correspondence.pairs(), a.labels, b.labels);
+  const PairEvaluation e = evaluate_pair(r.correspondence.pairs(), a.labels, b.labels);
+  EXPECT_GE(e.fine.precision, e0.fine.precision);
+  EXPECT_GE(e.fine.recall, e0.fine.recall);
+}
+
+// The array guard (issue 15): seed 23's table_001 has a lone stretcher that table_005 (a pedestal
+// on four feet) has no counterpart for. With the size gate the search clones it onto the feet
+// array, and the report read one pair per foot: four wrong pairs for one misplaced part. With the
+// guard the stretcher keeps at most the foot nearest it (none when that foot lies far from it).
+TEST(ArrayGuard, ALoneStretcherClonedOntoTheFeetIsNotReportedOncePerFoot) {
+  const ShapeOptions shape = CollectionSpec{}.shape;
+  const GeneratedShape a = generate_shape(Category::Table, shape, shape_seed(23, Category::Table, 1));
+  const GeneratedShape b = generate_shape(Category::Table, shape, shape_seed(23, Category::Table, 5));
+  const auto stretcher_feet = [&](const GeoTopoResult& g) {
+    std::size_t n = 0;
+    for (const auto& [x, y] : g.correspondence.pairs()) n += a.labels[x] == "stretcher" && b.labels[y] == "leg.foot";
+    return n;
+  };
+  GeoTopoOptions off;
+  off.search.size_gate = 0.4;
+  off.reporting.lone_part_array_reach = 0.0;
+  const GeoTopoResult before = correspond(a.graph, b.graph, off);
+  ASSERT_GE(stretcher_feet(before), 3u) << "without the guard the stretcher is reported against every foot";
+  GeoTopoOptions guarded = off;
+  guarded.reporting.lone_part_array_reach = GeoTopoOptions{}.reporting.lone_part_array_reach;
+  ASSERT_GT(guarded.reporting.lone_part_array_reach, 0.0) << "the guard is on by default";
+  const GeoTopoResult r = correspond(a.graph, b.graph, guarded);
+  EXPECT_LE(stretcher_feet(r), 1u);
+  const PairEvaluation e0 = evaluate_pair(before.correspondence.pairs(), a.labels, b.labels);
+  const PairEvaluation e = evaluate_pair(r.correspondence.pairs(), a.labels, b.labels);
+  EXPECT_GT(e.fine.precision, e0.fine.precision);
+  EXPECT_GE(e.fine.recall, e0.fine.recall);
+}
+
 }  // namespace
 }  // namespace topomorph
