@@ -96,10 +96,11 @@ struct BeamSearchOptions {
   /// (control-box diagonal over the shape's box diagonal) is below this ratio of the other's
   /// (smaller / larger). Thesis §3.4.1 asks the energy to weigh "the degree of deformation a source
   /// part undergoes", but Ed reads rod directions only, so a small crank bent onto a long seat tube
-  /// is cheap. 0 = off (the thesis and the code), the default: 0.4 raised held-out (seeds 11, 23,
-  /// 31) velocipede fine P / R from .878 / .507 to .893 / .511 but lowered table P .854 → .836 (a
-  /// stretcher with no counterpart moved from a pedestal onto the array of feet); 0.5 cost chairs
-  /// and tables more (.910 → .890, .854 → .818).
+  /// is cheap. 0 = off (the thesis and the code). Default 0.4, with the array guard
+  /// (ReportingOptions::lone_part_array_reach): held-out (seeds 11, 23, 31) fine P / R velocipede
+  /// .878 / .507 → .895 / .511 (exact .889 / .541 → .905 / .538), table .854 / .431 → .862 / .425,
+  /// airplane .948 / .679 → .953 / .685, chair and bed unchanged. Without the guard, table P fell
+  /// to .836: a lone stretcher moved from a pedestal onto the feet array, one wrong pair per foot.
   double size_gate = 0.4;
 };
 

@@ -274,9 +274,9 @@ TEST(FlatPairFolds, CorrespondDropsAStabilizerPairMergedOntoAFin) {
 // Velocipede precision, the size gate (issue 15): the tuning seed 7's velocipede_001 against
 // velocipede_006. Ed reads rod directions only, so bending velocipede_001's short left crank onto
 // velocipede_006's long seat tube costs less than crank ↔ crank; the size gate keeps curves off
-// curves of less than 0.4 (or more than 2.5) times their size relative to the shape. Off by
-// default: on held-out seeds it also moves a table stretcher with no counterpart from a pedestal
-// onto an array of feet.
+// curves of less than 0.4 (or more than 2.5) times their size relative to the shape. On by
+// default (0.4) together with the array guard: alone, on held-out seeds it also moves a table
+// stretcher with no counterpart from a pedestal onto an array of feet (ArrayGuard below).
 TEST(SizeGate, ACrankIsNotBentOntoTheSeatTube) {
   const ShapeOptions shape = CollectionSpec{}.shape;
   const GeneratedShape a = generate_shape(Category::Velocipede, shape, shape_seed(7, Category::Velocipede, 1));
