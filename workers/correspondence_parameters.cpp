@@ -16,6 +16,14 @@
 namespace topomorph::workers {
 namespace {
 
+/// Keys the description gained after stores were written without them, each with the value that
+/// reproduces what those stores were computed with: at that value the line is left out, so such a
+/// store resumes when a run asks for its behaviour (and its parameters text stays as it was).
+constexpr std::array<std::pair<std::string_view, std::string_view>, 2> kKeysAddedLater{{
+    {"geotopo.reporting.lone_part_array_reach", "0"},  // the array guard, off
+    {"geotopo.search.size_gate", "0"},                 // the size gate, off
+}};
+
 /// Collects key=value lines; sorted once at the end, so the order fields are added in is free.
 class Lines {
  public:
@@ -38,7 +46,11 @@ class Lines {
                lines_.end() &&
            "every key once");
     std::string out;
-    for (const auto& [key, value] : lines_) out += key + "=" + value + "\n";
+    for (const auto& [key, value] : lines_) {
+      const bool as_before = std::any_of(kKeysAddedLater.begin(), kKeysAddedLater.end(),
+                                         [&](const auto& added) { return added.first == key && added.second == value; });
+      if (!as_before) out += key + "=" + value + "\n";
+    }
     return out;
   }
 

@@ -16,8 +16,9 @@ namespace topomorph::workers {
 /// double (std::to_chars), enums as snake_case names (`geotopo.energy_form=code`). Both matchers'
 /// options are always described, whichever `method` is chosen.
 /// Stable: the same parameters give the same bytes on every machine and run; any one field changed
-/// changes the text. A field added to either options struct must be added here (a test in
-/// tests/workers/correspondence_parameters_test.cpp fails until it is).
+/// changes the text. A key added after stores were written without it is left out while it has the
+/// value that reproduces their behaviour (its "off"), so those stores resume with that value. A field added to either options
+/// struct must be added here (a test in tests/workers/correspondence_parameters_test.cpp fails until it is).
 [[nodiscard]] std::string describe_parameters(const CorrespondenceParameters& parameters);
 
 }  // namespace topomorph::workers

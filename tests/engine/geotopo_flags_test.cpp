@@ -45,6 +45,8 @@ TEST(GeoTopoFlags, EachFlagSetsItsField) {
                                   "0.4",
                                   "--increment-gate",
                                   "0.2",
+                                  "--size-gate",
+                                  "0.3",
                                   "--weight-deformation",
                                   "1",
                                   "--weight-connectivity",
@@ -75,6 +77,8 @@ TEST(GeoTopoFlags, EachFlagSetsItsField) {
                                   "--no-expand",
                                   "--position-pairing",
                                   "0.4",
+                                  "--lone-part-array-reach",
+                                  "0.2",
                                   "--cover-distance",
                                   "0.02",
                                   "--reflection-cover-distance",
@@ -92,6 +96,7 @@ TEST(GeoTopoFlags, EachFlagSetsItsField) {
   EXPECT_FALSE(o.search.use_gates);
   EXPECT_EQ(o.search.centre_gate, 0.4);
   EXPECT_EQ(o.search.increment_gate, 0.2);
+  EXPECT_EQ(o.search.size_gate, 0.3);
   EXPECT_EQ(o.weights.deformation, 1.0);
   EXPECT_EQ(o.weights.connectivity, 0.5);
   EXPECT_EQ(o.weights.split, 0.3);
@@ -112,6 +117,7 @@ TEST(GeoTopoFlags, EachFlagSetsItsField) {
   EXPECT_EQ(o.reporting.reflection_cover_distance, 0.03);
   EXPECT_FALSE(o.reporting.expand_repeated_groups);
   EXPECT_EQ(o.reporting.position_pairing_tolerance, 0.4);
+  EXPECT_EQ(o.reporting.lone_part_array_reach, 0.2);
   EXPECT_FALSE(o.reporting.drop_flat_pair_folds);
   EXPECT_FALSE(o.splits.sheet_splits_onto_arrays_only);
   EXPECT_FALSE(o.splits.allow_equal_length_cuts);

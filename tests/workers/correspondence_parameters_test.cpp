@@ -53,19 +53,19 @@ constexpr const char* kAddedField =
 TEST(CorrespondenceParameters, GuardsTheFieldsOfEveryOptionsStruct) {
   EXPECT_EQ(field_count<GeoTopoOptions>(), 14u) << "GeoTopoOptions: " << kAddedField;
   EXPECT_EQ(field_count<AlignmentOptions>(), 7u) << "AlignmentOptions: " << kAddedField;
-  EXPECT_EQ(field_count<ReportingOptions>(), 5u) << "ReportingOptions: " << kAddedField;
+  EXPECT_EQ(field_count<ReportingOptions>(), 6u) << "ReportingOptions: " << kAddedField;
   EXPECT_EQ(field_count<SplitOptions>(), 3u) << "SplitOptions: " << kAddedField;
-  // The option table lists every leaf once: 14 direct fields, 5 of them structs of 5 + 3 + 7 + 5 + 3.
+  // The option table lists every leaf once: 14 direct fields, 5 of them structs of 6 + 3 + 7 + 6 + 3.
   std::size_t table = 0;
   visit_geotopo_fields([&table](const OptionInfo&, auto) { ++table; });
-  EXPECT_EQ(table, 14u - 5u + 5u + 3u + 7u + 5u + 3u) << "core/geotopo/geotopo_option_table.h misses a field";
-  EXPECT_EQ(field_count<BeamSearchOptions>(), 5u) << "BeamSearchOptions: " << kAddedField;
+  EXPECT_EQ(table, 14u - 5u + 6u + 3u + 7u + 6u + 3u) << "core/geotopo/geotopo_option_table.h misses a field";
+  EXPECT_EQ(field_count<BeamSearchOptions>(), 6u) << "BeamSearchOptions: " << kAddedField;
   EXPECT_EQ(field_count<EnergyWeights>(), 3u) << "EnergyWeights: " << kAddedField;
   EXPECT_EQ(field_count<BaselineOptions>(), 8u) << "BaselineOptions: " << kAddedField;
   EXPECT_EQ(field_count<VerticalReflectionOptions>(), 3u) << "VerticalReflectionOptions: " << kAddedField;
   EXPECT_EQ(field_count<CorrespondenceParameters>(), 4u) << "CorrespondenceParameters: " << kAddedField;
   // Sizes too: a field whose type changed (say, to an enum with a new meaning) may need a new text.
-  EXPECT_EQ(sizeof(GeoTopoOptions), 192u) << "GeoTopoOptions: " << kAddedField << " (and its size)";
+  EXPECT_EQ(sizeof(GeoTopoOptions), 208u) << "GeoTopoOptions: " << kAddedField << " (and its size)";
   EXPECT_EQ(sizeof(BaselineOptions), 64u) << "BaselineOptions: " << kAddedField << " (and its size)";
 }
 
@@ -82,8 +82,8 @@ TEST(CorrespondenceParameters, DescriptionIsSortedKeyValueLines) {
     ASSERT_NE(eq, std::string::npos) << line;
     EXPECT_TRUE(keys.insert(line.substr(0, eq)).second) << "twice: " << line;
   }
-  // method + seed + 10 baseline leaves + 32 GeoTopo leaves.
-  EXPECT_EQ(l.size(), 44u) << text;
+  // method + seed + 10 baseline leaves + 34 GeoTopo leaves.
+  EXPECT_EQ(l.size(), 46u) << text;
   // Values follow the options' defaults (which the matcher's authors may retune), so the numbers
   // below are read from a changed copy rather than assumed.
   CorrespondenceParameters p;
@@ -104,6 +104,24 @@ TEST(CorrespondenceParameters, DescriptionIsSortedKeyValueLines) {
         "geotopo.alignment.turn_test=height_profile", "geotopo.use_symmetry=false", "baseline.reflection.angle_steps=91"})
     EXPECT_NE(std::find(c.begin(), c.end(), expected), c.end()) << expected << " not in\n" << describe_parameters(p);
   EXPECT_NE(std::find(l.begin(), l.end(), "method=geotopo"), l.end()) << text;
+}
+
+// Stores written before the size gate and the array guard existed lack their keys and were computed
+// with both off: a run asking for them off must describe itself as those stores did.
+TEST(CorrespondenceParameters, KeysAddedLaterAreLeftOutAtTheValueTheirAbsenceMeant) {
+  const auto defaults = lines(describe_parameters({}));
+  CorrespondenceParameters p;
+  p.geotopo.search.size_gate = 0.0;
+  p.geotopo.reporting.lone_part_array_reach = 0.0;
+  std::vector<std::string> expected;
+  for (const std::string& line : defaults)
+    if (!line.starts_with("geotopo.search.size_gate=") && !line.starts_with("geotopo.reporting.lone_part_array_reach="))
+      expected.push_back(line);
+  ASSERT_EQ(expected.size(), defaults.size() - 2) << "the defaults describe both keys";
+  EXPECT_EQ(lines(describe_parameters(p)), expected);
+  // Any other value is described, so a store made without the key refuses it.
+  p.geotopo.search.size_gate = 0.25;
+  EXPECT_NE(describe_parameters(p).find("geotopo.search.size_gate=0.25\n"), std::string::npos);
 }
 
 TEST(CorrespondenceParameters, NumbersAreExact) {
@@ -135,6 +153,7 @@ TEST(CorrespondenceParameters, EveryFieldChangesTheDescription) {
       {"geotopo.search.use_gates", [](auto& p) { p.geotopo.search.use_gates = false; }},
       {"geotopo.search.centre_gate", [](auto& p) { p.geotopo.search.centre_gate = 0.6; }},
       {"geotopo.search.increment_gate", [](auto& p) { p.geotopo.search.increment_gate = 0.31; }},
+      {"geotopo.search.size_gate", [](auto& p) { p.geotopo.search.size_gate = 0.5; }},
       {"geotopo.weights.deformation", [](auto& p) { p.geotopo.weights.deformation = 1.0; }},
       {"geotopo.weights.connectivity", [](auto& p) { p.geotopo.weights.connectivity = 0.5; }},
       {"geotopo.weights.split", [](auto& p) { p.geotopo.weights.split = 0.3; }},
@@ -157,6 +176,7 @@ TEST(CorrespondenceParameters, EveryFieldChangesTheDescription) {
       {"geotopo.alignment.turn_energy_margin", [](auto& p) { p.geotopo.alignment.turn_energy_margin = 0.3; }},
       {"geotopo.reporting.expand_repeated_groups", [](auto& p) { p.geotopo.reporting.expand_repeated_groups = false; }},
       {"geotopo.reporting.position_pairing_tolerance", [](auto& p) { p.geotopo.reporting.position_pairing_tolerance = 0.4; }},
+      {"geotopo.reporting.lone_part_array_reach", [](auto& p) { p.geotopo.reporting.lone_part_array_reach = 0.2; }},
       {"geotopo.reporting.cover_distance", [](auto& p) { p.geotopo.reporting.cover_distance = 0.02; }},
       {"geotopo.reporting.reflection_cover_distance", [](auto& p) { p.geotopo.reporting.reflection_cover_distance = 0.02; }},
       {"geotopo.reporting.drop_flat_pair_folds", [](auto& p) { p.geotopo.reporting.drop_flat_pair_folds = false; }},
