@@ -46,10 +46,11 @@ class Lines {
                lines_.end() &&
            "every key once");
     std::string out;
-    for (const auto& [key, value] : lines_) {
-      const bool as_before = std::any_of(kKeysAddedLater.begin(), kKeysAddedLater.end(),
-                                         [&](const auto& added) { return added.first == key && added.second == value; });
-      if (!as_before) out += key + "=" + value + "\n";
+    for (const auto& line : lines_) {
+      const bool as_before =
+          std::find(kKeysAddedLater.begin(), kKeysAddedLater.end(),
+                    std::pair<std::string_view, std::string_view>(line.first, line.second)) != kKeysAddedLater.end();
+      if (!as_before) out += line.first + "=" + line.second + "\n";
     }
     return out;
   }
