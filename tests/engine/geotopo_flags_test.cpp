@@ -144,6 +144,8 @@ TEST(GeoTopoFlags, PresetsStartTheFlagsAndFlagsWinWhereverTheyStand) {
   EXPECT_EQ(thesis.energy_form, EnergyForm::Thesis);
   EXPECT_EQ(thesis.reporting.cover_distance, 0.0);
   EXPECT_FALSE(thesis.search.use_gates);
+  EXPECT_EQ(thesis.search.size_gate, 0.0);  // ours, on by default: off in the thesis method
+  EXPECT_EQ(thesis.reporting.lone_part_array_reach, 0.0);
   // A flag before or after the preset changes only its field.
   for (const auto& args : std::vector<std::vector<std::string>>{{"--cover-distance", "0.03", "--preset", "thesis"},
                                                                 {"--preset", "thesis", "--cover-distance", "0.03"}}) {
